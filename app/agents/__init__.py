@@ -1,0 +1,1 @@
+"""DDPG: networks, replay buffer, update, training, evaluation, policy files."""

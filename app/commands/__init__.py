@@ -1,0 +1,1 @@
+"""Subcommands of `gesture-gym`, one module each."""

@@ -1,0 +1,1 @@
+"""Landmark geometry, filters, and the gesture mapper: plain arrays in, actions out."""

@@ -1,0 +1,54 @@
+"""Custom Gymnasium envs, registered on import, and the short env names the CLI accepts."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import gymnasium as gym
+
+from app.errors import UserError
+
+CARTPOLE_CONTINUOUS_ID = "GestureGym/CartPoleContinuous-v1"
+
+if CARTPOLE_CONTINUOUS_ID not in gym.registry:
+    gym.register(
+        id=CARTPOLE_CONTINUOUS_ID,
+        entry_point="app.envs.cartpole_continuous:ContinuousCartPoleEnv",
+        max_episode_steps=500,
+        reward_threshold=475.0,
+    )
+
+
+@dataclass(frozen=True)
+class EnvSpec:
+    """A playable env: its Gymnasium id and kwargs, the default mapping, and how a hand drives it."""
+
+    name: str
+    env_id: str
+    kwargs: dict[str, Any] = field(default_factory=dict)
+    default_mapping: str = "roll"
+    discrete: bool = False  # a Discrete(2) env driven by thresholding the mapped value
+
+
+ENVS: dict[str, EnvSpec] = {
+    "pendulum": EnvSpec("pendulum", "Pendulum-v1", {"g": 9.81}, "roll"),
+    "cartpole": EnvSpec("cartpole", CARTPOLE_CONTINUOUS_ID, {}, "position"),
+    "cartpole-discrete": EnvSpec("cartpole-discrete", "CartPole-v1", {}, "position", True),
+}
+
+
+def get_spec(name: str) -> EnvSpec:
+    """The env called `name` (a short name or a Gymnasium id), or a UserError listing the choices."""
+    if name in ENVS:
+        return ENVS[name]
+    for spec in ENVS.values():
+        if spec.env_id == name:
+            return spec
+    raise UserError(f"unknown env {name!r}: choose one of {', '.join(ENVS)}")
+
+
+def make(name: str, render_mode: str | None = None, **overrides: Any) -> gym.Env:
+    """Make the env called `name` with its kwargs (e.g. g=9.81 for Pendulum) plus `overrides`."""
+    spec = get_spec(name)
+    return gym.make(spec.env_id, render_mode=render_mode, **{**spec.kwargs, **overrides})

@@ -1,0 +1,1 @@
+"""Matches: modes, rounds, scoring, the Arena. Pure logic: no pygame."""

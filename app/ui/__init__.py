@@ -1,0 +1,1 @@
+"""pygame drawing: panels shared by the live window and the replay video."""

@@ -1,0 +1,1 @@
+"""Frame sources, the MediaPipe hand tracker, and where its model comes from."""
