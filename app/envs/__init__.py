@@ -29,12 +29,16 @@ class EnvSpec:
     kwargs: dict[str, Any] = field(default_factory=dict)
     default_mapping: str = "roll"
     discrete: bool = False  # a Discrete(2) env driven by thresholding the mapped value
+    unit: str = ""  # what the action is, for gauges: "N·m", "N", "K"
+    unit_scale: float = 1.0  # action * unit_scale is the physical value shown
 
 
 ENVS: dict[str, EnvSpec] = {
-    "pendulum": EnvSpec("pendulum", "Pendulum-v1", {"g": 9.81}, "roll"),
-    "cartpole": EnvSpec("cartpole", CARTPOLE_CONTINUOUS_ID, {}, "position"),
-    "cartpole-discrete": EnvSpec("cartpole-discrete", "CartPole-v1", {}, "position", True),
+    "pendulum": EnvSpec("pendulum", "Pendulum-v1", {"g": 9.81}, "roll", unit="N·m"),
+    "cartpole": EnvSpec("cartpole", CARTPOLE_CONTINUOUS_ID, {}, "position", unit="N", unit_scale=10.0),
+    "cartpole-discrete": EnvSpec(
+        "cartpole-discrete", "CartPole-v1", {}, "position", discrete=True, unit="N", unit_scale=10.0
+    ),
 }
 
 

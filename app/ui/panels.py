@@ -1,0 +1,108 @@
+"""Panels drawn on any pygame Surface: camera with hand skeleton, env view, action gauge, score.
+
+The live window and the replay video draw with these same functions, so a replay shows what a class saw.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pygame
+
+from app.ui import theme
+
+# MediaPipe's 21-landmark hand topology (wrist 0; thumb 1-4; index 5-8; middle 9-12; ring 13-16; pinky 17-20).
+HAND_CONNECTIONS = (
+    (0, 1), (1, 2), (2, 3), (3, 4), (0, 5), (5, 6), (6, 7), (7, 8), (5, 9), (9, 10), (10, 11),
+    (11, 12), (9, 13), (13, 14), (14, 15), (15, 16), (13, 17), (0, 17), (17, 18), (18, 19), (19, 20),
+)
+
+STATE_BADGE = {"holding": ("HAND LOST - holding", theme.WARN), "lost": ("NO HAND", theme.BAD)}
+
+
+def array_surface(rgb: np.ndarray) -> pygame.Surface:
+    """An HxWx3 uint8 RGB array as a Surface (one copy)."""
+    h, w = rgb.shape[:2]
+    return pygame.image.frombuffer(np.ascontiguousarray(rgb).tobytes(), (w, h), "RGB")
+
+
+def fit(src: tuple[int, int], rect: pygame.Rect) -> pygame.Rect:
+    """The largest rect with src's aspect ratio centred in `rect`."""
+    scale = min(rect.w / src[0], rect.h / src[1])
+    r = pygame.Rect(0, 0, max(1, round(src[0] * scale)), max(1, round(src[1] * scale)))
+    r.center = rect.center
+    return r
+
+
+def draw_image(surf: pygame.Surface, rect: pygame.Rect, image: pygame.Surface | np.ndarray) -> pygame.Rect:
+    """Blit an image (Surface or RGB array) scaled to fit `rect`; returns where it went."""
+    img = array_surface(image) if isinstance(image, np.ndarray) else image
+    target = fit(img.get_size(), rect)
+    surf.blit(pygame.transform.scale(img, target.size), target)
+    return target
+
+
+def draw_badge(surf: pygame.Surface, text: str, colour: tuple[int, int, int], topleft: tuple[int, int],
+               size: int = 30) -> pygame.Rect:
+    """Text on a coloured rounded box (dark text on light colours)."""
+    label = theme.font(size, bold=True).render(text, True, (15, 15, 15))
+    box = label.get_rect(topleft=topleft).inflate(16, 8)
+    box.topleft = topleft
+    pygame.draw.rect(surf, colour, box, border_radius=8)
+    surf.blit(label, label.get_rect(center=box.center))
+    return box
+
+
+def draw_camera(surf: pygame.Surface, rect: pygame.Rect, rgb: np.ndarray | None,
+                hands: Sequence[np.ndarray] = (), state: str = "tracking",
+                colours: Sequence[tuple[int, int, int]] = (theme.SKELETON,)) -> None:
+    """The camera picture fitted into `rect`, each hand's skeleton on it, and a badge when the hand is lost."""
+    pygame.draw.rect(surf, theme.PANEL, rect)
+    if rgb is None:
+        msg = theme.font(34).render("no camera picture", True, theme.MUTED)
+        surf.blit(msg, msg.get_rect(center=rect.center))
+        return
+    where = draw_image(surf, rect, rgb)
+    for i, lm in enumerate(hands):
+        pts = [(where.x + x * where.w, where.y + y * where.h) for x, y in np.asarray(lm)[:, :2]]
+        colour = colours[i % len(colours)]
+        for a, b in HAND_CONNECTIONS:
+            pygame.draw.line(surf, colour, pts[a], pts[b], 3)
+        for p in pts:
+            pygame.draw.circle(surf, theme.JOINT, p, 4)
+    if state in STATE_BADGE:
+        text, colour = STATE_BADGE[state]
+        draw_badge(surf, text, colour, (where.x + 10, where.y + 10))
+
+
+def draw_gauge(surf: pygame.Surface, rect: pygame.Rect, value: float, label: str,
+               colour: tuple[int, int, int], readout: str = "") -> None:
+    """A horizontal gauge of a value in [-1, 1], zero in the middle, with a label and a readout."""
+    pygame.draw.rect(surf, theme.PANEL, rect, border_radius=10)
+    title = theme.font(28, bold=True).render(label, True, colour)
+    surf.blit(title, (rect.x + 12, rect.y + 8))
+    if readout:
+        txt = theme.font(28).render(readout, True, theme.TEXT)
+        surf.blit(txt, txt.get_rect(topright=(rect.right - 12, rect.y + 8)))
+    bar = pygame.Rect(rect.x + 12, rect.y + 42, rect.w - 24, max(10, rect.h - 54))
+    pygame.draw.rect(surf, (55, 58, 70), bar, border_radius=6)
+    v = float(np.clip(value, -1.0, 1.0))
+    half = bar.w / 2
+    fill = pygame.Rect(0, bar.y, round(abs(v) * half), bar.h)
+    fill.x = round(bar.centerx - (fill.w if v < 0 else 0))
+    pygame.draw.rect(surf, colour, fill, border_radius=6)
+    pygame.draw.line(surf, theme.TEXT, (bar.centerx, bar.y - 4), (bar.centerx, bar.bottom + 4), 3)
+
+
+def draw_lines(surf: pygame.Surface, rect: pygame.Rect, lines: Sequence[tuple[str, str]],
+               size: int = 30) -> None:
+    """A panel of `label  value` rows."""
+    pygame.draw.rect(surf, theme.PANEL, rect, border_radius=10)
+    y = rect.y + 10
+    for label, value in lines:
+        a = theme.font(size).render(label, True, theme.MUTED)
+        b = theme.font(size, bold=True).render(value, True, theme.TEXT)
+        surf.blit(a, (rect.x + 12, y))
+        surf.blit(b, b.get_rect(topright=(rect.right - 12, y)))
+        y += size + 6

@@ -1,0 +1,29 @@
+"""Colours (Okabe-Ito, colour-blind safe) and fonts, sized to be read from the back of a room."""
+
+from __future__ import annotations
+
+from functools import cache
+
+import pygame
+
+BG = (18, 20, 26)
+PANEL = (32, 35, 44)
+TEXT = (235, 235, 240)
+MUTED = (150, 155, 170)
+HUMAN = (230, 159, 0)  # orange
+AGENT = (86, 180, 233)  # sky blue
+GOOD = (0, 158, 115)  # bluish green
+WARN = (240, 228, 66)  # yellow
+BAD = (213, 94, 0)  # vermillion
+SKELETON = (0, 158, 115)
+JOINT = (240, 228, 66)
+
+
+@cache
+def font(size: int, bold: bool = False) -> pygame.font.Font:
+    """pygame's bundled font at `size` px (cached: building a font is slow)."""
+    if not pygame.font.get_init():
+        pygame.font.init()
+    f = pygame.font.Font(None, size)
+    f.set_bold(bold)
+    return f

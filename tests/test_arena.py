@@ -1,0 +1,29 @@
+import numpy as np
+
+from app.game.arena import Arena
+
+
+def test_pendulum_steps_at_its_dt_and_seeds_each_episode():
+    a, b = Arena("pendulum", seed=7), Arena("pendulum", seed=7)
+    assert a.dt == 0.05
+    np.testing.assert_array_equal(a.obs, b.obs)
+    assert not np.array_equal(a.obs, Arena("pendulum", seed=8).obs)
+
+
+def test_episodes_that_end_are_reset_and_counted():
+    arena = Arena("cartpole", seed=0, render_mode=None)
+    assert arena.dt == 0.02
+    ends = 0
+    for _ in range(300):
+        _, ended = arena.step(np.array([1.0], dtype=np.float32))  # full push: falls fast
+        ends += ended
+    finished = arena.episodes[:-1]
+    assert ends == len(finished) >= 3
+    assert all(e.terminated for e in finished)
+    assert [e.seed for e in arena.episodes] == list(range(len(arena.episodes)))
+    assert sum(e.steps for e in arena.episodes) == 300
+
+
+def test_render_gives_an_image():
+    img = Arena("pendulum").render()
+    assert img.ndim == 3 and img.shape[2] == 3 and img.std() > 0
