@@ -22,6 +22,7 @@ MAPPINGS = ("roll", "position")  # position = palm centre x (mirrored image: rig
 HandState = Literal["tracking", "holding", "lost"]  # holding = inside the grace after a loss
 
 _UNWRAP_LIMIT = 1.5 * math.pi  # roll is followed continuously past +/-pi up to this far
+_WINDUP = 0.25  # normalised units the filter input may go past the point of full output
 
 
 @dataclass(frozen=True)
@@ -91,6 +92,11 @@ def clip_action(
 
     Human (GestureMapper) and agent actions both go through this, so both get the same limits.
     """
+    return _limit(action, low, high, last, max_rate, dt).astype(np.float32)
+
+
+def _limit(action, low, high, last, max_rate: float | None, dt: float) -> np.ndarray:
+    """clip_action in float64."""
     low_a = np.asarray(low, dtype=np.float64)
     high_a = np.asarray(high, dtype=np.float64)
     out = np.clip(np.asarray(action, dtype=np.float64), low_a, high_a)
@@ -98,7 +104,7 @@ def clip_action(
         step = max_rate * max(dt, 0.0) * (high_a - low_a) / 2.0
         last_a = np.asarray(last, dtype=np.float64)
         out = np.clip(out, np.maximum(last_a - step, low_a), np.minimum(last_a + step, high_a))
-    return out.astype(np.float32)
+    return out
 
 
 def dead_zone(value: float, width: float) -> float:
@@ -192,7 +198,7 @@ class GestureMapper:
             target = self._without_hand(t)
         dt = 0.0 if self._last_t is None else t - self._last_t
         last = None if self._last_t is None else self._value
-        self._value = float(clip_action(target, -1.0, 1.0, last, self.config.max_rate, dt))
+        self._value = float(_limit(target, -1.0, 1.0, last, self.config.max_rate, dt))
         self._last_t = t if self._last_t is None else max(t, self._last_t)
         return MapperOutput(self._value, self.to_action(self._value), self._state, raw)
 
@@ -216,9 +222,10 @@ class GestureMapper:
             x = angle / cal.span
         else:
             x = cal.normalise(raw)
-        # Clamp where the output saturates already, so the filter does not wind up far outside.
-        saturation = cfg.dead_zone + (1.0 - cfg.dead_zone) / cfg.gain
-        x = self._filter(float(np.clip(x, -saturation, saturation)), t)
+        # Clamp a little past where the output saturates, so the filter does not wind up far
+        # outside (nor reaches full output only asymptotically).
+        bound = cfg.dead_zone + (1.0 - cfg.dead_zone) / cfg.gain + _WINDUP
+        x = self._filter(float(np.clip(x, -bound, bound)), t)
         return float(np.clip(dead_zone(x, cfg.dead_zone) * cfg.gain, -1.0, 1.0))
 
     def _without_hand(self, t: float) -> float:

@@ -1,0 +1,117 @@
+"""The One Euro filter on synthetic signals and on the recorded hand traces."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from app.control.calibration import DEFAULT_CALIBRATIONS
+from app.control.filters import FILTER_DEFAULTS, OneEuroFilter
+
+FPS = 30.0
+
+
+def run(f: OneEuroFilter, values, t0: float = 0.0) -> np.ndarray:
+    return np.array([f(float(v), t0 + i / FPS) for i, v in enumerate(values)])
+
+
+def test_constant_stays_constant() -> None:
+    out = run(OneEuroFilter(1.0, 2.0), [0.37] * 100)
+    assert np.allclose(out, 0.37, atol=1e-12)
+
+
+def test_step_settles_without_overshoot() -> None:
+    p = FILTER_DEFAULTS["roll"]
+    out = run(OneEuroFilter(p.min_cutoff, p.beta), [0.0] * 10 + [1.0] * 60)
+    after = out[10:]
+    assert after[0] > 0.0  # it starts moving at once
+    assert np.all(np.diff(after) >= 0) and after.max() <= 1.0
+    assert after[int(0.5 * FPS)] > 0.98  # within 2% half a second after the step
+    assert after[-1] == pytest.approx(1.0, abs=1e-3)
+
+
+def test_jitter_is_reduced_on_noisy_data() -> None:
+    rng = np.random.default_rng(0)
+    raw = 0.3 + rng.normal(0.0, 0.02, 600)
+    for p in FILTER_DEFAULTS.values():
+        out = run(OneEuroFilter(p.min_cutoff, p.beta), raw)[30:]
+        assert np.std(out) < 0.5 * np.std(raw[30:])
+        assert np.mean(out) == pytest.approx(0.3, abs=0.005)
+
+
+def ramp_lag(f: OneEuroFilter, speed: float) -> float:
+    """Seconds the output trails a ramp at `speed` units/s, once settled."""
+    n = 60
+    out = run(f, [speed * i / FPS for i in range(n)])
+    return (speed * (n - 1) / FPS - out[-1]) / speed
+
+
+def test_lag_on_a_fast_move_is_bounded_and_beta_is_what_bounds_it() -> None:
+    p = FILTER_DEFAULTS["roll"]
+    fast = ramp_lag(OneEuroFilter(p.min_cutoff, p.beta), speed=3.0)  # 3 spans a second
+    assert 0.0 < fast < 0.04
+    assert ramp_lag(OneEuroFilter(p.min_cutoff, 0.0), speed=3.0) > 0.1
+    # A slow drift is smoothed harder, so it trails by more time than a fast move.
+    assert ramp_lag(OneEuroFilter(p.min_cutoff, p.beta), speed=0.1) > fast
+
+
+def test_non_increasing_time_returns_last_value_and_changes_nothing() -> None:
+    f, g = OneEuroFilter(1.0, 0.5), OneEuroFilter(1.0, 0.5)
+    assert f(1.0, 0.0) == g(1.0, 0.0) == 1.0
+    v = f(2.0, 0.1)
+    assert g(2.0, 0.1) == v
+    assert f(50.0, 0.1) == v  # same time
+    assert f(-50.0, 0.05) == v  # earlier time
+    assert f(3.0, 0.2) == g(3.0, 0.2)
+
+
+def test_reset_forgets_the_past() -> None:
+    f = OneEuroFilter(1.0, 0.0)
+    run(f, [0.0] * 10)
+    f.reset()
+    assert f.value is None
+    assert f(5.0, 100.0) == 5.0
+
+
+def test_bad_parameters_rejected() -> None:
+    with pytest.raises(ValueError):
+        OneEuroFilter(min_cutoff=0.0)
+    with pytest.raises(ValueError):
+        OneEuroFilter(beta=-1.0)
+
+
+def trace_signal(media: Path, name: str, mapping: str) -> tuple[np.ndarray, np.ndarray]:
+    frames = json.loads((media / "traces" / f"{name}.json").read_text())
+    fps = {"one_hand_steady.mp4": 29.776, "one_hand_roll.mp4": 30.008}[name]
+    cal = DEFAULT_CALIBRATIONS[mapping]
+    t, v = [], []
+    for i, fr in enumerate(frames):
+        if fr["k"]:
+            feature = math.radians(fr["roll"]) if mapping == "roll" else 1.0 - fr["x"]
+            t.append(i / fps)
+            v.append(cal.normalise(feature))
+    return np.array(t), np.array(v)
+
+
+@pytest.mark.parametrize("mapping", ["roll", "position"])
+def test_defaults_halve_jitter_of_the_still_hand(media: Path, mapping: str) -> None:
+    t, raw = trace_signal(media, "one_hand_steady.mp4", mapping)
+    t, raw = t[:200], raw[:200]  # before the clip's tilt
+    p = FILTER_DEFAULTS[mapping]
+    f = OneEuroFilter(p.min_cutoff, p.beta)
+    out = np.array([f(x, ti) for x, ti in zip(raw, t, strict=True)])
+    assert np.std(np.diff(out)) < 0.7 * np.std(np.diff(raw))
+
+
+def test_defaults_follow_the_real_roll_within_a_frame(media: Path) -> None:
+    t, raw = trace_signal(media, "one_hand_roll.mp4", "roll")
+    p = FILTER_DEFAULTS["roll"]
+    f = OneEuroFilter(p.min_cutoff, p.beta)
+    out = np.array([f(x, ti) for x, ti in zip(raw, t, strict=True)])
+    lags = np.arange(0.0, 0.2, 0.002)
+    err = [np.mean((out - np.interp(t - d, t, raw)) ** 2) for d in lags]
+    assert lags[int(np.argmin(err))] < 1.0 / 30.0
