@@ -13,7 +13,7 @@ FINGERTIPS = (8, 12, 16, 20)  # the thumb (4) is left out: a thumbs-up is a clos
 
 # openness(): mean fingertip-to-palm-centre distance over mean wrist-to-MCP distance, mapped
 # linearly so FIST_RATIO -> 0 and OPEN_RATIO -> 1. That ratio on real MediaPipe output
-# (bench/openness_check.py): fist / thumbs-up 0.22-0.25 (one_hand_roll.mp4, still_thumb_up.jpg),
+# (bench/landmark_check.py): fist / thumbs-up 0.22-0.25 (one_hand_roll.mp4, still_thumb_up.jpg),
 # one finger up ~0.5, a V ~0.8, open palm 1.2-1.35 (one_hand_open_close.mp4), 1.8 (still_one_hand).
 FIST_RATIO = 0.3
 OPEN_RATIO = 1.2

@@ -1,9 +1,10 @@
-"""Real MediaPipe landmarks on ../shared/media: openness per clip, and roll vs the recorded traces.
+"""Real MediaPipe landmarks on ../shared/media through app/control: openness, roll, the mapper.
 
 Prints openness percentiles for the open/close clip and the still images (to check the fist/open
-calibration in app/control/geometry.py), and how roll() on the mirrored landmarks compares with the
-trace's roll (degrees, unmirrored, clockwise positive) with and without the aspect correction.
-Run: .venv/bin/python bench/openness_check.py  (about 15 s on 2 cores)
+calibration in app/control/geometry.py); how roll() on the mirrored landmarks compares with the
+trace's roll (degrees, unmirrored, clockwise positive) with and without the aspect correction; and
+the default GestureMapper's output on the sweep (position) and roll (roll) clips.
+Run: .venv/bin/python bench/landmark_check.py  (about 20 s on 2 cores)
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import numpy as np
 from mediapipe.tasks.python import BaseOptions, vision
 
 from app.control import geometry
+from app.control.mapper import GestureMapper, MapperConfig
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"
 MEDIA = SHARED / "media"
@@ -92,6 +94,21 @@ def main() -> int:
               f" range {true.min():.0f}..{true.max():.0f} vs {ref.min():.0f}..{ref.max():.0f}")
         opened = [geometry.openness(geometry.mirror(f), aspect) for f in frames if f is not None]
         print(f"{name} openness: {pct(opened)}")
+    for name, mapping in (("one_hand_sweep.mp4", "position"), ("one_hand_roll.mp4", "roll")):
+        frames, fps, aspect = clip_landmarks(name)
+        trace = json.loads((MEDIA / "traces" / f"{name}.json").read_text())
+        for a in (1.0, aspect) if mapping == "roll" else (1.0,):
+            mapper = GestureMapper(-2.0, 2.0, MapperConfig(mapping, aspect=a))
+            values, ref = [], []
+            for i, (f, tr) in enumerate(zip(frames, trace, strict=True)):
+                out = mapper.update(i / fps, None if f is None else geometry.mirror(f))
+                if f is not None and tr["k"]:
+                    values.append(out.value)
+                    ref.append(1.0 - tr["x"] if mapping == "position" else tr["roll"])
+            corr = np.corrcoef(values, ref)[0, 1]
+            lo, hi = min(values), max(values)
+            print(f"{name} under {mapping} (aspect {a:.3f}): value {lo:.2f}..{hi:.2f}"
+                  f" (span {hi - lo:.2f}), correlation with the trace {corr:.3f}")
     return 0
 
 
