@@ -219,6 +219,8 @@ def test_calibrator_uses_median_and_robust_half_range() -> None:
     assert cal.span == pytest.approx(0.2, abs=0.02)
     with pytest.raises(ValueError):
         Calibrator().result()
+    assert Calibrator(mapping="position").min_span == MIN_SPANS["position"]
+    assert Calibrator.for_mapping("roll").min_span == MIN_SPANS["roll"]
 
 
 def load_trace(media: Path, manifest: dict, name: str) -> tuple[float, list[dict]]:
@@ -235,8 +237,8 @@ def trace_hand(frame: dict) -> np.ndarray | None:
 def test_calibrator_on_the_still_hand_gives_the_floor(media: Path, manifest: dict) -> None:
     fps, frames = load_trace(media, manifest, "one_hand_steady.mp4")
     for mapping in ("roll", "position"):
-        c = Calibrator.for_mapping(mapping, seconds=3.0)
         m = GestureMapper(-1.0, 1.0, MapperConfig(mapping))
+        c = m.calibrator(seconds=3.0)
         used = []
         for i, fr in enumerate(frames):
             hand = trace_hand(fr)

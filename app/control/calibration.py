@@ -43,13 +43,19 @@ MIN_SPANS: dict[str, float] = {"roll": math.radians(20.0), "position": 0.08}
 
 class Calibrator:
     """Collects a feature for `seconds` (the hand moving over its comfortable range), then gives
-    neutral = median and span = the larger distance from the median to p05 or p95 (at least
-    `min_span`)."""
+    neutral = median and span = the larger distance from the median to p05 or p95, at least
+    `min_span` (None = the mapping's MIN_SPANS entry)."""
 
-    def __init__(self, seconds: float = 3.0, min_span: float = MIN_SPANS["roll"]) -> None:
+    def __init__(
+        self, seconds: float = 3.0, mapping: str = "roll", min_span: float | None = None
+    ) -> None:
+        if mapping not in MIN_SPANS:
+            raise ValueError(f"unknown mapping {mapping!r}: choose one of {', '.join(MIN_SPANS)}")
+        min_span = MIN_SPANS[mapping] if min_span is None else min_span
         if seconds <= 0 or min_span <= 0:
             raise ValueError("Calibrator needs seconds > 0 and min_span > 0")
         self.seconds = seconds
+        self.mapping = mapping
         self.min_span = min_span
         self._t0: float | None = None
         self._last_t: float | None = None
@@ -58,9 +64,7 @@ class Calibrator:
     @classmethod
     def for_mapping(cls, mapping: str, seconds: float = 3.0) -> Calibrator:
         """A Calibrator with that mapping's span floor (MIN_SPANS)."""
-        if mapping not in MIN_SPANS:
-            raise ValueError(f"unknown mapping {mapping!r}: choose one of {', '.join(MIN_SPANS)}")
-        return cls(seconds, MIN_SPANS[mapping])
+        return cls(seconds, mapping)
 
     def add(self, t: float, feature: float | None) -> None:
         """One frame's feature at time `t`; None or NaN (no hand) is skipped, all is once done."""

@@ -14,7 +14,7 @@ from typing import Literal
 import numpy as np
 
 from app.control import geometry
-from app.control.calibration import DEFAULT_CALIBRATIONS, Calibration
+from app.control.calibration import DEFAULT_CALIBRATIONS, Calibration, Calibrator
 from app.control.filters import FILTER_DEFAULTS, OneEuroFilter
 from app.errors import UserError
 
@@ -168,6 +168,10 @@ class GestureMapper:
         self._calibration = calibration
         self._filter.reset()
         self._prev_angle = None
+
+    def calibrator(self, seconds: float = 3.0) -> Calibrator:
+        """A Calibrator for this mapping: feed it `feature(landmarks)`, then calibrate(result())."""
+        return Calibrator(seconds, self.config.mapping)
 
     def feature(self, landmarks: np.ndarray) -> float:
         """The mapping's raw feature: roll in radians, or palm-centre x."""
