@@ -1,16 +1,45 @@
-"""`gesture-gym replay`: not built yet."""
+"""`gesture-gym replay VIDEO`: headless replay of a recorded clip; writes results.json and replay.mp4."""
 
 from __future__ import annotations
 
 import argparse
+import os
+import sys
 
-from app.errors import UserError
+from app.envs import ENVS
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("replay", help="(not built yet)")
+    p = sub.add_parser(
+        "replay", help="drive an env from a recorded hand clip, headless; write results and video",
+        description="Replay a recorded clip through the hand pipeline, with no window. Writes "
+        "DIR/results.json (per-step actions and rewards) and DIR/replay.mp4 (annotated).",
+    )
+    p.add_argument("video", help="a video file (mp4, avi, webm) or a still image")
+    p.add_argument("--env", default="pendulum", help=f"one of {', '.join(ENVS)} (default pendulum)")
+    p.add_argument("--mapping", choices=("roll", "position"), default=None,
+                   help="how the hand drives the env (default: roll for pendulum, position for cartpole)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
+    p.add_argument("--out", default="out/replay", help="output folder (default out/replay)")
+    p.add_argument("--no-mirror", dest="mirror", action="store_false",
+                   help="use frames as recorded (default: mirrored, the selfie view a webcam user sees)")
+    p.add_argument("--model", default=None, help="hand_landmarker.task to use (default: see `model`)")
+    p.add_argument("--no-video", dest="write_video", action="store_false",
+                   help="write results.json only (faster)")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    raise UserError("`replay` is not built yet")
+    os.environ["SDL_VIDEODRIVER"] = "dummy"  # headless even where a display exists
+    from app.replay import ReplayOptions, run_replay
+
+    opts = ReplayOptions(video=args.video, env=args.env, mapping=args.mapping, seed=args.seed,
+                         out=args.out, mirror=args.mirror, model=args.model,
+                         write_video=args.write_video)
+    r = run_replay(opts)
+    video = " and replay.mp4" if opts.write_video else ""
+    sys.stdout.write(
+        f"{r['frames']} frames ({r['frames_with_hand']} with a hand), {len(r['steps'])} steps of "
+        f"{r['env']}: episode return {r['episode_return']:.1f}; wrote {opts.out}/results.json{video}\n"
+    )
+    return 0

@@ -8,9 +8,8 @@ import gymnasium as gym
 import numpy as np
 
 from app.control.discrete import Hysteresis
-from app.control.mapper import MAPPINGS, GestureMapper, MapperConfig, MapperOutput
+from app.control.mapper import GestureMapper, MapperConfig, MapperOutput
 from app.envs import EnvSpec
-from app.errors import UserError
 
 
 @dataclass(frozen=True)
@@ -24,15 +23,15 @@ class Decision:
 
 
 class HandController:
-    """A hand drives the env: the gesture mapper, then hysteresis for a Discrete(2) env."""
+    """A hand drives the env: the gesture mapper, then hysteresis for a Discrete(2) env.
+
+    `aspect` is the picture's width / height, so roll is the angle the player sees.
+    """
 
     def __init__(self, spec: EnvSpec, action_space: gym.Space, mapping: str | None = None,
-                 config: MapperConfig | None = None) -> None:
-        mapping = mapping or spec.default_mapping
-        if mapping not in MAPPINGS:
-            raise UserError(f"unknown mapping {mapping!r}: choose one of {', '.join(MAPPINGS)}")
-        self.mapping = mapping
-        config = replace(config or MapperConfig(), mapping=mapping)
+                 config: MapperConfig | None = None, aspect: float = 1.0) -> None:
+        self.mapping = mapping = mapping or spec.default_mapping
+        config = replace(config or MapperConfig(), mapping=mapping, aspect=aspect)
         self.discrete = isinstance(action_space, gym.spaces.Discrete)
         if self.discrete:
             self.mapper = GestureMapper(-1.0, 1.0, config)
@@ -55,3 +54,32 @@ class HandController:
 def action_as_list(action: np.ndarray | int) -> list[float]:
     """An action as a JSON-friendly list of floats (a Discrete action becomes [0.0] or [1.0])."""
     return [round(float(a), 6) for a in np.atleast_1d(np.asarray(action, dtype=np.float64))]
+
+
+class KeyController:
+    """Arrow keys or a mouse drive the value: held keys ramp it to +/-1, released it eases back to 0."""
+
+    def __init__(self, spec: EnvSpec, action_space: gym.Space, ramp: float = 4.0) -> None:
+        self.space = action_space
+        self.ramp = ramp  # units of value per second
+        self.value = 0.0
+        self.t: float | None = None
+        self.hysteresis = Hysteresis() if isinstance(action_space, gym.spaces.Discrete) else None
+
+    def decide(self, t: float, left: bool, right: bool, pointer: float | None = None) -> Decision:
+        """Keys held now (or a pointer position in [-1, 1], which wins) -> a decision."""
+        dt = 0.0 if self.t is None else max(0.0, t - self.t)
+        self.t = t
+        if pointer is not None:
+            self.value = float(np.clip(pointer, -1.0, 1.0))
+        else:
+            target = float(right) - float(left)
+            step = self.ramp * dt
+            self.value += float(np.clip(target - self.value, -step, step))
+        return Decision(self.to_action(self.value), self.value, "tracking", False)
+
+    def to_action(self, value: float) -> np.ndarray | int:
+        if self.hysteresis is not None:
+            return self.hysteresis(value)
+        low, high = self.space.low, self.space.high
+        return (low + (value + 1.0) / 2.0 * (high - low)).astype(self.space.dtype)

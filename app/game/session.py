@@ -30,33 +30,32 @@ class StepRecord:
 
 
 class HandSession:
-    """One arena driven by one hand controller; keeps a record of every step."""
+    """One arena driven by one hand controller (or any other decision); records every step."""
 
-    def __init__(self, arena: Arena, controller: HandController, hand_index: int = 0) -> None:
+    def __init__(self, arena: Arena, controller: HandController, t0: float = 0.0) -> None:
         self.arena = arena
         self.controller = controller
-        self.hand_index = hand_index
-        self.clock = StepClock(arena.dt)
+        self.clock = StepClock(arena.dt, t0)
         self.records: list[StepRecord] = []
-        self.idle = Decision(_centre(arena.env.action_space), 0.0, "lost", False)
-
-    @property
-    def decision(self) -> Decision:
-        return self.controller.last or self.idle
+        self.decision = Decision(_centre(arena.env.action_space), 0.0, "lost", False)
 
     def observe(self, t: float, landmarks: np.ndarray | None) -> Decision:
         """A new hand frame at time t: steps before t keep the old decision, then the new one holds."""
         self.advance(t, inclusive=False)
-        decision = self.controller.decide(t, landmarks)
+        self.decision = self.controller.decide(t, landmarks)
         self.advance(t, inclusive=True)
-        return decision
+        return self.decision
+
+    def use(self, decision: Decision) -> None:
+        """Drive with another decision from now on (keyboard or mouse when the hand is lost)."""
+        self.decision = decision
 
     def advance(self, t: float, inclusive: bool = True) -> int:
         """Take every step due by time t with the current decision; returns how many were taken."""
         n = self.clock.due(t, inclusive)
         d = self.decision
         for _ in range(n):
-            t_k = round(self.clock.step_time(), 6)
+            t_k = round(self.clock.step_time() - self.clock.t0, 6)
             episode = len(self.arena.episodes) - 1
             reward, _ = self.arena.step(d.action)
             self.clock.advance()

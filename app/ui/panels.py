@@ -64,13 +64,17 @@ def draw_camera(surf: pygame.Surface, rect: pygame.Rect, rgb: np.ndarray | None,
         surf.blit(msg, msg.get_rect(center=rect.center))
         return
     where = draw_image(surf, rect, rgb)
+    clip = surf.get_clip()
+    surf.set_clip(where)
     for i, lm in enumerate(hands):
-        pts = [(where.x + x * where.w, where.y + y * where.h) for x, y in np.asarray(lm)[:, :2]]
+        xy = np.asarray(lm, dtype=np.float64)[:, :2] * (where.w, where.h) + where.topleft
+        pts = [tuple(p) for p in xy.tolist()]
         colour = colours[i % len(colours)]
         for a, b in HAND_CONNECTIONS:
             pygame.draw.line(surf, colour, pts[a], pts[b], 3)
         for p in pts:
             pygame.draw.circle(surf, theme.JOINT, p, 4)
+    surf.set_clip(clip)
     if state in STATE_BADGE:
         text, colour = STATE_BADGE[state]
         draw_badge(surf, text, colour, (where.x + 10, where.y + 10))

@@ -1,0 +1,179 @@
+"""Headless replay: a recorded clip drives an env through the live pipeline; writes results and video.
+
+source -> tracker -> mapper -> session (arena at its physical rate, on the video's clock) -> recorder.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from app import atomic, envs
+from app.errors import UserError
+from app.game.arena import Arena
+from app.game.controllers import Decision, HandController
+from app.game.session import HandSession
+from app.progress import Progress
+from app.vision.frames import CameraSource, open_source
+from app.vision.model import load_model
+from app.vision.tracker import HandTracker
+
+VIDEO_SIZE = (960, 540)
+
+
+@dataclass(frozen=True)
+class ReplayOptions:
+    video: str
+    env: str = "pendulum"
+    mapping: str | None = None
+    seed: int = 0
+    out: str = "out/replay"
+    mirror: bool = True
+    model: str | None = None
+    write_video: bool = True
+    progress: bool | None = None  # None: when stderr is a terminal
+
+
+def readout(spec: envs.EnvSpec, decision: Decision) -> str:
+    """The action as a person reads it: '+1.23 N·m', or 'push right' for a Discrete(2) env."""
+    if spec.discrete:
+        return "push right" if int(decision.action) == 1 else "push left"
+    return f"{float(np.ravel(decision.action)[0]) * spec.unit_scale:+.2f} {spec.unit}".strip()
+
+
+def check_out_dir(out: Path) -> None:
+    """Create `out` if needed and make sure we can write there, or say what to do."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=out, prefix=".probe.")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise UserError(f"cannot write to {out} ({exc.strerror}): choose another --out DIR") from None
+
+
+class VideoRecorder:
+    """Draws each frame with the solo layout and encodes it to an mp4 (written atomically)."""
+
+    def __init__(self, path: Path, fps: float, size: tuple[int, int] = VIDEO_SIZE) -> None:
+        import cv2
+        import pygame
+
+        from app.ui.solo_view import draw_solo
+
+        self._cv2, self._pygame, self._draw = cv2, pygame, draw_solo
+        pygame.init()
+        self.surface = pygame.Surface(size)
+        self.path, self.size = path, size
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
+        os.close(fd)
+        self.tmp = Path(tmp)
+        self.writer = cv2.VideoWriter(str(self.tmp), cv2.VideoWriter_fourcc(*"mp4v"), fps, size)
+        if not self.writer.isOpened():
+            self.tmp.unlink(missing_ok=True)
+            raise UserError(f"cannot encode mp4 video at {path}: check the OpenCV install (mp4v codec)")
+
+    def write(self, frame) -> None:
+        self._draw(self.surface, frame)
+        rgb = np.frombuffer(self._pygame.image.tobytes(self.surface, "RGB"), np.uint8)
+        bgr = self._cv2.cvtColor(rgb.reshape(self.size[1], self.size[0], 3), self._cv2.COLOR_RGB2BGR)
+        self.writer.write(bgr)
+
+    def finish(self, ok: bool) -> None:
+        """Close the file; keep it under its real name only if the whole replay succeeded."""
+        self.writer.release()
+        if ok:
+            os.replace(self.tmp, self.path)
+        else:
+            self.tmp.unlink(missing_ok=True)
+
+
+def run_replay(opts: ReplayOptions) -> dict[str, Any]:
+    """Replay `opts.video`; write results.json (and replay.mp4) into `opts.out`; return the results."""
+    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")  # no window, no display needed
+    os.environ.setdefault("SDL_AUDIODRIVER", "dummy")  # envs call pygame.init(): no sound device
+    spec = envs.get_spec(opts.env)
+    out = Path(opts.out)
+    check_out_dir(out)
+    source = open_source(opts.video, mirror=opts.mirror)
+    if isinstance(source, CameraSource):
+        source.close()
+        raise UserError("replay takes a video file: for a camera use `gesture-gym play --camera N`")
+    arena = Arena(spec.name, seed=opts.seed)
+    controller = HandController(spec, arena.env.action_space, opts.mapping,
+                                aspect=source.width / source.height)
+    session = HandSession(arena, controller)
+    model = load_model(opts.model)
+    recorder = VideoRecorder(out / "replay.mp4", source.fps) if opts.write_video else None
+    frames = frames_with_hand = 0
+    env_rgb, env_version = None, -1
+    ok = False
+    bar = Progress(source.frame_count, "replay", enabled=opts.progress)
+    try:
+        with HandTracker(model, num_hands=1) as tracker:
+            for frame in source:
+                hf = tracker.track(frame)
+                hand = hf.hands[0].landmarks if hf.hands else None
+                decision = session.observe(hf.t, hand)
+                frames += 1
+                frames_with_hand += hand is not None
+                if recorder is not None:
+                    if arena.version != env_version:
+                        env_rgb, env_version = arena.render(), arena.version
+                    recorder.write(_solo_frame(spec, frame.rgb, hf, decision, arena, env_rgb))
+                bar.update(1, ret=arena.episode.ret)
+        if frames == 0:
+            raise UserError(f"{opts.video} has no frames that decode: check the file, or record a new clip")
+        ok = True
+    finally:
+        bar.close()
+        source.close()
+        arena.close()
+        if recorder is not None:
+            recorder.finish(ok)
+    results = _results(opts, spec, source.fps, arena, session, frames, frames_with_hand)
+    atomic.write_json(out / "results.json", results)
+    return results
+
+
+def _solo_frame(spec, rgb, hf, decision: Decision, arena: Arena, env_rgb):
+    from app.ui.solo_view import SoloFrame
+
+    ep = arena.episode
+    return SoloFrame(
+        title=f"{spec.name}  ·  hand replay",
+        camera=rgb,
+        hands=[h.landmarks for h in hf.hands],
+        state=decision.state,
+        env_rgb=env_rgb,
+        value=decision.value,
+        readout=readout(spec, decision),
+        score=[("Return", f"{ep.ret:.1f}"), ("Time", f"{hf.t:.1f} s"),
+               ("Episode", str(len(arena.episodes)))],
+    )
+
+
+def _results(opts: ReplayOptions, spec: envs.EnvSpec, fps: float, arena: Arena,
+             session: HandSession, frames: int, frames_with_hand: int) -> dict[str, Any]:
+    episodes = [e for e in arena.episodes if e.steps]
+    return {
+        "video": opts.video,
+        "env": spec.name,
+        "env_id": spec.env_id,
+        "env_kwargs": spec.kwargs,
+        "mapping": session.controller.mapping,
+        "mirror": opts.mirror,
+        "seed": opts.seed,
+        "fps": round(fps, 6),
+        "dt": arena.dt,
+        "frames": frames,
+        "frames_with_hand": frames_with_hand,
+        "episode_return": round(episodes[0].ret, 6) if episodes else 0.0,
+        "episodes": [e.as_dict() for e in episodes],
+        "steps": [r.as_dict() for r in session.records],
+    }
