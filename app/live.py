@@ -6,6 +6,7 @@ the main loop steps the env at its physical rate on the wall clock and redraws a
 
 from __future__ import annotations
 
+import os
 import threading
 import time
 from dataclasses import dataclass
@@ -18,6 +19,9 @@ from app.game.session import HandSession
 from app.replay import readout
 from app.vision.frames import Frame, FrameSource, open_source
 from app.vision.tracker import HandFrame, HandTracker
+
+
+NO_CAMERA_NOTE = "No camera found\nSteer with the arrow keys\nor hold the mouse button\nand move left / right"
 
 
 @dataclass(frozen=True)
@@ -67,6 +71,7 @@ class TrackerThread(threading.Thread):
 
 def run_live(opts: LiveOptions) -> int:
     """Open the window and run until Esc (or `opts.seconds`)."""
+    os.environ.setdefault("SDL_AUDIODRIVER", "dummy")  # no sound is played; skip the sound device
     import pygame
 
     from app.ui.solo_view import SoloFrame, draw_solo
@@ -139,6 +144,7 @@ def run_live(opts: LiveOptions) -> int:
                 camera=camera, hands=[h.landmarks for h in hf.hands] if hf else [],
                 state=d.state if worker is not None else "tracking", env_rgb=env_rgb,
                 value=d.value, readout=readout(spec, d), input_label=label,
+                camera_note=NO_CAMERA_NOTE,
                 score=[("Return", f"{ep.ret:.1f}"), ("Time", f"{ep.steps * arena.dt:.1f} s"),
                        ("Episode", str(len(arena.episodes)))],
             ))
@@ -168,7 +174,7 @@ def _open_input(opts: LiveOptions) -> tuple[FrameSource | None, TrackerThread | 
         try:
             source = open_source(int(opts.camera or 0), mirror=opts.mirror)
         except UserError:
-            return None, None, "no camera: arrow keys or mouse"
+            return None, None, "keyboard"
         note = f"camera {opts.camera}"
     tracker = HandTracker(load_model(opts.model), num_hands=1)
     return source, TrackerThread(source, tracker, 0.0, pace=opts.video is not None), note

@@ -56,12 +56,21 @@ def draw_badge(surf: pygame.Surface, text: str, colour: tuple[int, int, int], to
 
 def draw_camera(surf: pygame.Surface, rect: pygame.Rect, rgb: np.ndarray | None,
                 hands: Sequence[np.ndarray] = (), state: str = "tracking",
-                colours: Sequence[tuple[int, int, int]] = (theme.SKELETON,)) -> None:
-    """The camera picture fitted into `rect`, each hand's skeleton on it, and a badge when the hand is lost."""
+                colours: Sequence[tuple[int, int, int]] = (theme.SKELETON,),
+                note: str = "no camera picture") -> None:
+    """The camera picture fitted into `rect`, each hand's skeleton on it, and a badge when the hand is lost.
+
+    Without a picture, `note` (lines split on newlines) says why and what drives instead.
+    """
     pygame.draw.rect(surf, theme.PANEL, rect)
     if rgb is None:
-        msg = theme.font(34).render("no camera picture", True, theme.MUTED)
-        surf.blit(msg, msg.get_rect(center=rect.center))
+        size = max(22, rect.h // 16)
+        lines = note.split("\n")
+        y = rect.centery - len(lines) * (size + 8) // 2
+        for i, line in enumerate(lines):
+            msg = theme.font(size, bold=i == 0).render(line, True, theme.TEXT if i == 0 else theme.MUTED)
+            surf.blit(msg, msg.get_rect(midtop=(rect.centerx, y)))
+            y += size + 8
         return
     where = draw_image(surf, rect, rgb)
     clip = surf.get_clip()

@@ -27,6 +27,7 @@ class SoloFrame:
     readout: str
     score: list[tuple[str, str]] = field(default_factory=list)
     input_label: str = "HAND"
+    camera_note: str = "no camera picture"
 
 
 def draw_solo(surf: pygame.Surface, f: SoloFrame) -> None:
@@ -35,7 +36,7 @@ def draw_solo(surf: pygame.Surface, f: SoloFrame) -> None:
     pad = max(6, w // 120)
     surf.fill(theme.BG)
     cam = pygame.Rect(pad, pad, w // 2 - 2 * pad, h - 2 * pad)
-    panels.draw_camera(surf, cam, f.camera, f.hands, f.state)
+    panels.draw_camera(surf, cam, f.camera, f.hands, f.state, note=f.camera_note)
     right = pygame.Rect(w // 2, pad, w - w // 2 - pad, h - 2 * pad)
     title_px = max(24, h // 18)
     title = theme.font(title_px, bold=True).render(f.title, True, theme.TEXT)
