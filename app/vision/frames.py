@@ -1,0 +1,325 @@
+"""Frame sources: a video file, a still image, or a camera, all yielding RGB `Frame`s with a time."""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import threading
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Protocol, runtime_checkable
+
+import cv2
+import numpy as np
+
+from app.errors import UserError
+from app.vision.quiet import quiet_native
+
+IMAGE_SUFFIXES = frozenset({".jpg", ".jpeg", ".png", ".bmp", ".webp"})
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One picture: HxWx3 uint8 RGB (mirrored if the source mirrors), its time in s, its index."""
+
+    rgb: np.ndarray
+    t: float
+    index: int
+
+
+class CameraStalled(Exception):
+    """The camera sent no new frame within its timeout (unplugged, covered by another app...)."""
+
+
+@runtime_checkable
+class FrameSource(Protocol):
+    """An iterable of `Frame`s that is also a context manager."""
+
+    fps: float
+    width: int
+    height: int
+    mirror: bool
+    name: str
+    frame_count: int | None
+
+    def __iter__(self) -> Iterator[Frame]: ...
+    def close(self) -> None: ...
+    def __enter__(self) -> FrameSource: ...
+    def __exit__(self, *exc: object) -> None: ...
+
+
+def to_rgb(bgr: np.ndarray, mirror: bool) -> np.ndarray:
+    """OpenCV's BGR picture as C-contiguous RGB, flipped left-right when `mirror`."""
+    rgb = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+    return cv2.flip(rgb, 1) if mirror else rgb
+
+
+class _Source:
+    """Context-manager plumbing shared by the sources."""
+
+    name: str
+
+    def __enter__(self) -> Any:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:  # pragma: no cover - overridden
+        pass
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.name!r})"
+
+
+def _existing_file(path: str | Path, what: str) -> Path:
+    path = Path(path).expanduser()
+    if not path.exists():
+        raise UserError(f"{what} {path} not found: check the path")
+    if not path.is_file():
+        raise UserError(f"{what} {path} is not a file: give the path of a {what}")
+    return path
+
+
+def _open_video(path: Path) -> tuple[cv2.VideoCapture, np.ndarray | None]:
+    """Open `path` and read its first frame (None when it does not decode)."""
+    with quiet_native():
+        cap = cv2.VideoCapture(str(path))
+        if not cap.isOpened():
+            return cap, None
+        ok, first = cap.read()
+    return cap, (first if ok else None)
+
+
+class VideoSource(_Source):
+    """A video file (mp4, avi, webm, mkv, mov); a frame's time is its index / fps."""
+
+    def __init__(self, path: str | Path, mirror: bool = True):
+        self.path = _existing_file(path, "video file")
+        self.name = self.path.name
+        self.mirror = mirror
+        cap, first = _open_video(self.path)
+        fps = cap.get(cv2.CAP_PROP_FPS) if first is not None else 0.0
+        if first is None:
+            cap.release()
+            raise UserError(
+                f"{self.path} is not a video OpenCV can decode (damaged, truncated or not a video): "
+                "re-export it as mp4 (H.264) or pick another file"
+            )
+        if not math.isfinite(fps) or fps <= 0:
+            cap.release()
+            raise UserError(
+                f"{self.path} does not say its frame rate: re-encode it with a fixed frame rate "
+                "(e.g. `ffmpeg -i IN -r 30 OUT.mp4`)"
+            )
+        self.fps = float(fps)
+        self.height, self.width = first.shape[:2]
+        count = cap.get(cv2.CAP_PROP_FRAME_COUNT)
+        self.frame_count: int | None = int(count) if math.isfinite(count) and count > 0 else None
+        self._cap: cv2.VideoCapture | None = cap
+        self._first: np.ndarray | None = first
+        self._open: set[cv2.VideoCapture] = set()
+
+    def __iter__(self) -> Iterator[Frame]:
+        """Every frame from the start; each call starts a new pass over the file."""
+        if self._cap is not None:
+            cap, first, self._cap, self._first = self._cap, self._first, None, None
+        else:
+            cap, first = _open_video(self.path)
+            if first is None:
+                cap.release()
+                raise UserError(f"{self.path} no longer decodes: check the file")
+        self._open.add(cap)
+        return self._frames(cap, first)
+
+    def _frames(self, cap: cv2.VideoCapture, first: np.ndarray) -> Iterator[Frame]:
+        try:
+            bgr, index = first, 0
+            while True:
+                yield Frame(to_rgb(bgr, self.mirror), index / self.fps, index)
+                ok, bgr = cap.read()
+                if not ok:
+                    return
+                index += 1
+        finally:
+            self._open.discard(cap)
+            cap.release()
+
+    def close(self) -> None:
+        if self._cap is not None:
+            self._cap.release()
+            self._cap = self._first = None
+        for cap in list(self._open):
+            cap.release()
+        self._open.clear()
+
+
+class ImageSource(_Source):
+    """A still image yielded `repeat` times at `fps` (its own copy each time, free to draw on)."""
+
+    def __init__(self, path: str | Path, mirror: bool = True, fps: float = 30.0, repeat: int = 1):
+        self.path = _existing_file(path, "image file")
+        self.name = self.path.name
+        self.mirror = mirror
+        if not (math.isfinite(fps) and fps > 0):
+            raise UserError(f"image frame rate must be a positive number, not {fps}")
+        if repeat < 1:
+            raise UserError(f"an image must be shown at least once, not {repeat} times")
+        self.fps = float(fps)
+        self.frame_count: int | None = int(repeat)
+        with quiet_native():
+            bgr = cv2.imread(str(self.path), cv2.IMREAD_COLOR)
+        if bgr is None:
+            raise UserError(
+                f"{self.path} is not an image OpenCV can read: use a .jpg, .png, .bmp or .webp file"
+            )
+        self._rgb = to_rgb(bgr, mirror)
+        self.height, self.width = self._rgb.shape[:2]
+
+    def __iter__(self) -> Iterator[Frame]:
+        for index in range(self.frame_count or 0):
+            yield Frame(self._rgb.copy(), index / self.fps, index)
+
+    def close(self) -> None:
+        pass
+
+
+def _open_camera(index: int, width: int, height: int) -> cv2.VideoCapture | None:
+    """The opened camera `index` asking for `width`x`height`, or None (tests replace this)."""
+    with quiet_native():
+        cap = cv2.VideoCapture(index)
+        if not cap.isOpened():
+            cap.release()
+            return None
+        cap.set(cv2.CAP_PROP_FRAME_WIDTH, width)
+        cap.set(cv2.CAP_PROP_FRAME_HEIGHT, height)
+        cap.set(cv2.CAP_PROP_BUFFERSIZE, 1)
+    return cap
+
+
+class CameraSource(_Source):
+    """A webcam read on its own daemon thread that keeps only the newest frame.
+
+    Iterating yields each new frame once, waiting up to `timeout` s for it, else raises
+    `CameraStalled`; iterate again to carry on. `latest()` never waits.
+    """
+
+    def __init__(self, index: int = 0, mirror: bool = True, width: int = 640, height: int = 360,
+                 timeout: float = 2.0):
+        self.index = int(index)
+        self.name = f"camera {self.index}"
+        self.mirror = mirror
+        self.timeout = float(timeout)
+        self.frame_count: int | None = None
+        cap = _open_camera(self.index, width, height)
+        if cap is None:
+            raise UserError(
+                f"camera {self.index} did not open: run `gesture-gym cameras` to list the cameras "
+                "that work, or use --video FILE"
+            )
+        self._cap = cap
+        fps = cap.get(cv2.CAP_PROP_FPS)
+        self.fps = float(fps) if math.isfinite(fps) and 0 < fps <= 240 else 30.0
+        self._cond = threading.Condition()
+        self._latest: Frame | None = None
+        self._yielded = -1  # index of the last frame iteration handed out
+        self._stop = threading.Event()
+        self._t0 = time.monotonic()
+        self._thread = threading.Thread(target=self._capture, name=self.name, daemon=True)
+        self._thread.start()
+        first = self._wait_newer(-1, self.timeout)
+        if first is None:
+            self.close()
+            raise UserError(
+                f"camera {self.index} opened but sent no picture within {self.timeout:g} s: close "
+                "other apps using it, or run `gesture-gym cameras` to list the cameras that work"
+            )
+        self.height, self.width = first.rgb.shape[:2]
+
+    def _capture(self) -> None:
+        index = 0
+        while not self._stop.is_set():
+            ok, bgr = self._cap.read()
+            t = time.monotonic() - self._t0
+            if not ok or bgr is None:
+                time.sleep(0.01)  # a dropped read: try again; iteration reports a stall
+                continue
+            frame = Frame(to_rgb(bgr, self.mirror), t, index)
+            index += 1
+            with self._cond:
+                self._latest = frame
+                self._cond.notify_all()
+
+    def _wait_newer(self, after: int, timeout: float) -> Frame | None:
+        deadline = time.monotonic() + timeout
+        with self._cond:
+            while self._latest is None or self._latest.index <= after:
+                left = deadline - time.monotonic()
+                if left <= 0 or self._stop.is_set():
+                    return None
+                self._cond.wait(left)
+            return self._latest
+
+    def latest(self) -> Frame | None:
+        """The newest frame, or None before the first one; never blocks."""
+        return self._latest
+
+    def __iter__(self) -> Iterator[Frame]:
+        while not self._stop.is_set():
+            frame = self._wait_newer(self._yielded, self.timeout)
+            if frame is None:
+                if self._stop.is_set():
+                    return
+                raise CameraStalled(
+                    f"camera {self.index} sent no frame for {self.timeout:g} s"
+                )
+            self._yielded = frame.index
+            yield frame
+
+    def close(self) -> None:
+        self._stop.set()
+        with self._cond:
+            self._cond.notify_all()
+        thread = getattr(self, "_thread", None)
+        if thread is not None and thread is not threading.current_thread():
+            thread.join(timeout=1.0)
+            if thread.is_alive():
+                return  # stuck in a read: releasing under it could crash; the daemon dies at exit
+        with contextlib.suppress(Exception):
+            self._cap.release()
+
+
+def open_source(spec: str | int | Path, mirror: bool = True) -> FrameSource:
+    """A camera for an int or a digit string, an ImageSource for an image suffix, else a video."""
+    if isinstance(spec, bool):
+        raise UserError(f"not a camera index, image or video: {spec!r}")
+    if isinstance(spec, int):
+        return CameraSource(spec, mirror=mirror)
+    if isinstance(spec, str) and spec.strip().isdigit():
+        return CameraSource(int(spec), mirror=mirror)
+    if Path(spec).suffix.lower() in IMAGE_SUFFIXES:
+        return ImageSource(spec, mirror=mirror)
+    return VideoSource(spec, mirror=mirror)
+
+
+def probe_camera(index: int) -> tuple[int, int] | None:
+    """(width, height) of camera `index` if it opens and delivers a frame, else None."""
+    cap = _open_camera(index, 640, 360)
+    if cap is None:
+        return None
+    try:
+        with quiet_native():
+            for _ in range(5):  # some cameras send a few empty reads while warming up
+                ok, bgr = cap.read()
+                if ok and bgr is not None:
+                    return int(bgr.shape[1]), int(bgr.shape[0])
+        return None
+    finally:
+        cap.release()
+
+
+def list_cameras(max_index: int = 8) -> list[int]:
+    """Camera indices in [0, max_index) that open and deliver a frame."""
+    return [i for i in range(max_index) if probe_camera(i) is not None]
