@@ -154,7 +154,7 @@ class GestureMapper:
         return self._value
 
     def reset(self) -> None:
-        """Back to the start: no hand seen, value 0."""
+        """Back to the start: no hand seen, value 0 (a calibrate()d calibration is kept)."""
         self._filter.reset()
         self._state: HandState = "lost"
         self._value = 0.0
