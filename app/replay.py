@@ -7,13 +7,14 @@ from __future__ import annotations
 
 import os
 import tempfile
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from app import atomic, envs
+from app.control.mapper import MapperConfig
 from app.errors import UserError
 from app.game.arena import Arena
 from app.game.controllers import Decision, HandController
@@ -31,6 +32,8 @@ class ReplayOptions:
     video: str
     env: str = "pendulum"
     mapping: str | None = None
+    mapper: MapperConfig | None = None  # dead zone, gain, calibration, filter (None: defaults)
+    calibrate: float | None = None  # seconds of hand frames to calibrate from
     seed: int = 0
     out: str = "out/replay"
     mirror: bool = True
@@ -105,8 +108,10 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
         source.close()
         raise UserError("replay takes a video file: for a camera use `gesture-gym play --camera N`")
     arena = Arena(spec.name, seed=opts.seed)
-    controller = HandController(spec, arena.env.action_space, opts.mapping,
+    controller = HandController(spec, arena.env.action_space, opts.mapping, opts.mapper,
                                 aspect=source.width / source.height)
+    if opts.calibrate is not None:
+        controller.start_calibration(opts.calibrate)
     session = HandSession(arena, controller)
     model = load_model(opts.model)
     recorder = VideoRecorder(out / "replay.mp4", source.fps) if opts.write_video else None
@@ -167,6 +172,8 @@ def _results(opts: ReplayOptions, spec: envs.EnvSpec, fps: float, arena: Arena,
         "env_id": spec.env_id,
         "env_kwargs": spec.kwargs,
         "mapping": session.controller.mapping,
+        "calibration": {k: round(v, 6) for k, v in
+                        asdict(session.controller.mapper.calibration).items()},
         "mirror": opts.mirror,
         "seed": opts.seed,
         "fps": round(fps, 6),

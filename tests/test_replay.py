@@ -184,3 +184,29 @@ def test_cli_errors_have_no_traceback(media, model_path, tmp_path):
         lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
         assert len(lines) == 1 and "error" in lines[0], (argv, p.stderr)
     assert not (tmp_path / "o" / "results.json").exists()
+
+
+def test_calibrate_from_the_first_seconds_of_hand_frames(media, model_path, tmp_path):
+    r = run_replay(ReplayOptions(video=str(media / "one_hand_roll.mp4"), env="pendulum",
+                                 calibrate=2.0, out=str(tmp_path), model=str(model_path),
+                                 write_video=False, progress=False))
+    cal = r["calibration"]
+    # the clip starts with the hand tilted, not upright: the measured neutral moves off 0
+    assert cal["neutral"] != 0.0 and cal["span"] >= math.radians(20) - 1e-6
+
+
+def test_mapper_flags_reach_the_mapper():
+    from app.cli import build_parser
+    from app.commands.mapper_args import mapper_config
+
+    args = build_parser().parse_args(["replay", "x.mp4", "--env", "cartpole", "--neutral", "0.4",
+                                      "--span", "0.2", "--dead-zone", "0.1", "--gain", "2"])
+    cfg = mapper_config(args, "position")
+    assert cfg.mapping == "position"
+    assert (cfg.calibration.neutral, cfg.calibration.span) == (0.4, 0.2)
+    assert (cfg.dead_zone, cfg.gain) == (0.1, 2.0)
+    args = build_parser().parse_args(["replay", "x.mp4", "--span", "30"])
+    assert mapper_config(args, "roll").calibration.span == pytest.approx(math.radians(30))
+    args = build_parser().parse_args(["replay", "x.mp4", "--span", "-1"])
+    with pytest.raises(UserError, match="--span"):
+        mapper_config(args, "roll")

@@ -6,7 +6,8 @@ import argparse
 import os
 import sys
 
-from app.envs import ENVS
+from app.commands.mapper_args import add_mapper_args, mapper_config
+from app.envs import ENVS, get_spec
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -17,8 +18,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("video", help="a video file (mp4, avi, webm) or a still image")
     p.add_argument("--env", default="pendulum", help=f"one of {', '.join(ENVS)} (default pendulum)")
-    p.add_argument("--mapping", choices=("roll", "position"), default=None,
-                   help="how the hand drives the env (default: roll for pendulum, position for cartpole)")
     p.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
     p.add_argument("--out", default="out/replay", help="output folder (default out/replay)")
     p.add_argument("--no-mirror", dest="mirror", action="store_false",
@@ -26,6 +25,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--model", default=None, help="hand_landmarker.task to use (default: see `model`)")
     p.add_argument("--no-video", dest="write_video", action="store_false",
                    help="write results.json only (faster)")
+    add_mapper_args(p)
     p.set_defaults(run=run)
 
 
@@ -33,7 +33,10 @@ def run(args: argparse.Namespace) -> int:
     os.environ["SDL_VIDEODRIVER"] = "dummy"  # headless even where a display exists
     from app.replay import ReplayOptions, run_replay
 
-    opts = ReplayOptions(video=args.video, env=args.env, mapping=args.mapping, seed=args.seed,
+    spec = get_spec(args.env)
+    opts = ReplayOptions(video=args.video, env=spec.name, mapping=args.mapping,
+                         mapper=mapper_config(args, spec.default_mapping),
+                         calibrate=args.calibrate, seed=args.seed,
                          out=args.out, mirror=args.mirror, model=args.model,
                          write_video=args.write_video)
     r = run_replay(opts)

@@ -7,9 +7,11 @@ from dataclasses import dataclass, replace
 import gymnasium as gym
 import numpy as np
 
+from app.control.calibration import Calibrator
 from app.control.discrete import Hysteresis
 from app.control.mapper import GestureMapper, MapperConfig, MapperOutput
 from app.envs import EnvSpec
+from app.errors import UserError
 
 
 @dataclass(frozen=True)
@@ -40,9 +42,21 @@ class HandController:
             self.mapper = GestureMapper(action_space.low, action_space.high, config)
             self.hysteresis = None
         self.last: Decision | None = None
+        self.calibrator: Calibrator | None = None
+
+    def start_calibration(self, seconds: float = 3.0) -> None:
+        """Measure neutral and span from the next `seconds` of hand frames (the old ones apply meanwhile)."""
+        if not seconds > 0:
+            raise UserError(f"calibration needs a positive number of seconds, got {seconds}")
+        self.calibrator = self.mapper.calibrator(seconds)
 
     def decide(self, t: float, landmarks: np.ndarray | None) -> Decision:
         """Map one hand frame (landmarks of the driving hand, or None) to a decision."""
+        if self.calibrator is not None and landmarks is not None:
+            self.calibrator.add(t, self.mapper.feature(landmarks))
+            if self.calibrator.done:
+                self.mapper.calibrate(self.calibrator.result())
+                self.calibrator = None
         out: MapperOutput = self.mapper.update(t, landmarks)
         action: np.ndarray | int = out.action
         if self.hysteresis is not None:
