@@ -19,6 +19,11 @@ if CARTPOLE_CONTINUOUS_ID not in gym.registry:
         reward_threshold=475.0,
     )
 
+CSTR_ID = "GestureGym/CSTR-v0"
+
+if CSTR_ID not in gym.registry:
+    gym.register(id=CSTR_ID, entry_point="app.envs.cstr:CSTREnv", max_episode_steps=800)
+
 
 @dataclass(frozen=True)
 class EnvSpec:
@@ -39,6 +44,9 @@ ENVS: dict[str, EnvSpec] = {
     "cartpole-discrete": EnvSpec(
         "cartpole-discrete", "CartPole-v1", {}, "position", discrete=True, unit="N", unit_scale=10.0
     ),
+    # roll: the coolant is a dial; every setpoint's steady Tc is within 3.5 K of an upright hand
+    "cstr": EnvSpec("cstr", CSTR_ID, {}, "roll", unit="K", unit_scale=50.0),  # Tc - 300 K
+    "mountaincar": EnvSpec("mountaincar", "MountainCarContinuous-v0", {}, "position"),
 }
 
 
