@@ -47,27 +47,37 @@ class PIController:
 
 
 def episode_return(
-    policy: Callable[[np.ndarray], np.ndarray], seed: int, env: CSTREnv | None = None
+    policy: Callable[[np.ndarray], np.ndarray],
+    seed: int,
+    env: CSTREnv | None = None,
+    delay: int = 0,
 ) -> tuple[float, bool]:
-    """Return of one seeded episode under `policy` (obs -> action), and whether it ran away."""
+    """Return of one seeded episode under `policy` (obs -> action), and whether it ran away.
+
+    `delay` steps of loop lag (as a player's reaction adds) apply each action that many steps late.
+    """
     env = env or CSTREnv()
     obs, _ = env.reset(seed=seed)
+    queue = [np.zeros(1, np.float32)] * delay
     total = 0.0
     for _ in range(env.episode_steps):
-        obs, reward, terminated, _, _ = env.step(policy(obs))
+        queue.append(policy(obs))
+        obs, reward, terminated, _, _ = env.step(queue.pop(0))
         total += reward
         if terminated:
             return total, True
     return total, False
 
 
-def evaluate(seeds: range, kp: float = 12.0, ki: float = 8.0) -> tuple[float, float, int]:
+def evaluate(
+    seeds: range, kp: float = 12.0, ki: float = 8.0, delay: int = 0
+) -> tuple[float, float, int]:
     """Mean and std of the PI's return over `seeds`, and how many episodes ran away."""
     env = CSTREnv()
     results = []
     for seed in seeds:
         pi = PIController(kp, ki, env.dt)
-        results.append(episode_return(pi.act, seed, env))
+        results.append(episode_return(pi.act, seed, env, delay))
     returns = np.array([r for r, _ in results])
     return float(returns.mean()), float(returns.std()), sum(ran for _, ran in results)
 
@@ -75,7 +85,9 @@ def evaluate(seeds: range, kp: float = 12.0, ki: float = 8.0) -> tuple[float, fl
 if __name__ == "__main__":
     held_out = range(100, 150)
     const = [episode_return(lambda obs: np.zeros(1, np.float32), s) for s in held_out]
-    mean, std, runaways = evaluate(held_out)
-    print(f"PI (kp 12, ki 8) over seeds 100-149: {mean:.1f} +/- {std:.1f}, runaways {runaways}")
-    print(f"Tc held at 300 K: {np.mean([r for r, _ in const]):.1f}, "
+    print(f"Tc held at 300 K over seeds 100-149: {np.mean([r for r, _ in const]):.1f}, "
           f"runaways {sum(ran for _, ran in const)} (best possible: 800)")
+    for delay in (0, 4, 8):
+        mean, std, runaways = evaluate(held_out, delay=delay)
+        print(f"PI (kp 12, ki 8), {delay * 0.01:.2f} min loop delay: {mean:.1f} +/- {std:.1f}, "
+              f"runaways {runaways} of {len(held_out)}")
