@@ -211,3 +211,9 @@ def test_pi_controller_beats_holding_the_coolant_constant():
     pi_mean, const_mean = np.mean([r for r, _ in pi]), np.mean([r for r, _ in const])
     assert pi_mean > 700.0  # of 800: mean tracking error of a few kelvin
     assert pi_mean > 2.0 * const_mean
+
+
+def test_the_arena_paces_it_at_render_fps():
+    from app.game.arena import step_period
+
+    assert step_period(envs.make("cstr")) == pytest.approx(1.0 / 20.0)

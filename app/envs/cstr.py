@@ -130,7 +130,7 @@ class CSTREnv(gym.Env):
     def __init__(
         self,
         render_mode: str | None = None,
-        dt: float = 0.01,
+        step_minutes: float = 0.01,
         substeps: int = 2,
         episode_steps: int = 800,
         trend_steps: int = 300,
@@ -138,7 +138,7 @@ class CSTREnv(gym.Env):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}")
         self.render_mode = render_mode
-        self.dt = float(dt)
+        self.step_minutes = float(step_minutes)  # not `dt`: the arena reads dt as seconds
         self.substeps = int(substeps)
         self.episode_steps = int(episode_steps)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
@@ -176,7 +176,7 @@ class CSTREnv(gym.Env):
             sp = np.atleast_1d(np.asarray(options["setpoints"], dtype=np.float64))
             self.setpoints = np.resize(sp, self.episode_steps) if sp.size == 1 else sp
         else:
-            self.setpoints = setpoint_schedule(self.np_random, self.episode_steps, self.dt)
+            self.setpoints = setpoint_schedule(self.np_random, self.episode_steps, self.step_minutes)
         self.tc = TC_NOMINAL
         self.steps = 0
         self.history.clear()
@@ -189,7 +189,7 @@ class CSTREnv(gym.Env):
         a = float(np.clip(np.asarray(action, dtype=np.float64).reshape(-1)[0], -1.0, 1.0))
         self.tc = TC_NOMINAL + TC_SPAN * a
         setpoint = self.setpoint
-        h = self.dt / self.substeps
+        h = self.step_minutes / self.substeps
         ca, t = self.ca, self.t
         for _ in range(self.substeps):
             ca, t = rk4_step(ca, t, self.tc, h)

@@ -76,7 +76,7 @@ def evaluate(
     env = CSTREnv()
     results = []
     for seed in seeds:
-        pi = PIController(kp, ki, env.dt)
+        pi = PIController(kp, ki, env.step_minutes)
         results.append(episode_return(pi.act, seed, env, delay))
     returns = np.array([r for r, _ in results])
     return float(returns.mean()), float(returns.std()), sum(ran for _, ran in results)

@@ -151,7 +151,7 @@ class CSTRRenderer:
             s.blit(unit, (x + img.get_width() + 4, 30 + self.big.get_ascent() - self.small.get_ascent()))
             x += img.get_width() + unit.get_width() + 30
         _, plot_ca = self.plot_rects()
-        clock = self.small.render(f"now  {env.steps * env.dt:.1f} min", True, DIM)
+        clock = self.small.render(f"now  {env.steps * env.step_minutes:.1f} min", True, DIM)
         s.blit(clock, (plot_ca.right - clock.get_width(), plot_ca.bottom + 6))
         if env.t > 385.0:
             word = "RUNAWAY" if env.t >= 400.0 else "DANGER"
