@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -16,6 +17,14 @@ REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared"
 MEDIA = SHARED / "media"
 MODEL = SHARED / "models" / "hand_landmarker.task"
+
+# Tests use the shared model where it exists (never a download), and never touch the user's own
+# cache or data folders (scoreboards, models).
+if MODEL.is_file():
+    os.environ.setdefault("GESTURE_GYM_MODEL", str(MODEL))
+_SANDBOX = Path(tempfile.mkdtemp(prefix="gesture-gym-tests-"))
+os.environ["GESTURE_GYM_CACHE"] = str(_SANDBOX / "cache")
+os.environ["GESTURE_GYM_DATA"] = str(_SANDBOX / "data")
 
 
 @pytest.fixture(scope="session")
