@@ -66,17 +66,22 @@ def main() -> None:
         frames, fps = list(src), src.fps
     print(f"{Path(args.clip).name}: {len(frames)} frames {frames[0].rgb.shape[1]}x"
           f"{frames[0].rgb.shape[0]}, num_hands={args.hands}, cores={len(os.sched_getaffinity(0))}")
-    raw_all, ours_all = [], []
+    raw_all, ours_all, raw_best, ours_best = [], [], [], []
     for p in range(args.passes):
         raw = raw_pass(model, frames, fps, args.hands)
         ours = tracker_pass(model, frames, args.hands)
         raw_all += raw
         ours_all += ours
+        raw_best.append(statistics.median(raw))
+        ours_best.append(statistics.median(ours))
         print(f"pass {p}: raw MediaPipe median {1000 * statistics.median(raw):.2f} ms, "
               f"HandTracker.track median {1000 * statistics.median(ours):.2f} ms")
     r, o = statistics.median(raw_all), statistics.median(ours_all)
     print(f"all passes: raw {1000 * r:.2f} ms, HandTracker {1000 * o:.2f} ms, "
           f"ratio {o / r:.3f}")
+    # Other work on the machine slows whole passes: the quietest pass of each is the fairer figure.
+    r, o = min(raw_best), min(ours_best)
+    print(f"quietest pass: raw {1000 * r:.2f} ms, HandTracker {1000 * o:.2f} ms, ratio {o / r:.3f}")
 
 
 if __name__ == "__main__":

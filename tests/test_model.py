@@ -155,7 +155,8 @@ def test_explicit_and_env_models_are_checked(cache: Path, tmp_path: Path,
     junk = tmp_path / "junk.task"
     junk.write_bytes(os.urandom(1000))
     with pytest.raises(UserError, match=r"junk.task \(from --model\) is not a MediaPipe hand model "
-                                        "bundle: pass --model PATH of a hand_landmarker.task"):
+                                        r"bundle: run `gesture-gym model` to fetch one, or pass "
+                                        r"--model PATH of a hand_landmarker\.task"):
         m.load_model(junk)
     with pytest.raises(UserError, match=r"nope.task \(from --model\) not found"):
         m.load_model(tmp_path / "nope.task")

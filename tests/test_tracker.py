@@ -133,10 +133,12 @@ def zip_bytes(members: dict[str, bytes]) -> bytes:
     zip_bytes({"hand_detector.tflite": b"x" * 64, "hand_landmarks_detector.tflite": b"y" * 64}),
 ], ids=["random", "empty", "zip-wrong-member", "zip-junk-members"])
 def test_not_a_model_is_a_one_line_user_error(data: bytes) -> None:
-    with pytest.raises(UserError, match="is not a MediaPipe hand model bundle: run `gesture-gym "
-                                        "model` to fetch one, or pass --model PATH") as err:
+    with pytest.raises(UserError, match=r"run `gesture-gym model` to fetch one, or pass --model "
+                                        r"PATH$") as err:
         HandTracker(data)
-    assert "\n" not in str(err.value)
+    message = str(err.value)
+    assert "\n" not in message
+    assert "is not a MediaPipe hand model bundle" in message or "is empty" in message
 
 
 def test_closed_tracker_refuses_to_track(model_bytes: bytes, media: Path) -> None:

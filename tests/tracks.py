@@ -36,13 +36,17 @@ def clip_path(name: str) -> Path:
     return path
 
 
-@functools.cache
 def track_clip(name: str, num_hands: int = 2, mirror: bool = False) -> tuple[HandFrame, ...]:
     """Every HandFrame of ../shared/media/<name> (video or still), tracked in VIDEO mode.
 
     The manifest's figures were measured with num_hands=2 on unmirrored frames (the defaults here);
-    the app itself mirrors (mirror=True).
+    the app itself mirrors (mirror=True). Computed once per session for each (name, hands, mirror).
     """
+    return _track(name, int(num_hands), bool(mirror))
+
+
+@functools.cache
+def _track(name: str, num_hands: int, mirror: bool) -> tuple[HandFrame, ...]:
     with open_source(clip_path(name), mirror=mirror) as source, \
             HandTracker(_model(), num_hands=num_hands) as tracker:
         return tuple(tracker.track(frame) for frame in source)

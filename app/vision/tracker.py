@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import atexit
 import contextlib
+import threading
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -13,7 +16,7 @@ from mediapipe.tasks.python.vision.core.vision_task_running_mode import VisionTa
 
 from app.errors import UserError
 from app.vision.frames import Frame
-from app.vision.model import NOT_A_MODEL
+from app.vision.model import GET_A_MODEL
 from app.vision.quiet import quiet_native
 
 
@@ -43,6 +46,30 @@ def _points(landmarks: list) -> np.ndarray:
     return out
 
 
+_open: weakref.WeakSet[HandTracker] = weakref.WeakSet()
+_exit_hook = False
+
+
+def _close_open_trackers() -> None:
+    """Close the trackers still open at exit (MediaPipe's own cleanup fails once Python exits)."""
+    for tracker in list(_open):
+        with contextlib.suppress(Exception):
+            tracker.close()
+
+
+def _watch(tracker: HandTracker) -> None:
+    """Close `tracker` at exit if nobody did, before MediaPipe's worker threads are shut down."""
+    global _exit_hook
+    _open.add(tracker)
+    if not _exit_hook:
+        # threading's exit hooks run before concurrent.futures shuts its executors (which
+        # MediaPipe calls through); atexit would be too late. Last registered runs first.
+        register = getattr(threading, "_register_atexit", atexit.register)
+        with contextlib.suppress(RuntimeError):
+            register(_close_open_trackers)
+            _exit_hook = True
+
+
 def _label(categories: list) -> tuple[str, float]:
     """MediaPipe's best handedness guess: ("Left" | "Right", score)."""
     if not categories:
@@ -62,7 +89,7 @@ class HandTracker:
         self._last_ms: int | None = None
         self._landmarker: mp_hands.HandLandmarker | None = None
         if not isinstance(model, (bytes, bytearray, memoryview)) or not model:
-            raise UserError(f"the model (empty) {NOT_A_MODEL}")
+            raise UserError(f"the hand model is empty: {GET_A_MODEL}")
         options = mp_hands.HandLandmarkerOptions(
             base_options=BaseOptions(model_asset_buffer=bytes(model)),
             running_mode=VisionTaskRunningMode.VIDEO,
@@ -75,8 +102,12 @@ class HandTracker:
             with quiet_native():
                 self._landmarker = mp_hands.HandLandmarker.create_from_options(options)
         except (RuntimeError, ValueError, OSError) as exc:
-            raise UserError(f"the model {NOT_A_MODEL} ({str(exc).splitlines()[0][:120]})") from None
+            detail = str(exc).splitlines()[0][:120] if str(exc) else type(exc).__name__
+            raise UserError(
+                f"the model is not a MediaPipe hand model bundle ({detail}): {GET_A_MODEL}"
+            ) from None
         self._quiet_next = True  # the first detection prints setup chatter too
+        _watch(self)
 
     def timestamp_ms(self, t: float) -> int:
         """VIDEO mode's strictly increasing timestamp for time `t` (s): round(t * 1000) or last + 1."""
@@ -126,6 +157,5 @@ class HandTracker:
         self.close()
 
     def __del__(self) -> None:
-        # MediaPipe's own __del__ fails at interpreter exit; close while Python still works.
-        with contextlib.suppress(Exception):
+        if getattr(self, "_landmarker", None) is not None:
             self.close()
