@@ -27,3 +27,22 @@ def test_episodes_that_end_are_reset_and_counted():
 def test_render_gives_an_image():
     img = Arena("pendulum").render()
     assert img.ndim == 3 and img.shape[2] == 3 and img.std() > 0
+
+
+def test_panels_still_draw_after_an_env_closes_pygame():
+    import pygame
+
+    from app.ui import theme
+
+    pygame.init()
+    theme.font(30).render("before", True, theme.TEXT)
+    arena = Arena("pendulum")
+    arena.render()
+    arena.close()  # Gymnasium's close() calls pygame.quit()
+    pygame.init()  # and something initialises pygame again before the next frame is drawn
+    assert theme.font(30).render("after", True, theme.TEXT).get_width() > 0
+    again = Arena("pendulum")
+    again.render()
+    again.close()  # a second quit is noticed too
+    pygame.init()
+    assert theme.font(30).render("again", True, theme.TEXT).get_width() > 0

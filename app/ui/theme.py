@@ -19,11 +19,31 @@ SKELETON = (0, 158, 115)
 JOINT = (240, 228, 66)
 
 
-@cache
 def font(size: int, bold: bool = False) -> pygame.font.Font:
-    """pygame's bundled font at `size` px (cached: building a font is slow)."""
+    """pygame's bundled font at `size` px (cached: building a font is slow).
+
+    Fonts die with pygame.quit(), which Gymnasium's env.close() calls: then the cache starts afresh.
+    """
+    global _fonts_valid
     if not pygame.font.get_init():
         pygame.font.init()
+    if not _fonts_valid:
+        _font.cache_clear()
+        pygame.register_quit(_forget_fonts)  # pygame forgets its quit hooks once they have run
+        _fonts_valid = True
+    return _font(size, bold)
+
+
+_fonts_valid = False
+
+
+def _forget_fonts() -> None:
+    global _fonts_valid
+    _fonts_valid = False
+
+
+@cache
+def _font(size: int, bold: bool) -> pygame.font.Font:
     f = pygame.font.Font(None, size)
     f.set_bold(bold)
     return f
