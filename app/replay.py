@@ -6,7 +6,9 @@ source -> tracker -> mapper -> session (arena at its physical rate, on the video
 from __future__ import annotations
 
 import os
+import queue
 import tempfile
+import threading
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -61,7 +63,10 @@ def check_out_dir(out: Path) -> None:
 
 
 class VideoRecorder:
-    """Draws each frame with the solo layout and encodes it to an mp4 (written atomically)."""
+    """Draws each frame with the solo layout and encodes it to an mp4, written atomically.
+
+    Encoding runs on its own thread (OpenCV releases the GIL), overlapping the next frame's tracking.
+    """
 
     def __init__(self, path: Path, fps: float, size: tuple[int, int] = VIDEO_SIZE) -> None:
         import cv2
@@ -80,20 +85,39 @@ class VideoRecorder:
         if not self.writer.isOpened():
             self.tmp.unlink(missing_ok=True)
             raise UserError(f"cannot encode mp4 video at {path}: check the OpenCV install (mp4v codec)")
+        self._queue: queue.Queue[bytes | None] = queue.Queue(maxsize=4)
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._encode, name="encoder", daemon=True)
+        self._thread.start()
 
     def write(self, frame) -> None:
+        """Draw `frame` (a SoloFrame) and queue it for encoding."""
+        if self._error is not None:
+            raise self._error
         self._draw(self.surface, frame)
-        rgb = np.frombuffer(self._pygame.image.tobytes(self.surface, "RGB"), np.uint8)
-        bgr = self._cv2.cvtColor(rgb.reshape(self.size[1], self.size[0], 3), self._cv2.COLOR_RGB2BGR)
-        self.writer.write(bgr)
+        self._queue.put(self._pygame.image.tobytes(self.surface, "RGB"))
+
+    def _encode(self) -> None:
+        w, h = self.size
+        while (data := self._queue.get()) is not None:
+            if self._error is None:
+                try:
+                    rgb = np.frombuffer(data, np.uint8).reshape(h, w, 3)
+                    self.writer.write(self._cv2.cvtColor(rgb, self._cv2.COLOR_RGB2BGR))
+                except BaseException as exc:  # handed to the main thread by write()/finish()
+                    self._error = exc
 
     def finish(self, ok: bool) -> None:
         """Close the file; keep it under its real name only if the whole replay succeeded."""
+        self._queue.put(None)
+        self._thread.join()
         self.writer.release()
-        if ok:
+        if ok and self._error is None:
             os.replace(self.tmp, self.path)
         else:
             self.tmp.unlink(missing_ok=True)
+            if ok and self._error is not None:
+                raise self._error
 
 
 def run_replay(opts: ReplayOptions) -> dict[str, Any]:
