@@ -48,7 +48,9 @@ def readout(spec: envs.EnvSpec, decision: Decision) -> str:
     """The action as a person reads it: '+1.23 N·m', or 'push right' for a Discrete(2) env."""
     if spec.discrete:
         return "push right" if int(decision.action) == 1 else "push left"
-    return f"{float(np.ravel(decision.action)[0]) * spec.unit_scale:+.2f} {spec.unit}".strip()
+    value = spec.unit_offset + float(np.ravel(decision.action)[0]) * spec.unit_scale
+    text = f"{value:.1f} {spec.unit}" if spec.unit_offset else f"{value:+.2f} {spec.unit}"
+    return f"{spec.unit_label} {text}".strip()
 
 
 def check_out_dir(out: Path) -> None:

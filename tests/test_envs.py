@@ -48,3 +48,16 @@ def test_pendulum_uses_the_source_page_gravity():
 def test_unknown_env_is_a_user_error():
     with pytest.raises(UserError, match="unknown env 'lunar'"):
         envs.get_spec("lunar")
+
+
+def test_gauge_readouts_speak_physical_units():
+    from app.game.controllers import Decision
+    from app.replay import readout
+
+    def show(env, a):
+        return readout(envs.get_spec(env), Decision(np.array([a], dtype=np.float32), a, "tracking", True))
+
+    assert show("pendulum", -1.5) == "-1.50 N·m"
+    assert show("cartpole", 0.5) == "+5.00 N"
+    assert show("cstr", 0.5) == "Tc 325.0 K"
+    assert readout(envs.get_spec("cartpole-discrete"), Decision(1, 0.5, "tracking", True)) == "push right"

@@ -35,7 +35,9 @@ class EnvSpec:
     default_mapping: str = "roll"
     discrete: bool = False  # a Discrete(2) env driven by thresholding the mapped value
     unit: str = ""  # what the action is, for gauges: "N·m", "N", "K"
-    unit_scale: float = 1.0  # action * unit_scale is the physical value shown
+    unit_scale: float = 1.0  # unit_offset + action * unit_scale is the physical value shown
+    unit_offset: float = 0.0
+    unit_label: str = ""  # what the value is called on a gauge, e.g. "Tc"
 
 
 ENVS: dict[str, EnvSpec] = {
@@ -53,7 +55,9 @@ ENVS: dict[str, EnvSpec] = {
         "cartpole-discrete", "CartPole-v1", {}, "position", discrete=True, unit="N", unit_scale=10.0
     ),
     # roll: the coolant is a dial; every setpoint's steady Tc is within 3.5 K of an upright hand
-    "cstr": EnvSpec("cstr", CSTR_ID, {}, "roll", unit="K", unit_scale=50.0),  # Tc - 300 K
+    "cstr": EnvSpec(
+        "cstr", CSTR_ID, {}, "roll", unit="K", unit_scale=50.0, unit_offset=300.0, unit_label="Tc"
+    ),
     "mountaincar": EnvSpec("mountaincar", "MountainCarContinuous-v0", {}, "position"),
 }
 
