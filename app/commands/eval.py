@@ -1,16 +1,55 @@
-"""`gesture-gym eval`: not built yet."""
+"""`gesture-gym eval`: the return of a policy over seeded episodes (seeds seed..seed+N-1)."""
 
 from __future__ import annotations
 
 import argparse
+import json
+import time
+from pathlib import Path
 
 from app.errors import UserError
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("eval", help="(not built yet)")
+    p = sub.add_parser(
+        "eval", help="evaluate a policy: mean, std, min, max of the return over seeded episodes",
+        description="Run the policy's deterministic actions on the env of its manifest, episode i "
+                    "starting from reset(seed=SEED+i).")
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--policy", type=Path, help="a policy .pt (with its .json beside it)")
+    src.add_argument("--shipped", metavar="ENV", help="the policy shipped in policies/ for ENV")
+    p.add_argument("--episodes", type=int, default=100, help="episodes (default 100)")
+    p.add_argument("--seed", type=int, default=1000, help="first seed (default 1000)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    raise UserError("`eval` is not built yet")
+    from app.agents.evaluate import evaluate
+    from app.agents.policy import load_policy, shipped_policy
+
+    if args.episodes < 1:
+        raise UserError("--episodes must be at least 1")
+    path = args.policy if args.policy is not None else shipped_policy(args.shipped)
+    policy = load_policy(path)
+    try:
+        env = policy.make_env()
+    except Exception as exc:  # an env id or kwargs this install does not know
+        raise UserError(f"cannot make the env of {path} ({policy.env_id}, {policy.env_kwargs}): "
+                        f"{exc}") from None
+    obs_shape = env.observation_space.shape
+    env.close()
+    if obs_shape != (policy.obs_dim,):
+        raise UserError(f"{path} expects observations of size {policy.obs_dim}, but "
+                        f"{policy.env_id} gives {obs_shape}: use a policy trained on this env")
+    t0 = time.perf_counter()
+    result = evaluate(policy.act, policy.make_env, args.episodes, args.seed)
+    seconds = time.perf_counter() - t0
+    if args.json:
+        out = {"policy": str(path), "env": policy.manifest["env"], **result.to_dict(),
+               "seconds": round(seconds, 3)}
+        print(json.dumps(out, indent=1))
+    else:
+        print(f"{path}: {policy.env_name} ({policy.env_id})")
+        print(result.line())
+    return 0

@@ -1,16 +1,244 @@
-"""`gesture-gym train`: not built yet."""
+"""`gesture-gym train`: train a DDPG policy on an env; write the policy, manifest, log and curve."""
 
 from __future__ import annotations
 
 import argparse
+import csv
+import io
+import shlex
+import signal
+import sys
+import time
+from pathlib import Path
+from typing import Any
 
 from app.errors import UserError
 
+# Hyperparameter flags: (flag, DDPGConfig field, type, help). Their defaults are DDPGConfig's.
+HYPER = (
+    ("--hidden", "hidden", int, "hidden layer sizes (default 128 128)"),
+    ("--buffer-size", "buffer_size", int, "replay buffer capacity (default 100000)"),
+    ("--actor-lr", "actor_lr", float, "actor Adam learning rate (default 1e-3)"),
+    ("--critic-lr", "critic_lr", float, "critic Adam learning rate (default 1e-3)"),
+    ("--batch-size", "batch_size", int, "minibatch size (default 64)"),
+    ("--gamma", "gamma", float, "discount (default 0.99)"),
+    ("--tau", "tau", float, "soft target update rate (default 0.005)"),
+    ("--noise", "noise", float, "exploration noise std as a fraction of max action (default 0.1)"),
+    ("--warmup-steps", "warmup_steps", int,
+     "first steps with uniform random actions and no updates (default 0)"),
+)
+
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("train", help="(not built yet)")
+    p = sub.add_parser(
+        "train", help="train a DDPG agent (progress bar, CSV log, curve, checkpoints, policy)",
+        description="Train DDPG on an env. Writes NAME.pt + NAME.json (the policy and its "
+                    "manifest), NAME-log.csv, NAME-curve.png and NAME.ckpt (for --resume) in --out.")
+    p.add_argument("--env", default="pendulum", help="env short name or Gymnasium id (default "
+                   "pendulum)")
+    p.add_argument("--episodes", type=int, default=None, help="episodes in all (default 200)")
+    p.add_argument("--seed", type=int, default=None, help="random seed (default 0)")
+    p.add_argument("--out", type=Path, default=None,
+                   help="output folder (default runs/ENV-seedS)")
+    p.add_argument("--name", default=None, help="file name stem in --out (default: the env name)")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the checkpoint in --out (with its settings)")
+    p.add_argument("--force", action="store_true", help="start over even if --out holds a run")
+    p.add_argument("--watch", action="store_true", help="show training live in a window")
+    p.add_argument("--render-every", type=int, default=10,
+                   help="with --watch: draw every Nth episode step by step (default 10)")
+    p.add_argument("--watch-speed", type=float, default=3.0,
+                   help="with --watch: drawn episodes run at this multiple of real time (default 3)")
+    p.add_argument("--checkpoint-every", type=int, default=10,
+                   help="episodes between checkpoints (default 10)")
+    p.add_argument("--eval-episodes", type=int, default=100,
+                   help="evaluation episodes at the end (default 100)")
+    p.add_argument("--eval-seed", type=int, default=1000,
+                   help="first evaluation seed (default 1000)")
+    for flag, field, typ, help_ in HYPER:
+        if field == "hidden":
+            p.add_argument(flag, type=typ, nargs="+", default=None, help=help_)
+        else:
+            p.add_argument(flag, type=typ, default=None, help=help_)
+    p.add_argument("--truncation-as-terminal", action="store_true", default=None,
+                   help="reproduce the source page's bug: treat a time limit as a terminal state "
+                        "(drops the bootstrap at every truncation)")
     p.set_defaults(run=run)
 
 
+def _given_hyper(args: argparse.Namespace) -> dict[str, Any]:
+    given = {field: getattr(args, field) for _, field, _, _ in HYPER
+             if getattr(args, field) is not None}
+    if "hidden" in given:
+        given["hidden"] = tuple(given["hidden"])
+    if args.truncation_as_terminal:
+        given["truncation_as_terminal"] = True
+    return given
+
+
+def command_line(args: argparse.Namespace, env: str, seed: int, episodes: int, out: Path) -> str:
+    """The command, as a user would type it, that makes this run (settings spelled out)."""
+    parts = ["gesture-gym", "train", "--env", env, "--episodes", str(episodes), "--seed",
+             str(seed), "--out", out.as_posix()]
+    if args.name:
+        parts += ["--name", args.name]
+    for flag, field, _, _ in HYPER:
+        value = getattr(args, field)
+        if value is not None:
+            parts += [flag, *(str(v) for v in value)] if field == "hidden" else [flag, str(value)]
+    if args.truncation_as_terminal:
+        parts.append("--truncation-as-terminal")
+    if args.eval_episodes != 100:
+        parts += ["--eval-episodes", str(args.eval_episodes)]
+    if args.eval_seed != 1000:
+        parts += ["--eval-seed", str(args.eval_seed)]
+    if args.resume:
+        parts.append("--resume")
+    return shlex.join(parts)
+
+
+def write_log(path: Path, rows: list[dict[str, Any]]) -> None:
+    from app.atomic import write_bytes
+
+    buf = io.StringIO()
+    fields = ["episode", "steps", "updates", "ret", "length", "moving_avg", "wall", "steps_per_s"]
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["episode", "steps", "updates", "return", "length", "moving_avg", "wall_s",
+                "steps_per_s"])
+    for r in rows:
+        w.writerow([round(r[k], 4) if isinstance(r[k], float) else r[k] for k in fields])
+    write_bytes(path, buf.getvalue().encode())
+
+
 def run(args: argparse.Namespace) -> int:
-    raise UserError("`train` is not built yet")
+    from app.agents.ddpg import DDPGConfig
+    from app.agents.evaluate import evaluate
+    from app.agents.policy import save_policy
+    from app.agents.train import Trainer
+    from app.envs import get_spec
+    from app.progress import Progress
+
+    spec = get_spec(args.env)
+    seed = 0 if args.seed is None else args.seed
+    out: Path = args.out if args.out is not None else Path("runs") / f"{spec.name}-seed{seed}"
+    name = args.name or spec.name
+    paths = {k: out / f"{name}{suffix}" for k, suffix in (
+        ("policy", ".pt"), ("ckpt", ".ckpt"), ("log", "-log.csv"), ("curve", "-curve.png"))}
+    for flag, value in (("--checkpoint-every", args.checkpoint_every),
+                        ("--eval-episodes", args.eval_episodes),
+                        ("--render-every", args.render_every)):
+        if value < 1:
+            raise UserError(f"{flag} must be at least 1")
+    if args.episodes is not None and args.episodes < 1:
+        raise UserError("--episodes must be at least 1")
+    given = _given_hyper(args)
+    render_mode = "rgb_array" if args.watch else None
+
+    if args.resume:
+        trainer = Trainer.from_checkpoint(paths["ckpt"], render_mode=render_mode)
+        if trainer.spec.name != spec.name or (args.seed is not None and args.seed != trainer.seed):
+            raise UserError(f"{paths['ckpt']} is a {trainer.spec.name} run with seed "
+                            f"{trainer.seed}: drop --env/--seed or point --out at that run")
+        clash = [k for k, v in given.items() if getattr(trainer.config, k) != v]
+        if clash:
+            raise UserError(f"--resume keeps the checkpoint's settings; drop "
+                            f"{', '.join('--' + k.replace('_', '-') for k in clash)}")
+        if args.episodes is not None:
+            trainer.config.episodes = args.episodes
+        seed = trainer.seed
+        meta = trainer.meta
+    else:
+        if not args.force and (paths["ckpt"].exists() or paths["policy"].exists()):
+            raise UserError(f"{out} already holds a {name} run: add --resume to continue it or "
+                            "--force to start over")
+        try:
+            config = DDPGConfig(**given, **({"episodes": args.episodes} if args.episodes else {}))
+        except ValueError as exc:
+            raise UserError(f"{exc}: fix the flag") from None
+        out.mkdir(parents=True, exist_ok=True)
+        trainer = Trainer(spec.name, config, seed, render_mode=render_mode)
+        meta = trainer.meta
+        meta["commands"] = []
+    total = trainer.config.episodes
+    cmd = command_line(args, spec.name, seed, total, out)
+    meta.setdefault("commands", []).append(cmd)
+
+    view = None
+    if args.watch:
+        from app.ui.train_view import TrainView
+
+        view = TrainView(spec.name, total, args.render_every, args.watch_speed,
+                         float(trainer.env.metadata.get("render_fps", 30)))
+        for s in trainer.history:
+            view.episode_done(s.episode, s.ret, s.moving_avg, s.steps_per_s, s.steps)
+
+    def save_all(final: bool) -> None:
+        trainer.save_checkpoint(paths["ckpt"])
+        rows = [s.to_row() for s in trainer.history]
+        write_log(paths["log"], rows)
+        if final and trainer.history:
+            from app.ui.train_view import save_curve
+
+            save_curve(paths["curve"], [s.ret for s in trainer.history],
+                       [s.moving_avg for s in trainer.history],
+                       f"DDPG on {spec.name} (seed {seed}): learning curve")
+
+    interrupted = []
+
+    def on_sigint(signum: int, frame: object) -> None:
+        interrupted.append(True)
+        trainer.request_stop()
+        signal.signal(signal.SIGINT, signal.default_int_handler)  # a second Ctrl-C is final
+
+    old_handler = signal.signal(signal.SIGINT, on_sigint)
+    tty_bar = Progress(total, f"train {spec.name}")
+    tty_bar.n = trainer.episode
+    every = max(1, total // 10)
+    on_step = None
+    if view is not None:
+        def on_step(t: Trainer) -> None:
+            ep = t.episode + 1
+            rgb = t.env.render() if view.shows(ep) else None
+            view.step(rgb, ep, t.steps)
+            if view.closed:
+                t.request_stop()
+    try:
+        for stats in trainer.run(on_step=on_step):
+            tty_bar.update(1, ret=round(stats.ret, 1), avg=round(stats.moving_avg, 1),
+                           sps=int(stats.steps_per_s))
+            if view is not None:
+                view.episode_done(stats.episode, stats.ret, stats.moving_avg, stats.steps_per_s,
+                                  stats.steps)
+            if not tty_bar.enabled and (stats.episode % every == 0 or stats.episode == total):
+                sys.stderr.write(f"episode {stats.episode}/{total}: return {stats.ret:.1f}, "
+                                 f"average {stats.moving_avg:.1f}, {stats.steps_per_s:.0f} steps/s\n")
+            if stats.episode % args.checkpoint_every == 0:
+                save_all(final=False)
+    finally:
+        signal.signal(signal.SIGINT, old_handler)
+        tty_bar.close()
+        if view is not None:
+            view.close()
+
+    stopped = trainer.stopped
+    t0 = time.perf_counter()
+    policy = trainer.policy()
+    result = evaluate(policy.act, policy.make_env, args.eval_episodes, args.eval_seed)
+    manifest = trainer.manifest()
+    manifest["evaluation"] = result.to_dict()
+    manifest["command"] = cmd if len(meta["commands"]) == 1 else " && ".join(meta["commands"])
+    manifest["commands"] = list(meta["commands"])
+    manifest["created"] = time.strftime("%Y-%m-%dT%H:%M:%S%z")
+    manifest["training"]["complete"] = trainer.done
+    save_all(final=True)
+    save_policy(paths["policy"], trainer.agent.actor_state_dict(), manifest)
+    trainer.close()
+    eval_s = time.perf_counter() - t0
+    done = f"{trainer.episode}/{total} episodes, {trainer.steps} steps in {trainer.wall:.1f} s"
+    print(f"{'stopped' if stopped else 'trained'} {spec.name}: {done}")
+    print(f"evaluation: {result.line()} ({eval_s:.1f} s)")
+    print(f"wrote {paths['policy']} (+ .json), {paths['log']}, {paths['curve']}, {paths['ckpt']}")
+    if stopped and not trainer.done:
+        print(f"continue with: gesture-gym train --out {shlex.quote(out.as_posix())} "
+              f"--env {spec.name} --resume")
+    return 130 if interrupted else 0

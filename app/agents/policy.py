@@ -1,0 +1,189 @@
+"""Policy files: a torch state dict of the actor (`NAME.pt`) with a JSON manifest (`NAME.json`).
+
+`load_policy(path)` refuses a missing, truncated, corrupt or mismatched pair with one line;
+`Policy.act(obs)` is the deterministic action, `shipped_policy(env)` the one in policies/.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+import app
+from app.agents.networks import Actor
+from app.atomic import write_bytes, write_json
+from app.errors import UserError
+
+FORMAT = "gesture-gym-policy"
+FORMAT_VERSION = 1
+
+
+class Policy:
+    """A trained actor: `act(obs)` -> action in the env's action space (deterministic, no grad)."""
+
+    def __init__(self, actor: Actor, manifest: dict[str, Any], path: Path | None = None) -> None:
+        self.actor = actor.eval().requires_grad_(False)
+        self.manifest = manifest
+        self.path = path
+        self.low = np.asarray(manifest["action_low"], np.float32)
+        self.high = np.asarray(manifest["action_high"], np.float32)
+        self.obs_dim = int(manifest["observation_dim"])
+
+    @property
+    def env_name(self) -> str:
+        return str(self.manifest["env"]["name"])
+
+    @property
+    def env_id(self) -> str:
+        return str(self.manifest["env"]["id"])
+
+    @property
+    def env_kwargs(self) -> dict[str, Any]:
+        return dict(self.manifest["env"].get("kwargs", {}))
+
+    def make_env(self, render_mode: str | None = None) -> gym.Env:
+        """The env this policy was trained on (its id and kwargs from the manifest)."""
+        import app.envs  # noqa: F401  (registers the custom env ids)
+
+        return gym.make(self.env_id, render_mode=render_mode, **self.env_kwargs)
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        """The action for one observation `(obs_dim,)`, or actions for rows `(n, obs_dim)`."""
+        x = np.asarray(obs, dtype=np.float32)
+        if x.shape[-1:] != (self.obs_dim,) or x.ndim > 2:
+            raise ValueError(f"expected an observation of shape ({self.obs_dim},), got {x.shape}")
+        with torch.inference_mode():
+            a = self.actor(torch.from_numpy(x)).numpy()
+        return np.clip(a, self.low, self.high)
+
+
+def _sha256(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def manifest_path(path: str | Path) -> Path:
+    return Path(path).with_suffix(".json")
+
+
+def save_policy(path: str | Path, state: dict[str, torch.Tensor], manifest: dict[str, Any]) -> Path:
+    """Write `path` (.pt) and its manifest (.json) atomically; returns the .pt path."""
+    path = Path(path).with_suffix(".pt")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    buf = io.BytesIO()
+    torch.save({k: v.detach().cpu().contiguous().clone() for k, v in state.items()}, buf)
+    data = buf.getvalue()
+    full = {**manifest, "format": FORMAT, "format_version": FORMAT_VERSION,
+            "weights": path.name, "weights_sha256": _sha256(data)}
+    write_bytes(path, data)
+    write_json(manifest_path(path), full)
+    return path
+
+
+def _read_manifest(path: Path) -> dict[str, Any]:
+    mpath = manifest_path(path)
+    if not mpath.is_file():
+        raise UserError(f"policy manifest {mpath} is missing: keep the .json that "
+                        "`gesture-gym train` wrote beside the .pt")
+    try:
+        manifest = json.loads(mpath.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise UserError(f"policy manifest {mpath} is not readable JSON ({exc.__class__.__name__}):"
+                        " restore it or retrain the policy") from None
+    if not isinstance(manifest, dict) or manifest.get("format") != FORMAT:
+        raise UserError(f"{mpath} is not a gesture-gym policy manifest: "
+                        "give a policy written by `gesture-gym train`")
+    if manifest.get("format_version") != FORMAT_VERSION:
+        raise UserError(f"{mpath} has policy format version {manifest.get('format_version')!r}, "
+                        f"this gesture-gym reads {FORMAT_VERSION}: retrain the policy")
+    try:
+        _check_fields(manifest)
+    except (KeyError, TypeError, ValueError) as exc:
+        raise UserError(f"policy manifest {mpath} is incomplete ({exc}): retrain the policy") \
+            from None
+    return manifest
+
+
+def _check_fields(m: dict[str, Any]) -> None:
+    env = m["env"]
+    if not isinstance(env["name"], str) or not isinstance(env["id"], str):
+        raise ValueError("env name and id must be strings")
+    if not isinstance(env.get("kwargs", {}), dict):
+        raise ValueError("env kwargs must be an object")
+    low, high = np.asarray(m["action_low"], float), np.asarray(m["action_high"], float)
+    if low.ndim != 1 or low.shape != high.shape or not np.all(high > low):
+        raise ValueError("bad action bounds")
+    if int(m["observation_dim"]) < 1 or not all(int(h) >= 1 for h in m["network"]["hidden"]):
+        raise ValueError("bad network sizes")
+    str(m["weights_sha256"])
+
+
+def load_policy(path: str | Path) -> Policy:
+    """Load `NAME.pt` (or `NAME.json`) and its manifest, checking that they belong together."""
+    path = Path(path)
+    if path.suffix == ".json":
+        path = path.with_suffix(".pt")
+    if not path.is_file():
+        raise UserError(f"policy file {path} not found: give a .pt written by `gesture-gym train`")
+    manifest = _read_manifest(path)
+    data = path.read_bytes()
+    try:
+        state = torch.load(io.BytesIO(data), map_location="cpu", weights_only=True)
+    except Exception as exc:  # torch raises many kinds for a damaged zip or pickle
+        raise UserError(f"{path} is not a readable policy file (truncated or corrupt: "
+                        f"{exc.__class__.__name__}): restore it or retrain the policy") from None
+    if _sha256(data) != manifest["weights_sha256"]:
+        raise UserError(f"{path} does not match its manifest {manifest_path(path).name} "
+                        "(checksum differs): use the .pt and .json written together")
+    if not isinstance(state, dict) or not all(isinstance(v, torch.Tensor) for v in state.values()):
+        raise UserError(f"{path} does not hold a state dict of tensors: retrain the policy")
+    net = manifest["network"]
+    actor = Actor(int(manifest["observation_dim"]), len(manifest["action_low"]), net["hidden"],
+                  manifest["action_low"], manifest["action_high"])
+    try:
+        actor.load_state_dict(state, strict=True)
+    except RuntimeError as exc:
+        first = str(exc).strip().splitlines()
+        detail = first[1].strip() if len(first) > 1 else first[0]
+        raise UserError(f"{path} does not fit the network its manifest describes ({detail}): "
+                        "retrain the policy") from None
+    if not all(bool(torch.isfinite(v).all()) for v in state.values()):
+        raise UserError(f"{path} holds non-finite weights: retrain the policy")
+    torch.set_num_threads(1)  # one small matrix per action: a second thread only adds overhead
+    return Policy(actor, manifest, path)
+
+
+def policies_dir() -> Path:
+    """policies/ at the root of the repository (beside the `app` package)."""
+    return Path(app.__file__).resolve().parents[1] / "policies"
+
+
+def shipped_policy(env_name: str) -> Path:
+    """policies/<env>.pt for a short env name (or a Gymnasium id), or a UserError if absent."""
+    from app.envs import get_spec
+
+    name = get_spec(env_name).name
+    path = policies_dir() / f"{name}.pt"
+    if not path.is_file() or not manifest_path(path).is_file():
+        raise UserError(f"no shipped policy for {name!r} in {policies_dir()}: "
+                        f"train one with `gesture-gym train --env {name}`")
+    return path
+
+
+def describe(manifest: dict[str, Any]) -> str:
+    """One line: env, episodes, evaluation."""
+    ev = manifest.get("evaluation") or {}
+    tr = manifest.get("training") or {}
+    parts = [f"{manifest['env']['name']} ({manifest['env']['id']})"]
+    if "episodes" in tr:
+        parts.append(f"{tr['episodes']} episodes, {tr.get('steps', '?')} steps")
+    if ev and isinstance(ev.get("mean"), float) and math.isfinite(ev["mean"]):
+        parts.append(f"eval {ev['mean']:.1f} +/- {ev['std']:.1f} over {ev['episodes']}")
+    return ", ".join(parts)

@@ -1,0 +1,272 @@
+"""Training, one episode at a time: `Trainer.train_episode()` or `for stats in trainer.run(): ...`,
+so a window can draw between episodes (or between steps, with `on_step`).
+
+A checkpoint holds everything (networks, optimisers, buffer, random states, history), so a
+resumed run continues exactly where an uninterrupted one would have gone.
+"""
+
+from __future__ import annotations
+
+import io
+import platform
+import random
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+import app
+from app.agents.buffer import ReplayBuffer
+from app.agents.ddpg import DDPG, DDPGConfig, terminal_flag
+from app.agents.mlp import F32, flush_denormals
+from app.agents.networks import Actor
+from app.agents.policy import Policy
+from app.agents.threads import single_thread
+from app.atomic import write_bytes
+from app.envs import get_spec, make
+from app.errors import UserError
+
+CHECKPOINT_FORMAT = "gesture-gym-checkpoint"
+MOVING_AVERAGE = 10  # episodes in the moving average of the return
+
+
+@dataclass(frozen=True)
+class EpisodeStats:
+    """One finished training episode (`episode` counts from 1)."""
+
+    episode: int
+    ret: float
+    length: int
+    moving_avg: float
+    steps: int  # env steps so far, all episodes
+    updates: int
+    wall: float  # training seconds so far (callbacks not counted)
+    steps_per_s: float  # during this episode
+
+    def to_row(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def versions() -> dict[str, str]:
+    return {"gesture_gym": app.__version__, "python": platform.python_version(),
+            "torch": torch.__version__, "numpy": np.__version__, "gymnasium": gym.__version__}
+
+
+def _rng_state(gen: np.random.Generator) -> dict[str, Any]:
+    return dict(gen.bit_generator.state)
+
+
+def _rng_from_state(state: dict[str, Any]) -> np.random.Generator:
+    bit_gen = getattr(np.random, state["bit_generator"])()
+    bit_gen.state = state
+    return np.random.Generator(bit_gen)
+
+
+class Trainer:
+    """DDPG on one env: seeded (python, numpy, torch, env, noise), stepped an episode at a time."""
+
+    def __init__(self, env_name: str, config: DDPGConfig | None = None, seed: int = 0,
+                 render_mode: str | None = None) -> None:
+        single_thread()
+        self.spec = get_spec(env_name)
+        self.config = config or DDPGConfig()
+        self.seed = int(seed)
+        self.env = make(self.spec.name, render_mode=render_mode)
+        space = self.env.action_space
+        if not isinstance(space, gym.spaces.Box):
+            self.env.close()
+            raise UserError(f"DDPG needs a continuous (Box) action space; {self.spec.name} has "
+                            f"{space}: choose a continuous env")
+        obs_space = self.env.observation_space
+        if not isinstance(obs_space, gym.spaces.Box) or len(obs_space.shape) != 1:
+            self.env.close()
+            raise UserError(f"DDPG here needs a flat Box observation; {self.spec.name} has "
+                            f"{obs_space}: choose another env")
+        random.seed(self.seed)
+        torch.manual_seed(self.seed)
+        init_seq, run_seq = np.random.SeedSequence(self.seed).spawn(2)
+        self.rng = np.random.default_rng(run_seq)  # exploration noise, warm-up, minibatches
+        self.obs_dim = int(obs_space.shape[0])
+        self.low = space.low.astype(F32).reshape(-1)
+        self.high = space.high.astype(F32).reshape(-1)
+        try:
+            self.agent = DDPG(self.obs_dim, self.low, self.high, self.config,
+                              np.random.default_rng(init_seq))
+        except ValueError as exc:
+            self.env.close()
+            raise UserError(f"{self.spec.name}: {exc}") from None
+        self.buffer = ReplayBuffer(self.config.buffer_size, self.obs_dim, self.low.size)
+        self.steps = 0
+        self.wall = 0.0
+        self.history: list[EpisodeStats] = []
+        self.meta: dict[str, Any] = {}  # the caller's notes (e.g. commands), kept in checkpoints
+        self._env_seeded = False
+        self._stop = False
+
+    # Running ------------------------------------------------------------------------------
+    @property
+    def episode(self) -> int:
+        """Episodes finished so far."""
+        return len(self.history)
+
+    @property
+    def done(self) -> bool:
+        return self.episode >= self.config.episodes
+
+    def request_stop(self) -> None:
+        """Stop at the end of the current env step (e.g. from a SIGINT handler)."""
+        self._stop = True
+
+    @property
+    def stopped(self) -> bool:
+        return self._stop
+
+    def _reset(self) -> np.ndarray:
+        if not self._env_seeded:
+            obs, _ = self.env.reset(seed=self.seed)
+            self._env_seeded = True
+        else:
+            obs, _ = self.env.reset()
+        return np.asarray(obs, F32)
+
+    def train_episode(self, on_step: Callable[[Trainer], None] | None = None) -> EpisodeStats | None:
+        """Run one episode, learning as it goes; None if a stop was requested before it ended.
+
+        `on_step(trainer)` runs after every env step; its time is not counted as training.
+        """
+        env, agent, buf, rng, cfg = self.env, self.agent, self.buffer, self.rng, self.config
+        low, high = self.low, self.high
+        starts = cfg.learning_starts
+        t0 = time.perf_counter()
+        callback_time = 0.0
+        obs = self._reset()
+        ret, length = 0.0, 0
+        with flush_denormals():
+            while True:
+                if self.steps < cfg.warmup_steps:
+                    action = rng.uniform(low, high).astype(F32)
+                else:
+                    action = agent.explore(obs, rng)
+                next_obs, reward, terminated, truncated, _ = env.step(action)
+                buf.add(obs, action, float(reward), next_obs,
+                        terminal_flag(terminated, truncated, cfg.truncation_as_terminal))
+                self.steps += 1
+                if self.steps >= starts:
+                    agent.update(buf.sample(rng, cfg.batch_size))
+                ret += float(reward)
+                length += 1
+                obs = np.asarray(next_obs, F32)
+                if on_step is not None:
+                    c0 = time.perf_counter()
+                    on_step(self)
+                    callback_time += time.perf_counter() - c0
+                if terminated or truncated or self._stop:
+                    break
+        elapsed = time.perf_counter() - t0 - callback_time
+        self.wall += elapsed
+        if not (terminated or truncated):
+            return None  # interrupted: the next episode starts afresh
+        recent = [s.ret for s in self.history[-(MOVING_AVERAGE - 1):]] + [ret]
+        stats = EpisodeStats(self.episode + 1, ret, length, float(np.mean(recent)), self.steps,
+                             agent.updates, self.wall, length / max(elapsed, 1e-9))
+        self.history.append(stats)
+        return stats
+
+    def run(self, episodes: int | None = None,
+            on_step: Callable[[Trainer], None] | None = None) -> Iterator[EpisodeStats]:
+        """Yield each finished episode until `episodes` (default: the config's) or a stop."""
+        total = self.config.episodes if episodes is None else episodes
+        while self.episode < total and not self._stop:
+            stats = self.train_episode(on_step)
+            if stats is not None:
+                yield stats
+
+    # The policy ---------------------------------------------------------------------------
+    def manifest(self) -> dict[str, Any]:
+        """Everything about this run a policy manifest records (the caller adds the evaluation
+        and the command)."""
+        return {
+            "algorithm": "DDPG",
+            "env": {"name": self.spec.name, "id": self.spec.env_id, "kwargs": dict(self.spec.kwargs)},
+            "observation_dim": self.obs_dim,
+            "action_low": self.low.tolist(),
+            "action_high": self.high.tolist(),
+            "network": {"hidden": list(self.config.hidden), "activation": "relu",
+                        "output": "tanh * action_scale + action_offset"},
+            "hyperparameters": self.config.to_dict(),
+            "training": {
+                "seed": self.seed, "episodes": self.episode, "steps": self.steps,
+                "updates": self.agent.updates, "wall_seconds": round(self.wall, 3),
+                "bootstrap": ("page bug: time limits treated as terminal"
+                              if self.config.truncation_as_terminal
+                              else "masks terminated only (time limits bootstrap)"),
+                "final_moving_avg": self.history[-1].moving_avg if self.history else None,
+            },
+            "versions": versions(),
+        }
+
+    def policy(self) -> Policy:
+        """The current deterministic policy (a copy: training on does not change it)."""
+        actor = Actor(self.obs_dim, self.low.size, self.config.hidden, self.low, self.high)
+        actor.load_state_dict(self.agent.actor_state_dict())
+        return Policy(actor, self.manifest())
+
+    # Checkpoints --------------------------------------------------------------------------
+    def state_dict(self) -> dict[str, Any]:
+        env_rng = self.env.unwrapped.np_random
+        return {
+            "format": CHECKPOINT_FORMAT, "version": 1,
+            "env_name": self.spec.name, "seed": self.seed, "config": self.config.to_dict(),
+            "agent": self.agent.state_dict(), "buffer": self.buffer.state_dict(),
+            "rng": _rng_state(self.rng), "env_rng": _rng_state(env_rng),
+            "env_seeded": self._env_seeded, "steps": self.steps, "wall": self.wall,
+            "history": [s.to_row() for s in self.history], "meta": self.meta,
+        }
+
+    def save_checkpoint(self, path: str | Path) -> None:
+        """Write the whole training state to `path` atomically."""
+        buf = io.BytesIO()
+        torch.save(self.state_dict(), buf)
+        write_bytes(path, buf.getvalue())
+
+    @classmethod
+    def from_checkpoint(cls, path: str | Path, render_mode: str | None = None) -> Trainer:
+        """A trainer in exactly the state `save_checkpoint` wrote."""
+        path = Path(path)
+        if not path.is_file():
+            raise UserError(f"checkpoint {path} not found: train without --resume first")
+        try:
+            state = torch.load(path, map_location="cpu", weights_only=True)
+        except Exception as exc:
+            raise UserError(f"checkpoint {path} is not readable (truncated or corrupt: "
+                            f"{exc.__class__.__name__}): delete it and train afresh") from None
+        if not isinstance(state, dict) or state.get("format") != CHECKPOINT_FORMAT:
+            raise UserError(f"{path} is not a gesture-gym training checkpoint: "
+                            "give the .ckpt that `gesture-gym train` wrote")
+        trainer = cls(state["env_name"], DDPGConfig.from_dict(state["config"]), state["seed"],
+                      render_mode=render_mode)
+        try:
+            trainer.load_state_dict(state)
+        except (KeyError, ValueError, RuntimeError) as exc:
+            raise UserError(f"checkpoint {path} does not fit this run ({exc}): "
+                            "delete it and train afresh") from None
+        return trainer
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.agent.load_state_dict(state["agent"])
+        self.buffer.load_state_dict(state["buffer"])
+        self.rng = _rng_from_state(state["rng"])
+        self.env.unwrapped.np_random = _rng_from_state(state["env_rng"])
+        self._env_seeded = bool(state["env_seeded"])
+        self.steps = int(state["steps"])
+        self.wall = float(state["wall"])
+        self.history = [EpisodeStats(**row) for row in state["history"]]
+        self.meta = dict(state.get("meta", {}))
+
+    def close(self) -> None:
+        self.env.close()
