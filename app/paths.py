@@ -7,27 +7,25 @@ import sys
 from pathlib import Path
 
 
+def _user_dir(override: str, xdg: str, xdg_default: str, windows: str, macos: str) -> Path:
+    """`$override`, else the platform's per-user folder for this kind of file, + /gesture-gym."""
+    if env := os.environ.get(override):
+        return Path(env)
+    home = Path.home()
+    if sys.platform == "win32":
+        base = Path(os.environ.get(windows) or home / "AppData" / windows.title())
+    elif sys.platform == "darwin":
+        base = home / "Library" / macos
+    else:
+        base = Path(os.environ.get(xdg) or home / xdg_default)
+    return base / "gesture-gym"
+
+
 def cache_dir() -> Path:
     """`$GESTURE_GYM_CACHE`, else `$XDG_CACHE_HOME/gesture-gym`, else `~/.cache/gesture-gym`."""
-    if env := os.environ.get("GESTURE_GYM_CACHE"):
-        return Path(env)
-    if sys.platform == "win32":
-        base = Path(os.environ.get("LOCALAPPDATA", Path.home() / "AppData" / "Local"))
-    elif sys.platform == "darwin":
-        base = Path.home() / "Library" / "Caches"
-    else:
-        base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-    return base / "gesture-gym"
+    return _user_dir("GESTURE_GYM_CACHE", "XDG_CACHE_HOME", ".cache", "LOCALAPPDATA", "Caches")
 
 
 def data_dir() -> Path:
     """`$GESTURE_GYM_DATA`, else `$XDG_DATA_HOME/gesture-gym`, else `~/.local/share/gesture-gym`."""
-    if env := os.environ.get("GESTURE_GYM_DATA"):
-        return Path(env)
-    if sys.platform == "win32":
-        base = Path(os.environ.get("APPDATA", Path.home() / "AppData" / "Roaming"))
-    elif sys.platform == "darwin":
-        base = Path.home() / "Library" / "Application Support"
-    else:
-        base = Path(os.environ.get("XDG_DATA_HOME") or Path.home() / ".local" / "share")
-    return base / "gesture-gym"
+    return _user_dir("GESTURE_GYM_DATA", "XDG_DATA_HOME", ".local/share", "APPDATA", "Application Support")
