@@ -24,6 +24,14 @@ CSTR_ID = "GestureGym/CSTR-v0"
 if CSTR_ID not in gym.registry:
     gym.register(id=CSTR_ID, entry_point="app.envs.cstr:CSTREnv", max_episode_steps=800)
 
+ACROBOT_CONTINUOUS_ID = "GestureGym/AcrobotContinuous-v1"
+
+if ACROBOT_CONTINUOUS_ID not in gym.registry:
+    gym.register(id=ACROBOT_CONTINUOUS_ID, entry_point="app.envs.acrobot:AcrobotContinuousEnv",
+                 max_episode_steps=500, reward_threshold=-100.0)
+
+BOX2D_INSTALL = "pip install -e \".[box2d]\""  # the optional extra with Box2D
+
 
 @dataclass(frozen=True)
 class EnvSpec:
@@ -33,7 +41,7 @@ class EnvSpec:
     env_id: str
     kwargs: dict[str, Any] = field(default_factory=dict)
     default_mapping: str = "roll"
-    discrete: bool = False  # a Discrete(2) env driven by thresholding the mapped value
+    discrete: bool = False  # a Discrete(2) or (3) env driven by thresholding the mapped value
     unit: str = ""  # what the action is, for gauges: "N·m", "N", "K"
     unit_scale: float = 1.0  # unit_offset + action * unit_scale is the physical value shown
     unit_offset: float = 0.0
@@ -59,6 +67,12 @@ ENVS: dict[str, EnvSpec] = {
         "cstr", CSTR_ID, {}, "roll", unit="K", unit_scale=50.0, unit_offset=300.0, unit_label="Tc"
     ),
     "mountaincar": EnvSpec("mountaincar", "MountainCarContinuous-v0", {}, "position"),
+    # Acrobot-v1 through a three-way chooser with hysteresis: hand and agent share one Box action
+    "acrobot": EnvSpec("acrobot", ACROBOT_CONTINUOUS_ID, {}, "roll"),
+    "acrobot-discrete": EnvSpec("acrobot-discrete", "Acrobot-v1", {}, "roll", discrete=True, unit="N·m"),
+    # Box2D (optional extra): lander's main and side engines; the walker's four hip/knee torques
+    "lunarlander": EnvSpec("lunarlander", "LunarLanderContinuous-v3", {}, "position"),
+    "bipedalwalker": EnvSpec("bipedalwalker", "BipedalWalker-v3", {}, "position"),
 }
 
 
@@ -75,4 +89,9 @@ def get_spec(name: str) -> EnvSpec:
 def make(name: str, render_mode: str | None = None, **overrides: Any) -> gym.Env:
     """Make the env called `name` with its kwargs (e.g. g=9.81 for Pendulum) plus `overrides`."""
     spec = get_spec(name)
-    return gym.make(spec.env_id, render_mode=render_mode, **{**spec.kwargs, **overrides})
+    try:
+        return gym.make(spec.env_id, render_mode=render_mode, **{**spec.kwargs, **overrides})
+    except gym.error.DependencyNotInstalled as exc:
+        if "box2d" in str(exc).lower():
+            raise UserError(f"{spec.name} needs Box2D, an optional extra: {BOX2D_INSTALL}") from None
+        raise UserError(f"{spec.name} needs a package that is not installed: {exc}") from None

@@ -8,7 +8,7 @@ import gymnasium as gym
 import numpy as np
 
 from app.control.calibration import Calibrator
-from app.control.discrete import Hysteresis
+from app.control.discrete import Hysteresis, ThreeWay, chooser
 from app.control.mapper import GestureMapper, MapperConfig, MapperOutput
 from app.envs import EnvSpec
 from app.errors import UserError
@@ -25,7 +25,7 @@ class Decision:
 
 
 class HandController:
-    """A hand drives the env: the gesture mapper, then hysteresis for a Discrete(2) env.
+    """A hand drives the env: the gesture mapper, then hysteresis for a Discrete(2) or (3) env.
 
     `aspect` is the picture's width / height, so roll is the angle the player sees.
     """
@@ -37,7 +37,7 @@ class HandController:
         self.discrete = isinstance(action_space, gym.spaces.Discrete)
         if self.discrete:
             self.mapper = GestureMapper(-1.0, 1.0, config)
-            self.hysteresis: Hysteresis | None = Hysteresis()
+            self.hysteresis: Hysteresis | ThreeWay | None = chooser(int(action_space.n))
         else:
             self.mapper = GestureMapper(action_space.low, action_space.high, config)
             self.hysteresis = None
@@ -78,7 +78,8 @@ class KeyController:
         self.ramp = ramp  # units of value per second
         self.value = 0.0
         self.t: float | None = None
-        self.hysteresis = Hysteresis() if isinstance(action_space, gym.spaces.Discrete) else None
+        discrete = isinstance(action_space, gym.spaces.Discrete)
+        self.hysteresis = chooser(int(action_space.n)) if discrete else None
 
     def decide(self, t: float, left: bool, right: bool, pointer: float | None = None) -> Decision:
         """Keys held now (or a pointer position in [-1, 1], which wins) -> a decision."""
