@@ -1,67 +1,93 @@
-"""The live window: camera (or a clip, or keys) drives an env in real time, drawn with pygame.
+"""The game window's drivers: the wall clock (a camera or a paced clip) or, headless, a video's clock.
 
-Capture runs on the source's own thread; tracking runs on a worker thread on the newest frame only;
-the main loop steps the env at its physical rate on the wall clock and redraws at the render rate.
+Live, capture runs on the source's own thread and tracking on a worker thread on the newest frame
+only; the main loop steps the envs at their physical rate on the wall clock and redraws at up to 60
+fps. Headless from a clip (`--headless --video FILE`), the same Game runs on the clip's own clock, so
+it gives the same per-step actions and scores as `gesture-gym replay` on that clip and seed.
 """
 
 from __future__ import annotations
 
 import os
+import sys
 import threading
 import time
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 
-from app import envs
+from app import atomic
 from app.errors import UserError
-from app.game.arena import Arena
-from app.game.controllers import HandController, KeyController
-from app.game.session import HandSession
-from app.replay import readout
-from app.vision.frames import Frame, FrameSource, open_source
+from app.live_game import NO_CAMERA_NOTE, Game, GameOptions
+from app.vision.frames import CameraStalled, Frame, FrameSource, ImageSource, VideoSource, open_source
 from app.vision.tracker import HandFrame, HandTracker
 
-
-NO_CAMERA_NOTE = "No camera found\nSteer with the arrow keys\nor hold the mouse button\nand move left / right"
+FPS_CAP = 60
 
 
 @dataclass(frozen=True)
 class LiveOptions:
-    env: str = "pendulum"
-    mapping: str | None = None
+    """Everything `gesture-gym play` takes."""
+
+    game: GameOptions = field(default_factory=GameOptions)
     camera: int | None = 0
     video: str | None = None
-    seed: int = 0
     mirror: bool = True
     model: str | None = None
     fullscreen: bool = False
     size: tuple[int, int] = (1280, 720)
-    seconds: float | None = None  # stop after this long (for demos and screenshots)
+    headless: bool = False
+    clock: str = "auto"  # auto: the video's clock for --headless --video, else the wall clock
+    seconds: float | None = None  # stop after this long (demos, screenshots, tests)
     screenshot: str | None = None  # save the last frame drawn here
+    results: str | None = None  # write what happened (settings, per-step records, outcome) as JSON
+    scoreboard: str | None = None  # the scoreboard file (default: in the per-user data folder)
+    press: tuple[str, ...] = ()  # scripted keys: "h@2", "right@1-3" (held), "type:Ada@9"
+    draw: bool = True
+
 
 class TrackerThread(threading.Thread):
-    """Tracks the newest frame of a source; keeps only the newest result. Paces files to real time."""
+    """Tracks the newest frame of a source and keeps only the newest result.
 
-    def __init__(self, source: FrameSource, tracker: HandTracker, t0: float, pace: bool) -> None:
+    Frame times are put on the loop clock (a camera's own clock is shifted by `offset`); clips and
+    stills are paced to real time and, with `loop`, start again at the end.
+    """
+
+    def __init__(self, source: FrameSource, tracker: HandTracker, t0: float, pace: bool,
+                 loop: bool = False, offset: float = 0.0) -> None:
         super().__init__(daemon=True, name="tracker")
-        self.source, self.tracker, self.t0, self.pace = source, tracker, t0, pace
+        self.source, self.tracker, self.t0, self.pace, self.loop = source, tracker, t0, pace, loop
+        self.offset = offset
         self.lock = threading.Lock()
         self.latest: tuple[Frame, HandFrame] | None = None
         self.seq = 0
         self.error: BaseException | None = None
+        self.stalled = False
+        self.done = False
         self.stop = threading.Event()
-        self.latency_ms: list[float] = []
 
     def run(self) -> None:
         try:
-            for frame in self.source:
-                if self.stop.is_set():
+            while not self.stop.is_set():
+                last = None
+                try:
+                    for frame in self.source:
+                        if self.stop.is_set():
+                            return
+                        frame = replace(frame, t=frame.t + self.offset)
+                        if self.pace and (wait := self.t0 + frame.t - time.monotonic()) > 0:
+                            time.sleep(wait)
+                        hf = self.tracker.track(frame)
+                        with self.lock:
+                            self.latest, self.seq, self.stalled = (frame, hf), self.seq + 1, False
+                        last = frame
+                except CameraStalled:
+                    self.stalled = True  # iterate again: frames may come back
+                    continue
+                if not self.loop:
+                    self.done = True
                     return
-                if self.pace and (wait := self.t0 + frame.t - time.monotonic()) > 0:
-                    time.sleep(wait)
-                hf = self.tracker.track(frame)
-                self.latency_ms.append((time.monotonic() - self.t0 - frame.t) * 1000)
-                with self.lock:
-                    self.latest, self.seq = (frame, hf), self.seq + 1
+                if last is not None:
+                    self.offset = last.t + 1.0 / self.source.fps
         except BaseException as exc:  # handed to the main loop, which reports it
             self.error = exc
 
@@ -69,113 +95,200 @@ class TrackerThread(threading.Thread):
         with self.lock:
             return self.seq, self.latest
 
-def run_live(opts: LiveOptions) -> int:
-    """Open the window and run until Esc (or `opts.seconds`)."""
+
+class Script:
+    """Scripted key presses (`--press`): 'h@2' taps H at 2 s, 'right@1-3' holds Right, 'type:Ada@9'."""
+
+    def __init__(self, items: tuple[str, ...]) -> None:
+        import pygame
+
+        self.events: list[tuple[float, pygame.event.Event]] = []
+        for item in items:
+            what, _, when = item.rpartition("@")
+            if not what:
+                raise UserError(f"--press {item!r}: write KEY@SECONDS, KEY@FROM-TO or type:TEXT@SECONDS")
+            try:
+                start, _, end = when.partition("-")
+                t0 = float(start)
+                t1 = float(end) if end else None
+            except ValueError:
+                raise UserError(f"--press {item!r}: the time must be seconds, e.g. h@2.5") from None
+            if what.startswith("type:"):
+                self.events.append((t0, pygame.event.Event(pygame.TEXTINPUT, text=what[5:])))
+                continue
+            key = {"enter": "return", "esc": "escape"}.get(what.lower(), what.lower())
+            try:
+                code = pygame.key.key_code(key)
+            except ValueError:
+                raise UserError(f"--press {item!r}: unknown key {what!r} (e.g. h, space, right, f3)") from None
+            down = pygame.event.Event(pygame.KEYDOWN, key=code, mod=0, unicode="")
+            self.events.append((t0, down))
+            self.events.append((t0 if t1 is None else t1, pygame.event.Event(pygame.KEYUP, key=code, mod=0)))
+        self.events.sort(key=lambda e: e[0])
+
+    def post_due(self, now: float) -> None:
+        import pygame
+
+        while self.events and self.events[0][0] <= now:
+            pygame.event.post(self.events.pop(0)[1])
+
+
+def _open_source(opts: LiveOptions) -> tuple[FrameSource | None, str]:
+    """The clip or camera, or (None, why) when no camera opens: then the keys and mouse drive."""
+    if opts.video is not None:
+        return open_source(opts.video, mirror=opts.mirror), ""
+    try:
+        return open_source(int(opts.camera or 0), mirror=opts.mirror), ""
+    except UserError as exc:
+        return None, str(exc)
+
+
+def run_live(opts: LiveOptions, source: FrameSource | None = None,
+             hook: Callable[[Game, float], None] | None = None) -> dict:
+    """Open the window (or a headless one) and play until Esc, `opts.seconds` or the clip's end.
+
+    Returns the game's report. `source` replaces the camera or clip (tests, benchmarks); `hook(game,
+    now)` runs before every tick.
+    """
+    if opts.headless:
+        os.environ["SDL_VIDEODRIVER"] = "dummy"
     os.environ.setdefault("SDL_AUDIODRIVER", "dummy")  # no sound is played; skip the sound device
+    os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
     import pygame
 
-    from app.ui.solo_view import SoloFrame, draw_solo
+    from app.game.scoreboard import Scoreboard
+    from app.vision.model import load_model
 
-    spec = envs.get_spec(opts.env)
-    arena = Arena(spec.name, seed=opts.seed)
-    hand = HandController(spec, arena.env.action_space, opts.mapping)
-    keys = KeyController(spec, arena.env.action_space)
-    source, worker, note = _open_input(opts)
-    pygame.init()
+    why = ""
+    if source is None:
+        source, why = _open_source(opts)
+        if why:
+            sys.stderr.write(f"gesture-gym play: {why.split(':')[0]}: steer with the arrow keys or the mouse\n")
+    clock = opts.clock
+    if clock == "auto":
+        clock = "video" if opts.headless and isinstance(source, VideoSource) else "wall"
+    if clock == "video" and not isinstance(source, (VideoSource, ImageSource)):
+        raise UserError("--clock video needs --video FILE: a camera has only the wall clock")
+    game_opts = opts.game
+    if clock == "video" and game_opts.countdown == GameOptions.countdown:
+        game_opts = replace(game_opts, countdown=0.0)  # from a clip, a round starts with the clip
+    tracker = None
     try:
-        flags = pygame.RESIZABLE | (pygame.FULLSCREEN if opts.fullscreen else 0)
-        screen = pygame.display.set_mode((0, 0) if opts.fullscreen else opts.size, flags)
+        if source is not None:
+            tracker = HandTracker(load_model(opts.model), num_hands=2 if game_opts.players == 2 else 1)
+        pygame.init()
+        _open_window(pygame, opts)
+        pygame.display.set_caption("gesture-gym")
+        scoreboard = Scoreboard(opts.scoreboard)
+        note = NO_CAMERA_NOTE
+        if why:  # say which camera did not open, then how to steer
+            note = "\n".join([why.split(":")[0], *NO_CAMERA_NOTE.split("\n")[1:]])
+        aspect = source.width / source.height if source is not None else 16 / 9
+        game = Game(game_opts, source is not None, aspect, scoreboard, camera_note=note)
+        script = Script(opts.press)
+        try:
+            if clock == "video":
+                _video_clock(pygame, game, source, tracker, opts, script, hook)
+            else:
+                _wall_clock(pygame, game, source, tracker, opts, script, hook)
+        finally:
+            game.finish(game.now)
+            scoreboard.close()
+        if opts.screenshot:
+            with atomic.atomic_path(opts.screenshot) as tmp:
+                pygame.image.save(pygame.display.get_surface(), str(tmp))
+        report = game.report()
+        report["clock"] = clock
+        report["source"] = getattr(source, "name", None)
+        if opts.results:
+            atomic.write_json(opts.results, report)
+        return report
+    finally:
+        if source is not None:
+            source.close()
+        if tracker is not None:
+            tracker.close()
+        pygame.quit()
+
+
+def _open_window(pygame, opts: LiveOptions):
+    try:
+        if opts.fullscreen:
+            return pygame.display.set_mode((0, 0), pygame.FULLSCREEN)
+        return pygame.display.set_mode(opts.size, pygame.RESIZABLE)
     except pygame.error as exc:
-        raise UserError(f"cannot open a window ({exc}): on a machine without a display use "
-                        "`gesture-gym replay VIDEO --out DIR`") from None
-    pygame.display.set_caption(f"gesture-gym · {spec.name}")
+        raise UserError(f"cannot open a window ({exc}): on a machine without a display add --headless, "
+                        "or use `gesture-gym replay VIDEO --out DIR`") from None
+
+
+def _toggle_fullscreen(pygame, windowed: list) -> None:
+    """F11: desktop fullscreen and back to the window size it had."""
+    surf = pygame.display.get_surface()
+    if surf.get_flags() & pygame.FULLSCREEN:
+        pygame.display.set_mode(windowed[0] if windowed else (1280, 720), pygame.RESIZABLE)
+    else:
+        windowed[:] = [surf.get_size()]
+        pygame.display.set_mode((0, 0), pygame.FULLSCREEN)
+
+
+def _video_clock(pygame, game: Game, source, tracker, opts: LiveOptions, script: Script, hook) -> None:
+    """Headless from a clip: every frame is tracked, the clip's time is the clock."""
+    game.start(0.0)
+    for frame in source:
+        now = frame.t
+        script.post_due(now)
+        if hook is not None:
+            hook(game, now)
+        hf = tracker.track(frame)
+        game.on_frame(now, frame.rgb, hf)
+        game.tick(now)
+        if opts.draw:
+            game.draw(pygame.display.get_surface(), now)
+            pygame.display.flip()
+        if game.quit or (opts.seconds is not None and now >= opts.seconds):
+            break
+
+
+def _wall_clock(pygame, game: Game, source, tracker, opts: LiveOptions, script: Script, hook) -> None:
+    """Live: the wall clock; tracking on its own thread; redraw at up to FPS_CAP."""
     t0 = time.monotonic()
-    if worker is not None:
-        worker.t0 = t0
+    worker = None
+    if source is not None:
+        pace = isinstance(source, (VideoSource, ImageSource))
+        offset = getattr(source, "_t0", t0) - t0 if not pace else 0.0  # a camera's clock
+        worker = TrackerThread(source, tracker, t0, pace=pace, loop=pace, offset=offset)
         worker.start()
-    session = HandSession(arena, hand, t0=0.0)
-    clock = pygame.time.Clock()
-    seen, camera, hf = 0, None, None
-    env_rgb, env_version, paused, running = None, -1, False, True
+    game.wall0 = t0
+    game.start(0.0)
+    fps = pygame.time.Clock()
+    seen = 0
+    windowed: list = []
     try:
-        while running:
+        while not game.quit:
             now = time.monotonic() - t0
-            for event in pygame.event.get():
-                if event.type == pygame.QUIT or (event.type == pygame.KEYDOWN
-                                                 and event.key == pygame.K_ESCAPE):
-                    running = False
-                elif event.type == pygame.KEYDOWN and event.key == pygame.K_SPACE:
-                    paused = not paused
-                elif event.type == pygame.KEYDOWN and event.key == pygame.K_r:
-                    arena = Arena(spec.name, seed=opts.seed)
-                    session = HandSession(arena, hand, t0=now)
-                elif event.type == pygame.KEYDOWN and event.key == pygame.K_F11:
-                    pygame.display.toggle_fullscreen()
+            script.post_due(now)
+            if hook is not None:
+                hook(game, now)
             if worker is not None:
                 if worker.error is not None:
                     raise worker.error
                 seq, latest = worker.newest()
                 if seq != seen and latest is not None:
-                    seen, (frame, hf) = seq, latest
-                    camera = frame.rgb
-                    lm = hf.hands[0].landmarks if hf.hands else None
-                    if not paused:
-                        session.observe(hf.t, lm)
-            pressed = pygame.key.get_pressed()
-            left, right = pressed[pygame.K_LEFT], pressed[pygame.K_RIGHT]
-            mouse = pygame.mouse.get_pressed()[0]
-            if left or right or mouse or session.decision.state == "lost":
-                pointer = None
-                if mouse:
-                    pointer = pygame.mouse.get_pos()[0] / screen.get_width() * 2 - 1
-                key_decision = keys.decide(now, left, right, pointer)
-                if left or right or mouse or worker is None:
-                    session.use(key_decision)
-            if not paused:
-                session.advance(now)
-            if arena.version != env_version:
-                env_rgb, env_version = arena.render(), arena.version
-            d = session.decision
-            label = "HAND" if d.hand or (worker is not None and d.state != "lost") else (
-                "MOUSE" if mouse else "KEYS (arrows)")
-            ep = arena.episode
-            draw_solo(screen, SoloFrame(
-                title=f"{spec.name}  ·  {note}" + ("  ·  PAUSED" if paused else ""),
-                camera=camera, hands=[h.landmarks for h in hf.hands] if hf else [],
-                state=d.state if worker is not None else "tracking", env_rgb=env_rgb,
-                value=d.value, readout=readout(spec, d), input_label=label,
-                camera_note=NO_CAMERA_NOTE,
-                score=[("Return", f"{ep.ret:.1f}"), ("Time", f"{ep.steps * arena.dt:.1f} s"),
-                       ("Episode", str(len(arena.episodes)))],
-            ))
-            pygame.display.flip()
-            clock.tick(60)
+                    seen = seq
+                    frame, hf = latest
+                    game.on_frame(now, frame.rgb, hf, captured=frame.t)
+                game.source_stalled = worker.stalled
+            game.tick(now)
+            if game.fullscreen_request:
+                game.fullscreen_request = False
+                _toggle_fullscreen(pygame, windowed)
+            if opts.draw:
+                game.draw(pygame.display.get_surface(), now)
+                pygame.display.flip()
+            fps.tick(FPS_CAP)
             if opts.seconds is not None and now >= opts.seconds:
-                running = False
-        if opts.screenshot:
-            pygame.image.save(screen, opts.screenshot)
+                break
     finally:
         if worker is not None:
             worker.stop.set()
-        if source is not None:
-            source.close()
-        arena.close()
-        pygame.quit()
-    return 0
-
-def _open_input(opts: LiveOptions) -> tuple[FrameSource | None, TrackerThread | None, str]:
-    """The clip or camera and its tracking thread; with no camera, (None, None, why) for keys."""
-    from app.vision.model import load_model
-
-    if opts.video is not None:
-        source = open_source(opts.video, mirror=opts.mirror)
-        note = "clip"
-    else:
-        try:
-            source = open_source(int(opts.camera or 0), mirror=opts.mirror)
-        except UserError:
-            return None, None, "keyboard"
-        note = f"camera {opts.camera}"
-    tracker = HandTracker(load_model(opts.model), num_hands=1)
-    return source, TrackerThread(source, tracker, 0.0, pace=opts.video is not None), note
-
+            worker.join(timeout=2.0)

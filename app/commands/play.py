@@ -1,39 +1,94 @@
-"""`gesture-gym play`: the live window. A hand on the webcam (or a clip, or the arrow keys) drives an env."""
+"""`gesture-gym play`: the game window. A hand (webcam or clip), the keys or the mouse against the agent."""
 
 from __future__ import annotations
 
 import argparse
 
 from app.envs import ENVS
+from app.game.match import MODE_HELP, MODES
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
+    modes = "; ".join(f"{m}: {h}" for m, h in MODE_HELP.items())
     p = sub.add_parser(
-        "play", help="open the live window (webcam, or a clip, or arrow keys/mouse without a camera)",
-        description="Open the live window. With no camera it falls back to the arrow keys and mouse. "
-        "Keys: arrows steer, Space pause, R restart, F11 fullscreen, Esc quit.",
+        "play", help="the game window: your hand (or keys/mouse) against the agent",
+        description="Open the game window. With no camera the arrow keys and the mouse steer. "
+        f"Modes: {modes}. Keys: arrows steer, Space pause, R restart round, C recalibrate, Tab switch "
+        "env, S slow motion, H help, F3 debug, F11 fullscreen, Esc quit.",
     )
     p.add_argument("--env", default="pendulum", help=f"one of {', '.join(ENVS)} (default pendulum)")
+    p.add_argument("--mode", choices=MODES, default="versus", help="default versus")
+    p.add_argument("--players", type=int, choices=(1, 2), default=1,
+                   help="2: two hands, the left and right halves of the picture (default 1)")
+    p.add_argument("--rounds", type=int, default=3, help="rounds in a match (default 3)")
+    p.add_argument("--round-seconds", type=float, default=None,
+                   help="simulated seconds a round lasts (default: Pendulum 10, CartPole 15)")
+    p.add_argument("--slowmo", type=float, default=1.0,
+                   help="the simulation runs at this fraction of real time, for everyone (default 1)")
+    p.add_argument("--assist-share", type=float, default=0.5,
+                   help="assist mode: your share of the blended action, 0..1 (default 0.5)")
+    p.add_argument("--max-rate", type=float, default=None,
+                   help="one rate limit for human and agent, in action ranges a second (default none)")
     p.add_argument("--mapping", choices=("roll", "position"), default=None,
                    help="how the hand drives the env (default: the env's own)")
+    p.add_argument("--policy", default=None, metavar="FILE",
+                   help="the agent's policy file (default: the shipped one for the env)")
     src = p.add_mutually_exclusive_group()
     src.add_argument("--camera", type=int, default=0, metavar="N", help="camera index (default 0)")
-    src.add_argument("--video", default=None, metavar="FILE", help="play a recorded clip instead")
-    p.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
+    src.add_argument("--video", default=None, metavar="FILE", help="a recorded clip instead of a camera")
+    p.add_argument("--seed", type=int, default=0, help="seed of the first round (default 0)")
+    p.add_argument("--name", dest="names", action="append", default=[], metavar="NAME",
+                   help="player names (repeat for player 2; default 'Player 1', 'Player 2')")
     p.add_argument("--no-mirror", dest="mirror", action="store_false",
                    help="do not mirror the picture (default: mirrored selfie view)")
     p.add_argument("--model", default=None, help="hand_landmarker.task to use")
     p.add_argument("--fullscreen", action="store_true", help="start in desktop fullscreen (F11)")
+    p.add_argument("--size", default="1280x720", help="window size WxH (default 1280x720)")
+    p.add_argument("--countdown", type=float, default=3.0,
+                   help="seconds of countdown before each round (default 3; 0 on a video's clock)")
+    p.add_argument("--train-episodes", type=int, default=60,
+                   help="episodes the T key trains a fresh agent for (default 60)")
+    p.add_argument("--headless", action="store_true",
+                   help="no window (SDL dummy driver); with --video it runs on the video's clock")
+    p.add_argument("--clock", choices=("auto", "wall", "video"), default="auto",
+                   help="auto: the video's clock for --headless --video, else the wall clock")
     p.add_argument("--seconds", type=float, default=None, help="quit after this many seconds")
     p.add_argument("--screenshot", default=None, metavar="PNG", help="save the last frame on quit")
+    p.add_argument("--results", default=None, metavar="JSON",
+                   help="write what happened (per-step actions and rewards, scores, outcome)")
+    p.add_argument("--scoreboard", default=None, metavar="FILE",
+                   help="the scoreboard database (default: scoreboard.sqlite3 in the data folder)")
+    p.add_argument("--press", action="append", default=[], metavar="KEY@S",
+                   help="scripted keys for demos: h@2 taps H at 2 s, right@1-3 holds Right, type:Ada@9")
     p.set_defaults(run=run)
+
+
+def _size(text: str) -> tuple[int, int]:
+    from app.errors import UserError
+
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise UserError(f"--size {text!r}: write WIDTHxHEIGHT, e.g. 1920x1080") from None
+    if w < 320 or h < 240:
+        raise UserError(f"--size {text!r} is too small: use at least 320x240")
+    return w, h
 
 
 def run(args: argparse.Namespace) -> int:
     from app.live import LiveOptions, run_live
+    from app.live_game import GameOptions
 
-    return run_live(LiveOptions(
-        env=args.env, mapping=args.mapping, camera=args.camera, video=args.video, seed=args.seed,
-        mirror=args.mirror, model=args.model, fullscreen=args.fullscreen, seconds=args.seconds,
-        screenshot=args.screenshot,
+    game = GameOptions(
+        env=args.env, mode=args.mode, rounds=args.rounds, players=args.players, seed=args.seed,
+        round_seconds=args.round_seconds, slowmo=args.slowmo, assist_share=args.assist_share,
+        max_rate=args.max_rate, mapping=args.mapping, policy=args.policy, countdown=args.countdown,
+        names=tuple(args.names), train_episodes=args.train_episodes,
+    )
+    run_live(LiveOptions(
+        game=game, camera=args.camera, video=args.video, mirror=args.mirror, model=args.model,
+        fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,
+        seconds=args.seconds, screenshot=args.screenshot, results=args.results,
+        scoreboard=args.scoreboard, press=tuple(args.press),
     ))
+    return 0

@@ -1,0 +1,436 @@
+"""Matches: modes, rounds, turns, lockstep stepping, scoring and who won. Pure logic, no pygame.
+
+A match is a list of turns. In each turn one or more lanes (an env each) step together at the env's
+physical rate, sample and hold: step k at time t0 + k * dt uses each human's decision from the newest
+hand frame at or before it, and the agent's action on the lane's state. Every lane of a round starts
+from the same seed, so human and agent face the same initial states.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import gymnasium as gym
+import numpy as np
+
+from app import envs
+from app.control.mapper import clip_action
+from app.errors import UserError
+from app.game.arena import Arena
+from app.game.clock import StepClock
+from app.game.controllers import Decision, action_as_list
+from app.game.scoring import Score, kind_of, margin_text
+from app.game.session import StepRecord
+
+MODES = ("solo", "watch", "turns", "versus", "disturb", "assist")
+MODE_HELP = {
+    "solo": "you alone",
+    "watch": "the agent alone",
+    "turns": "you and the agent take turns from the same start",
+    "versus": "you and the agent at once, same start",
+    "disturb": "your torque is added to the agent's: knock it over",
+    "assist": "your action and the agent's blended",
+}
+AGENT = "agent"
+HUMANS = ("p1", "p2")
+ROUND_SEED_STRIDE = 100  # round r starts from seed + 100 (r - 1); its episodes use seed + j
+DEFAULT_ROUND_SECONDS = {"pendulum": 10.0, "cartpole": 15.0, "other": 20.0}
+
+
+@dataclass(frozen=True)
+class LanePlan:
+    """One env on screen: who drives it, and how their actions combine (single, add, blend)."""
+
+    drivers: tuple[str, ...]
+    combine: str = "single"
+
+    @property
+    def owner(self) -> str:
+        """Whose score the lane is: its driver; the agent under disturbance; 'team' when blended."""
+        if self.combine == "add":
+            return AGENT
+        if self.combine == "blend":
+            return "team"
+        return self.drivers[0]
+
+
+@dataclass(frozen=True)
+class TurnPlan:
+    """One turn: round number and turn within it (from 1), the seed, and the lanes."""
+
+    round: int
+    turn: int
+    seed: int
+    lanes: tuple[LanePlan, ...]
+
+    @property
+    def players(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(p for lane in self.lanes for p in lane.drivers))
+
+    @property
+    def humans(self) -> tuple[str, ...]:
+        return tuple(p for p in self.players if p != AGENT)
+
+
+def plan_turns(mode: str, rounds: int, seed: int = 0, humans: int = 1) -> list[TurnPlan]:
+    """The turns of a match, in order."""
+    if mode not in MODES:
+        raise UserError(f"unknown mode {mode!r}: choose one of {', '.join(MODES)}")
+    if rounds < 1:
+        raise UserError(f"a match needs at least one round, not {rounds}: use --rounds 1 or more")
+    if humans not in (1, 2):
+        raise UserError(f"1 or 2 players can play, not {humans}: use --players 1 or 2")
+    people = HUMANS[:humans]
+    out: list[TurnPlan] = []
+    for r in range(1, rounds + 1):
+        s = seed + ROUND_SEED_STRIDE * (r - 1)
+        if mode == "solo":
+            out.append(TurnPlan(r, 1, s, tuple(LanePlan((p,)) for p in people)))
+        elif mode == "watch":
+            out.append(TurnPlan(r, 1, s, (LanePlan((AGENT,)),)))
+        elif mode == "turns":
+            out.extend(TurnPlan(r, i + 1, s, (LanePlan((p,)),)) for i, p in enumerate((*people, AGENT)))
+        elif mode == "versus":
+            out.append(TurnPlan(r, 1, s, tuple(LanePlan((p,)) for p in (*people, AGENT))))
+        elif mode == "disturb":
+            out.append(TurnPlan(r, 1, s, (LanePlan((AGENT, *people), "add"),)))
+        else:  # assist
+            out.append(TurnPlan(r, 1, s, (LanePlan((*people, AGENT), "blend"),)))
+    return out
+
+
+def needs_agent(mode: str) -> bool:
+    return mode != "solo"
+
+
+@dataclass
+class Limits:
+    """The one action contract for every player of an env: its Box bounds and a shared rate limit."""
+
+    space: gym.Space
+    max_rate: float | None = None  # normalised units a second, or None
+
+    @property
+    def discrete(self) -> bool:
+        return isinstance(self.space, gym.spaces.Discrete)
+
+    def clip(self, action, last=None, dt: float = 0.0):
+        if self.discrete:
+            return action
+        return clip_action(action, self.space.low, self.space.high, last, self.max_rate, dt)
+
+    def value(self, action) -> float:
+        """An action as a value in [-1, 1] (for gauges; the first component)."""
+        if self.discrete:
+            return 1.0 if int(action) == 1 else -1.0
+        low, high = float(self.space.low.flat[0]), float(self.space.high.flat[0])
+        a = float(np.ravel(action)[0])
+        return float(np.clip((2.0 * a - low - high) / (high - low), -1.0, 1.0))
+
+    def centre(self):
+        if self.discrete:
+            return 0
+        return ((self.space.low + self.space.high) / 2).astype(self.space.dtype)
+
+
+class Lane:
+    """One env of a turn: its arena, the drivers' latest actions, its score and step records."""
+
+    def __init__(self, plan: LanePlan, arena: Arena, limits: Limits) -> None:
+        self.plan = plan
+        self.arena = arena
+        self.limits = limits
+        self.score = Score(kind_of(arena.env_name), arena.dt)
+        self.records: list[StepRecord] = []
+        self.last: dict[str, object] = {}  # driver -> its last (limited) action
+        self.applied = limits.centre()  # the action last sent to the env
+
+    def value_of(self, player: str) -> float:
+        """The driver's last action as a value in [-1, 1] (0 before its first step)."""
+        a = self.last.get(player)
+        return 0.0 if a is None else self.limits.value(a)
+
+
+@dataclass
+class MatchConfig:
+    """A match's settings (shown on screen): the env, mode, rounds, seed, players, pace, blend."""
+
+    env: str = "pendulum"
+    mode: str = "versus"
+    rounds: int = 3
+    seed: int = 0
+    players: int = 1
+    round_seconds: float | None = None  # None: the env family's default
+    slowmo: float = 1.0  # the simulation runs at this fraction of real time
+    assist_share: float = 0.5  # the human's share of the blended action in assist mode
+    max_rate: float | None = None  # a rate limit for every player (normalised units a second)
+
+    def __post_init__(self) -> None:
+        envs.get_spec(self.env)
+        plan_turns(self.mode, self.rounds, self.seed, self.players)
+        if not 0.05 <= self.slowmo <= 1.0:
+            raise UserError(f"slow motion must be between 0.05 and 1, not {self.slowmo}: e.g. --slowmo 0.5")
+        if self.round_seconds is not None and not self.round_seconds > 0:
+            raise UserError(f"a round must last more than 0 s, not {self.round_seconds}")
+        self.assist_share = float(np.clip(self.assist_share, 0.0, 1.0))
+
+    @property
+    def seconds(self) -> float:
+        if self.round_seconds is not None:
+            return float(self.round_seconds)
+        return DEFAULT_ROUND_SECONDS[kind_of(self.env)]
+
+
+AgentAct = Callable[[np.ndarray], object]
+
+
+class Turn:
+    """The lanes of one turn stepped in lockstep from one step clock (sample and hold)."""
+
+    def __init__(self, plan: TurnPlan, config: MatchConfig, agent: AgentAct | None, t0: float = 0.0,
+                 render_mode: str | None = "rgb_array") -> None:
+        if AGENT in plan.players and agent is None:
+            raise UserError(f"mode {config.mode} needs an agent: give --policy FILE or use --mode solo")
+        self.plan, self.config, self.agent = plan, config, agent
+        self.lanes: list[Lane] = []
+        for lane_plan in plan.lanes:
+            arena = Arena(config.env, seed=plan.seed, render_mode=render_mode)
+            self.lanes.append(Lane(lane_plan, arena, Limits(arena.env.action_space, config.max_rate)))
+        self.dt = self.lanes[0].arena.dt
+        self.clock = StepClock(self.dt, t0)
+        self.total_steps = max(1, round(config.seconds / self.dt))
+        centre = self.lanes[0].limits.centre()
+        self.decisions: dict[str, Decision] = {
+            p: Decision(centre, 0.0, "lost", False) for p in plan.humans
+        }
+        if self.lanes[0].limits.discrete and AGENT in plan.players:
+            raise UserError(f"{config.env} has no agent (a two-way env): use --mode solo, or --env cartpole")
+
+    @property
+    def done(self) -> bool:
+        return self.clock.k >= self.total_steps
+
+    @property
+    def elapsed(self) -> float:
+        return self.clock.k * self.dt
+
+    @property
+    def time_left(self) -> float:
+        return max(0.0, (self.total_steps - self.clock.k) * self.dt)
+
+    def observe(self, t: float, player: str, decision: Decision) -> None:
+        """A decision made on a hand frame at time t: earlier steps keep the old one, then it holds."""
+        self.advance(t, inclusive=False)
+        self.use(player, decision)
+        self.advance(t, inclusive=True)
+
+    def use(self, player: str, decision: Decision) -> None:
+        """`player` drives with `decision` from now on (keys, mouse, or a hand)."""
+        if player in self.decisions:
+            self.decisions[player] = decision
+
+    def advance(self, t: float, inclusive: bool = True) -> int:
+        """Take every step due by time t (and left in the turn); returns how many."""
+        n = min(self.clock.due(t, inclusive), self.total_steps - self.clock.k)
+        for _ in range(n):
+            self._step()
+        return n
+
+    def _step(self) -> None:
+        t_k = round(self.clock.step_time() - self.clock.t0, 6)
+        share = self.config.assist_share
+        for lane in self.lanes:
+            actions = []
+            for p in lane.plan.drivers:
+                raw = self.agent(lane.arena.obs) if p == AGENT else self.decisions[p].action
+                a = lane.limits.clip(raw, lane.last.get(p), self.dt)
+                lane.last[p] = a
+                actions.append((p, a))
+            action = _combine(lane.plan.combine, actions, share, lane.limits)
+            lane.applied = action
+            obs = lane.arena.obs
+            episode = len(lane.arena.episodes) - 1
+            reward, ended = lane.arena.step(action)
+            terminated = ended and lane.arena.episodes[-2].terminated
+            lane.score.add(obs, reward, terminated)
+            human = next((self.decisions[p] for p in lane.plan.drivers if p != AGENT), None)
+            lane.records.append(StepRecord(
+                t_k, bool(human and human.hand), action_as_list(action), round(reward, 6),
+                human.state if human else AGENT, episode,
+            ))
+        self.clock.advance()
+
+    def scores(self) -> dict[str, Score]:
+        return {lane.plan.owner: lane.score for lane in self.lanes}
+
+    def close(self) -> None:
+        for lane in self.lanes:
+            close_arena(lane.arena)
+
+
+def close_arena(arena: Arena) -> None:
+    """Close an arena without taking pygame down with it: Gymnasium's classic envs call
+    pygame.display.quit() and pygame.quit() on close once they have rendered, which would end the
+    game's window."""
+    inner = arena.env.unwrapped
+    if getattr(inner, "screen", None) is not None:
+        inner.screen = None
+    arena.close()
+
+
+def _combine(how: str, actions: Sequence[tuple[str, object]], share: float, limits: Limits):
+    """The action sent to a lane's env from its drivers' (already limited) actions."""
+    if how == "single":
+        return actions[0][1]
+    agent = np.asarray(next(a for p, a in actions if p == AGENT), dtype=np.float64)
+    humans = [np.asarray(a, dtype=np.float64) for p, a in actions if p != AGENT]
+    if how == "add":
+        return limits.clip((agent + sum(humans)).astype(limits.space.dtype))
+    total = share * np.mean(humans, axis=0) + (1.0 - share) * agent  # blend
+    return limits.clip(total.astype(limits.space.dtype))
+
+
+@dataclass
+class TurnResult:
+    plan: TurnPlan
+    scores: dict[str, Score]
+
+    def as_dict(self) -> dict:
+        return {"round": self.plan.round, "turn": self.plan.turn, "seed": self.plan.seed,
+                "scores": {k: v.as_dict() for k, v in self.scores.items()}}
+
+
+@dataclass
+class Outcome:
+    """What the results screen says: a headline, detail lines, the winner ('p1', 'agent', None)."""
+
+    headline: str
+    lines: list[str] = field(default_factory=list)
+    winner: str | None = None
+    rounds_won: dict[str, int] = field(default_factory=dict)
+
+
+class Match:
+    """The turns of a match in order, and their results; decides rounds and who won."""
+
+    def __init__(self, config: MatchConfig, names: dict[str, str] | None = None) -> None:
+        self.config = config
+        self.plans = plan_turns(config.mode, config.rounds, config.seed, config.players)
+        self.index = 0
+        self.results: list[TurnResult] = []
+        self.names = {"p1": "Player 1", "p2": "Player 2", AGENT: "Agent", "team": "Team"}
+        self.names.update(names or {})
+
+    @property
+    def plan(self) -> TurnPlan:
+        return self.plans[min(self.index, len(self.plans) - 1)]
+
+    @property
+    def finished(self) -> bool:
+        return self.index >= len(self.plans)
+
+    @property
+    def kind(self) -> str:
+        return kind_of(self.config.env)
+
+    def start(self, agent: AgentAct | None, t0: float = 0.0, render_mode: str | None = "rgb_array") -> Turn:
+        """The current turn, ready to step from time t0."""
+        return Turn(self.plan, self.config, agent, t0, render_mode)
+
+    def finish(self, turn: Turn) -> TurnResult:
+        """Record a played turn and move on to the next."""
+        result = TurnResult(turn.plan, turn.scores())
+        self.results.append(result)
+        self.index += 1
+        return result
+
+    def round_results(self, r: int) -> dict[str, Score]:
+        """Every score of round r, by owner."""
+        out: dict[str, Score] = {}
+        for res in self.results:
+            if res.plan.round == r:
+                out.update(res.scores)
+        return out
+
+    def round_winner(self, r: int) -> str | None:
+        """Who won round r: the best return of its competitors (None for a tie or no contest)."""
+        scores = {k: v for k, v in self.round_results(r).items() if k != "team"}
+        if self.config.mode == "disturb":
+            agent = scores.get(AGENT)
+            if agent is None:
+                return None
+            return AGENT if self._agent_held(agent) else "humans"
+        if len(scores) < 2 or self.config.mode in ("watch", "assist"):
+            return None
+        expected = len(self.plans_of_round(r))
+        if sum(1 for res in self.results if res.plan.round == r) < expected:
+            return None
+        ranked = sorted(scores.items(), key=lambda kv: kv[1].points, reverse=True)
+        if ranked[0][1].points == ranked[1][1].points:
+            return None
+        return ranked[0][0]
+
+    def plans_of_round(self, r: int) -> list[TurnPlan]:
+        return [p for p in self.plans if p.round == r]
+
+    def _agent_held(self, score: Score) -> bool:
+        """Under disturbance the agent holds if it stayed upright most of the round (no fall: CartPole)."""
+        if self.kind == "cartpole":
+            return score.falls == 0
+        return score.upright_s >= 0.5 * score.seconds
+
+    def outcome(self) -> Outcome:
+        """Who won the match and by how much (or the score, in modes without a contest)."""
+        mode, names = self.config.mode, self.names
+        played = sorted({res.plan.round for res in self.results})
+        per_owner: dict[str, list[Score]] = {}
+        for res in self.results:
+            for owner, s in res.scores.items():
+                per_owner.setdefault(owner, []).append(s)
+        totals = {owner: Score.total(scores) for owner, scores in per_owner.items()}
+        if not totals:
+            return Outcome("No rounds played")
+        lines = [f"{names.get(o, o)}: " + ", ".join(f"{k.lower()} {v}" for k, v in s.lines())
+                 for o, s in totals.items()]
+        if mode in ("solo", "watch", "assist") and len(totals) == 1:
+            (owner, s), = totals.items()
+            return Outcome(f"{names.get(owner, owner)}: {_headline_score(s)}", lines)
+        wins: dict[str, int] = {}
+        for r in played:
+            w = self.round_winner(r)
+            if w is not None:
+                wins[w] = wins.get(w, 0) + 1
+        if mode == "disturb":
+            agent = totals[AGENT]
+            knocks = agent.falls if self.kind == "cartpole" else agent.knockdowns
+            held = wins.get(AGENT, 0)
+            lost = wins.get("humans", 0)
+            people = " + ".join(names[h] for h in HUMANS[: self.config.players])
+            if lost > held:
+                head = f"{people} wins: knocked the agent over {knocks} times"
+                winner = "humans"
+            else:
+                upright = "balanced" if self.kind == "cartpole" else "upright"
+                head = f"Agent wins: {upright} {agent.upright_s:.1f} of {agent.seconds:.1f} s"
+                winner = AGENT
+            return Outcome(head, lines, winner, wins)
+        ranked = sorted(totals.items(), key=lambda kv: (wins.get(kv[0], 0), kv[1].points), reverse=True)
+        (first, s1), (second, s2) = ranked[0], ranked[1]
+        if wins.get(first, 0) == wins.get(second, 0) and s1.points == s2.points:
+            return Outcome("A draw", lines, None, wins)
+        who = names.get(first, first)
+        if len(played) > 1 and wins.get(first, 0) != wins.get(second, 0):
+            head = f"{who} wins {wins.get(first, 0)}-{wins.get(second, 0)} in rounds"
+            lines.insert(0, f"Over all rounds: {margin_text(self.kind, s1, s2)}")
+        else:
+            head = f"{who} wins {margin_text(self.kind, s1, s2)}"
+        return Outcome(head, lines, first, wins)
+
+
+def _headline_score(s: Score) -> str:
+    if s.kind == "pendulum":
+        return f"score {s.normalised:.0f} / 100, upright {s.upright_s:.1f} s"
+    if s.kind == "cartpole":
+        return f"longest balance {s.upright_s:.1f} of {s.seconds:.1f} s, {s.falls} falls"
+    return f"return {s.ret:.1f}"

@@ -1,0 +1,145 @@
+"""The scoreboard kept across runs: SQLite in the per-user data folder, one transaction per entry.
+
+WAL journaling with synchronous=FULL: an entry is either wholly in the file or not at all, even when
+the process dies mid-write. A file that is not a scoreboard is moved aside, never overwritten.
+"""
+
+from __future__ import annotations
+
+import sqlite3
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from app.paths import data_dir
+
+FILE_NAME = "scoreboard.sqlite3"
+SCHEMA = """
+CREATE TABLE IF NOT EXISTS scores (
+    id INTEGER PRIMARY KEY AUTOINCREMENT,
+    created REAL NOT NULL,
+    name TEXT NOT NULL,
+    env TEXT NOT NULL,
+    mode TEXT NOT NULL,
+    rounds INTEGER NOT NULL,
+    seed INTEGER NOT NULL,
+    slowmo REAL NOT NULL,
+    ret REAL NOT NULL,
+    score REAL,
+    upright_s REAL NOT NULL,
+    result TEXT NOT NULL
+);
+CREATE INDEX IF NOT EXISTS scores_env ON scores (env, ret DESC);
+"""
+MAX_NAME = 24
+_INSERT = (
+    "INSERT INTO scores (created, name, env, mode, rounds, seed, slowmo, ret, score, upright_s, result)"
+    " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
+)
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One player's match, per round: the return, the score (Pendulum 0-100, CartPole the longest
+    balance in s, else None), seconds upright or balanced."""
+
+    name: str
+    env: str
+    mode: str
+    rounds: int
+    seed: int
+    slowmo: float
+    ret: float
+    score: float | None
+    upright_s: float
+    result: str  # "won", "lost", "draw" or "-" (no contest)
+    created: float = 0.0
+
+
+def clean_name(name: str, default: str = "Player 1") -> str:
+    """A typed name, trimmed to printable characters and MAX_NAME long; `default` when empty."""
+    text = "".join(ch for ch in name if ch.isprintable()).strip()[:MAX_NAME]
+    return text or default
+
+
+def _row(e: Entry) -> tuple:
+    return (e.created or time.time(), clean_name(e.name), e.env, e.mode, e.rounds, e.seed, e.slowmo,
+            e.ret, e.score, e.upright_s, e.result)
+
+
+class Scoreboard:
+    """`Scoreboard()` opens (or creates) the file in data_dir(); `add(entry)`; `top(env)`."""
+
+    def __init__(self, path: str | Path | None = None) -> None:
+        self.path = Path(path) if path is not None else data_dir() / FILE_NAME
+        self.note = ""  # set when a damaged file had to be moved aside
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            self._db = self._open()
+        except sqlite3.DatabaseError:
+            aside = self.path.with_name(f"{self.path.name}.damaged-{int(time.time())}")
+            self.path.replace(aside)
+            for extra in ("-wal", "-shm"):
+                Path(f"{self.path}{extra}").unlink(missing_ok=True)
+            self.note = f"the scoreboard file was damaged: moved to {aside.name}, started a new one"
+            self._db = self._open()
+
+    def _open(self) -> sqlite3.Connection:
+        db = sqlite3.connect(self.path, timeout=5.0, isolation_level=None)
+        try:
+            db.execute("PRAGMA journal_mode=WAL")
+            db.execute("PRAGMA synchronous=FULL")
+            if db.execute("PRAGMA quick_check").fetchone()[0] != "ok":
+                raise sqlite3.DatabaseError("quick_check failed")
+            db.executescript(SCHEMA)
+        except sqlite3.DatabaseError:
+            db.close()
+            raise
+        return db
+
+    def add(self, entry: Entry) -> int:
+        """Store one entry in its own transaction; returns its id."""
+        with self._transaction():
+            cur = self._db.execute(_INSERT, _row(entry))
+        return int(cur.lastrowid)
+
+    def add_many(self, entries: list[Entry]) -> None:
+        """Store several entries in one transaction: all of them or none."""
+        with self._transaction():
+            self._db.executemany(_INSERT, [_row(e) for e in entries])
+
+    def _transaction(self):
+        return _Transaction(self._db)
+
+    def top(self, env: str, limit: int = 10, modes: tuple[str, ...] | None = None) -> list[Entry]:
+        """The best entries for `env` (and `modes`) by score (else return) per round, best first;
+        under 'disturb' the lowest (the agent's: the best disturbers first). Ties: earliest first."""
+        modes = modes or tuple({m for (m,) in self._db.execute("SELECT DISTINCT mode FROM scores")})
+        order = "ASC" if modes == ("disturb",) else "DESC"
+        marks = ", ".join("?" * len(modes)) or "''"
+        rows = self._db.execute(
+            "SELECT name, env, mode, rounds, seed, slowmo, ret, score, upright_s, result, created"
+            f" FROM scores WHERE env = ? AND mode IN ({marks}) ORDER BY COALESCE(score, ret) {order}, created"
+            " LIMIT ?", (env, *modes, limit),
+        ).fetchall()
+        return [Entry(*row) for row in rows]
+
+    def count(self) -> int:
+        return int(self._db.execute("SELECT COUNT(*) FROM scores").fetchone()[0])
+
+    def close(self) -> None:
+        self._db.close()
+
+
+class _Transaction:
+    """BEGIN IMMEDIATE ... COMMIT, or ROLLBACK on error."""
+
+    def __init__(self, db: sqlite3.Connection) -> None:
+        self.db = db
+
+    def __enter__(self) -> sqlite3.Connection:
+        self.db.execute("BEGIN IMMEDIATE")
+        return self.db
+
+    def __exit__(self, exc_type, *rest) -> None:
+        self.db.execute("ROLLBACK" if exc_type else "COMMIT")

@@ -1,0 +1,147 @@
+"""Scores a class reads: the return, time upright (Pendulum) or balanced (CartPole), a 0-100 score.
+
+A round may span several episodes (a fallen CartPole restarts at once), so CartPole is scored by
+its longest balance, and the falls are counted.
+
+Pendulum's normalised score puts doing nothing (about -1210 an episode, ../shared/ANCHORS.md) at 0 and
+near the best possible (about -150) at 100, per 200-step episode, so rounds of any length compare.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+PENDULUM_NOTHING = -1210.0  # zero torque, random starts, g = 9.81 (mean episode return)
+PENDULUM_BEST = -150.0  # near the best possible on average
+PENDULUM_EPISODE_STEPS = 200
+UPRIGHT_DEG = 20.0  # the pendulum counts as upright within this many degrees of the top
+
+
+def pendulum_score(ret: float, steps: int) -> float:
+    """0 = doing nothing, 100 = near the best possible; the return scaled to a 200-step episode."""
+    if steps <= 0:
+        return 0.0
+    per_episode = ret / steps * PENDULUM_EPISODE_STEPS
+    return 100.0 * (per_episode - PENDULUM_NOTHING) / (PENDULUM_BEST - PENDULUM_NOTHING)
+
+
+def kind_of(env_name: str) -> str:
+    """'pendulum', 'cartpole' or 'other': which scores apply to the env."""
+    for kind in ("pendulum", "cartpole"):
+        if env_name.startswith(kind):
+            return kind
+    return "other"
+
+
+def is_upright(kind: str, obs: np.ndarray) -> bool:
+    """Pendulum within UPRIGHT_DEG of the top (obs = cos, sin, speed); a CartPole that is alive."""
+    if kind == "pendulum":
+        return float(obs[0]) >= math.cos(math.radians(UPRIGHT_DEG))
+    return True
+
+
+@dataclass
+class Score:
+    """A player's tally over one round (it may span several episodes)."""
+
+    kind: str
+    dt: float
+    ret: float = 0.0
+    steps: int = 0
+    upright_steps: int = 0
+    falls: int = 0  # episodes that ended by failing (CartPole's pole or cart out of bounds)
+    knockdowns: int = 0  # times the pendulum went from upright to not (the disturb mode's count)
+    streak: int = 0  # steps since the last fall
+    best_streak: int = 0  # the longest run of steps without a fall, this one included
+    _was_upright: bool = field(default=False, repr=False)
+
+    def add(self, obs_after: np.ndarray, reward: float, terminated: bool) -> None:
+        """One env step: the observation it led to, its reward, and whether it failed."""
+        self.ret += float(reward)
+        self.steps += 1
+        up = not terminated and is_upright(self.kind, obs_after)
+        self.upright_steps += up
+        if self.kind == "pendulum" and self._was_upright and not up:
+            self.knockdowns += 1
+        self._was_upright = up
+        self.streak += 1
+        self.best_streak = max(self.best_streak, self.streak)
+        if terminated:
+            self.falls += 1
+            self.streak = 0
+
+    @property
+    def seconds(self) -> float:
+        return self.steps * self.dt
+
+    @property
+    def upright_s(self) -> float:
+        """Seconds upright (Pendulum), or the longest balance without a fall (CartPole)."""
+        if self.kind == "cartpole":
+            return self.best_streak * self.dt
+        return self.upright_steps * self.dt
+
+    @property
+    def normalised(self) -> float | None:
+        """The 0-100 Pendulum score, None for other envs."""
+        return pendulum_score(self.ret, self.steps) if self.kind == "pendulum" else None
+
+    @property
+    def points(self) -> float:
+        """What decides who won (higher is better): the return; for CartPole, whose return only
+        counts steps (a fallen pole restarts), the longest balance."""
+        return self.upright_s if self.kind == "cartpole" else self.ret
+
+    @property
+    def board_score(self) -> float | None:
+        """The scoreboard's figure: the 0-100 score (Pendulum), the longest balance (CartPole)."""
+        if self.kind == "pendulum":
+            return self.normalised
+        return self.upright_s if self.kind == "cartpole" else None
+
+    def lines(self, headline: bool = True) -> list[tuple[str, str]]:
+        """Label / value rows for a score panel (without the headline figure if not `headline`)."""
+        ret = ("Return", f"{self.ret:.0f}" if abs(self.ret) >= 100 else f"{self.ret:.1f}")
+        if self.kind == "pendulum":
+            rows = [ret, ("Upright", f"{self.upright_s:.1f} s")]
+            if headline:
+                rows.append(("Score", f"{self.normalised:.0f} / 100"))
+        elif self.kind == "cartpole":
+            rows = [("Longest", f"{self.upright_s:.1f} s")] if headline else []
+            rows += [("Falls", str(self.falls)), ("Now up", f"{self.streak * self.dt:.1f} s")]
+        else:
+            rows = [ret]
+        return rows
+
+    @classmethod
+    def total(cls, scores: list[Score]) -> Score:
+        """Several rounds' scores added up (for CartPole: the sum of each round's longest balance)."""
+        out = cls(scores[0].kind, scores[0].dt)
+        for s in scores:
+            out.ret += s.ret
+            out.steps += s.steps
+            out.upright_steps += s.upright_steps
+            out.falls += s.falls
+            out.knockdowns += s.knockdowns
+            out.best_streak += s.best_streak
+        return out
+
+    def as_dict(self) -> dict:
+        out = {"return": round(self.ret, 6), "steps": self.steps, "falls": self.falls,
+               "upright_s": round(self.upright_s, 6), "knockdowns": self.knockdowns}
+        if self.kind == "pendulum":
+            out["score"] = round(float(self.normalised), 3)
+        return out
+
+
+def margin_text(kind: str, a: Score, b: Score) -> str:
+    """How much better `a` did than `b`, in the unit a class reads ('by 312 points', 'by 2.4 s')."""
+    if kind == "pendulum":
+        return f"by {abs(a.normalised - b.normalised):.0f} points ({a.ret:.0f} vs {b.ret:.0f})"
+    if kind == "cartpole":
+        gap = abs(a.upright_s - b.upright_s)
+        return f"by {gap:.1f} s of balance ({a.upright_s:.1f} vs {b.upright_s:.1f} s)"
+    return f"by {abs(a.ret - b.ret):.1f} ({a.ret:.1f} vs {b.ret:.1f})"

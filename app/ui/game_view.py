@@ -1,0 +1,233 @@
+"""The game layout: a top bar (mode, env, round, time, inputs), the camera with gauges on the left,
+and the players' envs side by side on the right, each with its score panel. Scales with the surface.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import pygame
+
+from app.ui import panels, theme
+
+PLAYER2 = (204, 121, 167)  # Okabe-Ito reddish purple
+TEAM = theme.GOOD
+DIM = (0, 0, 0, 170)
+
+
+@dataclass
+class LaneView:
+    """One env on screen: whose it is, its picture, the headline number and score rows."""
+
+    title: str
+    colour: tuple[int, int, int]
+    env_rgb: np.ndarray | pygame.Surface | None
+    big: str = ""
+    big_label: str = ""
+    lines: list[tuple[str, str]] = field(default_factory=list)
+    badge: str = ""  # "PLAYING", "FELL", "NEXT", "DONE"
+    badge_colour: tuple[int, int, int] = theme.GOOD
+    note: str = ""  # shown instead of a picture (e.g. "plays next")
+
+
+@dataclass
+class GaugeView:
+    label: str
+    colour: tuple[int, int, int]
+    value: float
+    readout: str
+
+
+@dataclass
+class GameFrame:
+    """Everything the game screen shows at one instant (overlays are drawn by app.ui.screens)."""
+
+    mode: str
+    env_title: str
+    info: str
+    round_text: str
+    time_text: str
+    turn_text: str
+    inputs: list[tuple[str, str, tuple[int, int, int]]]  # (player, HAND | KEYS | MOUSE, colour)
+    camera: np.ndarray | None
+    hands: Sequence[np.ndarray]
+    hand_colours: Sequence[tuple[int, int, int]]
+    hand_state: str
+    camera_note: str
+    split: bool  # two players: the picture's left half is P1's, the right half P2's
+    gauges: list[GaugeView]
+    lanes: list[LaneView]
+    hint: str = "H help   Space pause   R restart   Tab env   S slow motion   Esc quit"
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Where each panel goes for a surface size and a number of lanes and gauges."""
+
+    top: pygame.Rect
+    info: pygame.Rect
+    camera: pygame.Rect
+    gauges: tuple[pygame.Rect, ...]
+    hint: pygame.Rect
+    lanes: tuple[tuple[pygame.Rect, pygame.Rect, pygame.Rect], ...]  # (header, env, score) each
+    unit: float
+
+
+def unit(size: tuple[int, int]) -> float:
+    """One layout unit: 1.0 at 1280x720, scaled by the smaller of the two ratios."""
+    return max(0.45, min(size[0] / 1280, size[1] / 720))
+
+
+def px(u: float, n: float) -> int:
+    return max(1, round(n * u))
+
+
+def layout(size: tuple[int, int], lanes: int, gauges: int) -> Layout:
+    w, h = size
+    u = unit(size)
+    pad = px(u, 10)
+    top = pygame.Rect(0, 0, w, px(u, 62))
+    info = pygame.Rect(pad, top.bottom, w - 2 * pad, px(u, 34))
+    body_y = info.bottom + pad // 2
+    hint_h = px(u, 30)
+    left_w = round(w * 0.31)
+    cam_h = min(round(left_w * 0.75), h - body_y - hint_h - gauges * px(u, 96) - 3 * pad)
+    camera = pygame.Rect(pad, body_y, left_w - pad, max(px(u, 80), cam_h))
+    gauge_h = px(u, 88)
+    g_rects = []
+    y = camera.bottom + pad
+    for _ in range(gauges):
+        g_rects.append(pygame.Rect(pad, y, left_w - pad, gauge_h))
+        y += gauge_h + pad
+    hint = pygame.Rect(0, h - hint_h, w, hint_h)
+    right = pygame.Rect(left_w + pad, body_y, w - left_w - 2 * pad, hint.top - body_y - pad // 2)
+    n = max(1, lanes)
+    lane_w = (right.w - (n - 1) * pad) // n
+    header_h = px(u, 46)
+    score_h = px(u, 150)
+    out = []
+    for i in range(n):
+        x = right.x + i * (lane_w + pad)
+        header = pygame.Rect(x, right.y, lane_w, header_h)
+        env = pygame.Rect(x, header.bottom, lane_w, right.h - header_h - score_h - pad)
+        score = pygame.Rect(x, env.bottom + pad, lane_w, score_h)
+        out.append((header, env, score))
+    return Layout(top, info, camera, tuple(g_rects), hint, tuple(out), u)
+
+
+def text(surf: pygame.Surface, s: str, size: int, colour, pos, anchor: str = "topleft",
+         bold: bool = False, max_w: int | None = None) -> pygame.Rect:
+    """Draw `s` with its `anchor` at `pos`; shrinks the font to fit `max_w`."""
+    f = theme.font(size, bold)
+    if max_w is not None:
+        while size > 12 and f.size(s)[0] > max_w:
+            size = int(size * 0.9)
+            f = theme.font(size, bold)
+    img = f.render(s, True, colour)
+    rect = img.get_rect(**{anchor: pos})
+    surf.blit(img, rect)
+    return rect
+
+
+def chip(surf: pygame.Surface, label: str, colour, pos, size: int, anchor: str = "topleft",
+         dark_text: bool = True) -> pygame.Rect:
+    """A filled rounded box with text in it."""
+    f = theme.font(size, bold=True)
+    img = f.render(label, True, (15, 15, 15) if dark_text else theme.TEXT)
+    box = img.get_rect().inflate(size * 0.7, size * 0.35)
+    setattr(box, anchor, pos)
+    pygame.draw.rect(surf, colour, box, border_radius=max(4, size // 4))
+    surf.blit(img, img.get_rect(center=box.center))
+    return box
+
+
+def draw_game(surf: pygame.Surface, f: GameFrame) -> Layout:
+    """Draw `f` over the whole of `surf`; returns the layout used."""
+    size = surf.get_size()
+    lay = layout(size, len(f.lanes), len(f.gauges))
+    u = lay.unit
+    surf.fill(theme.BG)
+    _top_bar(surf, lay, f)
+    text(surf, f.info, px(u, 24), theme.MUTED, lay.info.midleft, "midleft", max_w=lay.info.w)
+    colours = list(f.hand_colours) or [theme.SKELETON]
+    panels.draw_camera(surf, lay.camera, f.camera, f.hands, f.hand_state, colours=colours,
+                       note=f.camera_note)
+    if f.split and f.camera is not None:
+        where = panels.fit((f.camera.shape[1], f.camera.shape[0]), lay.camera)
+        pygame.draw.line(surf, theme.TEXT, where.midtop, where.midbottom, 2)
+        chip(surf, "P1", theme.HUMAN, (where.x + 8, where.bottom - 8), px(u, 24), "bottomleft")
+        chip(surf, "P2", PLAYER2, (where.right - 8, where.bottom - 8), px(u, 24), "bottomright")
+    for rect, g in zip(lay.gauges, f.gauges, strict=False):
+        _gauge(surf, rect, g, u)
+    for (header, env, score), lane in zip(lay.lanes, f.lanes, strict=False):
+        _lane(surf, header, env, score, lane, u)
+    pygame.draw.rect(surf, theme.PANEL, lay.hint)
+    text(surf, f.hint, px(u, 22), theme.MUTED, lay.hint.center, "center", max_w=lay.hint.w - 20)
+    return lay
+
+
+def _top_bar(surf: pygame.Surface, lay: Layout, f: GameFrame) -> None:
+    u, top = lay.unit, lay.top
+    pygame.draw.rect(surf, theme.PANEL, top)
+    pad = px(u, 12)
+    mode = chip(surf, f.mode.upper(), theme.WARN, (pad, top.centery), px(u, 34), "midleft")
+    centre_w = round(top.w * 0.34)
+    env_w = top.w // 2 - centre_w // 2 - mode.right - 2 * pad
+    text(surf, f.env_title, px(u, 34), theme.TEXT, (mode.right + pad, top.centery), "midleft",
+         bold=True, max_w=env_w)
+    centre = f"{f.round_text}    {f.time_text}"
+    text(surf, centre, px(u, 40), theme.TEXT, (top.centerx, top.centery - px(u, 8)), "center",
+         bold=True, max_w=centre_w)
+    text(surf, f.turn_text, px(u, 22), theme.WARN, (top.centerx, top.bottom - px(u, 3)), "midbottom",
+         max_w=centre_w)
+    x = top.right - pad
+    for player, source, colour in reversed(f.inputs):
+        box = chip(surf, source, colour, (x, top.centery), px(u, 30), "midright")
+        x = box.left - px(u, 6)
+        label = text(surf, player, px(u, 26), theme.MUTED, (x, top.centery), "midright")
+        x = label.left - pad
+
+
+def _gauge(surf: pygame.Surface, rect: pygame.Rect, g: GaugeView, u: float) -> None:
+    pygame.draw.rect(surf, theme.PANEL, rect, border_radius=px(u, 10))
+    inner = rect.inflate(-px(u, 20), -px(u, 12))
+    text(surf, g.label, px(u, 28), g.colour, inner.topleft, bold=True, max_w=inner.w // 2)
+    text(surf, g.readout, px(u, 28), theme.TEXT, inner.topright, "topright", bold=True)
+    bar = pygame.Rect(inner.x, inner.y + px(u, 34), inner.w, inner.h - px(u, 34))
+    pygame.draw.rect(surf, (60, 64, 78), bar, border_radius=px(u, 6))
+    v = float(np.clip(g.value, -1.0, 1.0))
+    fill = pygame.Rect(0, bar.y, round(abs(v) * bar.w / 2), bar.h)
+    fill.x = round(bar.centerx - (fill.w if v < 0 else 0))
+    if fill.w:
+        pygame.draw.rect(surf, g.colour, fill, border_radius=px(u, 6))
+    pygame.draw.line(surf, theme.TEXT, (bar.centerx, bar.y - 3), (bar.centerx, bar.bottom + 3), 3)
+
+
+def _lane(surf: pygame.Surface, header: pygame.Rect, env: pygame.Rect, score: pygame.Rect,
+          lane: LaneView, u: float) -> None:
+    pygame.draw.rect(surf, lane.colour, header, border_top_left_radius=px(u, 10),
+                     border_top_right_radius=px(u, 10))
+    text(surf, lane.title, px(u, 34), (15, 15, 15), (header.x + px(u, 12), header.centery), "midleft",
+         bold=True, max_w=header.w * 3 // 5)
+    if lane.badge:
+        chip(surf, lane.badge, lane.badge_colour, (header.right - px(u, 8), header.centery), px(u, 24),
+             "midright", dark_text=False)
+    pygame.draw.rect(surf, theme.PANEL, env)
+    if lane.env_rgb is not None:
+        panels.draw_image(surf, env, lane.env_rgb)
+    elif lane.note:
+        text(surf, lane.note, px(u, 30), theme.MUTED, env.center, "center", max_w=env.w - 20)
+    pygame.draw.rect(surf, lane.colour, env, 3)
+    pygame.draw.rect(surf, theme.PANEL, score, border_radius=px(u, 10))
+    inner = score.inflate(-px(u, 24), -px(u, 14))
+    big = text(surf, lane.big, px(u, 64), lane.colour, inner.topleft, bold=True, max_w=inner.w // 2)
+    text(surf, lane.big_label, px(u, 22), theme.MUTED, (inner.x, big.bottom + px(u, 2)),
+         max_w=inner.w // 2)
+    y = inner.y
+    row = px(u, 30)
+    for label, value in lane.lines:
+        text(surf, value, row, theme.TEXT, (inner.right, y), "topright", bold=True)
+        text(surf, label, row - px(u, 4), theme.MUTED, (inner.centerx + px(u, 6), y + px(u, 2)))
+        y += row + px(u, 8)
