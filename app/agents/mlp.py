@@ -19,16 +19,16 @@ F32 = np.float32
 
 @contextlib.contextmanager
 def flush_denormals() -> Iterator[None]:
-    """Treat denormal floats as zero in this thread (numpy and torch) while inside.
+    """Treat denormal floats as zero in this thread (numpy and torch) inside; off again after.
 
     Adam's moments for dead ReLU units decay towards zero geometrically; once they are denormal,
     every whole-array operation on them runs several times slower.
     """
-    was = torch.set_flush_denormal(True)
+    supported = torch.set_flush_denormal(True)
     try:
         yield
     finally:
-        if was:
+        if supported:
             torch.set_flush_denormal(False)
 
 

@@ -104,6 +104,8 @@ class Trainer:
         self.steps = 0
         self.wall = 0.0
         self.history: list[EpisodeStats] = []
+        self.episode_step = 0  # steps so far in the current episode
+        self.best: dict[str, Any] | None = None  # the best validated actor (see validate)
         self.meta: dict[str, Any] = {}  # the caller's notes (e.g. commands), kept in checkpoints
         self._env_seeded = False
         self._stop = False
@@ -160,6 +162,7 @@ class Trainer:
                     agent.update(buf.sample(rng, cfg.batch_size))
                 ret += float(reward)
                 length += 1
+                self.episode_step = length
                 obs = np.asarray(next_obs, F32)
                 if on_step is not None:
                     c0 = time.perf_counter()
@@ -210,11 +213,27 @@ class Trainer:
             "versions": versions(),
         }
 
-    def policy(self) -> Policy:
-        """The current deterministic policy (a copy: training on does not change it)."""
+    def policy(self, state: dict[str, torch.Tensor] | None = None) -> Policy:
+        """The current deterministic policy (a copy: training on does not change it), or the
+        one of an actor `state`."""
         actor = Actor(self.obs_dim, self.low.size, self.config.hidden, self.low, self.high)
-        actor.load_state_dict(self.agent.actor_state_dict())
+        actor.load_state_dict(state if state is not None else self.agent.actor_state_dict())
         return Policy(actor, self.manifest())
+
+    def validate(self, episodes: int, seed: int) -> bool:
+        """Evaluate the current policy on seeds `seed..seed+episodes-1` and keep it if it is at
+        least as good as the best so far (by mean, then min; a tie keeps the later, more trained
+        one); True if it was kept. Use seeds apart from the evaluation's."""
+        from app.agents.evaluate import evaluate
+
+        policy = self.policy()
+        r = evaluate(policy.act, policy.make_env, episodes, seed)
+        score = (r.mean, r.min)
+        if self.best is not None and score < (self.best["mean"], self.best["min"]):
+            return False
+        self.best = {"episode": self.episode, "steps": self.steps, "mean": r.mean, "min": r.min,
+                     "episodes": episodes, "seed": seed, "actor": self.agent.actor_state_dict()}
+        return True
 
     # Checkpoints --------------------------------------------------------------------------
     def state_dict(self) -> dict[str, Any]:
@@ -225,7 +244,7 @@ class Trainer:
             "agent": self.agent.state_dict(), "buffer": self.buffer.state_dict(),
             "rng": _rng_state(self.rng), "env_rng": _rng_state(env_rng),
             "env_seeded": self._env_seeded, "steps": self.steps, "wall": self.wall,
-            "history": [s.to_row() for s in self.history], "meta": self.meta,
+            "history": [s.to_row() for s in self.history], "meta": self.meta, "best": self.best,
         }
 
     def save_checkpoint(self, path: str | Path) -> None:
@@ -267,6 +286,7 @@ class Trainer:
         self.wall = float(state["wall"])
         self.history = [EpisodeStats(**row) for row in state["history"]]
         self.meta = dict(state.get("meta", {}))
+        self.best = state.get("best")
 
     def close(self) -> None:
         self.env.close()

@@ -51,6 +51,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="with --watch: drawn episodes run at this multiple of real time (default 3)")
     p.add_argument("--checkpoint-every", type=int, default=10,
                    help="episodes between checkpoints (default 10)")
+    p.add_argument("--keep-best", type=int, default=0, metavar="N",
+                   help="every N episodes validate the policy (seeds apart from the evaluation's) "
+                        "and ship the best one instead of the last (default 0: the last)")
+    p.add_argument("--val-episodes", type=int, default=20,
+                   help="with --keep-best: validation episodes (default 20)")
+    p.add_argument("--val-seed", type=int, default=100_000,
+                   help="with --keep-best: first validation seed (default 100000)")
     p.add_argument("--eval-episodes", type=int, default=100,
                    help="evaluation episodes at the end (default 100)")
     p.add_argument("--eval-seed", type=int, default=1000,
@@ -88,6 +95,12 @@ def command_line(args: argparse.Namespace, env: str, seed: int, episodes: int, o
             parts += [flag, *(str(v) for v in value)] if field == "hidden" else [flag, str(value)]
     if args.truncation_as_terminal:
         parts.append("--truncation-as-terminal")
+    if args.keep_best:
+        parts += ["--keep-best", str(args.keep_best)]
+        if args.val_episodes != 20:
+            parts += ["--val-episodes", str(args.val_episodes)]
+        if args.val_seed != 100_000:
+            parts += ["--val-seed", str(args.val_seed)]
     if args.eval_episodes != 100:
         parts += ["--eval-episodes", str(args.eval_episodes)]
     if args.eval_seed != 1000:
@@ -126,7 +139,8 @@ def run(args: argparse.Namespace) -> int:
         ("policy", ".pt"), ("ckpt", ".ckpt"), ("log", "-log.csv"), ("curve", "-curve.png"))}
     for flag, value in (("--checkpoint-every", args.checkpoint_every),
                         ("--eval-episodes", args.eval_episodes),
-                        ("--render-every", args.render_every)):
+                        ("--render-every", args.render_every),
+                        ("--val-episodes", args.val_episodes)):
         if value < 1:
             raise UserError(f"{flag} must be at least 1")
     if args.episodes is not None and args.episodes < 1:
@@ -199,7 +213,7 @@ def run(args: argparse.Namespace) -> int:
         def on_step(t: Trainer) -> None:
             ep = t.episode + 1
             rgb = t.env.render() if view.shows(ep) else None
-            view.step(rgb, ep, t.steps)
+            view.step(rgb, ep, t.episode_step)
             if view.closed:
                 t.request_stop()
     try:
@@ -212,6 +226,8 @@ def run(args: argparse.Namespace) -> int:
             if not tty_bar.enabled and (stats.episode % every == 0 or stats.episode == total):
                 sys.stderr.write(f"episode {stats.episode}/{total}: return {stats.ret:.1f}, "
                                  f"average {stats.moving_avg:.1f}, {stats.steps_per_s:.0f} steps/s\n")
+            if args.keep_best and stats.episode % args.keep_best == 0:
+                trainer.validate(args.val_episodes, args.val_seed)
             if stats.episode % args.checkpoint_every == 0:
                 save_all(final=False)
     finally:
@@ -222,20 +238,34 @@ def run(args: argparse.Namespace) -> int:
 
     stopped = trainer.stopped
     t0 = time.perf_counter()
-    policy = trainer.policy()
+    actor_state = trainer.agent.actor_state_dict()
+    selection: dict[str, Any] = {"rule": "the weights at the end of training"}
+    if args.keep_best and trainer.history:
+        trainer.validate(args.val_episodes, args.val_seed)  # the last weights may be the best
+        best = trainer.best
+        assert best is not None
+        actor_state = best["actor"]
+        selection = {"rule": f"best validation mean, checked every {args.keep_best} episodes and "
+                             "at the end", "episode": best["episode"], "steps": best["steps"],
+                     "validation": {k: best[k] for k in ("episodes", "seed", "mean", "min")}}
+    policy = trainer.policy(actor_state)
     result = evaluate(policy.act, policy.make_env, args.eval_episodes, args.eval_seed)
     manifest = trainer.manifest()
+    manifest["selection"] = selection
     manifest["evaluation"] = result.to_dict()
     manifest["command"] = cmd if len(meta["commands"]) == 1 else " && ".join(meta["commands"])
     manifest["commands"] = list(meta["commands"])
     manifest["created"] = time.strftime("%Y-%m-%dT%H:%M:%S%z")
     manifest["training"]["complete"] = trainer.done
     save_all(final=True)
-    save_policy(paths["policy"], trainer.agent.actor_state_dict(), manifest)
+    save_policy(paths["policy"], actor_state, manifest)
     trainer.close()
     eval_s = time.perf_counter() - t0
     done = f"{trainer.episode}/{total} episodes, {trainer.steps} steps in {trainer.wall:.1f} s"
     print(f"{'stopped' if stopped else 'trained'} {spec.name}: {done}")
+    if "episode" in selection:
+        print(f"kept the policy of episode {selection['episode']} (validation mean "
+              f"{selection['validation']['mean']:.1f})")
     print(f"evaluation: {result.line()} ({eval_s:.1f} s)")
     print(f"wrote {paths['policy']} (+ .json), {paths['log']}, {paths['curve']}, {paths['ckpt']}")
     if stopped and not trainer.done:

@@ -31,7 +31,8 @@ _fonts: dict[int, pygame.font.Font] = {}
 
 
 def font(size: int) -> pygame.font.Font:
-    if not pygame.font.get_init():
+    if not pygame.font.get_init():  # also after pygame.quit() (Gymnasium's env.close() calls it)
+        _fonts.clear()
         pygame.font.init()
     if size not in _fonts:
         _fonts[size] = pygame.font.Font(None, size)
@@ -185,7 +186,7 @@ class TrainView:
         self._next_frame = max(now, self._next_frame) + self.frame_dt
         self.frame = pygame.surfarray.make_surface(np.ascontiguousarray(rgb.swapaxes(0, 1)))
         self.showing_episode = episode
-        self.draw(f"episode {episode}, step {step}")
+        self.draw(f"episode {episode}, step {step}  ({self.speed:g}x real time)")
         self._pump()
 
     def episode_done(self, episode: int, ret: float, moving: float, steps_per_s: float,
@@ -217,7 +218,8 @@ class TrainView:
             img = pygame.transform.smoothscale(
                 fr, (int(fr.get_width() * scale), int(fr.get_height() * scale)))
             s.blit(img, img.get_rect(center=env_rect.center))
-        label = caption or f"playing episode {self.showing_episode}; next every {self.render_every}"
+        label = caption or (f"training at full speed; drawn every {self.render_every} episodes"
+                            if self.render_every > 1 else "training")
         lt = font(34).render(label, True, TEXT if caption else MUTED)
         bar = pygame.Rect(env_rect.x, env_rect.bottom - lt.get_height() - 12, env_rect.w,
                           lt.get_height() + 12)

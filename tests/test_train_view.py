@@ -1,0 +1,52 @@
+"""The --watch window and the learning-curve picture, headless (SDL_VIDEODRIVER=dummy)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pygame
+
+from app.agents.ddpg import DDPGConfig
+from app.agents.train import Trainer
+from app.cli import main
+from app.ui.train_view import AVG, TrainView, curve_surface, save_curve
+
+
+def test_curve_picture_draws_the_moving_average(tmp_path: Path) -> None:
+    returns = list(np.linspace(-1500, -150, 40))
+    surf = curve_surface(returns, returns, "test")
+    colours = pygame.surfarray.array3d(surf).reshape(-1, 3)
+    assert (np.abs(colours - np.array(AVG)).sum(1) < 10).sum() > 500  # a thick orange line
+    save_curve(tmp_path / "c.png", returns, returns, "test")
+    assert pygame.image.load(str(tmp_path / "c.png")).get_size() == surf.get_size()
+    assert not list(tmp_path.glob(".c.png*"))  # no temporary left behind
+
+
+def test_window_shows_frames_stats_and_closes_on_quit() -> None:
+    view = TrainView("pendulum", 20, render_every=5, speed=1000.0)
+    assert view.shows(1) and view.shows(5) and not view.shows(3) and view.shows(20)
+    frame = np.zeros((50, 80, 3), np.uint8)
+    frame[:, :, 0] = 200
+    view.step(frame, 1, 1)
+    assert view.frame is not None and view.frame.get_size() == (80, 50)
+    view.episode_done(1, -1200.0, -1200.0, 1500.0, 200)
+    assert "return -1200" in view.line
+    pygame.event.post(pygame.event.Event(pygame.QUIT))
+    view.step(None, 2, 201)
+    view._last_pump = 0.0
+    view.step(None, 2, 202)
+    assert view.closed
+    view.close()
+
+
+def test_watch_trains_the_same_as_without(tmp_path: Path) -> None:
+    args = ["train", "--env", "pendulum", "--episodes", "2", "--hidden", "16", "--eval-episodes",
+            "2", "--render-every", "2", "--watch-speed", "1000"]
+    assert main([*args, "--out", str(tmp_path / "a"), "--watch"]) == 0
+    assert main([*args, "--out", str(tmp_path / "b")]) == 0
+    a = Trainer.from_checkpoint(tmp_path / "a" / "pendulum.ckpt")
+    b = Trainer.from_checkpoint(tmp_path / "b" / "pendulum.ckpt")
+    assert [s.ret for s in a.history] == [s.ret for s in b.history]
+    np.testing.assert_array_equal(a.agent.actor.flat, b.agent.actor.flat)
+    assert isinstance(a.config, DDPGConfig)
