@@ -1,0 +1,86 @@
+"""The three-way chooser (Acrobot: torque -1, 0, +1) and the controllers that use it."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from app import envs
+from app.control.discrete import Hysteresis, ThreeWay, chooser
+from app.game.controllers import HandController, KeyController
+
+
+def test_a_ramp_switches_at_on_going_out_and_at_off_coming_back():
+    up = np.linspace(-1.0, 1.0, 201)  # steps of 0.01
+    w = ThreeWay(on=0.4, off=0.2)
+    choices = w.over(np.concatenate([up, up[::-1]]))
+    going, coming = choices[:201], choices[201:][::-1]  # both indexed by the value `up`
+    np.testing.assert_array_equal(going[up < -0.2 - 1e-9], 0)  # holds torque -1 until |v| < off
+    np.testing.assert_array_equal(going[np.abs(up) < 0.2 - 1e-9], 1)
+    np.testing.assert_array_equal(going[(up > -0.2 + 1e-9) & (up < 0.4 - 1e-9)], 1)
+    np.testing.assert_array_equal(going[up > 0.4 + 1e-9], 2)  # enters +1 only past on
+    np.testing.assert_array_equal(coming[up > 0.2 + 1e-9], 2)  # and holds it down to off
+    np.testing.assert_array_equal(coming[(up < 0.2 - 1e-9) & (up > -0.4 + 1e-9)], 1)
+    np.testing.assert_array_equal(coming[up < -0.4 - 1e-9], 0)
+    assert choices.dtype == np.int64 and set(choices) == {0, 1, 2}
+
+
+def test_jitter_inside_a_band_keeps_the_choice():
+    rng = np.random.default_rng(3)
+    w = ThreeWay()
+    for start, band, expected in ((0.0, (0.21, 0.39), 1), (0.5, (0.21, 0.39), 2),
+                                  (-0.5, (-0.39, -0.21), 0), (0.0, (-0.39, -0.21), 1)):
+        w.reset()
+        w(start)
+        assert set(w.over(rng.uniform(*band, 500))) == {expected}
+    # A noisy hand crossing a boundary switches once, not on every frame
+    w.reset()
+    values = np.linspace(0.0, 0.6, 300) + rng.normal(0.0, 0.05, 300)
+    changes = np.count_nonzero(np.diff(w.over(values)))
+    assert changes <= 2
+    naive = np.count_nonzero(np.diff(np.digitize(values, [-0.3, 0.3])))
+    assert naive > 5 * changes  # a plain threshold at the band's middle chatters
+
+
+def test_a_fast_swing_goes_straight_from_minus_to_plus():
+    w = ThreeWay()
+    assert w.over(np.array([-0.9, 0.9, -0.9])).tolist() == [0, 2, 0]
+
+
+def test_first_choice_is_the_nearest_zone_and_reset_forgets():
+    w = ThreeWay(on=0.4, off=0.2)
+    assert w(0.31) == 2 and not w.centred  # band middle 0.3
+    w.reset()
+    assert w(0.29) == 1 and w.centred
+    w.reset()
+    assert w(-0.31) == 0
+    with pytest.raises(ValueError):
+        ThreeWay(on=0.2, off=0.3)
+    with pytest.raises(ValueError):
+        ThreeWay(on=1.0, off=0.2)
+
+
+def test_chooser_picks_by_the_number_of_actions():
+    assert isinstance(chooser(2), Hysteresis) and isinstance(chooser(3), ThreeWay)
+    with pytest.raises(ValueError, match="2 or 3"):
+        chooser(4)
+
+
+def test_keys_drive_a_three_way_env_through_all_torques():
+    space = gym.spaces.Discrete(3)
+    keys = KeyController(envs.get_spec("acrobot-discrete"), space, ramp=4.0)
+    seen = [keys.decide(0.05 * k, left=False, right=True).action for k in range(10)]  # 0 -> +1
+    assert seen[0] == 1 and seen[-1] == 2 and sorted(set(seen)) == [1, 2]
+    seen = [keys.decide(0.5 + 0.05 * k, left=False, right=False).action for k in range(1, 20)]
+    assert seen[-1] == 1  # released: eases back to no torque
+    seen = [keys.decide(1.5 + 0.05 * k, left=True, right=False).action for k in range(1, 20)]
+    assert seen[-1] == 0
+    assert keys.decide(3.0, False, False, pointer=0.9).action == 2
+
+
+def test_hand_controller_uses_three_way_for_acrobot_and_two_way_for_cartpole():
+    three = HandController(envs.get_spec("acrobot-discrete"), gym.spaces.Discrete(3))
+    two = HandController(envs.get_spec("cartpole-discrete"), gym.spaces.Discrete(2))
+    assert isinstance(three.hysteresis, ThreeWay) and isinstance(two.hysteresis, Hysteresis)
+    assert HandController(envs.get_spec("acrobot"), envs.make("acrobot").action_space).hysteresis is None
