@@ -34,7 +34,6 @@ from app.ui.game_view import PLAYER2, TEAM, GameFrame, GaugeView, LaneView, draw
 GAME_ENVS = ("pendulum", "cartpole", "pendulum-gentle", "cartpole-gentle")  # what Tab cycles
 SLOWMO_STEPS = (1.0, 0.75, 0.5, 0.25)
 STALL_AFTER = 0.6  # seconds without a new camera picture before the round pauses
-TURN_BANNER = 3.0  # seconds the round's result shows before the next countdown
 CALIBRATE_SECONDS = 3.0
 CALIBRATE_TIMEOUT = 8.0
 COLOURS = {"p1": theme.HUMAN, "p2": PLAYER2, AGENT: theme.AGENT, "team": TEAM}
@@ -65,6 +64,7 @@ class GameOptions:
     countdown: float = 3.0
     names: tuple[str, ...] = ()
     train_episodes: int = 60
+    banner_seconds: float = 3.0  # how long a round's result shows before the next countdown
 
 
 @dataclass
@@ -214,6 +214,7 @@ class Game:
         self.last_frame_at = now
         self.metrics.frames.append(now)
         sim_t = self.sim.sim(captured)
+        driving: dict[str, Decision] = {}
         for i, h in enumerate(self.humans):
             if h.hand is None:
                 continue
@@ -224,7 +225,8 @@ class Game:
             if i == 0:
                 self.hand_state = d.state
             if h.source == "HAND":
-                self._drive(h, sim_t, d)
+                h.decision = driving[h.id] = d
+        self._drive_all(sim_t, driving)
         if self.wall0 is not None:  # live: how long since the camera took the picture
             lat = (time.monotonic() - self.wall0 - captured) * 1000
             self.metrics.latency_ms.append(lat)
@@ -239,14 +241,15 @@ class Game:
         side = [h for h in hf.hands if (float(h.landmarks[0, 0]) < 0.5) == (index == 0)]
         return max(side, key=lambda h: h.score).landmarks if side else None
 
-    def _drive(self, h: Human, sim_t: float, d: Decision) -> None:
-        h.decision = d
-        if self.turn is None:
+    def _drive_all(self, sim_t: float, decisions: dict[str, Decision]) -> None:
+        """Hand the decisions to the turn: stepping up to sim_t while playing, else held for later."""
+        if self.turn is None or not decisions:
             return
         if self.phase == "playing" and self.sim.running:
-            self.turn.observe(sim_t, h.id, d)
+            self.turn.observe_all(sim_t, decisions)
         else:
-            self.turn.use(h.id, d)
+            for player, d in decisions.items():
+                self.turn.use(player, d)
 
     def handle(self, event: pygame.event.Event, now: float) -> None:
         """One pygame event."""
@@ -332,6 +335,7 @@ class Game:
     def _update_inputs(self, now: float) -> None:
         """Keys or the mouse drive a player while held (and always without a camera)."""
         sim_t = self.sim.sim(now)
+        driving: dict[str, Decision] = {}
         for i, h in enumerate(self.humans):
             keys = KEYS_P1 if self.opts.players == 1 else KEYS_2P[h.id]
             left = any(k in self.held for k, s in keys.items() if s < 0)
@@ -340,13 +344,14 @@ class Game:
             if mouse or left or right or h.hand is None:
                 d = h.keys.decide(now, left, right, self.mouse_x * 2 - 1 if mouse else None)
                 h.source = "MOUSE" if mouse else "KEYS"
-                self._drive(h, sim_t, d)
+                h.decision = driving[h.id] = d
             else:
                 h.keys.decide(now, False, False)
                 if h.source != "HAND":
                     h.source = "HAND"
                     if h.hand.last is not None:
-                        self._drive(h, sim_t, h.hand.last)
+                        h.decision = driving[h.id] = h.hand.last
+        self._drive_all(sim_t, driving)
 
     # ---- actions ------------------------------------------------------------------------------
 
@@ -519,7 +524,7 @@ class Game:
         for i, lane in enumerate(turn.lanes):
             self.snapshots[lane.plan.owner] = self._lane_view(lane, live=False, key=i)
         self.match.finish(turn)
-        self._set_phase("turn_over", now, now + TURN_BANNER)
+        self._set_phase("turn_over", now, now + self.opts.banner_seconds)
 
     def _show_results(self, now: float) -> None:
         self._set_phase("results", now)
@@ -603,7 +608,9 @@ class Game:
             "finished": finished,
             "lanes": [{"owner": lane.plan.owner, "drivers": list(lane.plan.drivers),
                        "combine": lane.plan.combine, "score": lane.score.as_dict(),
-                       "steps": [r.as_dict() for r in lane.records]} for lane in turn.lanes],
+                       "episode_seeds": [e.seed for e in lane.arena.episodes if e.steps],
+                       "steps": [r.as_dict() for r in lane.records],
+                       "driver_actions": lane.driver_actions} for lane in turn.lanes],
         }
 
     # ---- drawing -------------------------------------------------------------------------------

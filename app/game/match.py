@@ -73,15 +73,15 @@ class TurnPlan:
         return tuple(p for p in self.players if p != AGENT)
 
 
-def plan_turns(mode: str, rounds: int, seed: int = 0, humans: int = 1) -> list[TurnPlan]:
+def plan_turns(mode: str, rounds: int, seed: int = 0, players: int = 1) -> list[TurnPlan]:
     """The turns of a match, in order."""
     if mode not in MODES:
         raise UserError(f"unknown mode {mode!r}: choose one of {', '.join(MODES)}")
     if rounds < 1:
         raise UserError(f"a match needs at least one round, not {rounds}: use --rounds 1 or more")
-    if humans not in (1, 2):
-        raise UserError(f"1 or 2 players can play, not {humans}: use --players 1 or 2")
-    people = HUMANS[:humans]
+    if players not in (1, 2):
+        raise UserError(f"1 or 2 players can play, not {players}: use --players 1 or 2")
+    people = HUMANS[:players]
     out: list[TurnPlan] = []
     for r in range(1, rounds + 1):
         s = seed + ROUND_SEED_STRIDE * (r - 1)
@@ -143,13 +143,14 @@ class Lane:
         self.limits = limits
         self.score = Score(kind_of(arena.env_name), arena.dt)
         self.records: list[StepRecord] = []
-        self.last: dict[str, object] = {}  # driver -> its last (limited) action
+        self.driver_actions: list[dict[str, list[float]]] = []  # per step: each driver's own action
         self.applied = limits.centre()  # the action last sent to the env
+        # each driver's last (limited) action; the rate limit starts everyone from the centre
+        self.last: dict[str, object] = {p: self.applied for p in plan.drivers}
 
     def value_of(self, player: str) -> float:
-        """The driver's last action as a value in [-1, 1] (0 before its first step)."""
-        a = self.last.get(player)
-        return 0.0 if a is None else self.limits.value(a)
+        """The driver's last action as a value in [-1, 1]."""
+        return self.limits.value(self.last[player])
 
 
 @dataclass
@@ -221,8 +222,13 @@ class Turn:
 
     def observe(self, t: float, player: str, decision: Decision) -> None:
         """A decision made on a hand frame at time t: earlier steps keep the old one, then it holds."""
+        self.observe_all(t, {player: decision})
+
+    def observe_all(self, t: float, decisions: dict[str, Decision]) -> None:
+        """Several players' decisions from one frame at time t (two hands in one picture)."""
         self.advance(t, inclusive=False)
-        self.use(player, decision)
+        for player, decision in decisions.items():
+            self.use(player, decision)
         self.advance(t, inclusive=True)
 
     def use(self, player: str, decision: Decision) -> None:
@@ -249,6 +255,8 @@ class Turn:
                 actions.append((p, a))
             action = _combine(lane.plan.combine, actions, share, lane.limits)
             lane.applied = action
+            if len(actions) > 1:
+                lane.driver_actions.append({p: action_as_list(a) for p, a in actions})
             obs = lane.arena.obs
             episode = len(lane.arena.episodes) - 1
             reward, ended = lane.arena.step(action)
