@@ -46,6 +46,8 @@ class ReplayOptions:
 
 def readout(spec: envs.EnvSpec, decision: Decision) -> str:
     """The action as a person reads it: '+1.23 N·m', or 'push right' for a Discrete(2) env."""
+    if spec.discrete and spec.env_id == "Acrobot-v1":
+        return ("torque -1 N·m", "no torque", "torque +1 N·m")[int(decision.action)]
     if spec.discrete:
         return "push right" if int(decision.action) == 1 else "push left"
     value = spec.unit_offset + float(np.ravel(decision.action)[0]) * spec.unit_scale

@@ -153,6 +153,7 @@ def test_a_swept_hand_drives_the_env_on_the_video_clock(replay, manifest, env, d
 
 POLICIES = {  # env -> (10-episode mean it must beat, what random actions score on seeds 1000-1099)
     "acrobot": -150.0,  # random -488, never acting -500
+    "cstr": 700.0,  # Tc held at 300 K: 284, the tuned PI 765, best possible 800
 }
 
 
@@ -166,3 +167,29 @@ def test_shipped_policy_beats_its_threshold(env):
     assert policy.env_name == env
     result = evaluate(policy.act, policy.make_env, episodes=10, seed=2000)
     assert result.mean > POLICIES[env], result.line()
+
+
+def test_gauge_names_the_acrobot_torque():
+    from app.game.controllers import Decision
+    from app.replay import readout
+
+    spec = envs.get_spec("acrobot-discrete")
+    assert [readout(spec, Decision(c, 0.0, "tracking", True)) for c in (0, 1, 2)] == [
+        "torque -1 N·m", "no torque", "torque +1 N·m"]
+    assert readout(envs.get_spec("cartpole-discrete"), Decision(1, 0.5, "tracking", True)) == "push right"
+
+
+def test_shipped_cstr_policy_beats_the_tuned_pi_on_the_same_schedules():
+    from app.agents.evaluate import evaluate
+    from app.agents.policy import load_policy, shipped_policy
+    from app.envs import cstr_pi
+
+    policy = load_policy(shipped_policy("cstr"))
+    ddpg = evaluate(policy.act, policy.make_env, episodes=10, seed=2000)
+    pi_mean, _, runaways = cstr_pi.evaluate(range(2000, 2010))
+    assert ddpg.mean > pi_mean and runaways == 0
+    # The manifest holds the comparison on its own evaluation seeds (bench/more_envs.py cstr-vs-pi)
+    base, ev = policy.manifest["baseline"], policy.manifest["evaluation"]
+    assert base["seeds"] == [ev["seed"], ev["seed"] + ev["episodes"] - 1]
+    assert base["ddpg"]["mean"] == pytest.approx(ev["mean"], abs=1e-3)
+    assert base["pi"]["mean"] < base["ddpg"]["mean"] and base["pi"]["runaways"] == 0
