@@ -278,14 +278,14 @@ class Game:
     def _key(self, key: int, now: float) -> None:
         if key == pygame.K_ESCAPE:
             self.quit = True
-        elif self.naming:
-            self._name_key(key, now)
-        elif key == pygame.K_h:
-            self.help = not self.help
         elif key == pygame.K_F3:
             self.debug = not self.debug
         elif key == pygame.K_F11:
             self.fullscreen_request = True
+        elif self.naming:  # letters type the name (TEXTINPUT), so they are no commands here
+            self._name_key(key, now)
+        elif key == pygame.K_h:
+            self.help = not self.help
         elif key == pygame.K_TAB:
             self.switch_env(now)
         elif key == pygame.K_s:
@@ -664,8 +664,9 @@ class Game:
                 elif owner in self.snapshots:
                     lanes.append(self.snapshots[owner])
                 else:
-                    lanes.append(LaneView(self.name_of(owner), COLOURS[owner], None, "", "", [],
-                                          "NEXT", (90, 95, 110), note="plays next"))
+                    lanes.append(LaneView(self.name_of(owner), COLOURS[owner], None, "-",
+                                          "waits for its turn", [], "NEXT", (90, 95, 110),
+                                          note="plays next, from the same start"))
         elif self.trainer is not None:
             lanes.append(LaneView("AGENT LEARNING", theme.AGENT, self.trainer.picture(), "", "", [],
                                   "TRAINING", theme.GOOD))

@@ -1,0 +1,88 @@
+"""A camera that stops mid-round: the round pauses and says so, and goes on when frames return.
+
+The one fake in these tests: a camera-like source replaying real frames of a shared clip at 30 fps
+on the wall clock, that goes quiet for a while (raising CameraStalled as CameraSource does).
+"""
+
+from __future__ import annotations
+
+import time
+
+import pygame
+import pytest
+from tracks import clip_path
+
+from app.live import LiveOptions, run_live
+from app.live_game import GameOptions
+from app.vision.frames import CameraStalled, Frame, VideoSource
+
+
+class StallingCamera:
+    """Real frames at `fps` on the wall clock; silent from `quiet[0]` to `quiet[1]` seconds."""
+
+    def __init__(self, frames: list, fps: float = 30.0, quiet: tuple[float, float] = (1.0, 2.5),
+                 timeout: float = 0.4) -> None:
+        self.frames, self.fps, self.quiet, self.timeout = frames, fps, quiet, timeout
+        self.height, self.width = frames[0].shape[:2]
+        self.mirror, self.name, self.frame_count = True, "stalling camera", None
+        self._t0 = time.monotonic()  # frame times are on this clock, as CameraSource's are
+        self.index = 0
+        self.closed = False
+        self.started: float | None = None  # the quiet spell is timed from the first frame
+
+    def since_start(self) -> float:
+        if self.started is None:
+            self.started = time.monotonic()
+        return time.monotonic() - self.started
+
+    def __iter__(self):
+        while not self.closed:
+            if self.quiet[0] <= self.since_start() < self.quiet[1]:
+                time.sleep(self.timeout)
+                if self.quiet[0] <= self.since_start() < self.quiet[1]:
+                    raise CameraStalled("no frame")
+                continue
+            time.sleep(1.0 / self.fps)
+            rgb = self.frames[self.index % len(self.frames)]
+            self.index += 1
+            yield Frame(rgb, time.monotonic() - self._t0, self.index)
+
+    def close(self) -> None:
+        self.closed = True
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def test_a_stalled_camera_pauses_the_round_and_it_resumes(media, model_path, tmp_path):
+    with VideoSource(clip_path("one_hand_roll.mp4")) as clip:
+        frames = [f.rgb for _, f in zip(range(30), clip, strict=False)]
+    source = StallingCamera(frames)
+    seen: list[tuple[float, bool, int, str]] = []
+    report = run_live(
+        LiveOptions(game=GameOptions(mode="versus", rounds=1, round_seconds=30.0, countdown=0.0),
+                    headless=True, seconds=5.0, model=str(model_path),
+                    scoreboard=str(tmp_path / "s.sqlite3"), screenshot=str(tmp_path / "stall.png")),
+        source=source,
+        hook=lambda g, now: seen.append((source.since_start(), g.stalled, g.turn.clock.k, g.phase)),
+    )
+    events = [e for _, e in report["log"]]
+    assert "stalled" in events and "camera back" in events
+    during = [k for t, stalled, k, _ in seen if 1.9 <= t <= 2.4]
+    assert during and all(stalled for t, stalled, _, _ in seen if 1.9 <= t <= 2.4)
+    assert max(during) - min(during) <= 1  # the simulation stood still
+    after = [k for t, stalled, k, _ in seen if t >= 3.0]
+    assert after and not seen[-1][1] and after[-1] - after[0] >= 10  # and went on
+    before = [k for t, _, k, _ in seen if 0.2 <= t <= 0.9]
+    assert before[-1] > before[0]
+    assert all(phase == "playing" for *_, phase in seen)  # paused inside the round, never ended it
+    assert (tmp_path / "stall.png").is_file()
+
+
+@pytest.fixture(autouse=True)
+def _quit():
+    yield
+    pygame.quit()
