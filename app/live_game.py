@@ -29,7 +29,7 @@ from app.game.scoring import Score, kind_of
 from app.game.timeline import SimClock
 from app.replay import readout
 from app.ui import screens, theme
-from app.ui.game_view import PLAYER2, TEAM, GameFrame, GaugeView, LaneView, draw_game
+from app.ui.game_view import PLAYER2, TEAM, GameFrame, GaugeView, LaneView, draw_game, learning_curve
 
 GAME_ENVS = ("pendulum", "cartpole", "pendulum-gentle", "cartpole-gentle")  # what Tab cycles
 SLOWMO_STEPS = (1.0, 0.75, 0.5, 0.25)
@@ -128,6 +128,7 @@ class Game:
         self.last_frame_at: float | None = None
         self.now = 0.0
         self.trainer: Any = None
+        self.trained: Opponent | None = None
         self.wall0: float | None = None  # the loop clock's origin on time.monotonic(), when live
         self._env_cache: dict[int, tuple[int, Any]] = {}
         self._setup(opts.env)
@@ -143,7 +144,9 @@ class Game:
                                   opts.round_seconds, self.sim.rate, opts.assist_share, opts.max_rate)
         self.match = Match(self.config, names)
         self.opponent: Opponent | None = None
-        if needs_agent(opts.mode):
+        if self.trained is not None and self.trained.trained_env == env_name:
+            self.opponent = self.trained  # the agent trained in this window, until the env changes
+        elif needs_agent(opts.mode):
             policy = opts.policy if env_name == opts.env else None
             self.opponent = load_opponent(env_name, policy)
         probe = envs.make(env_name)
@@ -457,10 +460,12 @@ class Game:
         run = self.trainer
         if run.error is not None:
             self.say(f"training failed: {run.error}", now, 6.0)
+            run.stop()
             self.trainer = None
             self._begin_turn(now)
         elif run.finished:
-            self.opponent = run.opponent()
+            self.opponent = self.trained = run.opponent()
+            run.stop()
             self.trainer = None
             if self.opts.mode == "solo":
                 self.opts.mode = "versus"
@@ -668,8 +673,20 @@ class Game:
                                           "waits for its turn", [], "NEXT", (90, 95, 110),
                                           note="plays next, from the same start"))
         elif self.trainer is not None:
-            lanes.append(LaneView("AGENT LEARNING", theme.AGENT, self.trainer.picture(), "", "", [],
-                                  "TRAINING", theme.GOOD))
+            t = self.trainer
+            rets = t.returns
+            best = f"{max(rets):.0f}" if rets else "-"
+            avg = f"{np.mean(rets[-10:]):.0f}" if rets else "-"
+            lanes.append(LaneView("AGENT LEARNING", theme.AGENT, t.picture(), f"{t.episodes_done}",
+                                  f"of {t.episodes} episodes", [("Last", f"{t.last_return:.0f}"),
+                                                                  ("Best", best)], "TRAINING", theme.GOOD,
+                                  note="starting..."))
+            kind = kind_of(self.spec.name)
+            low, high = ((-1600.0, 0.0) if kind == "pendulum" else (0.0, 500.0) if kind == "cartpole"
+                         else (None, None))
+            curve = learning_curve(rets, (640, 480), t.episodes, low, high)
+            lanes.append(LaneView("LEARNING CURVE", theme.WARN, curve, avg, "last 10 on average",
+                                  [("Return", "per episode"), ("Line", "moving avg")]))
         return GameFrame(
             mode=cfg.mode, env_title=_env_title(self.spec.name), info=self._info(),
             round_text=self._round_text(), time_text=self._time_text(), turn_text=self._turn_text(),
@@ -726,6 +743,8 @@ class Game:
         return text
 
     def _time_text(self) -> str:
+        if self.trainer is not None:
+            return f"learning for {time.monotonic() - self.trainer.started:.0f} s"
         if self.turn is None:
             return ""
         return f"{self.turn.time_left:4.1f} s left"
@@ -754,11 +773,6 @@ class Game:
                               f"same start for everyone (seed {plan.seed})")
         elif self.phase == "turn_over" and self.match.results:
             self._round_banner(surf, lay)
-        elif self.phase == "training" and self.trainer is not None:
-            t = self.trainer
-            screens.progress(surf, lay, "THE AGENT IS LEARNING",
-                             f"episode {t.episodes_done}/{t.episodes}   last return {t.last_return:.0f}",
-                             t.episodes_done / max(1, t.episodes))
         if self.phase == "playing" and self.stalled:
             screens.banner(surf, lay, "CAMERA STOPPED", "round paused: it goes on when pictures come back",
                            theme.BAD)

@@ -4,6 +4,7 @@ mouse fallback from posted pygame events, and the video clock reproducing `gestu
 from __future__ import annotations
 
 import json
+import time
 from dataclasses import replace
 
 import numpy as np
@@ -272,3 +273,24 @@ def test_gauges_show_human_and_agent_on_one_scale(tmp_path, roll):
     assert values[1] == pytest.approx(lane.limits.value(lane.last[AGENT]))
     assert values[2] == pytest.approx(lane.limits.value(lane.applied))
     assert replace(game.opts).mode == "disturb"
+
+
+def test_train_then_challenge_from_the_window(tmp_path):
+    game = make_game(tmp_path, camera=False, render=True, mode="solo", rounds=1, train_episodes=4)
+    game.start(0.0)
+    game.handle(key(pygame.K_t), 0.1)
+    assert game.phase == "training"
+    surf = pygame.Surface((1280, 720))
+    t, drawn_lanes = 0.1, []
+    while game.phase == "training" and t < 120:
+        game.draw(surf, t)
+        drawn_lanes = [lane.title for lane in game.frame().lanes]
+        time.sleep(0.05)
+        t += 0.05
+        game.tick(t)
+    assert drawn_lanes == ["AGENT LEARNING", "LEARNING CURVE"]
+    assert game.opponent.name == "fresh DDPG agent" and "4 episodes" in game.opponent.note
+    assert game.config.mode == "versus" and game.phase in ("countdown", "playing")
+    assert [lane.plan.owner for lane in game.turn.lanes] == ["p1", AGENT]
+    game.new_match(t)
+    assert game.opponent.name == "fresh DDPG agent"  # kept for the next match on this env
