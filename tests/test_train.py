@@ -127,7 +127,7 @@ def test_the_command_writes_policy_manifest_log_curve_and_resumes(
     assert "--resume" in capsys.readouterr().err
 
     assert main(["train", "--out", str(tmp_path), "--resume", "--episodes", "3",
-                 "--eval-episodes", "2"]) == 0
+                 "--eval-episodes", "2"]) == 0  # the env is the checkpoint's
     rows = list(csv.DictReader((tmp_path / "pendulum-log.csv").open()))
     assert [r["episode"] for r in rows] == ["1", "2", "3"]
     m = json.loads((tmp_path / "pendulum.json").read_text())
@@ -177,3 +177,12 @@ def test_keep_best_ships_the_validated_weights(tmp_path: Path) -> None:
     assert "--keep-best 1 --val-episodes 3" in policy.manifest["command"]
     ckpt = Trainer.from_checkpoint(tmp_path / "pendulum.ckpt")
     assert ckpt.best is not None and ckpt.best["episode"] == sel["episode"]
+
+
+def test_resume_finds_the_env_of_the_checkpoint(tmp_path: Path) -> None:
+    assert main(["train", "--env", "cartpole", "--episodes", "2", "--out", str(tmp_path),
+                 "--hidden", "16", "--eval-episodes", "2"]) == 0
+    assert main(["train", "--out", str(tmp_path), "--resume", "--episodes", "3",
+                 "--eval-episodes", "2"]) == 0
+    m = json.loads((tmp_path / "cartpole.json").read_text())
+    assert m["env"]["name"] == "cartpole" and m["training"]["episodes"] == 3

@@ -139,7 +139,7 @@ class DDPG:
         np.subtract(q, target, out=gq)
         loss = float(np.dot(gq[:, 0], gq[:, 0])) / gq.shape[0]
         gq *= F32(2.0 / gq.shape[0])
-        self.critic.backward(x, gq)
+        self.critic.backward(x, gq, input_grad=False)
         return loss
 
     def actor_gradient(self, obs: np.ndarray) -> None:
@@ -151,8 +151,9 @@ class DDPG:
         x[:, o:] = th * self.scale + self.offset
         self.critic.forward(x)
         dx = self.critic.backward(x, dq, weights=False)
+        assert dx is not None
         d_out = dx[:, o:] * self.scale * (1.0 - th * th)
-        self.actor.backward(obs, d_out)
+        self.actor.backward(obs, d_out, input_grad=False)
 
     def update(self, batch: Batch) -> float:
         """One critic step, one actor step (against the updated critic), soft target updates."""

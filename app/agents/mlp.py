@@ -97,8 +97,11 @@ class MLP:
             h = out
         return h
 
-    def backward(self, x: np.ndarray, grad_out: np.ndarray, weights: bool = True) -> np.ndarray:
-        """Back-propagate d(loss)/d(output) through the last `forward(x)`; returns d(loss)/dx.
+    def backward(
+        self, x: np.ndarray, grad_out: np.ndarray, weights: bool = True, input_grad: bool = True
+    ) -> np.ndarray | None:
+        """Back-propagate d(loss)/d(output) through the last `forward(x)`; returns d(loss)/dx
+        (None without `input_grad`).
 
         With `weights`, writes the parameter gradients into `self.grad` (overwriting it).
         """
@@ -109,6 +112,8 @@ class MLP:
             if weights:
                 np.matmul(d.T, h_in, out=self.grad_weights[k])
                 np.sum(d, axis=0, out=self.grad_biases[k])
+            if k == 0 and not input_grad:
+                return None
             dx = deltas[k]
             np.matmul(d, self.weights[k], out=dx)
             if k > 0:

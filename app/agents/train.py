@@ -253,6 +253,15 @@ class Trainer:
         torch.save(self.state_dict(), buf)
         write_bytes(path, buf.getvalue())
 
+    @staticmethod
+    def checkpoint_env(path: str | Path) -> str | None:
+        """The env name a checkpoint was trained on (None if it cannot be read)."""
+        try:
+            state = torch.load(path, map_location="cpu", weights_only=True)
+            return str(state["env_name"])
+        except Exception:
+            return None
+
     @classmethod
     def from_checkpoint(cls, path: str | Path, render_mode: str | None = None) -> Trainer:
         """A trainer in exactly the state `save_checkpoint` wrote."""

@@ -34,8 +34,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "train", help="train a DDPG agent (progress bar, CSV log, curve, checkpoints, policy)",
         description="Train DDPG on an env. Writes NAME.pt + NAME.json (the policy and its "
                     "manifest), NAME-log.csv, NAME-curve.png and NAME.ckpt (for --resume) in --out.")
-    p.add_argument("--env", default="pendulum", help="env short name or Gymnasium id (default "
-                   "pendulum)")
+    p.add_argument("--env", default=None, help="env short name or Gymnasium id (default "
+                   "pendulum; with --resume, the checkpoint's)")
     p.add_argument("--episodes", type=int, default=None, help="episodes in all (default 200)")
     p.add_argument("--seed", type=int, default=None, help="random seed (default 0)")
     p.add_argument("--out", type=Path, default=None,
@@ -131,7 +131,13 @@ def run(args: argparse.Namespace) -> int:
     from app.envs import get_spec
     from app.progress import Progress
 
-    spec = get_spec(args.env)
+    env_name = args.env
+    if env_name is None and args.resume and args.out is not None and args.name is None:
+        found = sorted(args.out.glob("*.ckpt"))
+        if len(found) == 1:
+            env_name = Trainer.checkpoint_env(found[0])
+            args.name = found[0].stem if found[0].stem != env_name else None
+    spec = get_spec(env_name or "pendulum")
     seed = 0 if args.seed is None else args.seed
     out: Path = args.out if args.out is not None else Path("runs") / f"{spec.name}-seed{seed}"
     name = args.name or spec.name
