@@ -1,9 +1,10 @@
 """The game window's drivers: the wall clock (a camera or a paced clip) or, headless, a video's clock.
 
 Live, capture runs on the source's own thread and tracking on a worker thread on the newest frame
-only; the main loop steps the envs at their physical rate on the wall clock and redraws at up to 60
-fps. Headless from a clip (`--headless --video FILE`), the same Game runs on the clip's own clock, so
-it gives the same per-step actions and scores as `gesture-gym replay` on that clip and seed.
+only; the main loop wakes for each tracked frame, steps the envs at their physical rate on the wall
+clock and redraws at up to 60 fps. Headless from a clip (`--headless --video FILE`), the same Game
+runs on the clip's own clock, so it gives the same per-step actions and scores as `gesture-gym
+replay` on that clip and seed.
 """
 
 from __future__ import annotations
@@ -63,7 +64,9 @@ class TrackerThread(threading.Thread):
         self.error: BaseException | None = None
         self.stalled = False
         self.done = False
+        self.dropped = 0  # clip frames skipped because tracking ran late (a camera drops them too)
         self.stop = threading.Event()
+        self.fresh = threading.Event()  # set when a new result is ready (wakes the main loop)
 
     def run(self) -> None:
         try:
@@ -74,12 +77,18 @@ class TrackerThread(threading.Thread):
                         if self.stop.is_set():
                             return
                         frame = replace(frame, t=frame.t + self.offset)
-                        if self.pace and (wait := self.t0 + frame.t - time.monotonic()) > 0:
-                            time.sleep(wait)
+                        last = frame
+                        if self.pace:
+                            wait = self.t0 + frame.t - time.monotonic()
+                            if wait > 0:
+                                time.sleep(wait)
+                            elif -wait > 1.0 / self.source.fps:  # late: keep only the newest
+                                self.dropped += 1
+                                continue
                         hf = self.tracker.track(frame)
                         with self.lock:
                             self.latest, self.seq, self.stalled = (frame, hf), self.seq + 1, False
-                        last = frame
+                        self.fresh.set()
                 except CameraStalled:
                     self.stalled = True  # iterate again: frames may come back
                     continue
@@ -260,9 +269,9 @@ def _wall_clock(pygame, game: Game, source, tracker, opts: LiveOptions, script: 
         worker.start()
     game.wall0 = t0
     game.start(0.0)
-    fps = pygame.time.Clock()
     seen = 0
     windowed: list = []
+    next_draw = 0.0
     try:
         while not game.quit:
             now = time.monotonic() - t0
@@ -282,12 +291,20 @@ def _wall_clock(pygame, game: Game, source, tracker, opts: LiveOptions, script: 
             if game.fullscreen_request:
                 game.fullscreen_request = False
                 _toggle_fullscreen(pygame, windowed)
-            if opts.draw:
-                game.draw(pygame.display.get_surface(), now)
-                pygame.display.flip()
-            fps.tick(FPS_CAP)
+            if now >= next_draw:
+                if opts.draw:
+                    game.draw(pygame.display.get_surface(), now)
+                    pygame.display.flip()
+                next_draw = max(next_draw + 1.0 / FPS_CAP, now)
             if opts.seconds is not None and now >= opts.seconds:
                 break
+            # sleep until the next redraw, but wake as soon as a tracked frame is ready
+            wait = max(0.0, min(next_draw - (time.monotonic() - t0), 1.0 / FPS_CAP))
+            if worker is not None:
+                if worker.fresh.wait(wait):
+                    worker.fresh.clear()
+            else:
+                time.sleep(wait)
     finally:
         if worker is not None:
             worker.stop.set()

@@ -39,7 +39,7 @@ CALIBRATE_TIMEOUT = 8.0
 COLOURS = {"p1": theme.HUMAN, "p2": PLAYER2, AGENT: theme.AGENT, "team": TEAM}
 NO_CAMERA_NOTE = "No camera found\nSteer with the arrow keys\nor hold the mouse button\nand move left / right"
 PRESET_NOTES = {
-    "cartpole-gentle": "gentle physics: pole 3 m, g 4.9, track +/-3.6 m, falls at 24 deg",
+    "cartpole-gentle": "gentle physics: pole 3 m, g 4.9, track 7.2 m, falls at 24 deg",
     "pendulum-gentle": "gentle physics: g 4.0 instead of 9.81",
 }
 KEYS_P1 = {pygame.K_LEFT: -1, pygame.K_RIGHT: 1, pygame.K_a: -1, pygame.K_d: 1}
@@ -152,7 +152,8 @@ class Game:
         probe = envs.make(env_name)
         space = probe.action_space
         probe.close()
-        self.humans = [self._human(h, space) for h in HUMANS[: opts.players]]
+        people = HUMANS[: opts.players] if opts.mode != "watch" else ()  # watch: nobody plays
+        self.humans = [self._human(h, space) for h in people]
         self.snapshots: dict[str, LaneView] = {}
         self.results_saved = False
         self.naming: list[str] = []
@@ -401,8 +402,9 @@ class Game:
 
     def calibrate(self, now: float) -> None:
         """C: measure each player's neutral and range over the next few seconds of hand frames."""
-        if not self.has_camera:
-            self.say("no camera: nothing to calibrate", now)
+        if not self.has_camera or not self.humans:
+            self.say("no camera: nothing to calibrate" if self.humans else "nobody plays: nothing to "
+                     "calibrate", now)
             return
         if any(h.calibrator is not None for h in self.humans):
             for h in self.humans:
@@ -646,7 +648,7 @@ class Game:
         s = lane.score
         big, label = _headline(s)
         image = self._env_image(key, lane.arena) if live else self._env_cache.get(key, (0, None))[1]
-        badge, badge_colour = ("PLAYING", theme.GOOD) if live else ("DONE", (90, 95, 110))
+        badge, badge_colour = ("PLAYING", (25, 27, 34)) if live else ("DONE", (90, 95, 110))
         if live and self.phase == "countdown":
             badge, badge_colour = ("READY", (90, 95, 110))
         if live and s.kind == "cartpole" and lane.arena.episode.steps == 0 and s.falls:
@@ -694,9 +696,35 @@ class Game:
                     for h in self.humans],
             camera=self.camera, hands=self.hands if self.has_camera else (),
             hand_colours=[COLOURS["p1"], COLOURS["p2"]] if cfg.players == 2 else [theme.SKELETON],
-            hand_state=self.hand_state if self.has_camera else "tracking",
+            hand_state=self.hand_state if self.has_camera and self.humans else "tracking",
             camera_note=self.camera_note, split=cfg.players == 2, gauges=self._gauges(), lanes=lanes,
+            tips=self._tips(),
         )
+
+    def _tips(self) -> list[str]:
+        """How to play, in a line or three, for this env, mode and input."""
+        mapping = self.opts.mapping or self.spec.default_mapping
+        kind = kind_of(self.spec.name)
+        goal = {"pendulum": "Swing it up, keep it upright", "cartpole": "Keep the pole from falling"}
+        lines = []
+        if self.config.mode == "watch":
+            return ["Watch the agent play", "T: train a fresh one, then play it"]
+        if self.config.mode == "disturb":
+            lines.append("Push the agent's pendulum over!" if kind == "pendulum" else
+                         "Push the agent's pole over!")
+        elif kind in goal:
+            lines.append(goal[kind])
+        if self.has_camera:
+            lines.append("Turn your hand like a knob" if mapping == "roll" else
+                         "Move your hand left and right")
+            if self.opts.players == 2:
+                lines.append("P1 left half, P2 right half")
+        if self.opts.players == 2:
+            lines.append("Keys: P1 A / D, P2 arrows")
+        else:
+            lines.append("No hand? Arrows or mouse steer" if self.has_camera else
+                         "Arrows (or A / D) push left / right")
+        return lines
 
     def _gauges(self) -> list[GaugeView]:
         out = []
@@ -721,17 +749,17 @@ class Game:
         return out
 
     def _info(self) -> str:
-        parts = []
         rate = self.sim.rate
-        parts.append(f"slow motion {rate:g}x for everyone" if rate < 1 else "real time")
+        parts = [f"slow motion {rate:g}x, for everyone" if rate < 1 else "real time"]
         if self.spec.name in PRESET_NOTES:
             parts.append(PRESET_NOTES[self.spec.name])
         if self.opponent is not None:
-            parts.append(f"agent: {self.opponent.name}" + (f", {self.opponent.note}" if self.opponent.note
-                                                            else ""))
+            o = self.opponent
+            parts.append(f"agent: {o.name}" + (f" ({o.note})" if o.note else ""))
         if self.config.mode == "assist":
-            parts.append(f"your share {self.config.assist_share:.0%} (Up/Down)")
-        parts.append(MODE_HELP[self.config.mode])
+            parts.append(f"your share {self.config.assist_share:.0%} (Up / Down)")
+        elif len(parts) < 3:
+            parts.append(MODE_HELP[self.config.mode])
         return "   |   ".join(parts)
 
     def _round_text(self) -> str:
@@ -847,9 +875,14 @@ class Game:
         prompt = ""
         if self.naming:
             prompt = f"Name for {self.match.names[self.naming[0]]} (type, then Enter):"
-        lines = [f"per round; {len(self.match.results)} turn(s), seeds from {self.config.seed}"]
-        return screens.ResultsView(out.headline, COLOURS.get(out.winner, theme.WARN), columns, rows,
+        lines = [*out.lines[:1]] if out.lines and out.lines[0].startswith("Over all") else []
+        lines.append(f"figures per round; every player started from the same states (seed "
+                     f"{self.config.seed})")
+        view = screens.ResultsView(out.headline, COLOURS.get(out.winner, theme.WARN), columns, rows,
                                    lines, prompt, self.typed)
+        if self.naming:
+            view.footer = "Enter: save the name   Backspace: correct   Esc: quit"
+        return view
 
     def _board_view(self) -> screens.BoardView:
         kind = kind_of(self.spec.name)

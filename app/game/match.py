@@ -141,7 +141,7 @@ class Lane:
         self.plan = plan
         self.arena = arena
         self.limits = limits
-        self.score = Score(kind_of(arena.env_name), arena.dt)
+        self.score = Score.for_env(arena.env_name, arena.dt)
         self.records: list[StepRecord] = []
         self.driver_actions: list[dict[str, list[float]]] = []  # per step: each driver's own action
         self.applied = limits.centre()  # the action last sent to the env
@@ -401,9 +401,6 @@ class Match:
             return Outcome("No rounds played")
         lines = [f"{names.get(o, o)}: " + ", ".join(f"{k.lower()} {v}" for k, v in s.lines())
                  for o, s in totals.items()]
-        if mode in ("solo", "watch", "assist") and len(totals) == 1:
-            (owner, s), = totals.items()
-            return Outcome(f"{names.get(owner, owner)}: {_headline_score(s)}", lines)
         wins: dict[str, int] = {}
         for r in played:
             w = self.round_winner(r)
@@ -423,6 +420,9 @@ class Match:
                 head = f"Agent wins: {upright} {agent.upright_s:.1f} of {agent.seconds:.1f} s"
                 winner = AGENT
             return Outcome(head, lines, winner, wins)
+        if len(totals) == 1:  # one player, or a match stopped before a second one played
+            (owner, s), = totals.items()
+            return Outcome(f"{names.get(owner, owner)}: {_headline_score(s)}", lines)
         ranked = sorted(totals.items(), key=lambda kv: (wins.get(kv[0], 0), kv[1].points), reverse=True)
         (first, s1), (second, s2) = ranked[0], ranked[1]
         if wins.get(first, 0) == wins.get(second, 0) and s1.points == s2.points:

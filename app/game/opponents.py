@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 
 from app import envs
@@ -90,7 +91,7 @@ def classic_opponent(env_name: str) -> Opponent | None:
         act = cartpole_controller(**spec.kwargs)
     else:
         return None
-    return Opponent("classic controller", act, "no trained policy here: a hand-written one plays")
+    return Opponent("classic controller", act, "no trained policy found: a hand-written one")
 
 
 def _policy_env(manifest: dict[str, Any]) -> str | None:
@@ -111,6 +112,15 @@ def policy_opponent(env_name: str, path: str | Path) -> Opponent:
     from app.agents.policy import load_policy
 
     policy = load_policy(path)
+    probe = envs.make(env_name)
+    obs_shape, space = probe.observation_space.shape, probe.action_space
+    probe.close()
+    low = np.asarray(getattr(policy, "low", space.low))
+    high = np.asarray(getattr(policy, "high", space.high))
+    if getattr(policy, "obs_dim", obs_shape[0]) != obs_shape[0] or low.shape != space.low.shape \
+            or not (np.allclose(low, space.low) and np.allclose(high, space.high)):
+        raise UserError(f"{path} was trained for another env than {env_name}: give a policy for "
+                        f"{env_name}, or play --env {getattr(policy, 'env_name', 'its env')}")
     trained = _policy_env(getattr(policy, "manifest", {}) or {})
     note = f"trained on {trained}" if trained else "trained on an unknown env"
     if trained != env_name:
@@ -126,6 +136,12 @@ def family(env_name: str) -> str:
 def load_opponent(env_name: str, policy: str | Path | None = None) -> Opponent:
     """The agent for `env_name`: `policy` if given, else the shipped policy for the env (or for its
     family, off its training conditions), else a classic controller."""
+    probe = envs.make(env_name)
+    continuous = isinstance(probe.action_space, gym.spaces.Box)
+    probe.close()
+    if not continuous:
+        raise UserError(f"no agent can play {env_name} (a choice of moves, not a force): use --mode "
+                        f"solo, or the continuous env")
     if policy is not None:
         return policy_opponent(env_name, policy)
     try:

@@ -16,16 +16,21 @@ import numpy as np
 
 PENDULUM_NOTHING = -1210.0  # zero torque, random starts, g = 9.81 (mean episode return)
 PENDULUM_BEST = -150.0  # near the best possible on average
+# (doing nothing, near the best) per Pendulum preset. g = 4, measured here over seeds 0-199: zero
+# torque -1088.7, the energy-pump + PD controller (app.game.opponents) -84.2 (at g = 9.81 the same
+# measurement gives -1225.5 and -149.8, in line with the reference figures above).
+PENDULUM_ANCHORS = {"pendulum": (PENDULUM_NOTHING, PENDULUM_BEST), "pendulum-gentle": (-1089.0, -84.0)}
 PENDULUM_EPISODE_STEPS = 200
 UPRIGHT_DEG = 20.0  # the pendulum counts as upright within this many degrees of the top
 
 
-def pendulum_score(ret: float, steps: int) -> float:
+def pendulum_score(ret: float, steps: int, nothing: float = PENDULUM_NOTHING,
+                   best: float = PENDULUM_BEST) -> float:
     """0 = doing nothing, 100 = near the best possible; the return scaled to a 200-step episode."""
     if steps <= 0:
         return 0.0
     per_episode = ret / steps * PENDULUM_EPISODE_STEPS
-    return 100.0 * (per_episode - PENDULUM_NOTHING) / (PENDULUM_BEST - PENDULUM_NOTHING)
+    return 100.0 * (per_episode - nothing) / (best - nothing)
 
 
 def kind_of(env_name: str) -> str:
@@ -49,6 +54,7 @@ class Score:
 
     kind: str
     dt: float
+    anchors: tuple[float, float] = (PENDULUM_NOTHING, PENDULUM_BEST)  # Pendulum's 0 and 100
     ret: float = 0.0
     steps: int = 0
     upright_steps: int = 0
@@ -58,11 +64,15 @@ class Score:
     best_streak: int = 0  # the longest run of steps without a fall, this one included
     _was_upright: bool = field(default=False, repr=False)
 
-    def add(self, obs_after: np.ndarray, reward: float, terminated: bool) -> None:
-        """One env step: the observation it led to, its reward, and whether it failed."""
+    @classmethod
+    def for_env(cls, env_name: str, dt: float) -> Score:
+        return cls(kind_of(env_name), dt, PENDULUM_ANCHORS.get(env_name, PENDULUM_ANCHORS["pendulum"]))
+
+    def add(self, obs: np.ndarray, reward: float, terminated: bool) -> None:
+        """One env step: the observation it acted on, its reward, and whether it failed."""
         self.ret += float(reward)
         self.steps += 1
-        up = not terminated and is_upright(self.kind, obs_after)
+        up = not terminated and is_upright(self.kind, obs)
         self.upright_steps += up
         if self.kind == "pendulum" and self._was_upright and not up:
             self.knockdowns += 1
@@ -87,7 +97,7 @@ class Score:
     @property
     def normalised(self) -> float | None:
         """The 0-100 Pendulum score, None for other envs."""
-        return pendulum_score(self.ret, self.steps) if self.kind == "pendulum" else None
+        return pendulum_score(self.ret, self.steps, *self.anchors) if self.kind == "pendulum" else None
 
     @property
     def points(self) -> float:
@@ -119,7 +129,7 @@ class Score:
     @classmethod
     def total(cls, scores: list[Score]) -> Score:
         """Several rounds' scores added up (for CartPole: the sum of each round's longest balance)."""
-        out = cls(scores[0].kind, scores[0].dt)
+        out = cls(scores[0].kind, scores[0].dt, scores[0].anchors)
         for s in scores:
             out.ret += s.ret
             out.steps += s.steps

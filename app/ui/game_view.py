@@ -59,7 +59,9 @@ class GameFrame:
     split: bool  # two players: the picture's left half is P1's, the right half P2's
     gauges: list[GaugeView]
     lanes: list[LaneView]
-    hint: str = "H help   Space pause   R restart   Tab env   S slow motion   Esc quit"
+    hint: str = ("H help   Space pause   R restart   C calibrate   Tab env   S slow motion   "
+                 "T train an agent   Esc quit")
+    tips: list[str] = field(default_factory=list)  # how to play, a line each
 
 
 @dataclass(frozen=True)
@@ -73,6 +75,7 @@ class Layout:
     hint: pygame.Rect
     lanes: tuple[tuple[pygame.Rect, pygame.Rect, pygame.Rect], ...]  # (header, env, score) each
     unit: float
+    tips: pygame.Rect | None = None  # under the gauges, when there is room
 
 
 def unit(size: tuple[int, int]) -> float:
@@ -84,7 +87,8 @@ def px(u: float, n: float) -> int:
     return max(1, round(n * u))
 
 
-def layout(size: tuple[int, int], lanes: int, gauges: int) -> Layout:
+def layout(size: tuple[int, int], lanes: int, gauges: int, aspect: float = 4 / 3) -> Layout:
+    """The panels' rectangles; `aspect` is the camera picture's width / height."""
     w, h = size
     u = unit(size)
     pad = px(u, 10)
@@ -93,7 +97,8 @@ def layout(size: tuple[int, int], lanes: int, gauges: int) -> Layout:
     body_y = info.bottom + pad // 2
     hint_h = px(u, 30)
     left_w = round(w * 0.31)
-    cam_h = min(round(left_w * 0.75), h - body_y - hint_h - gauges * px(u, 96) - 3 * pad)
+    shape = left_w * min(0.75, 1.0 / aspect)  # a landscape camera needs less height than 4:3
+    cam_h = min(round(shape), h - body_y - hint_h - gauges * px(u, 96) - 3 * pad)
     camera = pygame.Rect(pad, body_y, left_w - pad, max(px(u, 80), cam_h))
     gauge_h = px(u, 88)
     g_rects = []
@@ -102,11 +107,13 @@ def layout(size: tuple[int, int], lanes: int, gauges: int) -> Layout:
         g_rects.append(pygame.Rect(pad, y, left_w - pad, gauge_h))
         y += gauge_h + pad
     hint = pygame.Rect(0, h - hint_h, w, hint_h)
+    tips = pygame.Rect(pad, y, left_w - pad, hint.top - pad - y)
+    tips = tips if tips.h >= px(u, 70) else None
     right = pygame.Rect(left_w + pad, body_y, w - left_w - 2 * pad, hint.top - body_y - pad // 2)
     n = max(1, lanes)
     lane_w = (right.w - (n - 1) * pad) // n
     header_h = px(u, 46)
-    score_h = px(u, 150)
+    score_h = px(u, 116)
     out = []
     for i in range(n):
         x = right.x + i * (lane_w + pad)
@@ -114,7 +121,7 @@ def layout(size: tuple[int, int], lanes: int, gauges: int) -> Layout:
         env = pygame.Rect(x, header.bottom, lane_w, right.h - header_h - score_h - pad)
         score = pygame.Rect(x, env.bottom + pad, lane_w, score_h)
         out.append((header, env, score))
-    return Layout(top, info, camera, tuple(g_rects), hint, tuple(out), u)
+    return Layout(top, info, camera, tuple(g_rects), hint, tuple(out), u, tips)
 
 
 def text(surf: pygame.Surface, s: str, size: int, colour, pos, anchor: str = "topleft",
@@ -146,7 +153,8 @@ def chip(surf: pygame.Surface, label: str, colour, pos, size: int, anchor: str =
 def draw_game(surf: pygame.Surface, f: GameFrame) -> Layout:
     """Draw `f` over the whole of `surf`; returns the layout used."""
     size = surf.get_size()
-    lay = layout(size, len(f.lanes), len(f.gauges))
+    aspect = f.camera.shape[1] / f.camera.shape[0] if f.camera is not None else 4 / 3
+    lay = layout(size, len(f.lanes), len(f.gauges), aspect)
     u = lay.unit
     surf.fill(theme.BG)
     _top_bar(surf, lay, f)
@@ -163,6 +171,8 @@ def draw_game(surf: pygame.Surface, f: GameFrame) -> Layout:
         _gauge(surf, rect, g, u)
     for (header, env, score), lane in zip(lay.lanes, f.lanes, strict=False):
         _lane(surf, header, env, score, lane, u)
+    if lay.tips is not None and f.tips:
+        _tips(surf, lay.tips, f.tips, u)
     pygame.draw.rect(surf, theme.PANEL, lay.hint)
     text(surf, f.hint, px(u, 22), theme.MUTED, lay.hint.center, "center", max_w=lay.hint.w - 20)
     return lay
@@ -188,6 +198,21 @@ def _top_bar(surf: pygame.Surface, lay: Layout, f: GameFrame) -> None:
         x = box.left - px(u, 6)
         label = text(surf, player, px(u, 26), theme.MUTED, (x, top.centery), "midright")
         x = label.left - pad
+
+
+def _tips(surf: pygame.Surface, rect: pygame.Rect, lines: list[str], u: float) -> None:
+    pygame.draw.rect(surf, theme.PANEL, rect, border_radius=px(u, 10))
+    inner = rect.inflate(-px(u, 24), -px(u, 16))
+    size = px(u, 26)
+    y = inner.y
+    if inner.h >= px(u, 30) + len(lines) * (size + px(u, 6)):  # room for a title too
+        text(surf, "HOW TO PLAY", px(u, 22), theme.MUTED, inner.topleft, bold=True)
+        y += px(u, 30)
+    for line in lines:
+        if y + size > inner.bottom:
+            break
+        text(surf, line, size, theme.TEXT, (inner.x, y), max_w=inner.w)
+        y += size + px(u, 6)
 
 
 def _gauge(surf: pygame.Surface, rect: pygame.Rect, g: GaugeView, u: float) -> None:

@@ -71,15 +71,20 @@ def lanes_area(lay: Layout) -> pygame.Rect:
 
 
 def countdown(surf: pygame.Surface, lay: Layout, number: str, title: str, sub: str) -> None:
+    """A box over the lanes: whose round, a big number, and that everyone starts alike."""
     area = lanes_area(lay)
     dim(surf, area, 150)
     u = lay.unit
-    text(surf, number, px(u, 220), theme.WARN, (area.centerx, area.centery - px(u, 20)), "center",
+    box = pygame.Rect(0, 0, min(area.w - px(u, 40), px(u, 760)), min(area.h - px(u, 40), px(u, 420)))
+    box.center = area.center
+    pygame.draw.rect(surf, theme.BG, box, border_radius=px(u, 16))
+    pygame.draw.rect(surf, theme.WARN, box, 4, border_radius=px(u, 16))
+    text(surf, title, px(u, 48), theme.TEXT, (box.centerx, box.y + px(u, 26)), "midtop", bold=True,
+         max_w=box.w - 30)
+    text(surf, number, px(u, 230), theme.WARN, (box.centerx, box.centery + px(u, 10)), "center",
          bold=True)
-    text(surf, title, px(u, 48), theme.TEXT, (area.centerx, area.top + px(u, 70)), "center", bold=True,
-         max_w=area.w - 20)
-    text(surf, sub, px(u, 28), theme.MUTED, (area.centerx, area.bottom - px(u, 60)), "center",
-         max_w=area.w - 20)
+    text(surf, sub, px(u, 28), theme.MUTED, (box.centerx, box.bottom - px(u, 24)), "midbottom",
+         max_w=box.w - 30)
 
 
 def banner(surf: pygame.Surface, lay: Layout, title: str, sub: str = "",
@@ -214,7 +219,7 @@ def debug(surf: pygame.Surface, lines: Sequence[str]) -> pygame.Rect:
     size = px(u, 24)
     w = max(theme.font(size).size(s)[0] for s in lines) + px(u, 24)
     box = pygame.Rect(0, 0, w, len(lines) * (size + 4) + px(u, 16))
-    box.topright = (surf.get_width() - px(u, 10), px(u, 110))
+    box.topright = (surf.get_width() - px(u, 14), px(u, 160))
     dim(surf, box, 220)
     pygame.draw.rect(surf, theme.AGENT, box, 2)
     y = box.y + px(u, 8)
