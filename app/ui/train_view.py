@@ -80,7 +80,7 @@ def draw_curve(
     while v <= hi:
         y = py(v)
         pygame.draw.line(surface, GRID, (plot.x, y), (plot.right, y), 1)
-        t = f.render(f"{v:g}", True, MUTED)
+        t = f.render(f"{round(float(v), 6) + 0.0:g}", True, MUTED)  # never "-0"
         surface.blit(t, (plot.x - t.get_width() - 10, y - t.get_height() / 2))
         v += step
     xstep = max(1, int(_nice_step(x_max - 1)))
