@@ -153,6 +153,7 @@ def test_a_swept_hand_drives_the_env_on_the_video_clock(replay, manifest, env, d
 
 POLICIES = {  # env -> (10-episode mean it must beat, what random actions score on seeds 1000-1099)
     "acrobot": -150.0,  # random -488, never acting -500
+    "mountaincar": 80.0,  # random -33, never pushing 0 (what Gaussian noise 0.1-1.0 learns); 90 solves
     "cstr": 700.0,  # Tc held at 300 K: 284, the tuned PI 765, best possible 800
     "lunarlander": 100.0,  # random -216, engines off -131; 200 counts as solved
 }
