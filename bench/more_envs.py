@@ -29,7 +29,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 ENVS = ("acrobot", "mountaincar", "cstr", "lunarlander", "bipedalwalker")
-PICTURE_STEP = {"acrobot": 40, "mountaincar": 60, "cstr": 300, "lunarlander": 120, "bipedalwalker": 200}
+PICTURE_STEP = {"acrobot": 500, "mountaincar": 60, "cstr": 300, "lunarlander": 120, "bipedalwalker": 200}
 
 
 def baselines(episodes: int, seed: int) -> None:
