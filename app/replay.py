@@ -117,7 +117,7 @@ class VideoRecorder:
         self._thread.join()
         self.writer.release()
         if ok and self._error is None:
-            os.replace(self.tmp, self.path)
+            atomic.publish(self.tmp, self.path)
         else:
             self.tmp.unlink(missing_ok=True)
             if ok and self._error is not None:
