@@ -2,10 +2,9 @@
 
 Live, capture runs on the source's own thread and tracking on a worker thread on the newest frame
 only; the main loop wakes for each tracked frame, steps the envs at their physical rate on the wall
-clock and redraws at up to 60 fps. Headless from a clip (`--headless --video FILE`), the same Game
-runs on the clip's own clock, so it gives the same per-step actions and scores as `gesture-gym
-replay` on that clip and seed.
-"""
+clock and redraws at the env's render rate (30 to 60 fps). Headless from a clip (`--headless
+--video FILE`), the same Game runs on the clip's own clock, so it gives the same per-step actions
+and scores as `gesture-gym replay` on that clip and seed."""
 
 from __future__ import annotations
 
@@ -259,7 +258,7 @@ def _video_clock(pygame, game: Game, source, tracker, opts: LiveOptions, script:
 
 
 def _wall_clock(pygame, game: Game, source, tracker, opts: LiveOptions, script: Script, hook) -> None:
-    """Live: the wall clock; tracking on its own thread; redraw at up to FPS_CAP."""
+    """Live: the wall clock; tracking on its own thread; redraw at the env's render rate."""
     t0 = time.monotonic()
     worker = None
     if source is not None:
@@ -295,11 +294,11 @@ def _wall_clock(pygame, game: Game, source, tracker, opts: LiveOptions, script: 
                 if opts.draw:
                     game.draw(pygame.display.get_surface(), now)
                     pygame.display.flip()
-                next_draw = max(next_draw + 1.0 / FPS_CAP, now)
+                next_draw = max(next_draw + 1.0 / game.render_fps, now)
             if opts.seconds is not None and now >= opts.seconds:
                 break
             # sleep until the next redraw, but wake as soon as a tracked frame is ready
-            wait = max(0.0, min(next_draw - (time.monotonic() - t0), 1.0 / FPS_CAP))
+            wait = max(0.0, min(next_draw - (time.monotonic() - t0), 1.0 / FPS_CAP))  # keys: >= 60 Hz
             if worker is not None:
                 if worker.fresh.wait(wait):
                     worker.fresh.clear()

@@ -89,6 +89,8 @@ class Metrics:
     latency_ms: deque = field(default_factory=lambda: deque(maxlen=300))
     all_latency_ms: list = field(default_factory=list)
     steps: deque = field(default_factory=lambda: deque(maxlen=400))
+    frames_total: int = 0
+    draws_total: int = 0
 
     @staticmethod
     def rate(times: deque) -> float:
@@ -217,6 +219,7 @@ class Game:
         self.hands = tuple(h.landmarks for h in hf.hands)
         self.last_frame_at = now
         self.metrics.frames.append(now)
+        self.metrics.frames_total += 1
         sim_t = self.sim.sim(captured)
         driving: dict[str, Decision] = {}
         for i, h in enumerate(self.humans):
@@ -437,6 +440,14 @@ class Game:
         self.say("calibrated " + "; ".join(msgs), now, 4.0)
 
     @property
+    def render_fps(self) -> float:
+        """The env's own render rate (Pendulum 30, CartPole 50), kept within 30..60 redraws a second."""
+        fps = 30.0
+        if self.turn is not None:
+            fps = float(self.turn.lanes[0].arena.env.metadata.get("render_fps", 30))
+        return min(60.0, max(30.0, fps))
+
+    @property
     def calibrating(self) -> bool:
         return any(h.calibrator is not None for h in self.humans)
 
@@ -651,6 +662,8 @@ class Game:
         badge, badge_colour = ("PLAYING", (25, 27, 34)) if live else ("DONE", (90, 95, 110))
         if live and self.phase == "countdown":
             badge, badge_colour = ("READY", (90, 95, 110))
+        elif live and self.phase == "playing" and not self.sim.running:
+            badge, badge_colour = ("PAUSED", theme.BAD)
         if live and s.kind == "cartpole" and lane.arena.episode.steps == 0 and s.falls:
             badge, badge_colour = ("FELL", theme.BAD)
         return LaneView(title, colour, image, big, label, s.lines(headline=False), badge, badge_colour)
@@ -687,8 +700,8 @@ class Game:
             low, high = ((-1600.0, 0.0) if kind == "pendulum" else (0.0, 500.0) if kind == "cartpole"
                          else (None, None))
             curve = learning_curve(rets, (640, 480), t.episodes, low, high)
-            lanes.append(LaneView("LEARNING CURVE", theme.WARN, curve, avg, "last 10 on average",
-                                  [("Return", "per episode"), ("Line", "moving avg")]))
+            lanes.append(LaneView("LEARNING CURVE", theme.WARN, curve, avg, "return, last 10 on average",
+                                  []))
         return GameFrame(
             mode=cfg.mode, env_title=_env_title(self.spec.name), info=self._info(),
             round_text=self._round_text(), time_text=self._time_text(), turn_text=self._turn_text(),
@@ -753,7 +766,9 @@ class Game:
         parts = [f"slow motion {rate:g}x, for everyone" if rate < 1 else "real time"]
         if self.spec.name in PRESET_NOTES:
             parts.append(PRESET_NOTES[self.spec.name])
-        if self.opponent is not None:
+        if self.trainer is not None:
+            parts.append(f"a fresh DDPG agent learns for {self.trainer.episodes} episodes, then you play it")
+        elif self.opponent is not None:
             o = self.opponent
             parts.append(f"agent: {o.name}" + (f" ({o.note})" if o.note else ""))
         if self.config.mode == "assist":
@@ -792,6 +807,7 @@ class Game:
     def draw(self, surf: pygame.Surface, now: float) -> None:
         """The game screen and whichever overlay the phase needs."""
         self.metrics.draws.append(now)
+        self.metrics.draws_total += 1
         lay = draw_game(surf, self.frame())
         plan = self.match.plan
         if self.phase == "countdown":
@@ -897,6 +913,12 @@ class Game:
         which = {"disturb": "disturbers (lowest agent return first)", "assist": "teams with the agent"}
         title = f"SCOREBOARD  {self.spec.name}  " + which.get(self.config.mode, "best hands")
         note = self.scoreboard.note if self.scoreboard is not None else "no scoreboard"
+        agent = [res.scores[AGENT] for res in self.match.results if AGENT in res.scores]
+        if agent and not note and self.config.mode != "disturb":
+            a, n = Score.total(agent), len(agent)
+            figure = (f"{a.normalised:.0f} / 100" if kind == "pendulum" else
+                      f"{a.upright_s / n:.1f} s" if kind == "cartpole" else f"{a.ret / n:.0f}")
+            note = f"for comparison, the agent this match: {figure}"
         return screens.BoardView(title, ["", "Return", col3, "Mode", "Speed", "Date"], rows,
                                  self.board_highlight, note=note)
 
