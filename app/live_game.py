@@ -169,7 +169,7 @@ class Game:
         hand = None
         if self.has_camera:
             mapping = self.opts.mapping or self.spec.default_mapping
-            config = MapperConfig(mapping=mapping, max_rate=self.opts.max_rate)
+            config = MapperConfig(mapping=mapping)  # the rate limit is the Turn's, one for all
             if self.opts.players == 2 and mapping == "position":
                 centre = 0.25 if hid == "p1" else 0.75  # each player's own half of the picture
                 config = replace(config, calibration=Calibration(centre, 0.125))
@@ -376,7 +376,14 @@ class Game:
         i = names.index(self.spec.name) if self.spec.name in names else -1
         self.change_env(names[(i + 1) % len(names)], now)
 
+    def _cancel_training(self, now: float) -> None:
+        if self.trainer is not None:
+            self.trainer.stop()
+            self.trainer = None
+            self.say("training stopped", now)
+
     def change_env(self, name: str, now: float) -> None:
+        self._cancel_training(now)
         if self.turn is not None:
             self.turn.close()
             self.turn = None
@@ -388,6 +395,10 @@ class Game:
         """R: play the current round again from its start (or a new match from the results)."""
         if self.phase in ("results", "scoreboard"):
             self.new_match(now)
+            return
+        if self.phase == "training":
+            self._cancel_training(now)
+            self._begin_turn(now)
             return
         if self.phase == "turn_over":
             self.match.index -= 1
@@ -477,15 +488,16 @@ class Game:
             self.trainer = None
             self._begin_turn(now)
         elif run.finished:
-            self.opponent = self.trained = run.opponent()
+            self.trained = run.opponent()
             run.stop()
             self.trainer = None
-            if self.opts.mode == "solo":
-                self.opts.mode = "versus"
-            self.match = Match(replace(self.config, mode=self.opts.mode), dict(self.match.names))
-            self.config = self.match.config
+            if self.opts.mode in ("solo", "watch"):
+                self.opts.mode = "versus"  # the point of training: a challenger
+            names = dict(self.match.names)
+            self._setup(self.spec.name)  # picks up the trained agent for this env
+            self.match.names.update(names)
             self.say(f"your turn: beat the agent trained for {run.episodes_done} episodes", now, 5.0)
-            self._begin_turn(now)
+            self.start(now)
 
     # ---- the clock -----------------------------------------------------------------------------
 
