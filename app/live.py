@@ -8,6 +8,7 @@ and scores as `gesture-gym replay` on that clip and seed."""
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
 import threading
@@ -268,6 +269,8 @@ def _wall_clock(pygame, game: Game, source, tracker, opts: LiveOptions, script: 
         worker.start()
     game.wall0 = t0
     game.start(0.0)
+    gc.collect()
+    gc.freeze()  # the libraries' objects stay out of later collections: shorter pauses mid-round
     seen = 0
     windowed: list = []
     next_draw = 0.0

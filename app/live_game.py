@@ -88,6 +88,7 @@ class Metrics:
     frames: deque = field(default_factory=lambda: deque(maxlen=120))
     latency_ms: deque = field(default_factory=lambda: deque(maxlen=300))
     all_latency_ms: list = field(default_factory=list)
+    all_captured: list = field(default_factory=list)  # each frame's capture time (loop clock)
     steps: deque = field(default_factory=lambda: deque(maxlen=400))
     frames_total: int = 0
     draws_total: int = 0
@@ -238,6 +239,7 @@ class Game:
             lat = (time.monotonic() - self.wall0 - captured) * 1000
             self.metrics.latency_ms.append(lat)
             self.metrics.all_latency_ms.append(lat)
+            self.metrics.all_captured.append(captured)
 
     def _hand_of(self, hf, index: int) -> np.ndarray | None:
         """Player `index`'s hand: the only one with one player; with two, the best hand in their half."""

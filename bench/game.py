@@ -9,7 +9,7 @@ SDL's dummy driver, versus mode: a hand lane and an agent lane) with the clip's 
   and the worst lag of the simulation behind the wall clock;
 - tracking: tracked frames reaching the game per second, and the late frames dropped;
 - capture-to-action latency: from a frame's capture time to the moment the game has its action
-  (mapped, and handed to the lanes), p50 / p95 / max; plus the wait to the next env step;
+  (mapped, and handed to the lanes), p50 / p95 / max; then the wait for the next env step (p50);
 - draw rate. Other work on the machine slows all of these: run it twice.
 """
 
@@ -79,9 +79,10 @@ def run(env: str, clip: Path, seconds: float, model: str | None) -> dict:
     game = holder["game"]
     m = game.metrics
     lat = np.array(m.all_latency_ms[10:])  # skip the first frames (model warm-up)
+    ready = np.array(m.all_captured[10:]) + lat / 1000  # loop time the action was ready
     dt = game.turn.dt if game.turn is not None else 0.05
-    # the wait from an action being ready to the first env step that uses it: up to one dt
-    step_waits = [(-(ms / 1000.0) % dt) * 1000 for ms in lat]
+    # then it waits for the next env step (at k * dt: no countdown, no pause, real time): < dt
+    step_waits = (np.ceil(ready / dt - 1e-9) * dt - ready) * 1000
     t = np.array([x[0] for x in ticks])
     k = np.array([x[2] for x in ticks])
     sim = np.array([x[3] for x in ticks])

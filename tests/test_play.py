@@ -294,3 +294,21 @@ def test_train_then_challenge_from_the_window(tmp_path):
     assert [lane.plan.owner for lane in game.turn.lanes] == ["p1", AGENT]
     game.new_match(t)
     assert game.opponent.name == "fresh DDPG agent"  # kept for the next match on this env
+
+
+@pytest.mark.parametrize("mode", ["solo", "watch", "turns", "versus", "disturb", "assist"])
+def test_every_mode_plays_to_its_results_from_the_keyboard(tmp_path, mode):
+    game = make_game(tmp_path, camera=False, mode=mode, rounds=2, round_seconds=1.0)
+    ticks(game, 6.0, script={0.2: [key(pygame.K_RIGHT)], 0.7: [key(pygame.K_RIGHT, False)]})
+    assert game.phase == "results" and game.match.finished
+    first = game.turns_played[0]["lanes"][0]
+    if mode != "watch":
+        pushed = [s["action"][0] for s in first["steps"] if 0.4 <= s["t"] <= 0.7]
+        if mode in ("disturb", "assist"):
+            pushed = [d["p1"][0] for d, s in zip(first["driver_actions"], first["steps"], strict=True)
+                      if 0.4 <= s["t"] <= 0.7]
+        assert pushed and min(pushed) > 0.5  # Right held: a positive torque
+        assert game.humans[0].source == "KEYS"
+    game.finish(game.now)
+    assert game.scoreboard.count() == (0 if mode == "watch" else 1)
+    assert game.match.outcome().headline
