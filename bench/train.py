@@ -8,7 +8,7 @@ mean first reaches -200, and until it reaches -165 with no episode below -400; t
 200 episodes; updates per second; the final evaluation; one action's latency; one update's cost.
 
     .venv/bin/pip install stable-baselines3        # the bench extra; never a runtime dependency
-    .venv/bin/python bench/train.py                # 3 seeds, ours, ours + warm-up, SB3 (~15 min)
+    .venv/bin/python bench/train.py                # 3 seeds: ours, ours + warm-up, SB3 (~20 min)
     .venv/bin/python bench/train.py --seeds 0 --no-sb3
 """
 
