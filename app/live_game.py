@@ -229,7 +229,7 @@ class Game:
             lm = self._hand_of(hf, i)
             if h.calibrator is not None and lm is not None:
                 h.calibrator.add(captured, h.hand.mapper.feature(lm))
-            d = h.hand.decide(sim_t, lm)
+            d = h.hand.decide(captured, lm)  # filters and grace in real seconds, slow motion or not
             if i == 0:
                 self.hand_state = d.state
             if h.source == "HAND":
