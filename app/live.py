@@ -30,7 +30,7 @@ class LiveOptions:
     """Everything `gesture-gym play` takes."""
 
     game: GameOptions = field(default_factory=GameOptions)
-    camera: int | None = 0
+    camera: int | None = None  # None: camera 0 if it opens, else the keys and mouse
     video: str | None = None
     mirror: bool = True
     model: str | None = None
@@ -143,13 +143,27 @@ class Script:
 
 
 def _open_source(opts: LiveOptions) -> tuple[FrameSource | None, str]:
-    """The clip or camera, or (None, why) when no camera opens: then the keys and mouse drive."""
+    """The clip or camera, or (None, why) when camera 0 does not open: then the keys and mouse drive.
+
+    A camera asked for by number (--camera N) that does not open is an error, not a fallback.
+    """
     if opts.video is not None:
         return open_source(opts.video, mirror=opts.mirror), ""
+    if opts.camera is not None:
+        return open_source(int(opts.camera), mirror=opts.mirror), ""
     try:
-        return open_source(int(opts.camera or 0), mirror=opts.mirror), ""
+        return open_source(0, mirror=opts.mirror), ""
     except UserError as exc:
         return None, str(exc)
+
+
+def has_display() -> bool:
+    """Whether a window can be shown: on Linux and BSD an X11 or Wayland display must be set."""
+    if os.environ.get("SDL_VIDEODRIVER") in ("dummy", "offscreen"):
+        return False
+    if sys.platform in ("win32", "darwin"):
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
 def run_live(opts: LiveOptions, source: FrameSource | None = None,

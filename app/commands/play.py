@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import sys
+from dataclasses import replace
+from pathlib import Path
 
 from app.envs import ENVS
 from app.game.match import MODE_HELP, MODES
@@ -34,7 +37,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--policy", default=None, metavar="FILE",
                    help="the agent's policy file (default: the shipped one for the env)")
     src = p.add_mutually_exclusive_group()
-    src.add_argument("--camera", type=int, default=0, metavar="N", help="camera index (default 0)")
+    src.add_argument("--camera", type=int, default=None, metavar="N",
+                     help="camera index (default: camera 0 if it opens, else the keys and mouse)")
     src.add_argument("--video", default=None, metavar="FILE", help="a recorded clip instead of a camera")
     p.add_argument("--seed", type=int, default=0, help="seed of the first round (default 0)")
     p.add_argument("--name", dest="names", action="append", default=[], metavar="NAME",
@@ -76,7 +80,7 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from app.live import LiveOptions, run_live
+    from app.live import LiveOptions, has_display, run_live
     from app.live_game import GameOptions
 
     game = GameOptions(
@@ -85,10 +89,27 @@ def run(args: argparse.Namespace) -> int:
         max_rate=args.max_rate, mapping=args.mapping, policy=args.policy, countdown=args.countdown,
         names=tuple(args.names), train_episodes=args.train_episodes,
     )
-    run_live(LiveOptions(
+    opts = LiveOptions(
         game=game, camera=args.camera, video=args.video, mirror=args.mirror, model=args.model,
         fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,
         seconds=args.seconds, screenshot=args.screenshot, results=args.results,
         scoreboard=args.scoreboard, press=tuple(args.press),
-    ))
+    )
+    if not args.headless and not has_display():
+        opts = _no_display(opts, args)
+    report = run_live(opts)
+    if opts.headless and (headline := report.get("outcome", {}).get("headline")):
+        sys.stdout.write(f"{headline}\n")
     return 0
+
+
+def _no_display(opts, args: argparse.Namespace):
+    """No screen to open a window on: play one round headless and keep its last frame and results."""
+    out = Path("out/play")
+    out.mkdir(parents=True, exist_ok=True)
+    seconds = args.seconds or (args.countdown if args.countdown is not None else 3) + (
+        args.round_seconds or 15) + 2
+    screenshot, results = args.screenshot or str(out / "screen.png"), args.results or str(out / "results.json")
+    sys.stderr.write(f"gesture-gym play: no display, so {seconds:.0f} s run headless: the last frame goes "
+                     f"to {screenshot} and the results to {results} (on a desktop the window opens)\n")
+    return replace(opts, headless=True, seconds=seconds, screenshot=screenshot, results=results)

@@ -1,0 +1,36 @@
+"""`gesture-gym play` where there is no camera or no display: it still does something real."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+
+def _play(args, cwd, timeout=120):
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    env.pop("SDL_VIDEODRIVER", None)
+    return subprocess.run([sys.executable, "-m", "app", "play", *args], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_a_camera_asked_for_by_number_that_does_not_open_is_a_one_line_error(tmp_path):
+    p = _play(["--camera", "7"], tmp_path)
+    assert p.returncode == 2
+    errors = [ln for ln in p.stderr.splitlines() if "error" in ln]
+    assert len(errors) == 1 and "camera 7" in errors[0] and "gesture-gym cameras" in errors[0]
+    assert "Traceback" not in p.stderr
+
+
+def test_no_display_plays_a_headless_round_and_keeps_its_frame_and_results(tmp_path):
+    p = _play(["--countdown", "0", "--round-seconds", "2", "--rounds", "1"], tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert "no display" in p.stderr
+    report = json.loads((tmp_path / "out" / "play" / "results.json").read_text())
+    lane = report["turns"][0]["lanes"]
+    assert report["mode"] == "versus" and len(lane) == 2
+    agent = [x for x in lane if x["owner"] == "agent"][0]
+    assert len(agent["steps"]) >= 30  # 2 s of Pendulum at 20 steps a second, really stepped
+    assert (tmp_path / "out" / "play" / "screen.png").stat().st_size > 10_000
+    assert "wins" in p.stdout or "draw" in p.stdout.lower()
