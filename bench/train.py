@@ -105,19 +105,19 @@ def run_ours(seed: int, episodes: int, warmup: int, every: int, eval_episodes: i
     return run
 
 
-def run_sb3(seed: int, episodes: int, every: int, eval_episodes: int) -> Run:
+def run_sb3(seed: int, episodes: int, every: int, eval_episodes: int, sb3_sigma: float) -> Run:
     from stable_baselines3 import DDPG
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.noise import NormalActionNoise
 
-    run = Run("sb3-ddpg", seed)
+    run = Run("sb3-ddpg" if sb3_sigma == 0.1 else f"sb3-ddpg-sigma{sb3_sigma:g}", seed)
     clock = Clock()
     env = make("pendulum")
-    max_action = float(env.action_space.high[0])
+    # SB3 adds the noise to the action rescaled to [-1, 1]: sigma 0.1 there is 0.1 * max_action.
     model = DDPG(
         "MlpPolicy", env, learning_rate=1e-3, buffer_size=100_000, learning_starts=64,
         batch_size=64, tau=0.005, gamma=0.99, train_freq=1, gradient_steps=1,
-        action_noise=NormalActionNoise(np.zeros(1), np.full(1, 0.1 * max_action)),
+        action_noise=NormalActionNoise(np.zeros(1), np.full(1, sb3_sigma)),
         policy_kwargs={"net_arch": [128, 128]}, seed=seed, device="cpu",
     )
 
@@ -252,6 +252,9 @@ def main() -> int:
     p.add_argument("--episodes", type=int, default=200)
     p.add_argument("--warmup", type=int, default=2000, help="ours with this warm-up too (0: skip)")
     p.add_argument("--no-sb3", action="store_true")
+    p.add_argument("--sb3-sigma", type=float, default=0.1,
+                   help="SB3's noise sigma in its [-1, 1] action units (0.1 = the page's 0.1 * "
+                        "max_action; 0.2 doubles it)")
     p.add_argument("--check-every", type=int, default=1000)
     p.add_argument("--eval-episodes", type=int, default=100)
     p.add_argument("--no-micro", action="store_true", help="skip the per-update microbenchmark")
@@ -277,7 +280,7 @@ def main() -> int:
                                                 args.eval_episodes))
         if have_sb3:
             todo.append(lambda s=seed: run_sb3(s, args.episodes, args.check_every,
-                                               args.eval_episodes))
+                                               args.eval_episodes, args.sb3_sigma))
         for job in todo:
             r = job()
             runs.append(r)
@@ -302,17 +305,18 @@ def main() -> int:
         print(f"  {name:18s} to {COMPETENT:.0f}: {comp:>8s}   to {GOOD:.0f}/{WORST:.0f}: {good:>8s}"
               f"   {args.episodes} episodes: {m['full']:.1f} s   {m['ups']:.0f} updates/s"
               f"   final {m['final']:.1f}")
-    if "sb3-ddpg" in med:
-        base = med["sb3-ddpg"]
+    sb3 = [n for n in names if n.startswith("sb3")]
+    if sb3:
+        base = med[sb3[0]]
         for name in names:
-            if name == "sb3-ddpg":
+            if name.startswith("sb3"):
                 continue
             parts = []
             for key, label in (("competent", f"to {COMPETENT:.0f}"), ("good", f"to {GOOD:.0f}"),
                                ("full", f"{args.episodes} episodes")):
                 a, b = base[key], med[name][key]
                 parts.append(f"{label} {a / b:.1f}x" if a and b else f"{label} n/a")
-            print(f"  SB3 / {name}: " + ", ".join(parts))
+            print(f"  {sb3[0]} / {name}: " + ", ".join(parts))
 
     p50, p99 = act_latency()
     print(f"\none action (Policy.act, one observation): median {p50:.1f} us, p99 {p99:.1f} us")

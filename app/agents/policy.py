@@ -9,7 +9,6 @@ from __future__ import annotations
 import hashlib
 import io
 import json
-import math
 from pathlib import Path
 from typing import Any
 
@@ -133,7 +132,10 @@ def load_policy(path: str | Path) -> Policy:
     if not path.is_file():
         raise UserError(f"policy file {path} not found: give a .pt written by `gesture-gym train`")
     manifest = _read_manifest(path)
-    data = path.read_bytes()
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise UserError(f"cannot read {path} ({exc.strerror}): check its permissions") from None
     try:
         state = torch.load(io.BytesIO(data), map_location="cpu", weights_only=True)
     except Exception as exc:  # torch raises many kinds for a damaged zip or pickle
@@ -176,14 +178,3 @@ def shipped_policy(env_name: str) -> Path:
                         f"train one with `gesture-gym train --env {name}`")
     return path
 
-
-def describe(manifest: dict[str, Any]) -> str:
-    """One line: env, episodes, evaluation."""
-    ev = manifest.get("evaluation") or {}
-    tr = manifest.get("training") or {}
-    parts = [f"{manifest['env']['name']} ({manifest['env']['id']})"]
-    if "episodes" in tr:
-        parts.append(f"{tr['episodes']} episodes, {tr.get('steps', '?')} steps")
-    if ev and isinstance(ev.get("mean"), float) and math.isfinite(ev["mean"]):
-        parts.append(f"eval {ev['mean']:.1f} +/- {ev['std']:.1f} over {ev['episodes']}")
-    return ", ".join(parts)
