@@ -239,3 +239,13 @@ def test_config_checks_its_settings():
         MatchConfig(env="tetris")
     assert MatchConfig(env="cartpole").seconds == 15.0 and MatchConfig().seconds == 10.0
     assert math.isclose(MatchConfig(assist_share=3).assist_share, 1.0)
+
+
+def test_gauge_value_of_discrete_choices_spreads_them_over_the_range():
+    import gymnasium as gym
+
+    from app.game.match import Limits
+
+    two, three = Limits(gym.spaces.Discrete(2)), Limits(gym.spaces.Discrete(3))
+    assert [two.value(a) for a in (0, 1)] == [-1.0, 1.0]
+    assert [three.value(a) for a in (0, 1, 2)] == [-1.0, 0.0, 1.0]

@@ -122,8 +122,8 @@ class Limits:
 
     def value(self, action) -> float:
         """An action as a value in [-1, 1] (for gauges; the first component)."""
-        if self.discrete:
-            return 1.0 if int(action) == 1 else -1.0
+        if self.discrete:  # choices 0..n-1 spread over [-1, 1]: 2 -> -1, +1; 3 -> -1, 0, +1
+            return 2.0 * int(action) / (int(self.space.n) - 1) - 1.0
         low, high = float(self.space.low.flat[0]), float(self.space.high.flat[0])
         a = float(np.ravel(action)[0])
         return float(np.clip((2.0 * a - low - high) / (high - low), -1.0, 1.0))
