@@ -278,7 +278,7 @@ def _wall_clock(pygame, game: Game, source, tracker, opts: LiveOptions, script: 
     worker = None
     if source is not None:
         pace = isinstance(source, (VideoSource, ImageSource))
-        offset = getattr(source, "_t0", t0) - t0 if not pace else 0.0  # a camera's clock
+        offset = getattr(source, "t0", t0) - t0 if not pace else 0.0  # a camera's clock
         worker = TrackerThread(source, tracker, t0, pace=pace, loop=pace, offset=offset)
         worker.start()
     game.wall0 = t0

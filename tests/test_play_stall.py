@@ -25,7 +25,7 @@ class StallingCamera:
         self.frames, self.fps, self.quiet, self.timeout = frames, fps, quiet, timeout
         self.height, self.width = frames[0].shape[:2]
         self.mirror, self.name, self.frame_count = True, "stalling camera", None
-        self._t0 = time.monotonic()  # frame times are on this clock, as CameraSource's are
+        self.t0 = time.monotonic()  # frame times are on this clock, as CameraSource's are
         self.index = 0
         self.closed = False
         self.started: float | None = None  # the quiet spell is timed from the first frame
@@ -45,7 +45,7 @@ class StallingCamera:
             time.sleep(1.0 / self.fps)
             rgb = self.frames[self.index % len(self.frames)]
             self.index += 1
-            yield Frame(rgb, time.monotonic() - self._t0, self.index)
+            yield Frame(rgb, time.monotonic() - self.t0, self.index)
 
     def close(self) -> None:
         self.closed = True

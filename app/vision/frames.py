@@ -226,7 +226,7 @@ class CameraSource(_Source):
         self._latest: Frame | None = None
         self._yielded = -1  # index of the last frame iteration handed out
         self._stop = threading.Event()
-        self._t0 = time.monotonic()
+        self.t0 = time.monotonic()  # frame times are seconds since this time.monotonic()
         self._thread = threading.Thread(target=self._capture, name=self.name, daemon=True)
         self._thread.start()
         first = self._wait_newer(-1, self.timeout)
@@ -242,7 +242,7 @@ class CameraSource(_Source):
         index = 0
         while not self._stop.is_set():
             ok, bgr = self._cap.read()
-            t = time.monotonic() - self._t0
+            t = time.monotonic() - self.t0
             if not ok or bgr is None:
                 time.sleep(0.01)  # a dropped read: try again; iteration reports a stall
                 continue
