@@ -30,7 +30,7 @@ def test_no_display_plays_a_headless_round_and_keeps_its_frame_and_results(tmp_p
     report = json.loads((tmp_path / "out" / "play" / "results.json").read_text())
     lane = report["turns"][0]["lanes"]
     assert report["mode"] == "versus" and len(lane) == 2
-    agent = [x for x in lane if x["owner"] == "agent"][0]
+    agent = next(x for x in lane if x["owner"] == "agent")
     assert len(agent["steps"]) >= 30  # 2 s of Pendulum at 20 steps a second, really stepped
     assert (tmp_path / "out" / "play" / "screen.png").stat().st_size > 10_000
     assert "wins" in p.stdout or "draw" in p.stdout.lower()
