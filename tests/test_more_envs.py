@@ -156,6 +156,7 @@ POLICIES = {  # env -> (10-episode mean it must beat, what random actions score 
     "mountaincar": 80.0,  # random -33, never pushing 0 (what Gaussian noise 0.1-1.0 learns); 90 solves
     "cstr": 700.0,  # Tc held at 300 K: 284, the tuned PI 765, best possible 800
     "lunarlander": 100.0,  # random -216, engines off -131; 200 counts as solved
+    "bipedalwalker": 0.0,  # random -98, standing still -92; seeds 2000-2009 scored 63.9 when shipped
 }
 
 
