@@ -5,10 +5,12 @@ source -> tracker -> mapper -> session (arena at its physical rate, on the video
 
 from __future__ import annotations
 
+import contextlib
 import os
 import queue
 import tempfile
 import threading
+from collections.abc import Iterator
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -22,9 +24,9 @@ from app.game.arena import Arena
 from app.game.controllers import Decision, HandController
 from app.game.session import HandSession
 from app.progress import Progress
-from app.vision.frames import CameraSource, open_source
+from app.vision.frames import CameraSource, Frame, FrameSource, open_source
 from app.vision.model import load_model
-from app.vision.tracker import HandTracker
+from app.vision.tracker import HandFrame, HandTracker
 
 VIDEO_SIZE = (960, 540)
 
@@ -124,6 +126,40 @@ class VideoRecorder:
                 raise self._error
 
 
+def tracked(source: FrameSource, tracker: HandTracker, ahead: int = 2) -> Iterator[tuple[Frame, HandFrame]]:
+    """(frame, hand frame) in order, decoded and tracked on a worker thread up to `ahead` frames early.
+
+    MediaPipe and OpenCV release the GIL, so tracking frame i + 1 overlaps drawing frame i.
+    """
+    results: queue.Queue = queue.Queue(maxsize=ahead)
+    stop = threading.Event()
+    done = object()
+
+    def work() -> None:
+        try:
+            for frame in source:
+                if stop.is_set():
+                    return
+                results.put((frame, tracker.track(frame)))
+        except BaseException as exc:  # re-raised in the consumer
+            results.put(exc)
+        results.put(done)
+
+    worker = threading.Thread(target=work, name="tracker", daemon=True)
+    worker.start()
+    try:
+        while (item := results.get()) is not done:
+            if isinstance(item, BaseException):
+                raise item
+            yield item
+    finally:
+        stop.set()
+        while worker.is_alive():  # unblock a worker waiting on a full queue
+            with contextlib.suppress(queue.Empty):
+                results.get(timeout=0.05)
+        worker.join()
+
+
 def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     """Replay `opts.video`; write results.json (and replay.mp4) into `opts.out`; return the results."""
     os.environ.setdefault("SDL_VIDEODRIVER", "dummy")  # no window, no display needed
@@ -149,8 +185,9 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     bar = Progress(source.frame_count, "replay", enabled=opts.progress)
     try:
         with HandTracker(model, num_hands=1) as tracker:
-            for frame in source:
-                hf = tracker.track(frame)
+            # a worker thread pays off only when there is drawing and encoding to overlap
+            pairs = tracked(source, tracker) if recorder else ((f, tracker.track(f)) for f in source)
+            for frame, hf in pairs:
                 hand = hf.hands[0].landmarks if hf.hands else None
                 decision = session.observe(hf.t, hand)
                 frames += 1
