@@ -27,7 +27,6 @@ from app.game.opponents import Opponent, load_opponent
 from app.game.scoreboard import Entry, Scoreboard, clean_name
 from app.game.scoring import Score, kind_of
 from app.game.timeline import SimClock
-from app.replay import readout
 from app.ui import screens, theme
 from app.ui.game_view import PLAYER2, TEAM, GameFrame, GaugeView, LaneView, draw_game, learning_curve
 
@@ -761,18 +760,18 @@ class Game:
             d = h.decision or Decision(0, 0.0, "lost", False)
             value = limits.value(d.action) if limits is not None and h.decision is not None else 0.0
             out.append(GaugeView(f"{self.name_of(h.id, short=True)}  {h.source}", COLOURS[h.id], value,
-                                 readout(self.spec, d) if h.decision is not None else ""))
+                                 self.spec.describe(d.action) if h.decision is not None else ""))
         if self.opponent is not None and turn is not None:
             lane = next((la for la in turn.lanes if AGENT in la.plan.drivers), None)
             a = lane.last.get(AGENT) if lane is not None else None
             label = "AGENT" if lane is not None else "AGENT (waits)"
             out.append(GaugeView(label, theme.AGENT, 0.0 if a is None else lane.limits.value(a),
-                                 "" if a is None else readout(self.spec, Decision(a, 0, "", False))))
+                                 "" if a is None else self.spec.describe(a)))
             if lane is not None and lane.plan.combine in ("add", "blend"):
                 applied = lane.applied
                 out.append(GaugeView("APPLIED (sum)" if lane.plan.combine == "add" else "APPLIED (blend)",
                                      TEAM, lane.limits.value(applied),
-                                     readout(self.spec, Decision(applied, 0, "", False))))
+                                     self.spec.describe(applied)))
         return out
 
     def _info(self) -> str:

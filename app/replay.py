@@ -46,17 +46,6 @@ class ReplayOptions:
     progress: bool | None = None  # None: when stderr is a terminal
 
 
-def readout(spec: envs.EnvSpec, decision: Decision) -> str:
-    """The action as a person reads it: '+1.23 N·m', or 'push right' for a Discrete(2) env."""
-    if spec.discrete and spec.env_id == "Acrobot-v1":
-        return ("torque -1 N·m", "no torque", "torque +1 N·m")[int(decision.action)]
-    if spec.discrete:
-        return "push right" if int(decision.action) == 1 else "push left"
-    value = spec.unit_offset + float(np.ravel(decision.action)[0]) * spec.unit_scale
-    text = f"{value:.1f} {spec.unit}" if spec.unit_offset else f"{value:+.2f} {spec.unit}"
-    return f"{spec.unit_label} {text}".strip()
-
-
 def check_out_dir(out: Path) -> None:
     """Create `out` if needed and make sure we can write there, or say what to do."""
     try:
@@ -222,7 +211,7 @@ def _solo_frame(spec, rgb, hf, decision: Decision, arena: Arena, env_rgb):
         state=decision.state,
         env_rgb=env_rgb,
         value=decision.value,
-        readout=readout(spec, decision),
+        readout=spec.describe(decision.action),
         score=[("Return", f"{ep.ret:.1f}"), ("Time", f"{hf.t:.1f} s"),
                ("Episode", str(len(arena.episodes)))],
     )

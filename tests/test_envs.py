@@ -51,13 +51,10 @@ def test_unknown_env_is_a_user_error():
 
 
 def test_gauge_readouts_speak_physical_units():
-    from app.game.controllers import Decision
-    from app.replay import readout
-
     def show(env, a):
-        return readout(envs.get_spec(env), Decision(np.array([a], dtype=np.float32), a, "tracking", True))
+        return envs.get_spec(env).describe(np.array([a], dtype=np.float32))
 
     assert show("pendulum", -1.5) == "-1.50 N·m"
     assert show("cartpole", 0.5) == "+5.00 N"
     assert show("cstr", 0.5) == "Tc 325.0 K"
-    assert readout(envs.get_spec("cartpole-discrete"), Decision(1, 0.5, "tracking", True)) == "push right"
+    assert envs.get_spec("cartpole-discrete").describe(1) == "push right"

@@ -173,13 +173,10 @@ def test_shipped_policy_beats_its_threshold(env):
 
 
 def test_gauge_names_the_acrobot_torque():
-    from app.game.controllers import Decision
-    from app.replay import readout
-
     spec = envs.get_spec("acrobot-discrete")
-    assert [readout(spec, Decision(c, 0.0, "tracking", True)) for c in (0, 1, 2)] == [
+    assert [spec.describe(c) for c in (0, 1, 2)] == [
         "torque -1 N·m", "no torque", "torque +1 N·m"]
-    assert readout(envs.get_spec("cartpole-discrete"), Decision(1, 0.5, "tracking", True)) == "push right"
+    assert envs.get_spec("cartpole-discrete").describe(0) == "push left"
 
 
 def test_shipped_cstr_policy_beats_the_tuned_pi_on_the_same_schedules():

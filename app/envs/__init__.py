@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import gymnasium as gym
+import numpy as np
 
 from app.errors import UserError
 
@@ -46,6 +47,15 @@ class EnvSpec:
     unit_scale: float = 1.0  # unit_offset + action * unit_scale is the physical value shown
     unit_offset: float = 0.0
     unit_label: str = ""  # what the value is called on a gauge, e.g. "Tc"
+    choices: tuple[str, ...] = ()  # a discrete env's actions as a person reads them
+
+    def describe(self, action: Any) -> str:
+        """An action as a person reads it: '+1.23 N·m', 'Tc 325.0 K', or 'push right'."""
+        if self.discrete:
+            return self.choices[int(action)]
+        value = self.unit_offset + float(np.ravel(action)[0]) * self.unit_scale
+        text = f"{value:.1f} {self.unit}" if self.unit_offset else f"{value:+.2f} {self.unit}"
+        return f"{self.unit_label} {text}".strip()
 
 
 ENVS: dict[str, EnvSpec] = {
@@ -60,7 +70,8 @@ ENVS: dict[str, EnvSpec] = {
     ),
     "pendulum-gentle": EnvSpec("pendulum-gentle", "Pendulum-v1", {"g": 4.0}, "roll", unit="N·m"),
     "cartpole-discrete": EnvSpec(
-        "cartpole-discrete", "CartPole-v1", {}, "position", discrete=True, unit="N", unit_scale=10.0
+        "cartpole-discrete", "CartPole-v1", {}, "position", discrete=True, unit="N", unit_scale=10.0,
+        choices=("push left", "push right"),
     ),
     # roll: the coolant is a dial; every setpoint's steady Tc is within 3.5 K of an upright hand
     "cstr": EnvSpec(
@@ -69,7 +80,10 @@ ENVS: dict[str, EnvSpec] = {
     "mountaincar": EnvSpec("mountaincar", "MountainCarContinuous-v0", {}, "position"),
     # Acrobot-v1 through a three-way chooser with hysteresis: hand and agent share one Box action
     "acrobot": EnvSpec("acrobot", ACROBOT_CONTINUOUS_ID, {}, "roll"),
-    "acrobot-discrete": EnvSpec("acrobot-discrete", "Acrobot-v1", {}, "roll", discrete=True, unit="N·m"),
+    "acrobot-discrete": EnvSpec(
+        "acrobot-discrete", "Acrobot-v1", {}, "roll", discrete=True, unit="N·m",
+        choices=("torque -1 N·m", "no torque", "torque +1 N·m"),
+    ),
     # Box2D (optional extra): lander's main and side engines; the walker's four hip/knee torques
     "lunarlander": EnvSpec("lunarlander", "LunarLanderContinuous-v3", {}, "position"),
     "bipedalwalker": EnvSpec("bipedalwalker", "BipedalWalker-v3", {}, "position"),
