@@ -6,7 +6,29 @@ from __future__ import annotations
 import numpy as np
 
 
-class Hysteresis:
+class _Chooser:
+    """Hysteresis thresholds `on` > `off` around zero, and the choice they keep between calls."""
+
+    def __init__(self, on: float, off: float) -> None:
+        if not 0.0 <= off <= on < 1.0:
+            raise ValueError(f"{type(self).__name__} needs 0 <= off <= on < 1, got on={on}, off={off}")
+        self.on = on
+        self.off = off
+        self.reset()
+
+    def reset(self) -> None:
+        self.choice: int | None = None
+        self.centred = True
+
+    def __call__(self, value: float) -> int:
+        raise NotImplementedError
+
+    def over(self, values: np.ndarray) -> np.ndarray:
+        """The choices for a sequence of values, in order (state carried along; int64)."""
+        return np.array([self(v) for v in np.ravel(values)], dtype=np.int64)
+
+
+class Hysteresis(_Chooser):
     """A Schmitt trigger around zero: the choice goes to 1 once value > +on and to 0 once
     value < -on, and is kept in between, so jitter around zero does not make it chatter.
 
@@ -17,15 +39,7 @@ class Hysteresis:
     """
 
     def __init__(self, on: float = 0.2, off: float = 0.1) -> None:
-        if not 0.0 <= off <= on < 1.0:
-            raise ValueError(f"Hysteresis needs 0 <= off <= on < 1, got on={on}, off={off}")
-        self.on = on
-        self.off = off
-        self.reset()
-
-    def reset(self) -> None:
-        self.choice: int | None = None
-        self.centred = True
+        super().__init__(on, off)
 
     def __call__(self, value: float) -> int:
         if self.choice is None:
@@ -38,7 +52,7 @@ class Hysteresis:
         return self.choice
 
 
-class ThreeWay:
+class ThreeWay(_Chooser):
     """Two Schmitt triggers, one each side of zero: value in [-1, 1] -> 0, 1 or 2 (Acrobot-v1:
     torque -1, 0, +1).
 
@@ -49,15 +63,7 @@ class ThreeWay:
     """
 
     def __init__(self, on: float = 0.4, off: float = 0.2) -> None:
-        if not 0.0 <= off <= on < 1.0:
-            raise ValueError(f"ThreeWay needs 0 <= off <= on < 1, got on={on}, off={off}")
-        self.on = on
-        self.off = off
-        self.reset()
-
-    def reset(self) -> None:
-        self.choice: int | None = None
-        self.centred = True
+        super().__init__(on, off)
 
     def __call__(self, value: float) -> int:
         v = float(value)
@@ -72,10 +78,6 @@ class ThreeWay:
             self.choice = 1
         self.centred = self.choice == 1
         return self.choice
-
-    def over(self, values: np.ndarray) -> np.ndarray:
-        """The choices for a sequence of values, in order (state carried along; int64)."""
-        return np.array([self(v) for v in np.ravel(values)], dtype=np.int64)
 
 
 def chooser(n: int) -> Hysteresis | ThreeWay:
