@@ -731,7 +731,11 @@ class Game:
         """How to play, in a line or three, for this env, mode and input."""
         mapping = self.opts.mapping or self.spec.default_mapping
         kind = kind_of(self.spec.name)
-        goal = {"pendulum": "Swing it up, keep it upright", "cartpole": "Keep the pole from falling"}
+        goal = {"pendulum": "Swing it up, keep it upright", "cartpole": "Keep the pole from falling",
+                "cstr": "Hold the reactor on its setpoint", "mountaincar": "Rock the car up to the flag",
+                "acrobot": "Swing the tip above the line", "lunarlander": "Land softly between the flags",
+                "bipedalwalker": "Walk as far as you can"}
+        kind = kind if kind in goal else self.spec.name.removesuffix("-discrete")
         lines = []
         if self.config.mode == "watch":
             return ["Watch the agent play", "T: train a fresh one, then play it"]
@@ -749,7 +753,7 @@ class Game:
             lines.append("Keys: P1 A / D, P2 arrows")
         else:
             lines.append("No hand? Arrows or mouse steer" if self.has_camera else
-                         "Arrows (or A / D) push left / right")
+                         "Arrows (or A / D) steer")
         return lines
 
     def _gauges(self) -> list[GaugeView]:
