@@ -34,7 +34,7 @@ GAME_ENVS = ("pendulum", "cartpole", "pendulum-gentle", "cartpole-gentle")  # wh
 SLOWMO_STEPS = (1.0, 0.75, 0.5, 0.25)
 STALL_AFTER = 0.6  # seconds without a new camera picture before the round pauses
 CALIBRATE_SECONDS = 3.0
-CALIBRATE_TIMEOUT = 8.0
+CALIBRATE_TIMEOUT = 8.0  # with the default seconds: how long to wait for a hand to calibrate from
 COLOURS = {"p1": theme.HUMAN, "p2": PLAYER2, AGENT: theme.AGENT, "team": TEAM}
 NO_CAMERA_NOTE = "No camera found\nSteer with the arrow keys\nor hold the mouse button\nand move left / right"
 PRESET_NOTES = {
@@ -59,6 +59,8 @@ class GameOptions:
     assist_share: float = 0.5
     max_rate: float | None = None
     mapping: str | None = None
+    mapper: MapperConfig | None = None  # dead zone, gain, neutral and span, filter (None: defaults)
+    calibrate: float | None = None  # seconds of hand frames to calibrate from when the match starts
     policy: str | None = None
     countdown: float = 3.0
     names: tuple[str, ...] = ()
@@ -169,7 +171,8 @@ class Game:
         hand = None
         if self.has_camera:
             mapping = self.opts.mapping or self.spec.default_mapping
-            config = MapperConfig(mapping=mapping)  # the rate limit is the Turn's, one for all
+            # the rate limit is the Turn's, one for all
+            config = replace(self.opts.mapper or MapperConfig(), mapping=mapping)
             if self.opts.players == 2 and mapping == "position":
                 centre = 0.25 if hid == "p1" else 0.75  # each player's own half of the picture
                 config = replace(config, calibration=Calibration(centre, 0.125))
@@ -180,6 +183,8 @@ class Game:
         """Begin the match at loop time `now`."""
         self.now = now
         self._begin_turn(now)
+        if self.opts.calibrate and self.has_camera:
+            self.calibrate(now, self.opts.calibrate)
 
     def _agent_act(self):
         return self.opponent.act if self.opponent is not None else None
@@ -415,7 +420,7 @@ class Game:
         self.match.names.update(names)
         self.start(now)
 
-    def calibrate(self, now: float) -> None:
+    def calibrate(self, now: float, seconds: float = CALIBRATE_SECONDS) -> None:
         """C: measure each player's neutral and range over the next few seconds of hand frames."""
         if not self.has_camera or not self.humans:
             self.say("no camera: nothing to calibrate" if self.humans else "nobody plays: nothing to "
@@ -427,8 +432,9 @@ class Game:
             self.say("calibration cancelled", now)
             return
         for h in self.humans:
-            h.calibrator = h.hand.mapper.calibrator(CALIBRATE_SECONDS)
+            h.calibrator = h.hand.mapper.calibrator(seconds)
         self._calib_start = now
+        self._calib_timeout = CALIBRATE_TIMEOUT - CALIBRATE_SECONDS + seconds  # hand may come late
         self.log.append((round(now, 6), "calibrating"))
 
     def _finish_calibration(self, now: float) -> None:
@@ -518,7 +524,7 @@ class Game:
         self._update_inputs(now)
         self._check_stall(now)
         if self.calibrating and (all(h.calibrator is None or h.calibrator.done for h in self.humans)
-                                 or now - self._calib_start > CALIBRATE_TIMEOUT):
+                                 or now - self._calib_start > self._calib_timeout):
             self._finish_calibration(now)
         self._sync_clock(now)
         if self.phase == "countdown" and now >= self.phase_end and not self.stalled and not self.help:

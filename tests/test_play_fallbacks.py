@@ -34,3 +34,23 @@ def test_no_display_plays_a_headless_round_and_keeps_its_frame_and_results(tmp_p
     assert len(agent["steps"]) >= 30  # 2 s of Pendulum at 20 steps a second, really stepped
     assert (tmp_path / "out" / "play" / "screen.png").stat().st_size > 10_000
     assert "wins" in p.stdout or "draw" in p.stdout.lower()
+
+
+def test_play_takes_the_mapper_flags_and_calibrates_from_the_clip(media, model_path, tmp_path):
+    import math
+
+    from app.live import LiveOptions, run_live
+    from app.live_game import GameOptions
+
+    game = GameOptions(mode="solo", rounds=1, round_seconds=4.0, countdown=0.0, calibrate=1.0)
+    report = run_live(LiveOptions(game=game, video=str(media / "one_hand_roll.mp4"), headless=True,
+                                  model=str(model_path), scoreboard=str(tmp_path / "board.sqlite3")))
+    said = [what for _, what in report["log"]]
+    assert "calibrating" in said and "calibrated" in said  # one second of the clip's hand frames
+    assert any(w.startswith("say: calibrated P1: upright at") for w in said)
+    from app.cli import build_parser
+    from app.commands.mapper_args import mapper_config
+
+    args = build_parser().parse_args(["play", "--span", "30", "--dead-zone", "0.1", "--calibrate", "2"])
+    cfg = mapper_config(args, "roll")
+    assert cfg.calibration.span == math.radians(30) and cfg.dead_zone == 0.1 and args.calibrate == 2.0

@@ -7,7 +7,8 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from app.envs import ENVS
+from app.commands.mapper_args import add_mapper_args, mapper_config
+from app.envs import ENVS, get_spec
 from app.game.match import MODE_HELP, MODES
 
 
@@ -32,8 +33,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="assist mode: your share of the blended action, 0..1 (default 0.5)")
     p.add_argument("--max-rate", type=float, default=None,
                    help="one rate limit for human and agent, in action ranges a second (default none)")
-    p.add_argument("--mapping", choices=("roll", "position"), default=None,
-                   help="how the hand drives the env (default: the env's own)")
     p.add_argument("--policy", default=None, metavar="FILE",
                    help="the agent's policy file (default: the shipped one for the env)")
     src = p.add_mutually_exclusive_group()
@@ -64,6 +63,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="the scoreboard database (default: scoreboard.sqlite3 in the data folder)")
     p.add_argument("--press", action="append", default=[], metavar="KEY@S",
                    help="scripted keys for demos: h@2 taps H at 2 s, right@1-3 holds Right, type:Ada@9")
+    add_mapper_args(p)
     p.set_defaults(run=run)
 
 
@@ -87,6 +87,7 @@ def run(args: argparse.Namespace) -> int:
         env=args.env, mode=args.mode, rounds=args.rounds, players=args.players, seed=args.seed,
         round_seconds=args.round_seconds, slowmo=args.slowmo, assist_share=args.assist_share,
         max_rate=args.max_rate, mapping=args.mapping, policy=args.policy, countdown=args.countdown,
+        mapper=mapper_config(args, get_spec(args.env).default_mapping), calibrate=args.calibrate,
         names=tuple(args.names), train_episodes=args.train_episodes,
     )
     opts = LiveOptions(
