@@ -22,13 +22,14 @@ from app.control.mapper import MapperConfig
 from app.errors import UserError
 from app.game.arena import Arena
 from app.game.controllers import Decision, HandController
-from app.game.session import HandSession
+from app.game.match import HUMANS, Turn, close_arena, solo_turn
 from app.progress import Progress
 from app.vision.frames import CameraSource, Frame, FrameSource, open_source
 from app.vision.model import load_model
 from app.vision.tracker import HandFrame, HandTracker
 
 VIDEO_SIZE = (960, 540)
+PLAYER = HUMANS[0]
 
 
 @dataclass(frozen=True)
@@ -160,12 +161,12 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     if isinstance(source, CameraSource):
         source.close()
         raise UserError("replay takes a video file: for a camera use `gesture-gym play --camera N`")
-    arena = Arena(spec.name, seed=opts.seed)
+    turn = solo_turn(spec.name, opts.seed)  # the game's own stepping: a replay is what a class saw
+    arena = turn.lanes[0].arena
     controller = HandController(spec, arena.env.action_space, opts.mapping, opts.mapper,
                                 aspect=source.width / source.height)
     if opts.calibrate is not None:
         controller.start_calibration(opts.calibrate)
-    session = HandSession(arena, controller)
     model = load_model(opts.model)
     recorder = VideoRecorder(out / "replay.mp4", source.fps) if opts.write_video else None
     frames = frames_with_hand = 0
@@ -178,7 +179,8 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
             pairs = tracked(source, tracker) if recorder else ((f, tracker.track(f)) for f in source)
             for frame, hf in pairs:
                 hand = hf.hands[0].landmarks if hf.hands else None
-                decision = session.observe(hf.t, hand)
+                decision = controller.decide(hf.t, hand)
+                turn.observe(hf.t, PLAYER, decision)
                 frames += 1
                 frames_with_hand += hand is not None
                 if recorder is not None:
@@ -192,10 +194,10 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     finally:
         bar.close()
         source.close()
-        arena.close()
+        close_arena(arena)
         if recorder is not None:
             recorder.finish(ok)
-    results = _results(opts, spec, source.fps, arena, session, frames, frames_with_hand)
+    results = _results(opts, spec, source.fps, turn, controller, frames, frames_with_hand)
     atomic.write_json(out / "results.json", results)
     return results
 
@@ -217,24 +219,24 @@ def _solo_frame(spec, rgb, hf, decision: Decision, arena: Arena, env_rgb):
     )
 
 
-def _results(opts: ReplayOptions, spec: envs.EnvSpec, fps: float, arena: Arena,
-             session: HandSession, frames: int, frames_with_hand: int) -> dict[str, Any]:
-    episodes = [e for e in arena.episodes if e.steps]
+def _results(opts: ReplayOptions, spec: envs.EnvSpec, fps: float, turn: Turn,
+             controller: HandController, frames: int, frames_with_hand: int) -> dict[str, Any]:
+    lane = turn.lanes[0]
+    episodes = [e for e in lane.arena.episodes if e.steps]
     return {
         "video": opts.video,
         "env": spec.name,
         "env_id": spec.env_id,
         "env_kwargs": spec.kwargs,
-        "mapping": session.controller.mapping,
-        "calibration": {k: round(v, 6) for k, v in
-                        asdict(session.controller.mapper.calibration).items()},
+        "mapping": controller.mapping,
+        "calibration": {k: round(v, 6) for k, v in asdict(controller.mapper.calibration).items()},
         "mirror": opts.mirror,
         "seed": opts.seed,
         "fps": round(fps, 6),
-        "dt": arena.dt,
+        "dt": lane.arena.dt,
         "frames": frames,
         "frames_with_hand": frames_with_hand,
         "episode_return": round(episodes[0].ret, 6) if episodes else 0.0,
         "episodes": [e.as_dict() for e in episodes],
-        "steps": [r.as_dict() for r in session.records],
+        "steps": [r.as_dict() for r in lane.records],
     }

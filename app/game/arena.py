@@ -21,6 +21,22 @@ def step_period(env: gym.Env) -> float:
     return 1.0 / float(env.metadata.get("render_fps", 30))
 
 
+@dataclass(frozen=True)
+class StepRecord:
+    """One env step as results files keep it: time, hand seen, action, reward, hand state, episode."""
+
+    t: float
+    hand: bool
+    action: list[float]
+    reward: float
+    state: str
+    episode: int
+
+    def as_dict(self) -> dict:
+        return {"t": self.t, "hand": self.hand, "action": self.action, "reward": self.reward,
+                "state": self.state, "episode": self.episode}
+
+
 @dataclass
 class Episode:
     """One finished (or running) episode: its seed, return and length."""

@@ -17,11 +17,10 @@ import numpy as np
 from app import envs
 from app.control.mapper import clip_action
 from app.errors import UserError
-from app.game.arena import Arena
+from app.game.arena import Arena, StepRecord
 from app.game.clock import StepClock
 from app.game.controllers import Decision, action_as_list
 from app.game.scoring import Score, kind_of, margin_text
-from app.game.session import StepRecord
 
 MODES = ("solo", "watch", "turns", "versus", "disturb", "assist")
 MODE_HELP = {
@@ -36,6 +35,7 @@ AGENT = "agent"
 HUMANS = ("p1", "p2")
 ROUND_SEED_STRIDE = 100  # round r starts from seed + 100 (r - 1); its episodes use seed + j
 DEFAULT_ROUND_SECONDS = {"pendulum": 10.0, "cartpole": 15.0, "other": 20.0}
+UNLIMITED_SECONDS = 1e9  # a turn that runs as long as its clip (about 32 years)
 
 
 @dataclass(frozen=True)
@@ -275,6 +275,12 @@ class Turn:
     def close(self) -> None:
         for lane in self.lanes:
             close_arena(lane.arena)
+
+
+def solo_turn(env: str, seed: int = 0) -> Turn:
+    """One person alone on `env` with no time limit: what a replay of a recorded clip runs."""
+    config = MatchConfig(env=env, mode="solo", rounds=1, seed=seed, round_seconds=UNLIMITED_SECONDS)
+    return Turn(plan_turns("solo", 1, seed)[0], config, agent=None)
 
 
 def close_arena(arena: Arena) -> None:
