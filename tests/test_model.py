@@ -15,20 +15,13 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from bundles import zip_bytes
 
 from app.cli import main
 from app.errors import UserError
 from app.vision import model as m
 from app.vision.frames import ImageSource
 from app.vision.tracker import HandTracker
-
-
-def zip_bytes(members: dict[str, bytes]) -> bytes:
-    out = io.BytesIO()
-    with zipfile.ZipFile(out, "w") as zf:
-        for name, data in members.items():
-            zf.writestr(name, data)
-    return out.getvalue()
 
 
 @pytest.fixture(scope="session")

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import io
 import os
-import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
+from bundles import zip_bytes
 from tracks import trace, track_clip
 
 from app.errors import UserError
@@ -116,14 +115,6 @@ def test_track_accepts_a_non_contiguous_view(model_bytes: bytes, media: Path) ->
     with HandTracker(model_bytes) as tracker:
         hf = tracker.track(Frame(view, 0.0, 0))
     assert isinstance(hf, HandFrame) and len(hf.hands) == 1
-
-
-def zip_bytes(members: dict[str, bytes]) -> bytes:
-    out = io.BytesIO()
-    with zipfile.ZipFile(out, "w") as zf:
-        for name, data in members.items():
-            zf.writestr(name, data)
-    return out.getvalue()
 
 
 @pytest.mark.parametrize("data", [

@@ -11,6 +11,7 @@ import numpy as np
 import pygame
 
 from app.ui import panels, theme
+from app.ui.panels import chip, px, text
 
 PLAYER2 = (204, 121, 167)  # Okabe-Ito reddish purple
 TEAM = theme.GOOD
@@ -83,10 +84,6 @@ def unit(size: tuple[int, int]) -> float:
     return max(0.45, min(size[0] / 1280, size[1] / 720))
 
 
-def px(u: float, n: float) -> int:
-    return max(1, round(n * u))
-
-
 def layout(size: tuple[int, int], lanes: int, gauges: int, aspect: float = 4 / 3) -> Layout:
     """The panels' rectangles; `aspect` is the camera picture's width / height."""
     w, h = size
@@ -124,32 +121,6 @@ def layout(size: tuple[int, int], lanes: int, gauges: int, aspect: float = 4 / 3
     return Layout(top, info, camera, tuple(g_rects), hint, tuple(out), u, tips)
 
 
-def text(surf: pygame.Surface, s: str, size: int, colour, pos, anchor: str = "topleft",
-         bold: bool = False, max_w: int | None = None) -> pygame.Rect:
-    """Draw `s` with its `anchor` at `pos`; shrinks the font to fit `max_w`."""
-    f = theme.font(size, bold)
-    if max_w is not None:
-        while size > 12 and f.size(s)[0] > max_w:
-            size = int(size * 0.9)
-            f = theme.font(size, bold)
-    img = f.render(s, True, colour)
-    rect = img.get_rect(**{anchor: pos})
-    surf.blit(img, rect)
-    return rect
-
-
-def chip(surf: pygame.Surface, label: str, colour, pos, size: int, anchor: str = "topleft",
-         dark_text: bool = True) -> pygame.Rect:
-    """A filled rounded box with text in it."""
-    f = theme.font(size, bold=True)
-    img = f.render(label, True, (15, 15, 15) if dark_text else theme.TEXT)
-    box = img.get_rect().inflate(size * 0.7, size * 0.35)
-    setattr(box, anchor, pos)
-    pygame.draw.rect(surf, colour, box, border_radius=max(4, size // 4))
-    surf.blit(img, img.get_rect(center=box.center))
-    return box
-
-
 def draw_game(surf: pygame.Surface, f: GameFrame) -> Layout:
     """Draw `f` over the whole of `surf`; returns the layout used."""
     size = surf.get_size()
@@ -168,7 +139,7 @@ def draw_game(surf: pygame.Surface, f: GameFrame) -> Layout:
         chip(surf, "P1", theme.HUMAN, (where.x + 8, where.bottom - 8), px(u, 24), "bottomleft")
         chip(surf, "P2", PLAYER2, (where.right - 8, where.bottom - 8), px(u, 24), "bottomright")
     for rect, g in zip(lay.gauges, f.gauges, strict=False):
-        _gauge(surf, rect, g, u)
+        panels.draw_gauge(surf, rect, g.value, g.label, g.colour, g.readout, u)
     for (header, env, score), lane in zip(lay.lanes, f.lanes, strict=False):
         _lane(surf, header, env, score, lane, u)
     if lay.tips is not None and f.tips:
@@ -213,21 +184,6 @@ def _tips(surf: pygame.Surface, rect: pygame.Rect, lines: list[str], u: float) -
             break
         text(surf, line, size, theme.TEXT, (inner.x, y), max_w=inner.w)
         y += size + px(u, 6)
-
-
-def _gauge(surf: pygame.Surface, rect: pygame.Rect, g: GaugeView, u: float) -> None:
-    pygame.draw.rect(surf, theme.PANEL, rect, border_radius=px(u, 10))
-    inner = rect.inflate(-px(u, 20), -px(u, 12))
-    text(surf, g.label, px(u, 28), g.colour, inner.topleft, bold=True, max_w=inner.w // 2)
-    text(surf, g.readout, px(u, 28), theme.TEXT, inner.topright, "topright", bold=True)
-    bar = pygame.Rect(inner.x, inner.y + px(u, 34), inner.w, inner.h - px(u, 34))
-    pygame.draw.rect(surf, (60, 64, 78), bar, border_radius=px(u, 6))
-    v = float(np.clip(g.value, -1.0, 1.0))
-    fill = pygame.Rect(0, bar.y, round(abs(v) * bar.w / 2), bar.h)
-    fill.x = round(bar.centerx - (fill.w if v < 0 else 0))
-    if fill.w:
-        pygame.draw.rect(surf, g.colour, fill, border_radius=px(u, 6))
-    pygame.draw.line(surf, theme.TEXT, (bar.centerx, bar.y - 3), (bar.centerx, bar.bottom + 3), 3)
 
 
 def _lane(surf: pygame.Surface, header: pygame.Rect, env: pygame.Rect, score: pygame.Rect,

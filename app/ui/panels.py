@@ -43,14 +43,34 @@ def draw_image(surf: pygame.Surface, rect: pygame.Rect, image: pygame.Surface | 
     return target
 
 
-def draw_badge(surf: pygame.Surface, text: str, colour: tuple[int, int, int], topleft: tuple[int, int],
-               size: int = 30) -> pygame.Rect:
-    """Text on a coloured rounded box (dark text on light colours)."""
-    label = theme.font(size, bold=True).render(text, True, (15, 15, 15))
-    box = label.get_rect(topleft=topleft).inflate(16, 8)
-    box.topleft = topleft
-    pygame.draw.rect(surf, colour, box, border_radius=8)
-    surf.blit(label, label.get_rect(center=box.center))
+def px(u: float, n: float) -> int:
+    """n pixels at layout scale u (1.0 at 1280x720), at least 1."""
+    return max(1, round(n * u))
+
+
+def text(surf: pygame.Surface, s: str, size: int, colour, pos, anchor: str = "topleft",
+         bold: bool = False, max_w: int | None = None) -> pygame.Rect:
+    """Draw `s` with its `anchor` at `pos`; shrinks the font to fit `max_w`."""
+    f = theme.font(size, bold)
+    if max_w is not None:
+        while size > 12 and f.size(s)[0] > max_w:
+            size = int(size * 0.9)
+            f = theme.font(size, bold)
+    img = f.render(s, True, colour)
+    rect = img.get_rect(**{anchor: pos})
+    surf.blit(img, rect)
+    return rect
+
+
+def chip(surf: pygame.Surface, label: str, colour, pos, size: int, anchor: str = "topleft",
+         dark_text: bool = True) -> pygame.Rect:
+    """A filled rounded box with text in it."""
+    f = theme.font(size, bold=True)
+    img = f.render(label, True, (15, 15, 15) if dark_text else theme.TEXT)
+    box = img.get_rect().inflate(size * 0.7, size * 0.35)
+    setattr(box, anchor, pos)
+    pygame.draw.rect(surf, colour, box, border_radius=max(4, size // 4))
+    surf.blit(img, img.get_rect(center=box.center))
     return box
 
 
@@ -85,27 +105,25 @@ def draw_camera(surf: pygame.Surface, rect: pygame.Rect, rgb: np.ndarray | None,
             pygame.draw.circle(surf, theme.JOINT, p, 4)
     surf.set_clip(clip)
     if state in STATE_BADGE:
-        text, colour = STATE_BADGE[state]
-        draw_badge(surf, text, colour, (where.x + 10, where.y + 10))
+        label, colour = STATE_BADGE[state]
+        chip(surf, label, colour, (where.x + 10, where.y + 10), 30)
 
 
 def draw_gauge(surf: pygame.Surface, rect: pygame.Rect, value: float, label: str,
-               colour: tuple[int, int, int], readout: str = "") -> None:
+               colour: tuple[int, int, int], readout: str = "", u: float = 1.0) -> None:
     """A horizontal gauge of a value in [-1, 1], zero in the middle, with a label and a readout."""
-    pygame.draw.rect(surf, theme.PANEL, rect, border_radius=10)
-    title = theme.font(28, bold=True).render(label, True, colour)
-    surf.blit(title, (rect.x + 12, rect.y + 8))
-    if readout:
-        txt = theme.font(28).render(readout, True, theme.TEXT)
-        surf.blit(txt, txt.get_rect(topright=(rect.right - 12, rect.y + 8)))
-    bar = pygame.Rect(rect.x + 12, rect.y + 42, rect.w - 24, max(10, rect.h - 54))
-    pygame.draw.rect(surf, (55, 58, 70), bar, border_radius=6)
+    pygame.draw.rect(surf, theme.PANEL, rect, border_radius=px(u, 10))
+    inner = rect.inflate(-px(u, 20), -px(u, 12))
+    text(surf, label, px(u, 28), colour, inner.topleft, bold=True, max_w=inner.w // 2)
+    text(surf, readout, px(u, 28), theme.TEXT, inner.topright, "topright", bold=True)
+    bar = pygame.Rect(inner.x, inner.y + px(u, 34), inner.w, inner.h - px(u, 34))
+    pygame.draw.rect(surf, (60, 64, 78), bar, border_radius=px(u, 6))
     v = float(np.clip(value, -1.0, 1.0))
-    half = bar.w / 2
-    fill = pygame.Rect(0, bar.y, round(abs(v) * half), bar.h)
+    fill = pygame.Rect(0, bar.y, round(abs(v) * bar.w / 2), bar.h)
     fill.x = round(bar.centerx - (fill.w if v < 0 else 0))
-    pygame.draw.rect(surf, colour, fill, border_radius=6)
-    pygame.draw.line(surf, theme.TEXT, (bar.centerx, bar.y - 4), (bar.centerx, bar.bottom + 4), 3)
+    if fill.w:
+        pygame.draw.rect(surf, colour, fill, border_radius=px(u, 6))
+    pygame.draw.line(surf, theme.TEXT, (bar.centerx, bar.y - 3), (bar.centerx, bar.bottom + 3), 3)
 
 
 def draw_lines(surf: pygame.Surface, rect: pygame.Rect, lines: Sequence[tuple[str, str]],

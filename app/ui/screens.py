@@ -9,7 +9,8 @@ from dataclasses import dataclass, field
 import pygame
 
 from app.ui import theme
-from app.ui.game_view import Layout, chip, px, text, unit
+from app.ui.game_view import Layout, unit
+from app.ui.panels import chip, px, text
 
 HELP_KEYS = (
     ("Left / Right or A / D", "steer without a hand (P1; 2 players: P1 A/D, P2 arrows)"),
