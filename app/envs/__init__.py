@@ -62,7 +62,7 @@ ENVS: dict[str, EnvSpec] = {
     "pendulum": EnvSpec("pendulum", "Pendulum-v1", {"g": 9.81}, "roll", unit="N·m"),
     "cartpole": EnvSpec("cartpole", CARTPOLE_CONTINUOUS_ID, {}, "position", unit="N", unit_scale=10.0),
     # gentler presets for the game (a longer pole, lower gravity, wider limits): median untouched
-    # fall 2.1 s instead of 0.76 s (200 seeded starts); Pendulum with g = 4 (about Mars' 3.7)
+    # fall 2.14 s instead of 0.76 s (bench/presets.py, 200 seeds); Pendulum with g = 4 (about Mars' 3.7)
     "cartpole-gentle": EnvSpec(
         "cartpole-gentle", CARTPOLE_CONTINUOUS_ID,
         {"length": 1.5, "gravity": 4.9, "x_threshold": 3.6, "theta_threshold_deg": 24.0},
