@@ -16,8 +16,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from app import envs  # noqa: E402
-from app.game.arena import step_period  # noqa: E402
+from app import envs
+from app.game.arena import step_period
 
 
 def fall_times(name: str, seeds: int) -> np.ndarray:
