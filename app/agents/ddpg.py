@@ -31,6 +31,9 @@ class DDPGConfig:
     episodes: int = 200
     warmup_steps: int = 0  # uniform random actions, and no updates, for this many first steps
     truncation_as_terminal: bool = False  # the page's bug: `done = terminated or truncated`
+    noise_final: float | None = None  # noise decays linearly to this by the last episode (app.agents.schedule)
+    lr_decay: float = 1.0  # learning rates fall linearly to this fraction of their start
+    delay_steps: int = 0  # actions reach the env this many steps late (app.agents.delay)
 
     def __post_init__(self) -> None:
         self.hidden = tuple(int(h) for h in self.hidden)
@@ -45,6 +48,9 @@ class DDPGConfig:
             "noise": self.noise >= 0,
             "episodes": self.episodes >= 0,
             "warmup_steps": self.warmup_steps >= 0,
+            "noise_final": self.noise_final is None or self.noise_final >= 0,
+            "lr_decay": 0 < self.lr_decay <= 1,
+            "delay_steps": 0 <= self.delay_steps <= 100,
         }
         bad = [k for k, ok in checks.items() if not ok]
         if bad:

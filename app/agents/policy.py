@@ -52,7 +52,11 @@ class Policy:
         """The env this policy was trained on (its id and kwargs from the manifest)."""
         import app.envs  # noqa: F401  (registers the custom env ids)
 
-        return gym.make(self.env_id, render_mode=render_mode, **self.env_kwargs)
+        env = gym.make(self.env_id, render_mode=render_mode, **self.env_kwargs)
+        from app.agents.delay import DelayedAction, manifest_delay
+
+        steps = manifest_delay(self.manifest)
+        return DelayedAction(env, steps) if steps else env
 
     def act(self, obs: np.ndarray) -> np.ndarray:
         """The action for one observation `(obs_dim,)`, or actions for rows `(n, obs_dim)`."""

@@ -78,6 +78,10 @@ class Trainer:
         self.seed = int(seed)
         self.env = make(self.spec.name, render_mode=render_mode)
         space = self.env.action_space
+        if self.config.delay_steps and isinstance(space, gym.spaces.Box):
+            from app.agents.delay import DelayedAction
+
+            self.env = DelayedAction(self.env, self.config.delay_steps)
         if not isinstance(space, gym.spaces.Box):
             self.env.close()
             raise UserError(f"DDPG needs a continuous (Box) action space; {self.spec.name} has "
@@ -144,6 +148,7 @@ class Trainer:
         env, agent, buf, rng, cfg = self.env, self.agent, self.buffer, self.rng, self.config
         low, high = self.low, self.high
         starts = cfg.learning_starts
+        self._apply_schedule()
         t0 = time.perf_counter()
         callback_time = 0.0
         obs = self._reset()
@@ -179,6 +184,14 @@ class Trainer:
                              agent.updates, self.wall, length / max(elapsed, 1e-9))
         self.history.append(stats)
         return stats
+
+    def _apply_schedule(self) -> None:
+        """This episode's noise and learning rates (app.agents.schedule: decay, if asked for)."""
+        from app.agents.schedule import scheduled
+
+        now = scheduled(self.config, self.episode)
+        self.agent.noise_std = now.noise * self.agent.scale
+        self.agent.actor_opt.lr, self.agent.critic_opt.lr = now.actor_lr, now.critic_lr
 
     def run(self, episodes: int | None = None,
             on_step: Callable[[Trainer], None] | None = None) -> Iterator[EpisodeStats]:
@@ -232,7 +245,8 @@ class Trainer:
         if self.best is not None and score < (self.best["mean"], self.best["min"]):
             return False
         self.best = {"episode": self.episode, "steps": self.steps, "mean": r.mean, "min": r.min,
-                     "episodes": episodes, "seed": seed, "actor": self.agent.actor_state_dict()}
+                     "episodes": episodes, "seed": seed, "actor": self.agent.actor_state_dict(),
+                     "critic": self.agent.critic.state_dict()}
         return True
 
     # Checkpoints --------------------------------------------------------------------------

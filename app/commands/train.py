@@ -26,6 +26,13 @@ HYPER = (
     ("--noise", "noise", float, "exploration noise std as a fraction of max action (default 0.1)"),
     ("--warmup-steps", "warmup_steps", int,
      "first steps with uniform random actions and no updates (default 0)"),
+    ("--noise-final", "noise_final", float,
+     "noise decays linearly from --noise to this by the last episode (default: no decay)"),
+    ("--lr-decay", "lr_decay", float,
+     "both learning rates fall linearly to this fraction of their start (default 1: constant)"),
+    ("--delay-steps", "delay_steps", int,
+     "train under a delay: actions reach the env this many steps late, the ones in flight "
+     "are in the observation (default 0)"),
 )
 
 
@@ -67,6 +74,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
             p.add_argument(flag, type=typ, nargs="+", default=None, help=help_)
         else:
             p.add_argument(flag, type=typ, default=None, help=help_)
+    p.add_argument("--snapshot-at", type=int, nargs="+", default=[], metavar="EP",
+                   help="also write the policy after these episodes (NAME-epEP.pt + .json, "
+                        "evaluated like the final one): the rungs of an agent ladder")
+    p.add_argument("--with-critic", action="store_true",
+                   help="write the critic beside each policy (NAME-critic.pt): for the value map")
     p.add_argument("--truncation-as-terminal", action="store_true", default=None,
                    help="reproduce the source page's bug: treat a time limit as a terminal state "
                         "(drops the bootstrap at every truncation)")
@@ -101,6 +113,10 @@ def command_line(args: argparse.Namespace, env: str, seed: int, episodes: int, o
             parts += ["--val-episodes", str(args.val_episodes)]
         if args.val_seed != 100_000:
             parts += ["--val-seed", str(args.val_seed)]
+    if args.snapshot_at:
+        parts += ["--snapshot-at", *(str(e) for e in args.snapshot_at)]
+    if args.with_critic:
+        parts.append("--with-critic")
     if args.eval_episodes != 100:
         parts += ["--eval-episodes", str(args.eval_episodes)]
     if args.eval_seed != 1000:
@@ -127,6 +143,7 @@ def run(args: argparse.Namespace) -> int:
     from app.agents.ddpg import DDPGConfig
     from app.agents.evaluate import evaluate
     from app.agents.policy import save_policy
+    from app.agents.snapshots import save_critic, write_snapshot
     from app.agents.train import Trainer
     from app.envs import get_spec
     from app.progress import Progress
@@ -151,6 +168,8 @@ def run(args: argparse.Namespace) -> int:
             raise UserError(f"{flag} must be at least 1")
     if args.episodes is not None and args.episodes < 1:
         raise UserError("--episodes must be at least 1")
+    if any(e < 1 for e in args.snapshot_at):
+        raise UserError("--snapshot-at takes episode numbers from 1")
     given = _given_hyper(args)
     render_mode = "rgb_array" if args.watch else None
 
@@ -234,6 +253,8 @@ def run(args: argparse.Namespace) -> int:
                                  f"average {stats.moving_avg:.1f}, {stats.steps_per_s:.0f} steps/s\n")
             if args.keep_best and stats.episode % args.keep_best == 0:
                 trainer.validate(args.val_episodes, args.val_seed)
+            if stats.episode in args.snapshot_at:
+                write_snapshot(trainer, out, name, cmd, args)
             if stats.episode % args.checkpoint_every == 0:
                 save_all(final=False)
     finally:
@@ -264,6 +285,8 @@ def run(args: argparse.Namespace) -> int:
     manifest["created"] = time.strftime("%Y-%m-%dT%H:%M:%S%z")
     manifest["training"]["complete"] = trainer.done
     save_all(final=True)
+    if args.with_critic:
+        manifest["critic"] = save_critic(paths["policy"], trainer)
     save_policy(paths["policy"], actor_state, manifest)
     trainer.close()
     eval_s = time.perf_counter() - t0
