@@ -31,6 +31,11 @@ if ACROBOT_CONTINUOUS_ID not in gym.registry:
     gym.register(id=ACROBOT_CONTINUOUS_ID, entry_point="app.envs.acrobot:AcrobotContinuousEnv",
                  max_episode_steps=500, reward_threshold=-100.0)
 
+HVAC_ID = "GestureGym/HVAC-v0"
+
+if HVAC_ID not in gym.registry:
+    gym.register(id=HVAC_ID, entry_point="app.envs.hvac:HVACEnv", max_episode_steps=288)
+
 BOX2D_INSTALL = "pip install -e \".[box2d]\""  # the optional extra with Box2D
 
 
@@ -77,6 +82,8 @@ ENVS: dict[str, EnvSpec] = {
     "cstr": EnvSpec(
         "cstr", CSTR_ID, {}, "roll", unit="K", unit_scale=50.0, unit_offset=300.0, unit_label="Tc"
     ),
+    # roll: the thermostat knob, full cooling to full heating; the gauge shows the heat pump's kW
+    "hvac": EnvSpec("hvac", HVAC_ID, {}, "roll", unit="kW", unit_scale=1.5, unit_label="heat pump"),
     "mountaincar": EnvSpec("mountaincar", "MountainCarContinuous-v0", {}, "position"),
     # Acrobot-v1 through a three-way chooser with hysteresis: hand and agent share one Box action
     "acrobot": EnvSpec("acrobot", ACROBOT_CONTINUOUS_ID, {}, "roll"),

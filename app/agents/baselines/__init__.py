@@ -1,0 +1,1 @@
+"""Baseline controllers the trained agents are compared with."""

@@ -1,0 +1,170 @@
+"""The HVAC env: physics against hand calculations, energy balance, heat pump limits, schedules."""
+
+from __future__ import annotations
+
+import math
+import os
+import warnings
+
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from app import envs
+from app.agents.baselines.hvac import PIThermostat, Thermostat, _state, run_day, set_points
+from app.envs import hvac_model as m
+from app.envs.hvac import W_COMFORT, HVACEnv
+
+
+def flat_day(t_out: float, clearness: float = 0.0) -> m.Day:
+    return m.Day(t_out=np.full(25, t_out), clearness=clearness)
+
+
+def test_registered_and_passes_check_env() -> None:
+    spec = envs.get_spec("hvac")
+    assert spec.env_id == "GestureGym/HVAC-v0" and spec.default_mapping == "roll"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(envs.make("hvac").unwrapped)
+    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+    check_env(envs.make("hvac", render_mode="rgb_array").unwrapped)
+    env = envs.make("hvac")
+    env.reset(seed=0)
+    steps, truncated = 0, False
+    while not truncated:
+        *_, terminated, truncated, _ = env.step(env.action_space.sample())
+        assert not terminated
+        steps += 1
+    assert steps == 288  # one day of 5-minute steps
+
+
+def test_steady_state_matches_the_resistance_network_by_hand() -> None:
+    # No gains but q into the air: the mass path (R_im + R_mo in series) in parallel with the window
+    # and ventilation; the mass sits on the divider between air and outdoors.
+    for occ in (False, True):
+        h_ia = m.H_WINDOW + (m.H_VENT_OCCUPIED if occ else m.H_VENT_EMPTY)
+        q, t_out = 1000.0, 5.0
+        r_eq = 1.0 / (h_ia + 1.0 / (m.R_IM + m.R_MO))
+        t_in, t_m = m.steady_state(t_out, q, 0.0, occ)
+        assert t_in == pytest.approx(t_out + q * r_eq, abs=1e-9)
+        assert t_m == pytest.approx(t_out + (t_in - t_out) * m.R_MO / (m.R_IM + m.R_MO), abs=1e-9)
+        assert t_in - t_out == pytest.approx(1000.0 / (h_ia + 21.6 * 1456.0 / (21.6 + 1456.0)), rel=1e-9)
+
+
+def test_the_env_holds_its_steady_state_and_the_integration_converges() -> None:
+    env = HVACEnv()
+    env.reset(seed=0)
+    env.day = flat_day(4.0)
+    a = 0.4  # the heat pump's heat depends on T_in through the COP: solve for that fixed point
+    t_in = 20.0
+    for _ in range(50):
+        q = m.heat_pump(a, t_in, 4.0)[1]
+        t_in, t_m = m.steady_state(4.0, q, 0.0, occ=False)
+    env.t_in, env.t_m = t_in, t_m
+    for _ in range(7 * 12):  # midnight to 07:00: empty, no sun
+        env.step([a])
+    assert env.t_in == pytest.approx(t_in, abs=2e-3) and env.t_m == pytest.approx(t_m, abs=2e-3)
+    ends = []
+    for substeps in (2, 4):
+        env = HVACEnv(substeps=substeps)
+        env.reset(seed=3)
+        rng = np.random.default_rng(0)
+        for _ in range(288):
+            env.step([rng.uniform(-1, 1)])
+        ends.append((env.t_in, env.t_m))
+    assert np.allclose(ends[0], ends[1], atol=1e-3)  # halving the substep moves the day's end < 1 mK
+
+
+def test_energy_balance_over_a_day() -> None:
+    env = HVACEnv()
+    env.reset(seed=5)
+    start = (env.t_in, env.t_m)
+    rng = np.random.default_rng(1)
+    heat_j = electric_kwh = 0.0
+    truncated = False
+    while not truncated:
+        _, _, _, truncated, info = env.step([rng.uniform(-1, 1)])
+        heat_j += info["heat_kw"] * 1000.0 * 300.0
+        electric_kwh += info["energy_kwh"]
+        assert abs(info["heat_kw"]) <= m.COP_HIGH * m.P_MAX / 1000.0 + 1e-12
+    stored = m.C_IN * (env.t_in - start[0]) + m.C_M * (env.t_m - start[1])
+    ledger = env.ledger
+    assert stored == pytest.approx(sum(ledger.values()), rel=1e-9, abs=1.0)
+    assert ledger["hp"] == pytest.approx(heat_j, rel=1e-9)
+    assert ledger["internal"] == pytest.approx(8 * 3600.0 * m.Q_OCCUPANTS, rel=1e-9)
+    sun = m.WINDOW_AREA * m.G_VALUE * m.SOLAR_PEAK * env.day.clearness * 10 * 3600 * 2 / math.pi
+    assert ledger["solar_air"] + ledger["solar_mass"] == pytest.approx(sun, rel=1e-4)
+    assert 0.0 < electric_kwh <= 24 * m.P_MAX / 1000.0
+
+
+def test_heat_pump_limits_and_sign() -> None:
+    for a in (-5.0, -1.0, -0.3, 0.0, 0.3, 1.0, 5.0):
+        for t_in, t_out in ((20.0, -10.0), (22.0, 5.0), (24.0, 30.0), (18.0, 18.0)):
+            electric, heat = m.heat_pump(a, t_in, t_out)
+            assert 0.0 <= electric <= m.P_MAX
+            assert electric == pytest.approx(min(abs(a), 1.0) * m.P_MAX)
+            assert np.sign(heat) == np.sign(a) or a == 0.0
+            assert m.COP_LOW * electric <= abs(heat) <= m.COP_HIGH * electric + 1e-9
+    # colder outdoors, lower heating COP
+    assert m.heating_cop(21.0, -10.0) < m.heating_cop(21.0, 10.0)
+    env = HVACEnv()
+    env.reset(seed=0)
+    _, _, _, _, info = env.step([7.0])  # out of the box: clipped to full power
+    assert info["power_kw"] == pytest.approx(1.5) and info["energy_kwh"] == pytest.approx(1.5 / 12)
+
+
+def test_schedules_and_reward() -> None:
+    assert m.comfort_band(7.99) == m.COMFORT_EMPTY and m.comfort_band(8.0) == m.COMFORT_OCCUPIED
+    assert m.comfort_band(15.99) == m.COMFORT_OCCUPIED and m.comfort_band(16.0) == m.COMFORT_EMPTY
+    assert [m.price(h) for h in (3, 7, 10, 16, 17, 21, 22.5)] == [0.12, 0.36, 0.24, 0.24, 0.36, 0.24, 0.12]
+    env = HVACEnv()
+    env.reset(seed=2, options={"state": (12.0, 12.0)})
+    for _ in range(8 * 12):
+        obs, reward, _, _, info = env.step([0.0])
+    assert info["occupied"] and info["discomfort_kh"] > 0.0  # a cold room at 08:00, heat pump off
+    assert reward == pytest.approx(-(W_COMFORT * info["discomfort_kh"] + info["cost"]))
+    assert obs[5] == 1.0 and obs[6] == pytest.approx(0.36 / 0.36)
+    t_in, hour = _state(obs)
+    assert t_in == pytest.approx(info["T_in"], abs=1e-5) and hour == pytest.approx(8.0, abs=1e-4)
+
+
+def test_thermostat_hysteresis_and_pi_direction() -> None:
+    def obs(t_in: float, hour: float) -> np.ndarray:
+        a = 2 * math.pi * hour / 24
+        return np.array([(t_in - 22) / 10, 0, 0, math.sin(a), math.cos(a), 1, 1], dtype=np.float32)
+
+    heat_to, cool_to = set_points(12.0)
+    assert (heat_to, cool_to) == (21.0, 23.5) and set_points(7.5) == (21.0, 23.5)
+    assert set_points(3.0) == (17.0, 27.5)
+    th = Thermostat()
+    assert th.act(obs(20.0, 12.0))[0] == 1.0  # below 21 - 0.5: heat
+    assert th.act(obs(21.3, 12.0))[0] == 1.0  # inside the hysteresis: keeps heating
+    assert th.act(obs(21.6, 12.0))[0] == 0.0  # above 21 + 0.5: off
+    assert th.act(obs(21.3, 12.0))[0] == 0.0  # inside: stays off
+    assert th.act(obs(24.1, 12.0))[0] == -1.0  # above 23.5 + 0.5: cool
+    pi = PIThermostat()
+    assert pi.act(obs(19.0, 12.0))[0] > 0 > pi.act(obs(26.0, 12.0))[0]
+    assert pi.act(obs(22.0, 12.0))[0] == pytest.approx(0.0, abs=0.2)
+
+
+def test_baselines_keep_a_day_mostly_comfortable() -> None:
+    for ctl in (Thermostat(), PIThermostat()):
+        day = run_day(ctl.act, seed=1000)
+        assert day.discomfort_kh < 2.0 and 0.5 < day.energy_kwh < 20.0
+    off = run_day(lambda obs: np.zeros(1, dtype=np.float32), seed=1000)
+    assert off.energy_kwh == 0.0 and off.cost == 0.0
+
+
+def test_render_colours_the_room_by_its_air() -> None:
+    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+    from app.envs.hvac_render import HEIGHT, ROOM, WIDTH, air_colour
+
+    env = envs.make("hvac", render_mode="rgb_array")
+    frames = []
+    for t_in in (14.0, 30.0):
+        env.reset(seed=0, options={"state": (t_in, t_in)})
+        frame = env.render()
+        assert frame.shape == (HEIGHT, WIDTH, 3)
+        frames.append(frame[ROOM.top + 10, ROOM.left + 10])
+    assert tuple(frames[0]) == air_colour(14.0) and tuple(frames[1]) == air_colour(30.0)
+    assert frames[0][2] > frames[0][0] and frames[1][0] > frames[1][2]  # blue when cold, red when hot
