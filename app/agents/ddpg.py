@@ -34,6 +34,7 @@ class DDPGConfig:
     noise_final: float | None = None  # noise decays linearly to this by the last episode (app.agents.schedule)
     lr_decay: float = 1.0  # learning rates fall linearly to this fraction of their start
     delay_steps: int = 0  # actions reach the env this many steps late (app.agents.delay)
+    updates_per_step: int = 1  # gradient updates after each env step (the page: 1)
 
     def __post_init__(self) -> None:
         self.hidden = tuple(int(h) for h in self.hidden)
@@ -51,6 +52,7 @@ class DDPGConfig:
             "noise_final": self.noise_final is None or self.noise_final >= 0,
             "lr_decay": 0 < self.lr_decay <= 1,
             "delay_steps": 0 <= self.delay_steps <= 100,
+            "updates_per_step": self.updates_per_step >= 1,
         }
         bad = [k for k, ok in checks.items() if not ok]
         if bad:

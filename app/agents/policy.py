@@ -129,8 +129,11 @@ def _check_fields(m: dict[str, Any]) -> None:
 
 
 def load_policy(path: str | Path) -> Policy:
-    """Load `NAME.pt` (or `NAME.json`) and its manifest, checking that they belong together."""
-    path = Path(path)
+    """Load `NAME.pt` (or `NAME.json`, or the name of a kept agent) and its manifest, checking
+    that they belong together."""
+    from app.agents.kept import resolve
+
+    path = resolve(path)  # a bare name: an agent kept in the data folder (`eval --list`)
     if path.suffix == ".json":
         path = path.with_suffix(".pt")
     if not path.is_file():

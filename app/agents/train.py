@@ -132,6 +132,10 @@ class Trainer:
     def stopped(self) -> bool:
         return self._stop
 
+    def clear_stop(self) -> None:
+        """Allow training on after a stop (e.g. a spent time budget)."""
+        self._stop = False
+
     def _reset(self) -> np.ndarray:
         if not self._env_seeded:
             obs, _ = self.env.reset(seed=self.seed)
@@ -164,7 +168,8 @@ class Trainer:
                         terminal_flag(terminated, truncated, cfg.truncation_as_terminal))
                 self.steps += 1
                 if self.steps >= starts:
-                    agent.update(buf.sample(rng, cfg.batch_size))
+                    for _ in range(cfg.updates_per_step):
+                        agent.update(buf.sample(rng, cfg.batch_size))
                 ret += float(reward)
                 length += 1
                 self.episode_step = length

@@ -16,8 +16,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         description="Run the policy's deterministic actions on the env of its manifest, episode i "
                     "starting from reset(seed=SEED+i).")
     src = p.add_mutually_exclusive_group(required=True)
-    src.add_argument("--policy", type=Path, help="a policy .pt (with its .json beside it)")
+    src.add_argument("--policy", type=Path,
+                     help="a policy .pt (with its .json beside it), or a kept agent's name")
     src.add_argument("--shipped", metavar="ENV", help="the policy shipped in policies/ for ENV")
+    src.add_argument("--list", action="store_true",
+                     help="list the agents kept in the data folder (trained with "
+                          "`train --until-competent` or in the game); play one with --policy NAME")
     p.add_argument("--episodes", type=int, default=100, help="episodes (default 100)")
     p.add_argument("--seed", type=int, default=1000, help="first seed (default 1000)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -28,6 +32,8 @@ def run(args: argparse.Namespace) -> int:
     from app.agents.evaluate import evaluate
     from app.agents.policy import load_policy, shipped_policy
 
+    if args.list:
+        return list_kept()
     if args.episodes < 1:
         raise UserError("--episodes must be at least 1")
     path = args.policy if args.policy is not None else shipped_policy(args.shipped)
@@ -52,4 +58,20 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(f"{path}: {policy.env_name} ({policy.env_id})")
         print(result.line())
+    return 0
+
+
+def list_kept() -> int:
+    """Print the kept agents, one a line, and where they are."""
+    from app.agents.kept import agents_dir, list_agents
+
+    agents = list_agents()
+    folder = agents_dir()
+    if not agents:
+        print(f"no kept agents in {folder}: train one with `gesture-gym train --until-competent "
+              "--env cartpole` or with T in the game")
+        return 0
+    print(f"{len(agents)} kept agent(s) in {folder} (play one: gesture-gym play --env ENV --policy NAME)")
+    for a in agents:
+        print(a.line())
     return 0

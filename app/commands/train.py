@@ -33,6 +33,7 @@ HYPER = (
     ("--delay-steps", "delay_steps", int,
      "train under a delay: actions reach the env this many steps late, the ones in flight "
      "are in the observation (default 0)"),
+    ("--updates-per-step", "updates_per_step", int, "gradient updates per env step (default 1)"),
 )
 
 
@@ -79,6 +80,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         "evaluated like the final one): the rungs of an agent ladder")
     p.add_argument("--with-critic", action="store_true",
                    help="write the critic beside each policy (NAME-critic.pt): for the value map")
+    p.add_argument("--until-competent", action="store_true",
+                   help="train with the env's in-class settings until it meets its competence "
+                        "target (validated every few episodes) or --budget runs out; without "
+                        "--out, keep it in the data folder (see `gesture-gym eval --list`)")
+    p.add_argument("--budget", type=float, default=None, metavar="SECONDS",
+                   help="with --until-competent: the time budget (default 60)")
     p.add_argument("--truncation-as-terminal", action="store_true", default=None,
                    help="reproduce the source page's bug: treat a time limit as a terminal state "
                         "(drops the bootstrap at every truncation)")
@@ -121,6 +128,10 @@ def command_line(args: argparse.Namespace, env: str, seed: int, episodes: int, o
         parts += ["--eval-episodes", str(args.eval_episodes)]
     if args.eval_seed != 1000:
         parts += ["--eval-seed", str(args.eval_seed)]
+    if getattr(args, "until_competent", False):
+        parts.append("--until-competent")
+        if args.budget is not None:
+            parts += ["--budget", f"{args.budget:g}"]
     if args.resume:
         parts.append("--resume")
     return shlex.join(parts)
@@ -156,8 +167,11 @@ def run(args: argparse.Namespace) -> int:
             args.name = found[0].stem if found[0].stem != env_name else None
     spec = get_spec(env_name or "pendulum")
     seed = 0 if args.seed is None else args.seed
+    competent = competence_mode(args, spec.name)
     out: Path = args.out if args.out is not None else Path("runs") / f"{spec.name}-seed{seed}"
     name = args.name or spec.name
+    if competent is not None:
+        out, name = competent.place(args, out, name)
     paths = {k: out / f"{name}{suffix}" for k, suffix in (
         ("policy", ".pt"), ("ckpt", ".ckpt"), ("log", "-log.csv"), ("curve", "-curve.png"))}
     for flag, value in (("--checkpoint-every", args.checkpoint_every),
@@ -191,7 +205,9 @@ def run(args: argparse.Namespace) -> int:
             raise UserError(f"{out} already holds a {name} run: add --resume to continue it or "
                             "--force to start over")
         try:
-            config = DDPGConfig(**given, **({"episodes": args.episodes} if args.episodes else {}))
+            episodes = {"episodes": args.episodes} if args.episodes else {}
+            config = (competent.config(spec.name, {**given, **episodes}) if competent is not None
+                      else DDPGConfig(**given, **episodes))
         except ValueError as exc:
             raise UserError(f"{exc}: fix the flag") from None
         out.mkdir(parents=True, exist_ok=True)
@@ -230,7 +246,7 @@ def run(args: argparse.Namespace) -> int:
         signal.signal(signal.SIGINT, signal.default_int_handler)  # a second Ctrl-C is final
 
     old_handler = signal.signal(signal.SIGINT, on_sigint)
-    tty_bar = Progress(total, f"train {spec.name}")
+    tty_bar = Progress(total if competent is None else None, f"train {spec.name}")
     tty_bar.n = trainer.episode
     every = max(1, total // 10)
     on_step = None
@@ -241,14 +257,18 @@ def run(args: argparse.Namespace) -> int:
             view.step(rgb, ep, t.episode_step)
             if view.closed:
                 t.request_stop()
+    episodes_iter = (trainer.run(on_step=on_step) if competent is None
+                     else competent.start(trainer).run(on_step=on_step))
     try:
-        for stats in trainer.run(on_step=on_step):
+        for stats in episodes_iter:
             tty_bar.update(1, ret=round(stats.ret, 1), avg=round(stats.moving_avg, 1),
                            sps=int(stats.steps_per_s))
             if view is not None:
                 view.episode_done(stats.episode, stats.ret, stats.moving_avg, stats.steps_per_s,
                                   stats.steps)
-            if not tty_bar.enabled and (stats.episode % every == 0 or stats.episode == total):
+            if competent is not None:
+                competent.episode_done(stats, tty_bar)
+            elif not tty_bar.enabled and (stats.episode % every == 0 or stats.episode == total):
                 sys.stderr.write(f"episode {stats.episode}/{total}: return {stats.ret:.1f}, "
                                  f"average {stats.moving_avg:.1f}, {stats.steps_per_s:.0f} steps/s\n")
             if args.keep_best and stats.episode % args.keep_best == 0:
@@ -284,6 +304,8 @@ def run(args: argparse.Namespace) -> int:
     manifest["commands"] = list(meta["commands"])
     manifest["created"] = time.strftime("%Y-%m-%dT%H:%M:%S%z")
     manifest["training"]["complete"] = trainer.done
+    if competent is not None:
+        manifest["competence"] = competent.record()
     save_all(final=True)
     if args.with_critic:
         manifest["critic"] = save_critic(paths["policy"], trainer)
@@ -291,13 +313,27 @@ def run(args: argparse.Namespace) -> int:
     trainer.close()
     eval_s = time.perf_counter() - t0
     done = f"{trainer.episode}/{total} episodes, {trainer.steps} steps in {trainer.wall:.1f} s"
-    print(f"{'stopped' if stopped else 'trained'} {spec.name}: {done}")
+    if competent is None:
+        print(f"{'stopped' if stopped else 'trained'} {spec.name}: {done}")
     if "episode" in selection:
         print(f"kept the policy of episode {selection['episode']} (validation mean "
               f"{selection['validation']['mean']:.1f})")
     print(f"evaluation: {result.line()} ({eval_s:.1f} s)")
     print(f"wrote {paths['policy']} (+ .json), {paths['log']}, {paths['curve']}, {paths['ckpt']}")
+    if competent is not None:
+        return competent.report(out, name, interrupted=bool(interrupted))
     if stopped and not trainer.done:
         print(f"continue with: gesture-gym train --out {shlex.quote(out.as_posix())} "
               f"--env {spec.name} --resume")
     return 130 if interrupted else 0
+
+
+def competence_mode(args: argparse.Namespace, env_name: str):
+    """The --until-competent run's helper (app/commands/train_competent.py), or None."""
+    if not getattr(args, "until_competent", False):
+        if getattr(args, "budget", None) is not None:
+            raise UserError("--budget needs --until-competent")
+        return None
+    from app.commands.train_competent import CompetenceMode
+
+    return CompetenceMode(args, env_name)

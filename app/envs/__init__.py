@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -40,6 +41,53 @@ BOX2D_INSTALL = "pip install -e \".[box2d]\""  # the optional extra with Box2D
 
 
 @dataclass(frozen=True)
+class Competence:
+    """When an agent trained in class is good enough to challenge: its validation returns, on
+    `episodes` starts from `seed` on (apart from the evaluation's 1000-1099), meet `target`.
+
+    rule "mean": the mean return is at least `target`; rule "share": at least `share` of the
+    episodes return `target` or more (CartPole: 500 steps on 8 of 10 starts).
+    """
+
+    target: float
+    rule: str = "mean"
+    share: float = 1.0
+    episodes: int = 20
+    seed: int = 100_000
+    check_every: int = 5  # training episodes between validations
+    basis: str = ""  # where the target comes from, for the README and the screen
+
+    @classmethod
+    def of_shipped(cls, fraction: float, shipped: float, **kw: Any) -> Competence:
+        """A `fraction` of the shipped policy's mean: `fraction * shipped` for a positive score, and
+        `shipped / fraction` for a cost (a negative score, e.g. Acrobot's steps)."""
+        target = shipped * fraction if shipped > 0 else shipped / fraction
+        basis = f"{fraction:.0%} of the shipped policy's {shipped:.1f}"
+        return cls(round(target, 1), basis=kw.pop("basis", basis), **kw)
+
+    def met(self, returns: Sequence[float]) -> bool:
+        """Whether validation `returns` meet the target."""
+        if not len(returns):
+            return False
+        if self.rule == "share":
+            return sum(r >= self.target for r in returns) >= self.share * len(returns) - 1e-9
+        return float(np.mean(returns)) >= self.target
+
+    def score(self, returns: Sequence[float]) -> float:
+        """What the rule compares with its target: the mean, or the share of successes."""
+        if self.rule == "share":
+            return sum(r >= self.target for r in returns) / max(len(returns), 1)
+        return float(np.mean(returns))
+
+    def describe(self) -> str:
+        """The target as a person reads it: 'validation mean >= -200 on 20 starts'."""
+        if self.rule == "share":
+            need = int(np.ceil(self.share * self.episodes - 1e-9))
+            return f"return {self.target:g} on {need} of {self.episodes} validation starts"
+        return f"validation mean >= {self.target:g} on {self.episodes} starts"
+
+
+@dataclass(frozen=True)
 class EnvSpec:
     """A playable env: its Gymnasium id and kwargs, the default mapping, and how a hand drives it."""
 
@@ -53,6 +101,7 @@ class EnvSpec:
     unit_offset: float = 0.0
     unit_label: str = ""  # what the value is called on a gauge, e.g. "Tc"
     choices: tuple[str, ...] = ()  # a discrete env's actions as a person reads them
+    competence: Competence | None = None  # when an agent trained in class may be challenged
 
     def describe(self, action: Any) -> str:
         """An action as a person reads it: '+1.23 N·m', 'Tc 325.0 K', or 'push right'."""
@@ -63,30 +112,41 @@ class EnvSpec:
         return f"{self.unit_label} {text}".strip()
 
 
+# Competence targets (#17): Pendulum's -200 is near the page's agents (-150 is about the best);
+# CartPole must balance the whole 500 steps; the others a stated share of their shipped policy.
+PENDULUM_TARGET = Competence(-200.0, basis="about 50 worse than the best possible -150")
+CARTPOLE_TARGET = Competence(500.0, rule="share", share=0.8, episodes=10, basis="balances the whole episode")
+
 ENVS: dict[str, EnvSpec] = {
-    "pendulum": EnvSpec("pendulum", "Pendulum-v1", {"g": 9.81}, "roll", unit="N·m"),
-    "cartpole": EnvSpec("cartpole", CARTPOLE_CONTINUOUS_ID, {}, "position", unit="N", unit_scale=10.0),
+    "pendulum": EnvSpec("pendulum", "Pendulum-v1", {"g": 9.81}, "roll", unit="N·m",
+                        competence=PENDULUM_TARGET),
+    "cartpole": EnvSpec("cartpole", CARTPOLE_CONTINUOUS_ID, {}, "position", unit="N", unit_scale=10.0,
+                        competence=CARTPOLE_TARGET),
     # gentler presets for the game (a longer pole, lower gravity, wider limits): median untouched
     # fall 2.14 s instead of 0.76 s (bench/presets.py, 200 seeds); Pendulum with g = 4 (about Mars' 3.7)
     "cartpole-gentle": EnvSpec(
         "cartpole-gentle", CARTPOLE_CONTINUOUS_ID,
         {"length": 1.5, "gravity": 4.9, "x_threshold": 3.6, "theta_threshold_deg": 24.0},
-        "position", unit="N", unit_scale=10.0,
+        "position", unit="N", unit_scale=10.0, competence=CARTPOLE_TARGET,
     ),
-    "pendulum-gentle": EnvSpec("pendulum-gentle", "Pendulum-v1", {"g": 4.0}, "roll", unit="N·m"),
+    "pendulum-gentle": EnvSpec("pendulum-gentle", "Pendulum-v1", {"g": 4.0}, "roll", unit="N·m",
+                               competence=PENDULUM_TARGET),
     "cartpole-discrete": EnvSpec(
         "cartpole-discrete", "CartPole-v1", {}, "position", discrete=True, unit="N", unit_scale=10.0,
         choices=("push left", "push right"),
     ),
     # roll: the coolant is a dial; every setpoint's steady Tc is within 3.5 K of an upright hand
     "cstr": EnvSpec(
-        "cstr", CSTR_ID, {}, "roll", unit="K", unit_scale=50.0, unit_offset=300.0, unit_label="Tc"
+        "cstr", CSTR_ID, {}, "roll", unit="K", unit_scale=50.0, unit_offset=300.0, unit_label="Tc",
+        competence=Competence.of_shipped(0.9, 788.3, episodes=10),
     ),
     # roll: the thermostat knob, full cooling to full heating; the gauge shows the heat pump's kW
     "hvac": EnvSpec("hvac", HVAC_ID, {}, "roll", unit="kW", unit_scale=1.5, unit_label="heat pump"),
-    "mountaincar": EnvSpec("mountaincar", "MountainCarContinuous-v0", {}, "position"),
+    "mountaincar": EnvSpec("mountaincar", "MountainCarContinuous-v0", {}, "position",
+                           competence=Competence.of_shipped(0.9, 93.5, episodes=10)),
     # Acrobot-v1 through a three-way chooser with hysteresis: hand and agent share one Box action
-    "acrobot": EnvSpec("acrobot", ACROBOT_CONTINUOUS_ID, {}, "roll"),
+    "acrobot": EnvSpec("acrobot", ACROBOT_CONTINUOUS_ID, {}, "roll",
+                       competence=Competence.of_shipped(0.8, -87.8, episodes=10)),
     "acrobot-discrete": EnvSpec(
         "acrobot-discrete", "Acrobot-v1", {}, "roll", discrete=True, unit="N·m",
         choices=("torque -1 N·m", "no torque", "torque +1 N·m"),
