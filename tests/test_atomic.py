@@ -1,9 +1,18 @@
+import errno
 import os
+import shutil
+import signal
 import stat
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
 
 import pytest
 
 from app import atomic
+
+REPO = Path(__file__).resolve().parents[1]
 
 
 def test_write_json_is_stable_and_readable_by_others(tmp_path):
@@ -25,3 +34,163 @@ def test_a_failed_write_keeps_the_old_file_and_leaves_no_temporary(tmp_path):
         raise RuntimeError("crash mid-write")
     assert path.read_text() == "old"
     assert [p.name for p in tmp_path.iterdir()] == ["keep.txt"]
+
+
+# A write that fails part-way, three ways (an exception inside the write, a full disk, a kill): the
+# old file stays whole and nothing is left beside it. A writer that wrote straight into the target
+# would leave it half-written in each.
+
+OLD = b"old contents a user keeps\n"
+NEW = bytes(range(256)) * 8192  # 2 MiB
+
+
+class _HalfThenFail:
+    """A file object whose write() writes half of what it is given, then raises or blocks."""
+
+    def __init__(self, f, then):
+        self._f, self._then = f, then
+
+    def write(self, data):
+        view = memoryview(data)
+        self._f.write(view[: len(view) // 2])
+        self._f.flush()
+        self._then()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self._f.close()
+
+    def __getattr__(self, name):
+        return getattr(self._f, name)
+
+
+def _fail_writes(monkeypatch, then):
+    real_open = Path.open
+
+    def half_open(self, mode="r", *args, **kwargs):
+        f = real_open(self, mode, *args, **kwargs)
+        return _HalfThenFail(f, then) if "w" in mode else f
+
+    monkeypatch.setattr(Path, "open", half_open)
+
+
+def _only_the_target(folder: Path, name: str) -> None:
+    assert sorted(p.name for p in folder.iterdir()) == [name]
+
+
+@pytest.mark.parametrize("writer", ["write_bytes", "write_json"])
+def test_an_exception_inside_the_write_keeps_the_old_file(tmp_path, monkeypatch, writer):
+    path = tmp_path / "policy.pt"
+    path.write_bytes(OLD)
+
+    def disk_full():
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    _fail_writes(monkeypatch, disk_full)
+    with pytest.raises(OSError, match="No space"):
+        if writer == "write_bytes":
+            atomic.write_bytes(path, NEW)
+        else:
+            atomic.write_json(path, {"steps": list(range(100000))})
+    monkeypatch.undo()
+    assert path.read_bytes() == OLD
+    _only_the_target(tmp_path, "policy.pt")
+
+
+def test_a_failed_first_write_leaves_nothing(tmp_path, monkeypatch):
+    def boom():
+        raise OSError(errno.EIO, "I/O error")
+
+    _fail_writes(monkeypatch, boom)
+    with pytest.raises(OSError):
+        atomic.write_bytes(tmp_path / "results.json", NEW)
+    monkeypatch.undo()
+    assert list(tmp_path.iterdir()) == []
+
+
+FULL_DISK = textwrap.dedent("""
+    import errno, os, sys
+    from pathlib import Path
+    from app import atomic
+    target = Path("/mnt/kept.bin")
+    old = sys.stdin.buffer.read()
+    target.write_bytes(old)
+    try:
+        atomic.write_bytes(target, bytes(2 * 1024 * 1024))  # 2 MiB onto a 1 MiB disk
+    except OSError as e:
+        assert e.errno == errno.ENOSPC, e
+        print("ENOSPC")
+    print(target.read_bytes() == old)
+    print(*sorted(os.listdir("/mnt")))
+""")
+
+
+def _can_mount_tmpfs() -> bool:
+    if shutil.which("unshare") is None:
+        return False
+    probe = subprocess.run(["unshare", "-m", "sh", "-c", "mount -t tmpfs -o size=1m tmpfs /mnt"],
+                           capture_output=True)
+    return probe.returncode == 0
+
+
+@pytest.mark.skipif(not _can_mount_tmpfs(), reason="needs root (unshare -m and a tmpfs mount) for a full disk")
+def test_a_full_disk_keeps_the_old_file_and_leaves_no_temporary(tmp_path):
+    script = tmp_path / "full.py"
+    script.write_text(FULL_DISK)
+    out = subprocess.run(
+        ["unshare", "-m", "sh", "-c", f'mount -t tmpfs -o size=1m tmpfs /mnt && "{sys.executable}" "{script}"'],
+        input=OLD, capture_output=True, cwd=REPO, env={**os.environ, "PYTHONPATH": str(REPO)}, timeout=60,
+    )
+    assert out.returncode == 0, out.stderr.decode()
+    assert out.stdout.decode().split("\n")[:3] == ["ENOSPC", "True", "kept.bin"]
+
+
+KILLED = textwrap.dedent("""
+    import sys, time
+    from pathlib import Path
+    from app import atomic
+    real_open = Path.open
+
+    class Half:
+        def __init__(self, f):
+            self.f = f
+        def write(self, data):
+            self.f.write(memoryview(data)[: len(data) // 2])
+            self.f.flush()
+            print("HALF", flush=True)
+            time.sleep(60)
+        def __enter__(self):
+            return self
+        def __exit__(self, *exc):
+            self.f.close()
+
+    def half_open(self, mode="r", *a, **k):
+        f = real_open(self, mode, *a, **k)
+        return Half(f) if "w" in mode else f
+
+    Path.open = half_open
+    atomic.write_bytes(sys.argv[1], bytes(1024 * 1024))
+""")
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL])
+def test_a_writer_killed_mid_write_leaves_the_old_file(tmp_path, sig):
+    path = tmp_path / "checkpoint.ckpt"
+    path.write_bytes(OLD)
+    proc = subprocess.Popen([sys.executable, "-c", KILLED, str(path)], stdout=subprocess.PIPE,
+                            stderr=subprocess.DEVNULL, cwd=REPO, env={**os.environ, "PYTHONPATH": str(REPO)})
+    try:
+        assert proc.stdout.readline() == b"HALF\n"  # half of the new bytes are on disk somewhere
+        proc.send_signal(sig)
+        proc.wait(timeout=20)
+    finally:
+        proc.kill()
+    assert proc.returncode != 0
+    assert path.read_bytes() == OLD
+    others = sorted(p.name for p in tmp_path.iterdir() if p != path)
+    if sig == signal.SIGINT:  # Ctrl-C: the temporary is removed on the way out
+        assert others == []
+    else:  # SIGKILL cannot be cleaned up after: the half-written temporary is hidden beside it
+        assert len(others) == 1 and others[0].startswith(".checkpoint.ckpt.")

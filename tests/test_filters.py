@@ -115,3 +115,80 @@ def test_defaults_follow_the_real_roll_within_a_frame(media: Path) -> None:
     lags = np.arange(0.0, 0.2, 0.002)
     err = [np.mean((out - np.interp(t - d, t, raw)) ** 2) for d in lags]
     assert lags[int(np.argmin(err))] < 1.0 / 30.0
+
+
+def one_euro_reference(xs, ts, min_cutoff: float, beta: float, d_cutoff: float = 1.0) -> np.ndarray:
+    """The 1€ filter as the paper's pseudo-code writes it: smoothing factor r / (r + 1), r = 2 pi fc Te."""
+
+    def smoothing(te: float, fc: float) -> float:
+        r = 2.0 * math.pi * fc * te
+        return r / (r + 1.0)
+
+    out, x_hat, dx_hat, t_prev = [], None, 0.0, 0.0
+    for x, t in zip(xs, ts, strict=True):
+        if x_hat is None:
+            x_hat, t_prev = x, t
+        else:
+            te = t - t_prev
+            a_d = smoothing(te, d_cutoff)
+            dx_hat = a_d * (x - x_hat) / te + (1.0 - a_d) * dx_hat
+            a = smoothing(te, min_cutoff + beta * abs(dx_hat))
+            x_hat = a * x + (1.0 - a) * x_hat
+            t_prev = t
+        out.append(x_hat)
+    return np.array(out)
+
+
+def wobbly_signal(n: int = 300, seed: int = 1) -> tuple[np.ndarray, np.ndarray]:
+    """A random walk with jitter, at uneven frame times (a real camera's)."""
+    rng = np.random.default_rng(seed)
+    ts = np.cumsum(rng.uniform(0.02, 0.05, n))
+    xs = np.clip(np.cumsum(rng.normal(0, 0.03, n)) + rng.normal(0, 0.01, n), -0.85, 0.85)
+    return xs, ts
+
+
+@pytest.mark.parametrize("params", [(1.0, 0.0), (1.0, 2.0), (0.5, 3.0), (2.5, 0.7)])
+def test_the_filter_is_the_papers_one_euro(params) -> None:
+    xs, ts = wobbly_signal()
+    f = OneEuroFilter(*params)
+    ours = np.array([f(float(x), float(t)) for x, t in zip(xs, ts, strict=True)])
+    np.testing.assert_allclose(ours, one_euro_reference(xs, ts, *params), rtol=0, atol=1e-12)
+
+
+def test_a_still_filter_step_rises_as_its_cutoff_says() -> None:
+    # beta 0: a first-order low-pass at min_cutoff, so n frames after a step 1 - (1 - a)^n.
+    for cutoff in (1.0, 4.0):
+        out = run(OneEuroFilter(cutoff, 0.0), [0.0] + [1.0] * 30)
+        a = 1.0 / (1.0 + 1.0 / (2.0 * math.pi * cutoff / FPS))
+        np.testing.assert_allclose(out[1:], 1.0 - (1.0 - a) ** np.arange(1, 31), rtol=1e-12)
+    # at 1 Hz and 30 fps, 0.172 of the way after one frame, 0.9 after 12 frames (0.4 s)
+    out = run(OneEuroFilter(1.0, 0.0), [0.0] + [1.0] * 12)
+    assert out[1] == pytest.approx(0.1732, abs=1e-4) and out[12] == pytest.approx(0.9, abs=0.01)
+
+
+@pytest.mark.parametrize("mapping", ["roll", "position"])
+def test_the_mappers_default_filter_is_the_readmes(mapping: str) -> None:
+    # README: One Euro --min-cutoff 1.0, --beta 2.0 for roll, 3.0 for position.
+    from app.control.mapper import GestureMapper, MapperConfig
+
+    beta = {"roll": 2.0, "position": 3.0}[mapping]
+    xs, ts = wobbly_signal(seed=2)
+    cal = DEFAULT_CALIBRATIONS[mapping]
+    m = GestureMapper(-1.0, 1.0, MapperConfig(mapping=mapping, dead_zone=0.0))
+    got = []
+    for x, t in zip(xs, ts, strict=True):
+        feature = cal.neutral + x * cal.span
+        landmarks = _hand_with(mapping, feature)
+        got.append(m.update(float(t), landmarks).value)
+    np.testing.assert_allclose(got, one_euro_reference(xs, ts, 1.0, beta), atol=1e-6)
+
+
+def _hand_with(mapping: str, feature: float) -> np.ndarray:
+    """A synthetic hand whose roll (radians) or palm-centre x is `feature`."""
+    from app.control.geometry import palm_centre, synthetic_hand
+
+    if mapping == "roll":
+        return synthetic_hand(wrist=(0.5, 0.75), roll_rad=feature, scale=0.15)
+    hand = synthetic_hand(wrist=(0.5, 0.75), roll_rad=0.0, scale=0.15)
+    hand[:, 0] += feature - palm_centre(hand)[0]
+    return hand

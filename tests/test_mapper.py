@@ -85,8 +85,10 @@ def test_pendulum_action_scaling() -> None:
     assert lopsided.to_action(-1.0).tolist() == [0.0, 10.0]
 
 
-def test_grace_then_ease_then_zero() -> None:
-    m = position_mapper(dead_zone=0.0, grace=0.3, ease=0.5)
+@pytest.mark.parametrize("explicit", [{"grace": 0.3, "ease": 0.5}, {}], ids=["given", "the-default"])
+def test_grace_then_ease_then_zero(explicit: dict) -> None:
+    # The README: the last action holds for 0.3 s, then eases to zero over 0.5 s, by default.
+    m = position_mapper(dead_zone=0.0, **explicit)
     held = settle(m, hand_value(0.6), seconds=1.0).value  # last frame at t = 29/30
     assert held == pytest.approx(0.6, abs=1e-6)
     last_seen = 29 / FPS

@@ -11,6 +11,8 @@ import textwrap
 import time
 from pathlib import Path
 
+import pytest
+
 from app.game.scoreboard import FILE_NAME, Entry, Scoreboard, clean_name
 
 REPO = Path(__file__).resolve().parents[1]
@@ -110,3 +112,85 @@ def test_the_scoreboard_survives_a_writer_killed_mid_write(tmp_path):
     assert [e.name for e in board.top("pendulum", limit=3)] == ["row1", "row2", "row3"]
     board.add(entry("after", 0.0))
     assert board.count() == 41
+
+
+APP_WRITER = textwrap.dedent("""
+    import sys, time
+    from app.game.scoreboard import Entry, Scoreboard
+    board = Scoreboard(sys.argv[1])
+    for i in range(1, 41):
+        board.add(Entry(f"row{i}", "pendulum", "solo", 1, i, 1.0, float(-i), None, 1.0, "-"))
+    # A class's worth of history, so the killed transaction rewrites pages that hold committed rows.
+    board.add_many([Entry(f"old{i}", "cartpole", "versus", 3, i, 1.0, float(i % 997), 40.0, 2.0, "lost")
+                    for i in range(5000)])
+    # A small page cache, so the open transaction spills pages to disk long before it commits.
+    board._db.execute("PRAGMA cache_size=5")
+    calls, stop_at = 0, int(sys.argv[3])
+
+    def stall():  # called by SQLite every 100 instructions inside the app's own statements
+        global calls
+        calls += 1
+        if calls == stop_at:
+            print("MID", flush=True)
+            time.sleep(60)
+        return 0
+
+    board._db.set_progress_handler(stall, 100)
+    batch = [Entry(f"partial{i}", "cartpole", "turns", 3, i, 1.0, float(i % 991) + 0.5, 50.0, 2.0, "won")
+             for i in range(20000)]
+    if sys.argv[2] == "add_many":
+        board.add_many(batch)
+    else:
+        for e in batch:
+            board.add(e)
+    print("FINISHED", flush=True)
+""")
+
+
+@pytest.mark.parametrize(("method", "stop_at"), [("add_many", 5000), ("add", 30)])
+def test_the_apps_own_write_killed_mid_transaction_leaves_whole_entries(tmp_path, method, stop_at):
+    # add_many is killed about 9000 rows into its 20000-row transaction; add about 45 entries in
+    path = tmp_path / "board.sqlite3"
+    proc = subprocess.Popen([sys.executable, "-c", APP_WRITER, str(path), method, str(stop_at)],
+                            stdout=subprocess.PIPE,
+                            text=True, env={**os.environ, "PYTHONPATH": str(REPO)}, cwd=REPO)
+    try:
+        assert proc.stdout.readline() == "MID\n"
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=10)
+    finally:
+        proc.kill()
+    assert proc.returncode == -signal.SIGKILL
+    db = sqlite3.connect(path)
+    assert db.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
+    db.close()
+    board = Scoreboard(path)
+    assert board.note == ""
+    names = [e.name for e in board.top("cartpole", limit=10**6)]
+    partial = [int(n[7:]) for n in names if n.startswith("partial")]
+    if method == "add_many":  # all of the batch or none of it: here none, it never committed
+        assert partial == []
+    else:  # each add its own transaction: the entries before the kill, none half-stored
+        assert sorted(partial) == list(range(len(partial))) and len(partial) > 10
+    assert board.count() == 40 + 5000 + len(partial)
+    assert sum(n.startswith("old") for n in names) == 5000
+    assert [e.name for e in board.top("pendulum", limit=3)] == ["row1", "row2", "row3"]
+
+
+def test_a_failing_entry_rolls_the_whole_batch_back(tmp_path):
+    board = Scoreboard(tmp_path / "b.sqlite3")
+    board.add(entry("Ada", -200.0))
+    bad = Entry("Bo", "pendulum", "versus", None, 0, 1.0, -100.0, 80.0, 1.0, "won")  # rounds NOT NULL
+    with pytest.raises(sqlite3.IntegrityError):
+        board.add_many([entry("Cy", -300.0), bad])
+    assert board.count() == 1
+    board.add(entry("Di", -250.0))  # the connection is usable after the rollback
+    assert [e.name for e in board.top("pendulum")] == ["Ada", "Di"]
+
+
+def test_the_board_is_journaled_and_synced(tmp_path):
+    board = Scoreboard(tmp_path / "b.sqlite3")
+    assert board._db.execute("PRAGMA synchronous").fetchone()[0] == 2  # FULL
+    other = sqlite3.connect(board.path)
+    assert other.execute("PRAGMA journal_mode").fetchone()[0] == "wal"  # kept in the file
+    other.close()
