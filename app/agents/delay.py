@@ -115,21 +115,9 @@ class DelayedActor:
 def evaluate_delayed(act: Callable[[FloatArray], Any], make_env: Callable[[], gym.Env], steps: int,
                      augmented: bool = False, episodes: int = 100, seed: int = 1000):
     """`app.agents.evaluate.evaluate` for an agent that sees `steps` env steps late."""
-    from app.agents.evaluate import EvalResult
+    from app.agents.evaluate import evaluate
 
-    env = make_env()
-    actor = DelayedActor(act, steps, neutral_action(env.action_space), augmented)
-    returns = []
-    try:
-        for i in range(episodes):
-            obs, _ = env.reset(seed=seed + i)
-            actor.reset()
-            total, done = 0.0, False
-            while not done:
-                obs, r, terminated, truncated, _ = env.step(actor(obs))
-                total += float(r)
-                done = terminated or truncated
-            returns.append(total)
-    finally:
-        env.close()
-    return EvalResult(episodes, seed, tuple(returns))
+    probe = make_env()
+    actor = DelayedActor(act, steps, neutral_action(probe.action_space), augmented)
+    probe.close()
+    return evaluate(actor, make_env, episodes, seed, on_reset=actor.reset)

@@ -45,9 +45,10 @@ class EvalResult:
 
 def evaluate(
     act: Callable[[np.ndarray], np.ndarray], make_env: Callable[[], gym.Env],
-    episodes: int = 100, seed: int = 1000,
+    episodes: int = 100, seed: int = 1000, on_reset: Callable[[], None] | None = None,
 ) -> EvalResult:
-    """Undiscounted returns of the deterministic `act`, one observation at a time (as in play)."""
+    """Undiscounted returns of the deterministic `act`, one observation at a time (as in play);
+    `on_reset()` runs at each episode's start (an agent with a memory forgets)."""
     if episodes < 1:
         raise ValueError("evaluate at least one episode")
     env = make_env()
@@ -55,6 +56,8 @@ def evaluate(
     try:
         for i in range(episodes):
             obs, _ = env.reset(seed=seed + i)
+            if on_reset is not None:
+                on_reset()
             total, done = 0.0, False
             while not done:
                 obs, r, terminated, truncated, _ = env.step(act(obs))

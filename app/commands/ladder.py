@@ -1,0 +1,90 @@
+"""`gesture-gym ladder`: the agent ladder's levels and figures; `--build` makes one from a run."""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import shlex
+import shutil
+from pathlib import Path
+
+from app.errors import UserError
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "ladder", help="the agent ladder (levels 1-5 per env): list it, or build one from a run",
+        description="List each level's training episode, 100-episode evaluation and 0-100 game "
+                    "score; with --build, copy snapshots of one `gesture-gym train --snapshot-at` "
+                    "run into the ladder, lowest level first.")
+    p.add_argument("--env", default=None, help="one env's ladder (default: every ladder)")
+    p.add_argument("--build", type=Path, metavar="RUN", default=None,
+                   help="a run folder written by `gesture-gym train --snapshot-at ...`")
+    p.add_argument("--pick", nargs="+", default=None, metavar="EP",
+                   help="with --build: the snapshot episodes for levels 1.., 'final' for the "
+                        "run's policy")
+    p.add_argument("--out", type=Path, default=None, help="ladder folder (default policies/ladder)")
+    p.set_defaults(run=run)
+
+
+def _snapshot(run: Path, name: str, pick: str) -> Path:
+    path = run / (f"{name}.pt" if pick == "final" else f"{name}-ep{pick}.pt")
+    if not path.is_file():
+        raise UserError(f"{path} not found: pick episodes given to --snapshot-at, or 'final'")
+    return path
+
+
+def build(args: argparse.Namespace, out: Path) -> None:
+    import torch
+
+    from app.agents.policy import load_policy, save_policy
+    from app.envs import get_spec
+    from app.game.ladder import ladder_row
+
+    if not args.pick or args.env is None:
+        raise UserError("--build needs --env and --pick EP ... (lowest level first)")
+    env = get_spec(args.env).name
+    picks = [_snapshot(args.build, env, p) for p in args.pick]  # all checked before writing
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for level, src in enumerate(picks, start=1):
+        policy = load_policy(src)
+        manifest = {k: v for k, v in policy.manifest.items()
+                    if k not in ("format", "format_version", "weights", "weights_sha256")}
+        dst = out / f"{env}-{level}.pt"
+        if "critic" in manifest:
+            critic_dst = dst.with_name(f"{dst.stem}-critic.pt")
+            shutil.copyfile(src.with_name(manifest["critic"]["weights"]), critic_dst)
+            manifest["critic"] = {**manifest["critic"], "weights": critic_dst.name}
+        manifest["ladder"] = {"level": level, "source": f"{args.build.as_posix()}/{src.name}"}
+        state = torch.load(io.BytesIO(src.read_bytes()), map_location="cpu", weights_only=True)
+        save_policy(dst, state, manifest)
+        rows.append(ladder_row(level, dst.name, manifest, env))
+    command = policy.manifest.get("command", "")
+    from app.atomic import write_json
+
+    write_json(out / f"{env}.json", {
+        "env": env, "run_command": command,
+        "build_command": shlex.join(["gesture-gym", "ladder", "--env", env, "--build",
+                                     args.build.as_posix(), "--pick", *args.pick]),
+        "score": "pendulum: 0 = doing nothing, 100 = near the best possible; cartpole: % of the "
+                 "10 s episode balanced", "levels": rows})
+
+
+def run(args: argparse.Namespace) -> int:
+    from app.game.ladder import ladder_dir, load_ladder
+
+    out = args.out or ladder_dir()
+    if args.build is not None:
+        build(args, out)
+    names = [args.env] if args.env else sorted(
+        p.stem for p in out.glob("*.json") if "-" not in p.stem)
+    for name in names:
+        levels = load_ladder(name, out)
+        meta = json.loads((out / f"{levels[0].env}.json").read_text())
+        print(f"{levels[0].env}: {meta['run_command']}")
+        for lv in levels:
+            print(f"  level {lv.level}: episode {lv.episode:4d}, mean {lv.mean:8.1f} +/- "
+                  f"{lv.std:6.1f}, score {lv.score:5.1f}  ({lv.policy.name})")
+    return 0
