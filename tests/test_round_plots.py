@@ -13,7 +13,7 @@ import pytest
 
 from app.envs import make
 from app.game.trajectory import PlayerTrack, family_of, physical, plot_data, write_plot_data
-from app.ui.plots import phase_surface, save_png, trajectory_surface
+from app.ui.round_plots import phase_surface, save_png, trajectory_surface
 
 
 def play(env_name: str, player: str, steps: int, seed: int = 3) -> PlayerTrack:

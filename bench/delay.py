@@ -1,0 +1,74 @@
+"""What a delay does to each shipped policy: the 100-episode evaluation (seeds 1000-1099) when the
+agent acts on what it saw 0, 50, 100, 150 and 200 ms ago, and the fair policy beside the shipped one.
+
+    .venv/bin/python bench/delay.py [--episodes 100] [--other-episodes 20] [--envs pendulum cartpole]
+
+A delay is rounded to whole env steps (Pendulum 50 ms a step, CartPole 20 ms, others their dt).
+Game envs (pendulum, cartpole) get --episodes, the others --other-episodes (they are slower).
+Prints a markdown table for the README.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from app.agents.delay import delay_steps, evaluate_delayed, manifest_delay  # noqa: E402
+from app.agents.policy import load_policy, policies_dir  # noqa: E402
+from app.errors import UserError  # noqa: E402
+from app.game.arena import step_period  # noqa: E402
+
+DELAYS = (0, 50, 100, 150, 200)
+GAME = ("pendulum", "cartpole")
+ALL = ("pendulum", "cartpole", "cstr", "mountaincar", "acrobot", "lunarlander", "bipedalwalker")
+
+
+def row(path: Path, episodes: int, delays=DELAYS) -> tuple[str, list[str]]:
+    policy = load_policy(path)
+    probe = policy.make_env()
+    dt = step_period(probe)
+    probe.close()
+    trained = manifest_delay(policy.manifest)
+    cells = []
+    for ms in delays:
+        d = delay_steps(ms, dt)
+        if trained and d != trained:
+            cells.append("")  # a delay-trained policy plays only at its own delay
+            continue
+        act_delay = 0 if trained else d  # its env already delays its actions by `trained`
+        r = evaluate_delayed(policy.act, policy.make_env, act_delay, episodes=episodes)
+        cells.append(f"{r.mean:.1f} +/- {r.std:.1f}")
+    return f"{path.stem} ({dt * 1000:.0f} ms a step)", cells
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--episodes", type=int, default=100)
+    ap.add_argument("--other-episodes", type=int, default=20)
+    ap.add_argument("--envs", nargs="+", default=list(ALL))
+    args = ap.parse_args()
+    print("| policy | episodes | " + " | ".join(f"{ms} ms" for ms in DELAYS) + " |")
+    print("|---|---|" + "---|" * len(DELAYS))
+    paths = [policies_dir() / f"{e}.pt" for e in args.envs]
+    fair = policies_dir() / "pendulum-fair.pt"
+    if "pendulum" in args.envs and fair.is_file():
+        paths.insert(1, fair)
+    for path in paths:
+        n = args.episodes if path.stem.split("-")[0] in GAME else args.other_episodes
+        t0 = time.perf_counter()
+        try:
+            name, cells = row(path, n)
+        except UserError as exc:
+            print(f"| {path.stem} | skipped: {exc} |")
+            continue
+        print(f"| {name} | {n} | " + " | ".join(cells) + f" |  <!-- {time.perf_counter() - t0:.0f} s -->",
+              flush=True)
+
+
+if __name__ == "__main__":
+    main()
