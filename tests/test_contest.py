@@ -1,0 +1,64 @@
+"""The contest's agent: a ladder level by number, a delay in ms, the fair setting."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from app.cli import main
+from app.errors import UserError
+from app.game import ladder
+from app.game.contest import Contest, contest_opponent, delayed, reset_agent
+from app.game.fair import FAIR_MS, agent_delay_ms, fair_steps
+from app.game.opponents import Opponent
+
+
+@pytest.fixture(scope="module")
+def folder(tmp_path_factory) -> Path:
+    root = tmp_path_factory.mktemp("contest")
+    assert main(["train", "--env", "pendulum", "--episodes", "2", "--out", str(root / "run"),
+                 "--hidden", "16", "16", "--snapshot-at", "1", "--eval-episodes", "1"]) == 0
+    assert main(["ladder", "--env", "pendulum", "--build", str(root / "run"), "--pick", "1",
+                 "final", "--out", str(root / "ladder")]) == 0
+    return root
+
+
+def test_agent_level_picks_that_levels_policy(folder: Path, monkeypatch) -> None:
+    monkeypatch.setattr(ladder, "ladder_dir", lambda: folder / "ladder")
+    from app.agents.policy import load_policy
+
+    opp, lv = contest_opponent("pendulum", Contest(level=1))
+    assert lv.level == 1 and opp.name == "agent level 1" and "level 1 of 2" in opp.note
+    obs = np.array([0.3, 0.95, 0.1], np.float32)
+    assert np.allclose(opp.act(obs), load_policy(folder / "run" / "pendulum-ep1.pt").act(obs))
+    top, _ = contest_opponent("pendulum", Contest(level=2))
+    assert not np.allclose(top.act(obs), opp.act(obs))
+    with pytest.raises(UserError, match="--agent-level must be 1-2"):
+        contest_opponent("pendulum", Contest(level=3))
+    with pytest.raises(UserError, match="not both"):
+        contest_opponent("pendulum", Contest(level=1), policy="x.pt")
+
+
+def test_delayed_opponent_acts_on_what_it_saw_ms_ago() -> None:
+    seen: list[float] = []
+    base = Opponent("probe", lambda o: seen.append(float(o[2])) or np.zeros(1, np.float32))
+    opp = delayed(base, "pendulum", 100.0)  # 2 steps of 50 ms
+    assert "sees 100 ms late" in opp.note
+    for k in range(5):
+        opp.act(np.array([1.0, 0.0, float(k)], np.float32))
+    assert seen == [0.0, 0.0, 0.0, 1.0, 2.0]
+    reset_agent(opp.act)
+    opp.act(np.array([1.0, 0.0, 7.0], np.float32))
+    assert seen[-1] == 7.0
+    assert delayed(base, "pendulum", 10.0) is base  # under half a step: no delay
+
+
+def test_fair_is_measured_latency_plus_camera() -> None:
+    assert pytest.approx(14.2 + 33.3) == FAIR_MS
+    assert agent_delay_ms("fair") == FAIR_MS and agent_delay_ms("120") == 120.0
+    assert (fair_steps(0.05), fair_steps(0.02)) == (1, 2)
+    for bad in ("-5", "soon", "5000"):
+        with pytest.raises(ValueError, match="--agent-delay"):
+            agent_delay_ms(bad)
