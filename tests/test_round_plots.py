@@ -99,3 +99,20 @@ def test_phase_portrait_over_a_value_map(tmp_path: Path) -> None:
     data = plot_data("pendulum", [play("pendulum", "p1", 60), play("pendulum", "agent", 60, 6)])
     path = save_png(tmp_path / "phase.png", phase_surface(vm, data, (1000, 560)))
     assert pygame.image.load(str(path)).get_size() == (1000, 560)
+
+
+def test_value_overlay_marks_each_lane() -> None:
+    from app.ui.value_overlay import ValueDot, ValueOverlayView, draw_value_overlay
+
+    theta, speed = np.linspace(-np.pi, np.pi, 9), np.linspace(-8, 8, 5)
+    view = ValueOverlayView(theta, speed, np.outer(-np.abs(speed), np.abs(theta)), (
+        ValueDot("p1", "YOU", 2.0, 1.0, -50.0, 1.5), ValueDot("agent", "AGENT", 0.0, 0.0, -1.0, 0.0)))
+    surf = pygame.Surface((500, 400))
+    draw_value_overlay(surf, surf.get_rect(), view)
+    px = pygame.surfarray.array3d(surf)[:, :320]  # the map, above the text lines
+    orange = np.argwhere(np.all(px == (230, 159, 0), axis=2))
+    # the human's dot at 2 rad right of upright and 1 rad/s: about (401, 167) on this layout
+    assert len(orange) > 50
+    assert abs(orange[:, 0].mean() - 401) < 4 and abs(orange[:, 1].mean() - 167) < 4
+    blue = np.argwhere(np.all(px == (86, 180, 233), axis=2))
+    assert abs(blue[:, 0].mean() - 250) < 4  # the agent's, upright

@@ -140,7 +140,7 @@ def trajectory_surface(data: dict[str, Any], size: tuple[int, int] = (1200, 800)
     return surf
 
 
-def _ramp(x: np.ndarray, stops: Sequence[tuple[float, tuple[int, int, int]]]) -> np.ndarray:
+def ramp(x: np.ndarray, stops: Sequence[tuple[float, tuple[int, int, int]]]) -> np.ndarray:
     """Colours for values in [0, 1] by linear interpolation between (position, colour) stops."""
     pos = np.array([s[0] for s in stops])
     cols = np.array([s[1] for s in stops], np.float64)
@@ -151,7 +151,7 @@ VALUE_STOPS = ((0.0, (40, 20, 70)), (0.35, (50, 90, 140)), (0.7, (40, 170, 130))
 TORQUE_STOPS = ((0.0, (60, 120, 230)), (0.5, (30, 32, 40)), (1.0, (240, 140, 30)))
 
 
-def _heat(surf: pygame.Surface, plot: pygame.Rect, rgb: np.ndarray) -> None:
+def heat(surf: pygame.Surface, plot: pygame.Rect, rgb: np.ndarray) -> None:
     """An (ny, nx, 3) image, row 0 at the bottom, stretched over `plot`."""
     img = pygame.surfarray.make_surface(np.ascontiguousarray(np.flipud(rgb).transpose(1, 0, 2)))
     surf.blit(pygame.transform.smoothscale(img, plot.size), plot)
@@ -166,9 +166,9 @@ def _phase_panel(surf: pygame.Surface, rect: pygame.Rect, grid: np.ndarray, stop
     plot.w = rect.right - plot.x - 14
     plot.h = rect.bottom - plot.y - 2 * f.get_height() - 30
     lo, hi = float(np.min(grid)), float(np.max(grid))
-    _heat(surf, plot, _ramp((grid - lo) / max(hi - lo, 1e-9), stops))
+    heat(surf, plot, ramp((grid - lo) / max(hi - lo, 1e-9), stops))
     bar = pygame.Rect(plot.x + plot.w // 4, rect.bottom - f.get_height() // 2 - 14, plot.w // 2, 12)
-    _heat(surf, bar, _ramp(np.linspace(0, 1, 64)[None, :], stops))
+    heat(surf, bar, ramp(np.linspace(0, 1, 64)[None, :], stops))
     t = _label(lo_text, size)
     surf.blit(t, (bar.x - t.get_width() - 10, bar.centery - t.get_height() / 2))
     surf.blit(_label(hi_text, size), (bar.right + 10, bar.centery - f.get_height() / 2))
