@@ -27,14 +27,15 @@ CREATE TABLE IF NOT EXISTS scores (
     ret REAL NOT NULL,
     score REAL,
     upright_s REAL NOT NULL,
-    result TEXT NOT NULL
+    result TEXT NOT NULL,
+    level INTEGER
 );
 CREATE INDEX IF NOT EXISTS scores_env ON scores (env, ret DESC);
 """
 MAX_NAME = 24
 _INSERT = (
-    "INSERT INTO scores (created, name, env, mode, rounds, seed, slowmo, ret, score, upright_s, result)"
-    " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
+    "INSERT INTO scores (created, name, env, mode, rounds, seed, slowmo, ret, score, upright_s, result,"
+    " level) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
 )
 
 
@@ -54,6 +55,12 @@ class Entry:
     upright_s: float
     result: str  # "won", "lost", "draw" or "-" (no contest)
     created: float = 0.0
+    level: int | None = None  # the agent ladder's level played against (None: the shipped agent)
+
+    @property
+    def beaten(self) -> int | None:
+        """The ladder level this match beat, if it beat one."""
+        return self.level if self.result == "won" else None
 
 
 def clean_name(name: str, default: str = "Player 1") -> str:
@@ -64,7 +71,7 @@ def clean_name(name: str, default: str = "Player 1") -> str:
 
 def _row(e: Entry) -> tuple:
     return (e.created or time.time(), clean_name(e.name), e.env, e.mode, e.rounds, e.seed, e.slowmo,
-            e.ret, e.score, e.upright_s, e.result)
+            e.ret, e.score, e.upright_s, e.result, e.level)
 
 
 class Scoreboard:
@@ -92,6 +99,9 @@ class Scoreboard:
             if db.execute("PRAGMA quick_check").fetchone()[0] != "ok":
                 raise sqlite3.DatabaseError("quick_check failed")
             db.executescript(SCHEMA)
+            columns = {row[1] for row in db.execute("PRAGMA table_info(scores)")}
+            if "level" not in columns:  # a board from before the agent ladder
+                db.execute("ALTER TABLE scores ADD COLUMN level INTEGER")
         except sqlite3.DatabaseError:
             db.close()
             raise
@@ -118,7 +128,7 @@ class Scoreboard:
         order = "ASC" if modes == ("disturb",) else "DESC"
         marks = ", ".join("?" * len(modes)) or "''"
         rows = self._db.execute(
-            "SELECT name, env, mode, rounds, seed, slowmo, ret, score, upright_s, result, created"
+            "SELECT name, env, mode, rounds, seed, slowmo, ret, score, upright_s, result, created, level"
             f" FROM scores WHERE env = ? AND mode IN ({marks}) ORDER BY COALESCE(score, ret) {order}, created"
             " LIMIT ?", (env, *modes, limit),
         ).fetchall()
