@@ -168,3 +168,17 @@ def test_render_colours_the_room_by_its_air() -> None:
         frames.append(frame[ROOM.top + 10, ROOM.left + 10])
     assert tuple(frames[0]) == air_colour(14.0) and tuple(frames[1]) == air_colour(30.0)
     assert frames[0][2] > frames[0][0] and frames[1][0] > frames[1][2]  # blue when cold, red when hot
+
+
+def test_shipped_policy_beats_both_baselines_on_the_same_days() -> None:
+    from app.agents.baselines.hvac import evaluate, summary
+    from app.agents.policy import load_policy, shipped_policy
+
+    policy = load_policy(shipped_policy("hvac"))
+    assert policy.env_name == "hvac"
+    seeds = range(1000, 1010)
+    agent = summary([run_day(policy.act, s) for s in seeds])
+    for make in (Thermostat, PIThermostat):
+        base = summary(evaluate(make, seeds))
+        assert agent["combined"] < 0.8 * base["combined"]
+        assert agent["discomfort_kh"] <= base["discomfort_kh"] and agent["cost"] < base["cost"]

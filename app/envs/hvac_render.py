@@ -82,7 +82,7 @@ class HVACRenderer:
         temps, _, power = self.plot_rects()
         for h in np.arange(0.0, hours + 0.1, 6.0):
             x = self._x(float(h), temps, hours)
-            img = self.small.render(clock_text(float(h))[:2], True, DIM)
+            img = self.small.render(f"{int(h):02d}", True, DIM)
             self.surf.blit(img, (x - img.get_width() / 2, power.bottom + 4))
 
     def _x(self, hour: float, rect: pygame.Rect, hours: float) -> float:
