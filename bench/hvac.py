@@ -16,8 +16,8 @@ import numpy as np
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 
-from app.agents.baselines.hvac import PIThermostat, Thermostat, evaluate, run_day, summary  # noqa: E402
-from app.agents.policy import load_policy, shipped_policy  # noqa: E402
+from app.agents.baselines.hvac import PIThermostat, Thermostat, evaluate, run_day, summary
+from app.agents.policy import load_policy, shipped_policy
 
 
 class _Agent:
