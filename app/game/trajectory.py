@@ -121,3 +121,19 @@ def write_plot_data(data: dict[str, Any], json_path: str | Path, csv_path: str |
             w.writerow([p["player"], k, p["t"][k], p["episode"][k],
                         *(p["series"].get(n, [math.nan] * p["steps"])[k] for n in names)])
     write_bytes(csv_path, buf.getvalue().encode())
+
+
+
+def tracks_from_turn(turn: dict[str, Any]) -> list[PlayerTrack]:
+    """Each lane's track from a turn's report: per step its time, the observation acted on
+    ("obs"), the action sent and the episode. (Stepping the env again from the recorded actions
+    would not do: open loop, an upright pendulum drifts off within a second.)"""
+    tracks = []
+    for lane in turn["lanes"]:
+        track = PlayerTrack(lane["owner"])
+        for step in lane["steps"]:
+            if "obs" not in step:
+                raise ValueError("this report's steps carry no observations: plot a newer one")
+            track.add(step["t"], np.asarray(step["obs"]), step["action"], step["episode"])
+        tracks.append(track)
+    return tracks

@@ -227,3 +227,15 @@ def save_png(path: str | Path, surf: pygame.Surface) -> Path:
     with atomic_path(path, suffix=".png") as tmp:
         pygame.image.save(surf, str(tmp))
     return Path(path)
+
+
+def save_round_pictures(stem: str | Path, data: dict[str, Any], vmap=None,
+                        size: tuple[int, int] = (1200, 800)) -> dict[str, Path]:
+    """Write STEM.png (the trajectories) and, with a value map, STEM-phase.png; returns the paths
+    by kind (the data beside them is app.game.trajectory.write_plot_data's)."""
+    stem = Path(stem)
+    paths = {"plot": save_png(stem.with_name(f"{stem.name}.png"), trajectory_surface(data, size))}
+    if vmap is not None:
+        paths["phase"] = save_png(stem.with_name(f"{stem.name}-phase.png"),
+                                  phase_surface(vmap, data, (size[0], size[1] * 4 // 5)))
+    return paths
