@@ -29,18 +29,6 @@ def test_continuous_cartpole_matches_cartpole_v1_at_full_force():
     assert ta, "the alternating pushes should topple the pole within 200 steps"
 
 
-def test_continuous_force_scales_with_action():
-    env = envs.make("cartpole")
-    env.reset(seed=0)
-    state = env.unwrapped.state.copy()
-    env.step(np.array([0.5], dtype=np.float32))
-    half = env.unwrapped.state[1] - state[1]
-    env.unwrapped.state = state.copy()
-    env.step(np.array([1.0], dtype=np.float32))
-    full = env.unwrapped.state[1] - state[1]
-    assert full > half > 0
-
-
 def test_pendulum_uses_the_source_page_gravity():
     assert envs.make("pendulum").unwrapped.g == pytest.approx(9.81)
 
@@ -58,3 +46,38 @@ def test_gauge_readouts_speak_physical_units():
     assert show("cartpole", 0.5) == "+5.00 N"
     assert show("cstr", 0.5) == "Tc 325.0 K"
     assert envs.get_spec("cartpole-discrete").describe(1) == "push right"
+
+
+@pytest.mark.parametrize("seed", [0, 5])
+def test_continuous_force_is_the_action_times_10_newtons(seed):
+    # Against Gymnasium's own CartPole-v1 with its push set to |a| x 10 N (its action picks the sign):
+    # the force is linear in the action, and the rest of the physics is CartPole-v1's.
+    from gymnasium.envs.classic_control.cartpole import CartPoleEnv
+
+    rng = np.random.default_rng(seed)
+    cont, ref = envs.make("cartpole").unwrapped, CartPoleEnv()
+    cont.reset(seed=seed)
+    ref.reset(seed=seed)
+    for a in rng.uniform(-1, 1, 40).astype(np.float32):
+        ref.force_mag = abs(float(a)) * 10.0
+        ours, _, term, _, _ = cont.step(np.array([a]))
+        theirs, _, ref_term, _, _ = ref.step(int(a > 0))
+        np.testing.assert_allclose(ours, theirs, rtol=1e-5, atol=1e-6)
+        assert term == ref_term
+        if term:
+            break
+    # and linear from one state: the change in cart speed for a is a times the one for full force
+    env = envs.make("cartpole").unwrapped
+    env.reset(seed=seed)
+    start = env.state.copy()
+
+    def dv(a: float) -> float:
+        env.state = start.copy()
+        env.step(np.array([a], dtype=np.float32))
+        return float(env.state[1] - start[1])
+
+    zero, full = dv(0.0), dv(1.0)
+    for a in (-1.0, -0.3, 0.25, 0.5):
+        assert dv(a) - zero == pytest.approx(a * (full - zero), rel=1e-5)
+    assert full - zero == pytest.approx(0.02 * 10.0 * (4 / 3) / (4 / 3 * 1.1 - 0.1 * np.cos(start[2]) ** 2),
+                                        rel=1e-3)
