@@ -186,3 +186,33 @@ def test_resume_finds_the_env_of_the_checkpoint(tmp_path: Path) -> None:
                  "--eval-episodes", "2"]) == 0
     m = json.loads((tmp_path / "cartpole.json").read_text())
     assert m["env"]["name"] == "cartpole" and m["training"]["episodes"] == 3
+
+
+def test_force_starts_over_in_a_folder_that_holds_a_run(tmp_path: Path) -> None:
+    assert cli(tmp_path, "--episodes", "3") == 0
+    first = (tmp_path / "pendulum.pt").read_bytes()
+    assert cli(tmp_path, "--seed", "1", "--force") == 0
+    rows = list(csv.DictReader((tmp_path / "pendulum-log.csv").open()))
+    assert [r["episode"] for r in rows] == ["1", "2"]  # a new run, not the old one continued
+    m = json.loads((tmp_path / "pendulum.json").read_text())
+    assert m["training"]["episodes"] == 2 and m["training"]["seed"] == 1
+    assert len(m["commands"]) == 1 and "--seed 1" in m["commands"][0]  # the old run's command is gone
+    assert (tmp_path / "pendulum.pt").read_bytes() != first
+    assert Trainer.from_checkpoint(tmp_path / "pendulum.ckpt").episode == 2
+
+
+@pytest.mark.parametrize(("every", "saved_at"), [(2, [2, 4, 5]), (10, [5])])
+def test_checkpoint_every_n_episodes_and_at_the_end(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                    every: int, saved_at: list[int]) -> None:
+    seen: list[tuple[int, int]] = []
+    real = Trainer.save_checkpoint
+
+    def spy(self: Trainer, path: Path) -> None:
+        real(self, path)
+        seen.append((self.episode, Trainer.from_checkpoint(path).episode))
+
+    monkeypatch.setattr(Trainer, "save_checkpoint", spy)
+    assert cli(tmp_path, "--episodes", "5", "--checkpoint-every", str(every)) == 0
+    assert [e for e, _ in seen] == saved_at
+    assert all(e == on_disk for e, on_disk in seen)  # what was written is that episode's state
+    assert main(["train", "--out", str(tmp_path / "x"), "--checkpoint-every", "0"]) == 2
