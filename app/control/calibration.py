@@ -31,14 +31,22 @@ class Calibration:
 # - position: the image's centre is neutral; full action at a quarter of the width either side.
 #   one_hand_sweep.mp4 sweeps 0.42 of the width (wrist x p05..p95), so +/-0.25 is the whole of a
 #   comfortable sweep without reaching the frame's edges, where the tracker loses the hand.
+# - height (1 - palm centre y): the picture's middle is neutral, full action a quarter of the
+#   height above or below it, as for position; the sweep clip's wrist rises and falls over 0.38-0.94.
+# - openness (0 fist .. 1 open palm, geometry.openness): half-open is neutral, so a fist is -1
+#   and an open palm +1.
 DEFAULT_CALIBRATIONS: dict[str, Calibration] = {
     "roll": Calibration(neutral=0.0, span=math.radians(45.0)),
     "position": Calibration(neutral=0.5, span=0.25),
+    "height": Calibration(neutral=0.5, span=0.25),
+    "openness": Calibration(neutral=0.5, span=0.5),
 }
 
 # The smallest span a Calibrator returns: a still hand must not give a huge gain. Both are above
 # the half-range of a still hand over 3 s (one_hand_steady.mp4: roll ~6 degrees, x ~0.02).
-MIN_SPANS: dict[str, float] = {"roll": math.radians(20.0), "position": 0.08}
+MIN_SPANS: dict[str, float] = {
+    "roll": math.radians(20.0), "position": 0.08, "height": 0.08, "openness": 0.2,
+}
 
 
 class Calibrator:

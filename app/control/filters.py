@@ -23,6 +23,8 @@ class OneEuroParams:
 FILTER_DEFAULTS: dict[str, OneEuroParams] = {
     "roll": OneEuroParams(min_cutoff=1.0, beta=2.0),
     "position": OneEuroParams(min_cutoff=1.0, beta=3.0),
+    "height": OneEuroParams(min_cutoff=1.0, beta=3.0),
+    "openness": OneEuroParams(min_cutoff=1.0, beta=2.0),
 }
 
 

@@ -1,8 +1,8 @@
 """The gesture mapper: hand landmarks per frame -> a normalised value in [-1, 1] -> an env action.
 
-Pipeline per frame: feature (roll or palm-centre x) -> (feature - neutral) / span -> One Euro ->
-dead zone -> * gain -> clamp to [-1, 1] -> rate limit -> the env's action space. Without a hand it
-holds the last value for `grace` seconds, then eases to zero over `ease` seconds.
+Pipeline per frame: feature (roll, palm-centre x or height, openness) -> (feature - neutral) / span
+-> One Euro -> dead zone -> * gain -> clamp to [-1, 1] -> rate limit -> the env's action space.
+Without a hand it holds the last value for `grace` seconds, then eases to zero over `ease` seconds.
 """
 
 from __future__ import annotations
@@ -18,7 +18,9 @@ from app.control.calibration import DEFAULT_CALIBRATIONS, Calibration, Calibrato
 from app.control.filters import FILTER_DEFAULTS, OneEuroFilter
 from app.errors import UserError
 
-MAPPINGS = ("roll", "position")  # position = palm centre x (mirrored image: right is +)
+# position = palm centre x (mirrored image: right is +), height = 1 - palm centre y (up is +),
+# openness = 0 fist .. 1 open palm (geometry.openness)
+MAPPINGS = ("roll", "position", "height", "openness")
 HandState = Literal["tracking", "holding", "lost"]  # holding = inside the grace after a loss
 
 _UNWRAP_LIMIT = 1.5 * math.pi  # roll is followed continuously past +/-pi up to this far
@@ -76,7 +78,7 @@ class MapperOutput:
     value: float  # normalised in [-1, 1], after everything
     action: np.ndarray  # in the env's action space (float32, the space's shape)
     state: HandState
-    raw: float | None  # this frame's raw feature (radians or x), None without a hand
+    raw: float | None  # this frame's raw feature (radians, x, height, openness), None without a hand
 
 
 def clip_action(
@@ -174,9 +176,14 @@ class GestureMapper:
         return Calibrator(seconds, self.config.mapping)
 
     def feature(self, landmarks: np.ndarray) -> float:
-        """The mapping's raw feature: roll in radians, or palm-centre x."""
-        if self.config.mapping == "roll":
+        """The mapping's raw feature: roll in radians, palm-centre x, height, or openness."""
+        mapping = self.config.mapping
+        if mapping == "roll":
             return geometry.roll(landmarks, self.config.aspect)
+        if mapping == "height":
+            return geometry.height(landmarks)
+        if mapping == "openness":
+            return geometry.openness(landmarks, self.config.aspect)
         return geometry.palm_centre(landmarks)[0]
 
     def to_action(self, value: float) -> np.ndarray:

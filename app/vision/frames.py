@@ -186,35 +186,69 @@ class ImageSource(_Source):
         pass
 
 
-def _open_camera(index: int, width: int, height: int) -> cv2.VideoCapture | None:
-    """The opened camera `index` asking for `width`x`height`, or None (tests replace this)."""
+STREAM_SCHEMES = ("http://", "https://", "rtsp://", "rtsps://")
+
+
+def is_stream_url(spec: object) -> bool:
+    """True for a network camera URL (MJPEG over HTTP as phone camera apps serve, or RTSP)."""
+    return isinstance(spec, str) and spec.strip().lower().startswith(STREAM_SCHEMES)
+
+
+def redact(url: str) -> str:
+    """The URL without a user:password@ part, for names and messages."""
+    scheme, sep, rest = url.partition("://")
+    host, slash, path = rest.partition("/")
+    return f"{scheme}{sep}{host.rpartition('@')[2]}{slash}{path}"
+
+
+def _open_camera(index: int | str, width: int, height: int,
+                 timeout: float = 2.0) -> cv2.VideoCapture | None:
+    """The opened camera `index` asking for `width`x`height`, or a network stream URL (through
+    OpenCV's FFmpeg, opening and reading given up after `timeout` s), or None (tests replace this)."""
     with quiet_native():
-        cap = cv2.VideoCapture(index)
+        if isinstance(index, str):
+            ms = int(timeout * 1000)
+            cap = cv2.VideoCapture(index, cv2.CAP_FFMPEG,
+                                   [cv2.CAP_PROP_OPEN_TIMEOUT_MSEC, ms, cv2.CAP_PROP_READ_TIMEOUT_MSEC, ms])
+        else:
+            cap = cv2.VideoCapture(index)
         if not cap.isOpened():
             cap.release()
             return None
-        cap.set(cv2.CAP_PROP_FRAME_WIDTH, width)
-        cap.set(cv2.CAP_PROP_FRAME_HEIGHT, height)
+        if not isinstance(index, str):
+            cap.set(cv2.CAP_PROP_FRAME_WIDTH, width)
+            cap.set(cv2.CAP_PROP_FRAME_HEIGHT, height)
         cap.set(cv2.CAP_PROP_BUFFERSIZE, 1)
     return cap
 
 
 class CameraSource(_Source):
-    """A webcam read on its own daemon thread that keeps only the newest frame.
+    """A webcam, or a network camera (a URL), read on its own daemon thread that keeps only the
+    newest frame.
 
     Iterating yields each new frame once, waiting up to `timeout` s for it, else raises
-    `CameraStalled`; iterate again to carry on. `latest()` never waits.
+    `CameraStalled`; iterate again to carry on. `latest()` never waits. A network stream that ends
+    (the phone app stopped, the Wi-Fi dropped) is reopened every `reconnect` s until it comes back.
     """
 
-    def __init__(self, index: int = 0, mirror: bool = True, width: int = 640, height: int = 360,
-                 timeout: float = 2.0):
-        self.index = int(index)
-        self.name = f"camera {self.index}"
+    def __init__(self, index: int | str = 0, mirror: bool = True, width: int = 640, height: int = 360,
+                 timeout: float = 2.0, reconnect: float = 0.5):
+        self.url = index.strip() if is_stream_url(index) else None
+        self.index: int | str = self.url or int(index)
+        self.name = f"camera {redact(self.url) if self.url else self.index}"
         self.mirror = mirror
         self.timeout = float(timeout)
+        self.reconnect = float(reconnect)
+        self.reconnects = 0  # how many times a network stream was reopened after it ended
         self.frame_count: int | None = None
-        cap = _open_camera(self.index, width, height)
+        cap = _open_camera(self.index, width, height, self.timeout) if self.url else \
+            _open_camera(self.index, width, height)
         if cap is None:
+            if self.url:
+                raise UserError(
+                    f"{self.name} did not open within {self.timeout:g} s: check the phone app is "
+                    "streaming, the URL (e.g. http://PHONE-IP:8080/video) and that both are on one network"
+                )
             raise UserError(
                 f"camera {self.index} did not open: run `gesture-gym cameras` to list the cameras "
                 "that work, or use --video FILE"
@@ -233,24 +267,42 @@ class CameraSource(_Source):
         if first is None:
             self.close()
             raise UserError(
-                f"camera {self.index} opened but sent no picture within {self.timeout:g} s: close "
+                f"{self.name} opened but sent no picture within {self.timeout:g} s: close "
                 "other apps using it, or run `gesture-gym cameras` to list the cameras that work"
             )
         self.height, self.width = first.rgb.shape[:2]
 
     def _capture(self) -> None:
         index = 0
+        failed_since: float | None = None
         while not self._stop.is_set():
             ok, bgr = self._cap.read()
             t = time.monotonic() - self.t0
             if not ok or bgr is None:
-                time.sleep(0.01)  # a dropped read: try again; iteration reports a stall
+                now = time.monotonic()
+                failed_since = now if failed_since is None else failed_since
+                if self.url and now - failed_since >= self.reconnect:
+                    self._reopen()
+                    failed_since = None
+                else:
+                    time.sleep(0.01)  # a dropped read: try again; iteration reports a stall
                 continue
+            failed_since = None
             frame = Frame(to_rgb(bgr, self.mirror), t, index)
             index += 1
             with self._cond:
                 self._latest = frame
                 self._cond.notify_all()
+
+    def _reopen(self) -> None:
+        """Reopen an ended network stream (on the capture thread; tried again `reconnect` s later
+        while it fails)."""
+        with contextlib.suppress(Exception):
+            self._cap.release()
+        cap = _open_camera(self.index, 0, 0, self.timeout)
+        if cap is not None:
+            self.reconnects += 1
+        self._cap = cap or _ClosedCapture()
 
     def _wait_newer(self, after: int, timeout: float) -> Frame | None:
         deadline = time.monotonic() + timeout
@@ -272,9 +324,7 @@ class CameraSource(_Source):
             if frame is None:
                 if self._stop.is_set():
                     return
-                raise CameraStalled(
-                    f"camera {self.index} sent no frame for {self.timeout:g} s"
-                )
+                raise CameraStalled(f"{self.name} sent no frame for {self.timeout:g} s")
             self._yielded = frame.index
             yield frame
 
@@ -291,11 +341,22 @@ class CameraSource(_Source):
             self._cap.release()
 
 
+class _ClosedCapture:
+    """Stands in for a stream that did not reopen: every read fails, so the thread tries again."""
+
+    def read(self) -> tuple[bool, None]:
+        return False, None
+
+    def release(self) -> None:
+        pass
+
+
 def open_source(spec: str | int | Path, mirror: bool = True) -> FrameSource:
-    """A camera for an int or a digit string, an ImageSource for an image suffix, else a video."""
+    """A camera for an int, a digit string or a stream URL, an ImageSource for an image suffix,
+    else a video."""
     if isinstance(spec, bool):
         raise UserError(f"not a camera index, image or video: {spec!r}")
-    if isinstance(spec, int):
+    if isinstance(spec, int) or is_stream_url(spec):
         return CameraSource(spec, mirror=mirror)
     if isinstance(spec, str) and spec.strip().isdigit():
         return CameraSource(int(spec), mirror=mirror)

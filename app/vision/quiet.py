@@ -13,6 +13,8 @@ import cv2
 
 # Set GESTURE_GYM_VERBOSE=1 to see what the native libraries print.
 VERBOSE = os.environ.get("GESTURE_GYM_VERBOSE", "") not in ("", "0")
+if not VERBOSE:  # FFmpeg's own log (a network camera's "Stream ends prematurely"), read when it starts
+    os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
 
 _lock = threading.Lock()
 _depth = 0  # quiet_native blocks open now, over all threads
