@@ -33,13 +33,14 @@ class Calibration:
 #   comfortable sweep without reaching the frame's edges, where the tracker loses the hand.
 # - height (1 - palm centre y): the picture's middle is neutral, full action a quarter of the
 #   height above or below it, as for position; the sweep clip's wrist rises and falls over 0.38-0.94.
-# - openness (0 fist .. 1 open palm, geometry.openness): half-open is neutral, so a fist is -1
-#   and an open palm +1.
+# - openness (0 fist .. 1 open palm, geometry.openness): half-open is neutral, full action at 0.1
+#   (closed) and 0.9 (open): on the clips a fist reads 0-0.2 (p05 0.2 on one_hand_open_close.mp4,
+#   0 on one_hand_roll.mp4 and two_hands.mp4) and an open palm 0.9-1.
 DEFAULT_CALIBRATIONS: dict[str, Calibration] = {
     "roll": Calibration(neutral=0.0, span=math.radians(45.0)),
     "position": Calibration(neutral=0.5, span=0.25),
     "height": Calibration(neutral=0.5, span=0.25),
-    "openness": Calibration(neutral=0.5, span=0.5),
+    "openness": Calibration(neutral=0.5, span=0.4),
 }
 
 # The smallest span a Calibrator returns: a still hand must not give a huge gain. Both are above

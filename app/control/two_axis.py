@@ -2,7 +2,9 @@
 
 Each axis is a full GestureMapper (its own calibration, One Euro filter, dead zone, gain and rate
 limit) over [-1, 1]; both see the same hand, so they hold and ease together when it is lost. The
-first axis steers (roll or palm x), the second lifts (palm height or openness).
+first axis steers (roll or palm x) and is positive to the right: the palm moved right, or the hand
+leant right (clockwise on screen, so roll's own sign is turned); the second lifts (palm height or
+openness), positive up / open.
 """
 
 from __future__ import annotations
@@ -20,6 +22,9 @@ TWO_AXIS: dict[str, tuple[str, str]] = {
     "roll+openness": ("roll", "openness"),
     "position+height": ("position", "height"),
 }
+
+
+STEER_SIGN = {"roll": -1.0, "position": 1.0}  # roll is counter-clockwise positive on its own
 
 
 def is_two_axis(mapping: str | None) -> bool:
@@ -116,6 +121,7 @@ class TwoAxisMapper:
         self.config = config
         self.order = tuple(order)
         self.axes = tuple(GestureMapper(-1.0, 1.0, c) for c in config.axes)
+        self.signs = (STEER_SIGN[config.axes[0].mapping], 1.0)
 
     @property
     def calibration(self) -> tuple[Calibration, Calibration]:
@@ -128,12 +134,12 @@ class TwoAxisMapper:
 
     @property
     def values(self) -> tuple[float, float]:
-        first, second = (a.value for a in self.axes)
-        return first, second
+        """The last output values (steering, lifting), 0 before any hand."""
+        return self.signs[0] * self.axes[0].value, self.axes[1].value
 
     @property
     def value(self) -> float:
-        return self.axes[0].value
+        return self.values[0]
 
     def reset(self) -> None:
         for axis in self.axes:
@@ -157,6 +163,6 @@ class TwoAxisMapper:
     def update(self, t: float, landmarks: np.ndarray | None) -> TwoAxisOutput:
         """The output for the frame at time `t` with this hand, or None without one."""
         outs = [a.update(t, landmarks) for a in self.axes]
-        values = (outs[0].value, outs[1].value)
+        values = (self.signs[0] * outs[0].value, outs[1].value)
         raw = None if outs[0].raw is None else (outs[0].raw, outs[1].raw)
         return TwoAxisOutput(values, self.to_action(values), outs[0].state, raw)  # type: ignore[arg-type]
