@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from tracks import clip_path, trace, track_clip
 
-from app.control.geometry import palm_centre, synthetic_hand
+from app.control.geometry import mirror, palm_centre, synthetic_hand
 from app.control.mapper import MapperConfig
 from app.control.two_axis import TWO_AXIS, TwoAxisConfig, TwoAxisMapper
 from app.errors import UserError
@@ -128,13 +128,13 @@ def _corr(a, b) -> float:
 
 
 def _run(name: str, mapping: str) -> tuple[np.ndarray, list[int]]:
-    frames = track_clip(name, num_hands=1, mirror=True)
+    frames = track_clip(name)  # unmirrored, as the other tests track it; mirrored below
     with open_source(clip_path(name)) as src:
         aspect = src.width / src.height
     m = mapper(mapping, aspect=aspect)
     values, seen = [], []
     for i, hf in enumerate(frames):
-        out = m.update(hf.t, hf.hands[0].landmarks if hf.hands else None)
+        out = m.update(hf.t, mirror(hf.hands[0].landmarks) if hf.hands else None)
         if hf.hands:
             values.append(out.values)
             seen.append(i)
