@@ -156,3 +156,49 @@ def test_real_open_close_opens_and_closes_the_lift(media, model_path) -> None:
     lift = values[:, 1]
     assert lift.min() < -0.7 and lift.max() > 0.95  # fists and open palms reach both ends
     assert set(TWO_AXIS) == {"roll+height", "roll+openness", "position+height"}
+
+
+def _args(*flags: str):
+    from app.cli import build_parser
+
+    return build_parser().parse_args(["replay", "x.mp4", *flags])
+
+
+def test_flags_take_one_value_for_both_axes_or_one_each() -> None:
+    from app.commands.mapper_args import mapper_config
+
+    cfg = mapper_config(_args("--span", "30,0.2", "--dead-zone", "0.1", "--gain", "2,1.5"), "roll+height")
+    assert isinstance(cfg, TwoAxisConfig) and cfg.mapping == "roll+height"
+    roll, height = cfg.axes
+    assert roll.calibration.span == pytest.approx(math.radians(30)) and roll.calibration.neutral == 0.0
+    assert height.calibration.span == 0.2 and height.calibration.neutral == 0.5
+    assert (roll.dead_zone, height.dead_zone, roll.gain, height.gain) == (0.1, 0.1, 2.0, 1.5)
+    one = mapper_config(_args("--gain", "2"), "roll")
+    assert isinstance(one, MapperConfig) and one.gain == 2.0
+    with pytest.raises(UserError, match="--gain takes one number here"):
+        mapper_config(_args("--gain", "2,3"), "roll")
+    with pytest.raises(SystemExit):
+        _args("--span", "1,2,3")
+
+
+def test_the_hand_controller_flies_the_lander_with_two_values() -> None:
+    gym = pytest.importorskip("gymnasium")
+    from app.envs import get_spec
+    from app.game.controllers import HandController
+
+    spec = get_spec("lunarlander")
+    space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)  # LunarLanderContinuous' action space
+    ctl = HandController(spec, space, "roll+openness", MapperConfig(dead_zone=0.0), aspect=1.0)
+    d = None
+    for i in range(60):  # a closed fist leant right: no main engine, side engines right
+        d = ctl.decide(i / FPS, hand(open_=0.0, lean_deg=45))
+    assert d.values == pytest.approx((1.0, -1.0), abs=0.01)
+    assert d.action == pytest.approx([-1.0, 1.0], abs=0.01)  # [main, lateral]
+    assert spec.describe(d.action) == "main -1.00  side +1.00"
+    ctl.start_calibration(1.0)
+    for i in range(40):
+        ctl.decide(3 + i / FPS, hand(open_=0.5, lean_deg=10))
+    assert ctl.calibrator is None
+    assert ctl.mapper.calibration[0].neutral == pytest.approx(math.radians(-10), abs=0.01)
+    with pytest.raises(UserError, match="two-value action"):
+        HandController(get_spec("pendulum"), gym.spaces.Box(-2.0, 2.0, (1,), np.float32), "roll+height")

@@ -101,12 +101,19 @@ class EnvSpec:
     unit_offset: float = 0.0
     unit_label: str = ""  # what the value is called on a gauge, e.g. "Tc"
     choices: tuple[str, ...] = ()  # a discrete env's actions as a person reads them
+    # a two-value action driven by a two-axis mapping: the value (0 steering, 1 lifting) behind
+    # each action component, and each component's name on a gauge
+    axis_order: tuple[int, int] = (0, 1)
+    axis_labels: tuple[str, ...] = ()
     competence: Competence | None = None  # when an agent trained in class may be challenged
 
     def describe(self, action: Any) -> str:
         """An action as a person reads it: '+1.23 N·m', 'Tc 325.0 K', or 'push right'."""
         if self.discrete:
             return self.choices[int(action)]
+        if self.axis_labels:
+            parts = zip(self.axis_labels, np.ravel(action), strict=False)
+            return "  ".join(f"{label} {float(a):+.2f}" for label, a in parts)
         value = self.unit_offset + float(np.ravel(action)[0]) * self.unit_scale
         text = f"{value:.1f} {self.unit}" if self.unit_offset else f"{value:+.2f} {self.unit}"
         return f"{self.unit_label} {text}".strip()
@@ -151,8 +158,10 @@ ENVS: dict[str, EnvSpec] = {
         "acrobot-discrete", "Acrobot-v1", {}, "roll", discrete=True, unit="N·m",
         choices=("torque -1 N·m", "no torque", "torque +1 N·m"),
     ),
-    # Box2D (optional extra): lander's main and side engines; the walker's four hip/knee torques
-    "lunarlander": EnvSpec("lunarlander", "LunarLanderContinuous-v3", {}, "position"),
+    # Box2D (optional extra): lander's main and side engines (a two-axis mapping: main from the
+    # lifting axis, side engines from the steering one); the walker's four hip/knee torques
+    "lunarlander": EnvSpec("lunarlander", "LunarLanderContinuous-v3", {}, "position",
+                           axis_order=(1, 0), axis_labels=("main", "side")),
     "bipedalwalker": EnvSpec("bipedalwalker", "BipedalWalker-v3", {}, "position"),
 }
 

@@ -9,7 +9,8 @@ import numpy as np
 
 from app.control.calibration import Calibrator
 from app.control.discrete import Hysteresis, ThreeWay, chooser
-from app.control.mapper import GestureMapper, MapperConfig, MapperOutput
+from app.control.mapper import GestureMapper, MapperConfig
+from app.control.two_axis import PairCalibrator, TwoAxisConfig, TwoAxisMapper, is_two_axis
 from app.envs import EnvSpec
 from app.errors import UserError
 
@@ -22,6 +23,21 @@ class Decision:
     value: float
     state: str
     hand: bool
+    values: tuple[float, ...] = ()  # a two-axis mapping's two values (value is the first)
+
+
+def config_for(mapping: str, config: MapperConfig | TwoAxisConfig | None,
+               aspect: float) -> MapperConfig | TwoAxisConfig:
+    """`config`'s settings for `mapping` (one- or two-axis); a calibration made for another
+    feature is dropped."""
+    if is_two_axis(mapping):
+        if isinstance(config, TwoAxisConfig) and config.mapping == mapping:
+            return config.with_aspect(aspect)
+        base = config.axes[0] if isinstance(config, TwoAxisConfig) else config
+        return TwoAxisConfig.like(mapping, base).with_aspect(aspect)
+    base = config.axes[0] if isinstance(config, TwoAxisConfig) else config or MapperConfig()
+    keep = base.calibration if base.mapping == mapping else None
+    return replace(base, mapping=mapping, aspect=aspect, calibration=keep)
 
 
 class HandController:
@@ -31,18 +47,24 @@ class HandController:
     """
 
     def __init__(self, spec: EnvSpec, action_space: gym.Space, mapping: str | None = None,
-                 config: MapperConfig | None = None, aspect: float = 1.0) -> None:
+                 config: MapperConfig | TwoAxisConfig | None = None, aspect: float = 1.0) -> None:
         self.mapping = mapping = mapping or spec.default_mapping
-        config = replace(config or MapperConfig(), mapping=mapping, aspect=aspect)
+        config = config_for(mapping, config, aspect)
         self.discrete = isinstance(action_space, gym.spaces.Discrete)
-        if self.discrete:
+        self.mapper: GestureMapper | TwoAxisMapper
+        if isinstance(config, TwoAxisConfig):
+            if self.discrete:
+                raise UserError(f"{mapping} gives two values: {spec.name} takes one; use roll or position")
+            self.mapper = TwoAxisMapper(action_space.low, action_space.high, config, spec.axis_order)
+            self.hysteresis = None
+        elif self.discrete:
             self.mapper = GestureMapper(-1.0, 1.0, config)
             self.hysteresis: Hysteresis | ThreeWay | None = chooser(int(action_space.n))
         else:
             self.mapper = GestureMapper(action_space.low, action_space.high, config)
             self.hysteresis = None
         self.last: Decision | None = None
-        self.calibrator: Calibrator | None = None
+        self.calibrator: Calibrator | PairCalibrator | None = None
 
     def start_calibration(self, seconds: float = 3.0) -> None:
         """Measure neutral and span from the next `seconds` of hand frames (the old ones apply meanwhile)."""
@@ -57,11 +79,12 @@ class HandController:
             if self.calibrator.done:
                 self.mapper.calibrate(self.calibrator.result())
                 self.calibrator = None
-        out: MapperOutput = self.mapper.update(t, landmarks)
+        out = self.mapper.update(t, landmarks)
         action: np.ndarray | int = out.action
         if self.hysteresis is not None:
             action = self.hysteresis(out.value)
-        self.last = Decision(action, out.value, out.state, landmarks is not None)
+        values = out.values if isinstance(self.mapper, TwoAxisMapper) else ()
+        self.last = Decision(action, out.value, out.state, landmarks is not None, values)
         return self.last
 
 
