@@ -4,7 +4,9 @@ Each run is `gesture-gym train --until-competent --budget B --env ENV --seed S`'
 (app.agents.competence.CompetenceRun): validate every few episodes on the env's validation starts,
 stop at the env's target or when the budget runs out. A run that runs out counts as "> B s".
 Printed: one row per env (a Markdown table for the README), and each run's seconds and episodes.
-The time includes validation; it is wall time, so a loaded machine makes it longer.
+The time includes validation. `--clock cpu` (the default) counts this process's CPU seconds, which a
+shared machine's load does not stretch (training is one thread, so on an idle machine they are the
+wall seconds); `--clock wall` counts wall time as the game does.
 
     nice -n 10 .venv/bin/python bench/competence.py                     # every game env, ~30 min
     nice -n 10 .venv/bin/python bench/competence.py --env cartpole --seeds 0 1 2 \\
@@ -43,10 +45,11 @@ def parse_set(items: list[str]) -> dict[str, object]:
     return out
 
 
-def one(env: str, seed: int, budget: float, overrides: dict[str, object]) -> tuple[float | None, int, float]:
+def one(env: str, seed: int, budget: float, overrides: dict[str, object],
+        clock: str) -> tuple[float | None, int, float]:
     """(seconds to competence or None, episodes, best score) of one run."""
     trainer = Trainer(env, class_config(env, **overrides), seed)
-    run = CompetenceRun(trainer, budget)
+    run = CompetenceRun(trainer, budget, clock=time.process_time if clock == "cpu" else time.perf_counter)
     for _ in run.run():
         pass
     trainer.close()
@@ -60,11 +63,12 @@ def main() -> None:
     ap.add_argument("--env", nargs="+", default=list(ENVS))
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
     ap.add_argument("--budget", type=float, default=60.0)
+    ap.add_argument("--clock", choices=("cpu", "wall"), default="cpu")
     ap.add_argument("--set", action="append", default=[], help="override a setting: key=value")
     args = ap.parse_args()
     overrides = parse_set(args.set)
     print(f"load average at start: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; "
-          f"niceness {os.nice(0)}", flush=True)
+          f"niceness {os.nice(0)}; clock {args.clock}", flush=True)
     rows = []
     for env in args.env:
         settings = {**class_settings(env), **overrides}
@@ -72,7 +76,7 @@ def main() -> None:
         times, eps = [], []
         for seed in args.seeds:
             t0 = time.perf_counter()
-            secs, n, best = one(env, seed, args.budget, overrides)
+            secs, n, best = one(env, seed, args.budget, overrides, args.clock)
             shown = f"{secs:.1f} s" if secs is not None else f"> {args.budget:.0f} s (best {best:.3g})"
             print(f"  seed {seed}: {shown}, {n} episodes (wall {time.perf_counter() - t0:.1f} s)",
                   flush=True)

@@ -24,8 +24,8 @@ MAX_EPISODES = 100_000  # an in-class run ends on its target or its budget, not 
 # competent"): the rest are DDPGConfig's defaults, the source page's.
 CLASS_SETTINGS: dict[str, dict[str, Any]] = {
     "pendulum": {"warmup_steps": 2000},
-    "cartpole": {"warmup_steps": 1000, "hidden": (64, 64), "actor_lr": 1e-3, "critic_lr": 1e-3,
-                 "batch_size": 64, "noise": 0.3},
+    # 5 of 5 seeds within 30 CPU seconds; with 1 update a step 2 of 5 within 60 wall seconds
+    "cartpole": {"warmup_steps": 1000, "hidden": (64, 64), "noise": 0.3, "updates_per_step": 2},
     "cstr": {},
     "acrobot": {},
     "mountaincar": {"noise": 3.0},

@@ -8,6 +8,7 @@ import io
 import shlex
 import signal
 import sys
+import threading
 import time
 from pathlib import Path
 from typing import Any
@@ -86,6 +87,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         "--out, keep it in the data folder (see `gesture-gym eval --list`)")
     p.add_argument("--budget", type=float, default=None, metavar="SECONDS",
                    help="with --until-competent: the time budget (default 60)")
+    p.add_argument("--record-competence", action="store_true",
+                   help="validate every few episodes and record in the manifest when the env's "
+                        "competence target was first met (without stopping; sweeps use it)")
     p.add_argument("--truncation-as-terminal", action="store_true", default=None,
                    help="reproduce the source page's bug: treat a time limit as a terminal state "
                         "(drops the bootstrap at every truncation)")
@@ -128,6 +132,8 @@ def command_line(args: argparse.Namespace, env: str, seed: int, episodes: int, o
         parts += ["--eval-episodes", str(args.eval_episodes)]
     if args.eval_seed != 1000:
         parts += ["--eval-seed", str(args.eval_seed)]
+    if getattr(args, "record_competence", False):
+        parts.append("--record-competence")
     if getattr(args, "until_competent", False):
         parts.append("--until-competent")
         if args.budget is not None:
@@ -245,7 +251,9 @@ def run(args: argparse.Namespace) -> int:
         trainer.request_stop()
         signal.signal(signal.SIGINT, signal.default_int_handler)  # a second Ctrl-C is final
 
-    old_handler = signal.signal(signal.SIGINT, on_sigint)
+    # off the main thread (a sweep's Ray worker) signals cannot be caught: Ray stops the run
+    main_thread = threading.current_thread() is threading.main_thread()
+    old_handler = signal.signal(signal.SIGINT, on_sigint) if main_thread else None
     tty_bar = Progress(total if competent is None else None, f"train {spec.name}")
     tty_bar.n = trainer.episode
     every = max(1, total // 10)
@@ -257,6 +265,11 @@ def run(args: argparse.Namespace) -> int:
             view.step(rgb, ep, t.episode_step)
             if view.closed:
                 t.request_stop()
+    record = None
+    if args.record_competence:
+        from app.commands.train_competent import CompetenceLog
+
+        record = CompetenceLog(spec.name)
     episodes_iter = (trainer.run(on_step=on_step) if competent is None
                      else competent.start(trainer).run(on_step=on_step))
     try:
@@ -266,6 +279,8 @@ def run(args: argparse.Namespace) -> int:
             if view is not None:
                 view.episode_done(stats.episode, stats.ret, stats.moving_avg, stats.steps_per_s,
                                   stats.steps)
+            if record is not None:
+                record.episode_done(trainer)
             if competent is not None:
                 competent.episode_done(stats, tty_bar)
             elif not tty_bar.enabled and (stats.episode % every == 0 or stats.episode == total):
@@ -278,7 +293,8 @@ def run(args: argparse.Namespace) -> int:
             if stats.episode % args.checkpoint_every == 0:
                 save_all(final=False)
     finally:
-        signal.signal(signal.SIGINT, old_handler)
+        if main_thread:
+            signal.signal(signal.SIGINT, old_handler)
         tty_bar.close()
         if view is not None:
             view.close()
@@ -306,6 +322,8 @@ def run(args: argparse.Namespace) -> int:
     manifest["training"]["complete"] = trainer.done
     if competent is not None:
         manifest["competence"] = competent.record()
+    if record is not None:
+        manifest["competence_record"] = record.record()
     save_all(final=True)
     if args.with_critic:
         manifest["critic"] = save_critic(paths["policy"], trainer)

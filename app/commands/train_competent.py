@@ -88,3 +88,29 @@ class CompetenceMode:
         print(f"play it: gesture-gym play --env {self.run.trainer.spec.name} --policy "
               f"{name if out == agents_dir() else (out / (name + '.pt')).as_posix()}")
         return 0
+
+
+class CompetenceLog:
+    """`train --record-competence`: validate every few episodes until the env's target is first
+    met, without stopping; the manifest's "competence_record" says when (for sweeps)."""
+
+    def __init__(self, env_name: str) -> None:
+        from app.agents.competence import target_of
+
+        self.target = target_of(env_name)
+        self.first: dict[str, Any] | None = None
+        self.checks = 0
+
+    def episode_done(self, trainer: Any) -> None:
+        from app.agents.competence import validate
+
+        if self.first is not None or trainer.episode % self.target.check_every:
+            return
+        self.checks += 1
+        if self.target.met(validate(trainer, self.target).returns):
+            self.first = {"episode": trainer.episode, "steps": trainer.steps,
+                          "seconds": round(trainer.wall, 3)}
+
+    def record(self) -> dict[str, Any]:
+        return {"target": self.target.describe(), "first_met": self.first,
+                "seconds": "training seconds (validation not counted)", "checks": self.checks}
