@@ -24,7 +24,7 @@ MAX_EPISODES = 100_000  # an in-class run ends on its target or its budget, not 
 # competent"): the rest are DDPGConfig's defaults, the source page's.
 CLASS_SETTINGS: dict[str, dict[str, Any]] = {
     "pendulum": {"warmup_steps": 2000},
-    # 5 of 5 seeds within 30 CPU seconds; with 1 update a step 2 of 5 within 60 wall seconds
+    # bench/competence.py: 5 of 5 seeds competent, median 22 s, worst 30 s of CPU
     "cartpole": {"warmup_steps": 1000, "hidden": (64, 64), "noise": 0.3, "updates_per_step": 2},
     "cstr": {},
     "acrobot": {},
