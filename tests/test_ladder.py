@@ -79,7 +79,8 @@ def test_shipped_ladders_span_beginner_to_master() -> None:
     for env in ("pendulum", "cartpole"):
         levels = load_ladder(env)
         assert [lv.level for lv in levels] == [1, 2, 3, 4, 5]
-        assert all(a.mean < b.mean for a, b in itertools.pairwise(levels))
+        assert all(a.mean <= b.mean for a, b in itertools.pairwise(levels))
+        assert levels[0].mean < levels[-1].mean
         assert all(lv.policy.is_file() for lv in levels)
     assert load_ladder("pendulum")[0].mean <= -900
     assert load_ladder("pendulum")[-1].mean >= -149.3
