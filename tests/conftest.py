@@ -1,4 +1,8 @@
-"""Shared fixtures: the ../shared folder (media, model), and headless SDL for every test."""
+"""Shared fixtures: the shipped model and clips (assets/), ../shared where present, headless SDL.
+
+The real hand pipeline runs on what the repository ships (assets/), so a fresh clone without
+../shared still runs it; ../shared's other clips add coverage where they are present.
+"""
 
 from __future__ import annotations
 
@@ -17,6 +21,8 @@ REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared"
 MEDIA = SHARED / "media"
 MODEL = SHARED / "models" / "hand_landmarker.task"
+ASSETS = REPO / "assets"
+DEMO_NAME = "one_hand_open_close.mp4"  # ../shared's name of assets/demo_open_close.mp4 (same bytes)
 
 # Tests use the shared model where it exists (never a download), and never touch the user's own
 # cache or data folders (scoreboards, models).
@@ -42,10 +48,21 @@ def manifest(media: Path) -> dict:
 
 @pytest.fixture(scope="session")
 def model_path() -> Path:
-    """../shared/models/hand_landmarker.task, or skip."""
-    if not MODEL.is_file():
-        pytest.skip("../shared/models/hand_landmarker.task is absent: it is the hand model")
-    return MODEL
+    """../shared/models/hand_landmarker.task, else the shipped assets/hand_landmarker.task."""
+    return MODEL if MODEL.is_file() else ASSETS / "hand_landmarker.task"
+
+
+@pytest.fixture(scope="session")
+def demo_clip() -> Path:
+    """The Apache-2.0 demo clip: ../shared/media's copy where present, else the shipped one."""
+    shared = MEDIA / DEMO_NAME
+    return shared if shared.is_file() else ASSETS / "demo_open_close.mp4"
+
+
+@pytest.fixture(scope="session")
+def truth_dir() -> Path:
+    """The shipped ground-truth clips (assets/truth/, made by scripts/make_truth_clips.py)."""
+    return ASSETS / "truth"
 
 
 @pytest.fixture(scope="session")

@@ -44,10 +44,11 @@ def fake_wheel(tmp_path: Path, parts: dict[str, bytes]) -> Path:
 
 @pytest.fixture
 def cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    """An empty cache folder (via GESTURE_GYM_CACHE), no GESTURE_GYM_MODEL, and no network."""
+    """An empty cache folder (via GESTURE_GYM_CACHE), no GESTURE_GYM_MODEL, no bundled copy, no network."""
     folder = tmp_path / "cache"
     monkeypatch.setenv("GESTURE_GYM_CACHE", str(folder))
     monkeypatch.delenv(m.ENV_VAR, raising=False)
+    monkeypatch.setattr(m, "bundled_model_path", lambda: tmp_path / "no-install" / "hand_landmarker.task")
 
     def no_network(*args, **kwargs):
         raise AssertionError("this test must not touch the network")

@@ -16,7 +16,6 @@ import gymnasium as gym
 import numpy as np
 import torch
 
-import app
 from app.agents.networks import Actor
 from app.atomic import write_bytes, write_json
 from app.errors import UserError
@@ -170,8 +169,10 @@ def load_policy(path: str | Path) -> Policy:
 
 
 def policies_dir() -> Path:
-    """policies/ at the root of the repository (beside the `app` package)."""
-    return Path(app.__file__).resolve().parents[1] / "policies"
+    """The shipped policies: policies/ in the repository, app.policies once installed."""
+    from app.resources import policies_dir as shipped
+
+    return shipped()
 
 
 def shipped_policy(env_name: str) -> Path:

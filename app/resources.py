@@ -1,0 +1,46 @@
+"""What the app ships: policies/ and assets/, found with importlib.resources.
+
+The repository's top-level `policies/` and `assets/` are mapped into the package as `app.policies`
+and `app.assets` (setup.py's package_dir), so an editable install, a wheel and an sdist all find
+them by the same lookup. They are files on disk in every supported install (wheels are unpacked).
+"""
+
+from __future__ import annotations
+
+from importlib.resources import files
+from pathlib import Path
+
+from app.errors import UserError
+
+DEMO_CLIP = "demo_open_close.mp4"
+HAND_MODEL = "hand_landmarker.task"
+ICON = "icon.png"
+SOUNDS = "sounds"
+TRUTH = "truth"  # the ground-truth clips and their schedules (scripts/make_truth_clips.py)
+
+
+def _folder(package: str) -> Path:
+    return Path(str(files(package)))
+
+
+def policies_dir() -> Path:
+    """The shipped policies (`policies/` in the repository)."""
+    return _folder("app.policies")
+
+
+def assets_dir() -> Path:
+    """The shipped assets (`assets/` in the repository)."""
+    return _folder("app.assets")
+
+
+def asset(*parts: str) -> Path:
+    """A shipped asset's path; UserError when the install lacks it."""
+    path = assets_dir().joinpath(*parts)
+    if not path.exists():
+        raise UserError(f"{'/'.join(parts)} is missing from {assets_dir()}: reinstall gesture-gym")
+    return path
+
+
+def demo_clip() -> Path:
+    """The Apache-2.0 demo clip (`gesture-gym demo`, `play --video demo`)."""
+    return asset(DEMO_CLIP)
