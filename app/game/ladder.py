@@ -19,10 +19,10 @@ CARTPOLE_STEPS = 500  # a full continuous-CartPole episode: 10 s balanced
 
 
 def ladder_dir() -> Path:
-    """policies/ladder/ at the root of the repository."""
-    import app
+    """policies/ladder/ of the shipped policies (app.policies once installed)."""
+    from app.resources import policies_dir
 
-    return Path(app.__file__).resolve().parents[1] / "policies" / "ladder"
+    return policies_dir() / "ladder"
 
 
 def game_score(env_name: str, mean_return: float) -> float:
