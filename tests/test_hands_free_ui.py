@@ -1,0 +1,42 @@
+"""The hold ring and the two-value gauge (app/ui/hands_free.py), drawn by pygame on a surface."""
+
+from __future__ import annotations
+
+import pygame
+import pytest
+
+from app.ui import theme
+from app.ui.hands_free import RingView, draw_gauges, draw_ring
+
+
+@pytest.fixture
+def surf():
+    pygame.init()
+    s = pygame.Surface((400, 300))
+    s.fill(theme.BG)
+    return s
+
+
+def _colour_at(s: pygame.Surface, x: int, y: int) -> tuple[int, int, int]:
+    return tuple(s.get_at((x, y)))[:3]
+
+
+def test_ring_fills_clockwise_from_the_top(surf) -> None:
+    picture = pygame.Rect(0, 0, 400, 300)
+    draw_ring(surf, picture, RingView(0.5, 0.5, 0.5, "thumbs up: next"))
+    r = 46 - 4  # inside the ring's width
+    assert _colour_at(surf, 200 + r, 150) == theme.WARN  # 3 o'clock: a quarter in, filled
+    d = round(r * 0.7071)
+    assert _colour_at(surf, 200 + d, 150 + d) == theme.WARN  # half past four: filled
+    assert _colour_at(surf, 200 - d, 150 - d) != theme.WARN  # half past ten: not yet
+    assert _colour_at(surf, 200 - r, 150) != theme.WARN  # 9 o'clock: not reached at half
+    draw_ring(surf, picture, RingView(0.5, 0.5, 1.0, "", fired=True))
+    assert _colour_at(surf, 200 - r, 150) == theme.GOOD
+
+
+def test_two_gauges_show_each_value(surf) -> None:
+    rect = pygame.Rect(0, 0, 400, 200)
+    draw_gauges(surf, rect, [1.0, -1.0], ["main", "side"], "P1 HAND", theme.HUMAN, "main +1.00")
+    top, bottom = rect.y + 80, rect.y + 180  # inside each gauge's bar
+    assert _colour_at(surf, 380, top) == theme.HUMAN and _colour_at(surf, 20, top) != theme.HUMAN
+    assert _colour_at(surf, 20, bottom) == theme.HUMAN and _colour_at(surf, 380, bottom) != theme.HUMAN
