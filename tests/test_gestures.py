@@ -140,3 +140,21 @@ def test_steering_hands_send_no_command_during_a_round(media, model_path, clip: 
             steering = palms[0] if steering is None else min(palms, key=lambda p: math.dist(p, steering))
     assert commands == []
     assert np.isfinite(aspect)
+
+
+def test_hands_free_rule_second_hand_only_while_playing() -> None:
+    from app.control.gestures import HandsFree
+
+    steer = synthetic_hand(wrist=(0.3, 0.7), open_=1.0)
+    other = synthetic_hand(wrist=(0.75, 0.7), open_=0.0)
+    hf = HandsFree()
+    alone = [hf.update(i / FPS, [steer], playing=True) for i in range(45)]
+    assert not any(s.hold.fired for s in alone)  # the steering hand's open palm: nothing
+    both = [hf.update(2 + i / FPS, [steer, other], playing=True) for i in range(45)]
+    assert [s.hold.command for s in both if s.hold.fired] == ["cancel"]  # the second hand's fist
+    assert both[-1].palm[0] > 0.6  # the ring sits on the second hand
+    two_players = HandsFree()
+    states = [two_players.update(i / FPS, [steer, other], playing=True, steers=2) for i in range(45)]
+    assert not any(s.hold.fired for s in states)  # both hands steer: no gestures in a round
+    states = [two_players.update(2 + i / FPS, [steer], playing=False, steers=2) for i in range(45)]
+    assert [s.hold.command for s in states if s.hold.fired] == ["pause"]  # between rounds: yes

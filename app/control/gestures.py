@@ -140,3 +140,35 @@ def gesture_hand(palms: list[tuple[float, float]], steering: tuple[float, float]
         return None
     steer = min(range(len(palms)), key=lambda i: math.dist(palms[i], steering))
     return next(i for i in range(len(palms)) if i != steer)
+
+
+@dataclass(frozen=True)
+class HandsFreeState:
+    """A frame's gesture hold (HoldState) and where its hand is (palm centre, normalised picture)."""
+
+    hold: HoldState
+    palm: tuple[float, float] | None
+
+
+class HandsFree:
+    """Gestures from a frame's hands under the game's rule: between rounds any hand (the first);
+    while a round plays only a hand that is not steering. `steers` = how many hands steer now."""
+
+    def __init__(self, hold: GestureHold | None = None) -> None:
+        self.hold = hold or GestureHold()
+        self._steering: tuple[float, float] | None = None
+
+    def update(self, t: float, hands: list[np.ndarray], playing: bool, aspect: float = 1.0,
+               steers: int = 1) -> HandsFreeState:
+        """`hands`: each hand's (21, 3) landmarks this frame."""
+        palms = [geometry.palm_centre(h) for h in hands]
+        if palms:
+            last = self._steering
+            self._steering = palms[0] if last is None else min(palms, key=lambda p: math.dist(p, last))
+        who = gesture_hand(palms, self._steering, playing) if steers < 2 or not playing else None
+        state = self.hold.update(t, None if who is None else hands[who], aspect)
+        return HandsFreeState(state, None if who is None else palms[who])
+
+    def reset(self) -> None:
+        self.hold.reset()
+        self._steering = None
