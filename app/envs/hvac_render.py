@@ -11,6 +11,8 @@ from typing import Any
 import numpy as np
 import pygame
 
+from app.envs.panel_render import PanelRenderer
+
 WIDTH, HEIGHT = 960, 540
 BG, PANEL, GRID = (18, 22, 30), (28, 34, 46), (58, 66, 84)
 TEXT, DIM = (236, 240, 246), (150, 160, 178)
@@ -38,19 +40,11 @@ def clock_text(hour: float) -> str:
     return f"{minutes // 60:02d}:{minutes % 60:02d}"
 
 
-class HVACRenderer:
+class HVACRenderer(PanelRenderer):
     """Draws an HVAC snapshot into a 960x540 surface; shows it (human) or returns its pixels."""
 
     def __init__(self, render_mode: str, fps: int) -> None:
-        self.render_mode, self.fps = render_mode, fps
-        pygame.font.init()
-        if render_mode == "human":
-            pygame.display.init()
-            self.screen = pygame.display.set_mode((WIDTH, HEIGHT))
-            pygame.display.set_caption("HVAC")
-            self.clock = pygame.time.Clock()
-        self.surf = pygame.Surface((WIDTH, HEIGHT))
-        self.big, self.mid, self.small = (pygame.font.Font(None, n) for n in (54, 34, 26))
+        super().__init__(render_mode, fps, "HVAC", (WIDTH, HEIGHT))
         self.static = self._static_layer()
 
     @staticmethod
@@ -165,18 +159,7 @@ class HVACRenderer:
         self._hour_ticks(snap["hours"])
         self._room(snap)
         self._header(snap)
-        if self.render_mode == "human":
-            self.screen.blit(self.surf, (0, 0))
-            pygame.event.pump()
-            self.clock.tick(self.fps)
-            pygame.display.flip()
-            return None
-        pixels = bytearray(pygame.image.tobytes(self.surf, "RGB"))
-        return np.frombuffer(pixels, dtype=np.uint8).reshape(HEIGHT, WIDTH, 3)
-
-    def close(self) -> None:
-        if self.render_mode == "human":
-            pygame.display.quit()
+        return self.present()
 
 
 def _y(v: float, span: tuple[float, float], rect: pygame.Rect) -> int:
