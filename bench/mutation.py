@@ -1,0 +1,114 @@
+"""Mutation testing (mutmut) over the modules whose bugs hurt most; prints every surviving mutant.
+
+    .venv/bin/pip install mutmut
+    .venv/bin/python bench/mutation.py                     # the default scope below, under nice
+    .venv/bin/python bench/mutation.py --modules app/atomic.py --tests tests/test_atomic.py
+
+It runs in a copy of the tracked files in a temporary folder (with ../shared beside it where it
+exists), so the worktree gets no mutants/ folder and no config; prints the counts, the wall time and
+each survivor's diff. Too slow for CI on 2 cores: see the README for its time and the survivors.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+MODULES = [
+    "app/atomic.py",
+    "app/control/filters.py", "app/control/mapper.py", "app/control/calibration.py",
+    "app/control/discrete.py", "app/control/geometry.py",
+    "app/game/clock.py", "app/game/arena.py", "app/game/scoreboard.py",
+    "app/agents/ddpg.py",
+    "app/envs/cartpole_continuous.py", "app/envs/cstr.py",
+]
+TESTS = [
+    "tests/test_atomic.py", "tests/test_filters.py", "tests/test_mapper.py", "tests/test_geometry.py",
+    "tests/test_discrete3.py", "tests/test_clock.py", "tests/test_arena.py", "tests/test_scoreboard.py",
+    "tests/test_envs.py", "tests/test_cstr.py", "tests/test_ddpg_update.py", "tests/test_match.py",
+    "tests/test_game_support.py", "tests/test_sample_and_hold.py", "tests/test_ddpg_contract.py",
+    "tests/test_control_edges.py",
+]
+
+
+def copy_repo(dest: Path) -> None:
+    """The tracked files (and uncommitted edits to them) into dest."""
+    files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard"], cwd=REPO,
+                           capture_output=True, text=True, check=True).stdout.split("\n")
+    for name in filter(None, files):
+        src = REPO / name
+        if src.is_file():
+            (dest / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dest / name)
+
+
+def config(modules: list[str], tests: list[str]) -> str:
+    def toml_list(xs: list[str]) -> str:
+        return "[" + ", ".join(f'"{x}"' for x in xs) + "]"
+
+    return (f"\n[tool.mutmut]\nsource_paths = {toml_list(modules)}\n"
+            f"pytest_add_cli_args_test_selection = {toml_list(tests)}\n"
+            f'pytest_add_cli_args = ["-p", "no:cacheprovider", "-q"]\n'
+            f'also_copy = ["app", "tests"]\n')
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--modules", nargs="+", default=MODULES, help="files to mutate")
+    p.add_argument("--tests", nargs="+", default=TESTS, help="test files that may kill a mutant")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="mutants tested at once")
+    p.add_argument("--keep", help="work in this folder and keep it (default: a temporary one); run "
+                   "again with the same folder after adding tests and mutmut re-tests only the "
+                   "survivors the changed tests reach")
+    args = p.parse_args()
+    mutmut = Path(sys.executable).with_name("mutmut")
+    if not mutmut.exists():
+        sys.stderr.write("mutation: mutmut is not installed: run `.venv/bin/pip install mutmut`\n")
+        return 2
+    top = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="gesture-gym-mutation-"))
+    work = top / "repo"
+    work.mkdir(parents=True, exist_ok=True)
+    copy_repo(work)  # over an earlier run's copy, if any: mutmut keeps the verdicts of unchanged code
+    if (REPO.parent / "shared").is_dir() and not (top / "shared").exists():
+        (top / "shared").symlink_to((REPO.parent / "shared").resolve())
+    tests = [t for t in args.tests if (work / t).is_file()]
+    with open(work / "pyproject.toml", "a") as f:
+        f.write(config(args.modules, tests))
+    print(f"mutmut over {len(args.modules)} modules in {work} (an hour or more on 2 busy cores)", flush=True)
+    start = time.monotonic()
+    run = subprocess.run(["nice", "-n", "10", str(mutmut), "run", "--max-children", str(args.jobs)],
+                         cwd=work, capture_output=True, text=True)
+    seconds = time.monotonic() - start
+    if run.returncode != 0:
+        sys.stderr.write(run.stdout[-3000:] + run.stderr[-3000:])
+        return 1
+    results = subprocess.run([str(mutmut), "results", "--all", "true"], cwd=work, capture_output=True,
+                             text=True).stdout
+    status = dict(re.findall(r"^\s+(\S+): (.+)$", results, flags=re.M))
+    counts: dict[str, int] = {}
+    for s in status.values():
+        counts[s] = counts.get(s, 0) + 1
+    print(f"{len(status)} mutants of {len(args.modules)} modules in {seconds:.0f} s "
+          f"({args.jobs} at once, nice 10): " + ", ".join(f"{n} {s}" for s, n in sorted(counts.items())))
+    for name, s in status.items():
+        if s in ("survived", "no tests", "suspicious"):
+            diff = subprocess.run([str(mutmut), "show", name], cwd=work, capture_output=True,
+                                  text=True).stdout
+            changed = [line for line in diff.splitlines()
+                       if line[:1] in "+-" and not line.startswith(("+++", "---"))]
+            print(f"\n{s}: {name}\n  " + "\n  ".join(changed))
+    if not args.keep:
+        shutil.rmtree(top, ignore_errors=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
