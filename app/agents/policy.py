@@ -16,6 +16,7 @@ import gymnasium as gym
 import numpy as np
 import torch
 
+from app.agents.external import EXTERNAL_SUFFIXES, load_external
 from app.agents.networks import Actor
 from app.atomic import write_bytes, write_json
 from app.errors import UserError
@@ -127,14 +128,17 @@ def _check_fields(m: dict[str, Any]) -> None:
     str(m["weights_sha256"])
 
 
-def load_policy(path: str | Path) -> Policy:
+def load_policy(path: str | Path, env: str | None = None) -> Policy:
     """Load `NAME.pt` (or `NAME.json`, or the name of a kept agent) and its manifest, checking
-    that they belong together."""
+    that they belong together; an SB3 zip or a CleanRL save (no manifest) goes to
+    app.agents.external, playing the env named `env`."""
     from app.agents.kept import resolve
 
     path = resolve(path)  # a bare name: an agent kept in the data folder (`eval --list`)
     if path.suffix == ".json":
         path = path.with_suffix(".pt")
+    if path.suffix.lower() in EXTERNAL_SUFFIXES or (path.is_file() and not manifest_path(path).is_file()):
+        return load_external(path, env)
     if not path.is_file():
         raise UserError(f"policy file {path} not found: give a .pt written by `gesture-gym train`")
     manifest = _read_manifest(path)

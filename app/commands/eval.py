@@ -17,11 +17,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "starting from reset(seed=SEED+i).")
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--policy", type=Path,
-                     help="a policy .pt (with its .json beside it), or a kept agent's name")
+                     help="a policy .pt (with its .json beside it), a kept agent's name, a "
+                          "Stable-Baselines3 .zip or a CleanRL save (these two with --env)")
     src.add_argument("--shipped", metavar="ENV", help="the policy shipped in policies/ for ENV")
     src.add_argument("--list", action="store_true",
                      help="list the agents kept in the data folder (trained with "
                           "`train --until-competent` or in the game); play one with --policy NAME")
+    p.add_argument("--env", default=None,
+                   help="the env an SB3 or CleanRL file plays (default for our files: their manifest's)")
     p.add_argument("--episodes", type=int, default=100, help="episodes (default 100)")
     p.add_argument("--seed", type=int, default=1000, help="first seed (default 1000)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -37,7 +40,12 @@ def run(args: argparse.Namespace) -> int:
     if args.episodes < 1:
         raise UserError("--episodes must be at least 1")
     path = args.policy if args.policy is not None else shipped_policy(args.shipped)
-    policy = load_policy(path)
+    policy = load_policy(path, args.env)
+    if args.env is not None and "source" not in policy.manifest:
+        from app.game.opponents import policy_opponent
+
+        policy_opponent(args.env, path)  # refuses a policy whose spaces are not the env's
+        policy.manifest = {**policy.manifest, "env": _env_entry(args.env)}
     try:
         env = policy.make_env()
     except Exception as exc:  # an env id or kwargs this install does not know
@@ -52,11 +60,12 @@ def run(args: argparse.Namespace) -> int:
     result = evaluate(policy.act, policy.make_env, args.episodes, args.seed)
     seconds = time.perf_counter() - t0
     if args.json:
-        out = {"policy": str(path), "env": policy.manifest["env"], **result.to_dict(),
+        out = {"policy": str(path), "agent": policy.manifest.get("label", "DDPG"),
+               "env": policy.manifest["env"], **result.to_dict(),
                "seconds": round(seconds, 3)}
         print(json.dumps(out, indent=1))
     else:
-        print(f"{path}: {policy.env_name} ({policy.env_id})")
+        print(f"{path}: {policy.manifest.get('label', 'DDPG')} on {policy.env_name} ({policy.env_id})")
         print(result.line())
     return 0
 
@@ -75,3 +84,10 @@ def list_kept() -> int:
     for a in agents:
         print(a.line())
     return 0
+
+
+def _env_entry(name: str) -> dict:
+    from app.envs import get_spec
+
+    spec = get_spec(name)
+    return {"name": spec.name, "id": spec.env_id, "kwargs": dict(spec.kwargs)}

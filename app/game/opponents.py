@@ -111,7 +111,7 @@ def policy_opponent(env_name: str, path: str | Path) -> Opponent:
     """The DDPG policy in `path` playing `env_name` (UserError if it cannot be loaded)."""
     from app.agents.policy import load_policy
 
-    policy = load_policy(path)
+    policy = load_policy(path, env_name)
     probe = envs.make(env_name)
     obs_shape, space = probe.observation_space.shape, probe.action_space
     probe.close()
@@ -121,7 +121,10 @@ def policy_opponent(env_name: str, path: str | Path) -> Opponent:
             or not (np.allclose(low, space.low) and np.allclose(high, space.high)):
         raise UserError(f"{path} was trained for another env than {env_name}: give a policy for "
                         f"{env_name}, or play --env {getattr(policy, 'env_name', 'its env')}")
-    trained = _policy_env(getattr(policy, "manifest", {}) or {})
+    manifest = getattr(policy, "manifest", {}) or {}
+    if "source" in manifest:  # an SB3 or CleanRL file: its env is the one the user named
+        return Opponent(f"{manifest['label']} agent", policy.act, f"from {Path(path).name}", env_name)
+    trained = _policy_env(manifest)
     note = f"trained on {trained}" if trained else "trained on an unknown env"
     if trained != env_name:
         note += f": off its training conditions on {env_name}"
