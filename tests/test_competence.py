@@ -168,3 +168,27 @@ def test_resolve_prefers_a_real_path(data_dir, tmp_path):
     assert resolve("a") == data_dir / "a.pt"
     assert str(resolve("nothing")) == "nothing"
     assert list_agents() == []  # "{}" is not a policy manifest
+
+
+def test_class_training_on_a_thread_trains_on_after_the_budget_and_keeps_the_agent(data_dir):
+    import time as _time
+
+    from app.agents.class_run import ClassTraining
+
+    never = Competence(1.0, episodes=1, check_every=1)  # Pendulum's return is never positive
+    ct = ClassTraining("pendulum", budget=0.5, render=False, target=never, hidden=(16, 16),
+                       warmup_steps=0)
+    while ct.running:
+        _time.sleep(0.05)
+    assert ct.outcome.reason == "budget" and not ct.competent
+    assert "not competent within" in ct.line()
+    before = ct.trainer.steps
+    ct.train_on(0.5)
+    while ct.running:
+        _time.sleep(0.05)
+    assert ct.trainer.steps > before
+    path = ct.keep()
+    ct.stop()
+    (kept,) = list_agents()
+    assert kept.path == path and kept.competence == "budget"
+    assert load_policy(path).env_name == "pendulum"

@@ -31,6 +31,6 @@ class Collect(tune.Callback):
             sink(run, {"failed": True, "rc": result.get("rc"), "output": result.get("output")})
             return
         meta = {"setting": run.setting, "seed": run.seed, "name": NAME,
-                "command": run.command(folder.as_posix()), "node": result.get("hostname")}
+                "command": run.command(folder.as_posix()), "node": result.get("node")}
         write_run(folder, run_files(result, folder), meta)
         sink(run, meta)

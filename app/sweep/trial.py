@@ -28,10 +28,12 @@ def run_train(argv: list[str], scratch: Path) -> tuple[int, dict[str, bytes], st
 
 def train_trial(config: dict[str, Any]) -> None:
     """Ray Tune's function trainable: one run, reported once with its files (base64)."""
+    import ray
     from ray import tune
 
     with tempfile.TemporaryDirectory(prefix="gesture-gym-sweep-") as tmp:
         rc, files, text = run_train(list(config["run"]["argv"]), Path(tmp) / "out")
         scratch = str(Path(tmp) / "out")
     tune.report({"rc": rc, "scratch": scratch, "output": text[-2000:],
+                 "node": ray.get_runtime_context().get_node_id(),
                  "files": {k: base64.b64encode(v).decode() for k, v in files.items()}})
