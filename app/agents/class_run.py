@@ -11,7 +11,8 @@ from typing import Any
 
 import numpy as np
 
-from app.agents.competence import DEFAULT_BUDGET, CompetenceRun, class_config, target_of
+from app.agents.competence import DEFAULT_BUDGET, CompetenceRun, Outcome, class_config, target_of
+from app.agents.policy import Policy
 from app.agents.train import Trainer
 from app.envs import Competence
 
@@ -65,7 +66,7 @@ class ClassTraining:
         return not self.running
 
     @property
-    def outcome(self):  # noqa: ANN201 - app.agents.competence.Outcome
+    def outcome(self) -> Outcome:
         return self.run.outcome
 
     @property
@@ -103,7 +104,7 @@ class ClassTraining:
         self.run.extend(seconds)
         self._start()
 
-    def policy(self):  # noqa: ANN201 - app.agents.policy.Policy
+    def policy(self) -> Policy:
         return self.trainer.policy()
 
     def keep(self, folder: Path | None = None) -> Path:
