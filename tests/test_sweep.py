@@ -105,6 +105,6 @@ def test_a_real_sweep_matches_train_resumes_and_ships_best(tmp_path, capsys):
     assert main(argv) == 2  # the folder holds a sweep: --resume is needed
     assert main([*argv, "--resume"]) == 0
     said = capsys.readouterr().out
-    assert "1 started now" in said and "1 kept from before" in said
+    assert "1 to run now" in said and "1 kept from before" in said
     assert _log_returns(out / "noise=0.3" / "seed0" / "run-log.csv") == first
     assert main([*argv[:-2], "--cpus", "1", "--resume", "--seeds", "2"]) == 2  # another grid

@@ -93,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
         complete = _run(todo, out, args, kept, len(runs))
     seconds = time.perf_counter() - t0
     finished = _summarise(out, runs, spec.name, args.episodes)
-    print(f"{finished} of {len(runs)} runs finished ({len(todo)} started now, {seconds:.1f} s; "
+    print(f"{finished} of {len(runs)} runs finished ({len(todo)} to run now, {seconds:.1f} s; "
           f"{kept} kept from before)")
     if finished:
         print(f"wrote {out / 'curves.csv'}, {out / 'table.md'}, {out / 'curves.png'}, "
