@@ -11,7 +11,8 @@ from app import __version__
 from app.errors import UserError
 
 # Each module in app/commands/ defines `add_parser(subparsers)` and `run(args) -> int`.
-COMMANDS = ("play", "replay", "demo", "train", "eval", "sweep", "model", "cameras", "record", "ladder")
+COMMANDS = ("play", "replay", "demo", "train", "eval", "sweep", "model", "cameras", "record", "ladder",
+            "league")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -31,7 +31,24 @@ CREATE TABLE IF NOT EXISTS scores (
     level INTEGER
 );
 CREATE INDEX IF NOT EXISTS scores_env ON scores (env, ret DESC);
+CREATE TABLE IF NOT EXISTS league (
+    id INTEGER PRIMARY KEY AUTOINCREMENT,
+    created REAL NOT NULL,
+    league REAL NOT NULL,
+    env TEXT NOT NULL,
+    episodes INTEGER NOT NULL,
+    seed INTEGER NOT NULL,
+    rank INTEGER NOT NULL,
+    name TEXT NOT NULL,
+    agent TEXT NOT NULL,
+    points REAL NOT NULL,
+    wins INTEGER NOT NULL,
+    mean REAL NOT NULL,
+    std REAL NOT NULL
+);
 """
+LEAGUE_COLUMNS = ("league", "env", "episodes", "seed", "rank", "name", "agent", "points", "wins", "mean",
+                  "std")
 MAX_NAME = 24
 _INSERT = (
     "INSERT INTO scores (created, name, env, mode, rounds, seed, slowmo, ret, score, upright_s, result,"
@@ -132,6 +149,31 @@ class Scoreboard:
             f" FROM scores WHERE env = ? AND mode IN ({marks}) ORDER BY COALESCE(score, ret) {order}, created"
             " LIMIT ?", (env, *modes, limit),
         ).fetchall()
+        return [Entry(*row) for row in rows]
+
+    def add_league(self, rows: list[dict]) -> None:
+        """One league's standings (dicts with LEAGUE_COLUMNS; `league` is its start time), in one
+        transaction."""
+        marks = ", ".join("?" * (len(LEAGUE_COLUMNS) + 1))
+        with self._transaction():
+            self._db.executemany(
+                f"INSERT INTO league (created, {', '.join(LEAGUE_COLUMNS)}) VALUES ({marks})",
+                [(time.time(), *(r[c] for c in LEAGUE_COLUMNS)) for r in rows])
+
+    def leagues(self, since: float = 0.0) -> list[list[dict]]:
+        """The leagues run since `since` (a time), oldest first, each its standings by rank."""
+        rows = self._db.execute(f"SELECT {', '.join(LEAGUE_COLUMNS)} FROM league WHERE league >= ? "
+                                "ORDER BY league, rank, id", (since,)).fetchall()
+        out: dict[float, list[dict]] = {}
+        for row in rows:
+            out.setdefault(row[0], []).append(dict(zip(LEAGUE_COLUMNS, row, strict=True)))
+        return list(out.values())
+
+    def since(self, since: float) -> list[Entry]:
+        """The entries made since `since` (a time), oldest first."""
+        rows = self._db.execute(
+            "SELECT name, env, mode, rounds, seed, slowmo, ret, score, upright_s, result, created"
+            " FROM scores WHERE created >= ? ORDER BY created, id", (since,)).fetchall()
         return [Entry(*row) for row in rows]
 
     def count(self) -> int:
