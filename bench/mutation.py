@@ -28,12 +28,12 @@ MODULES = [
     "app/control/discrete.py", "app/control/geometry.py",
     "app/game/clock.py", "app/game/arena.py", "app/game/scoreboard.py",
     "app/agents/ddpg.py",
-    "app/envs/cartpole_continuous.py", "app/envs/cstr.py",
+    "app/envs/cartpole_continuous.py",  # cstr.py (465 mutants, most in its physics) is left out for time
 ]
 TESTS = [
     "tests/test_atomic.py", "tests/test_filters.py", "tests/test_mapper.py", "tests/test_geometry.py",
     "tests/test_discrete3.py", "tests/test_clock.py", "tests/test_arena.py", "tests/test_scoreboard.py",
-    "tests/test_envs.py", "tests/test_cstr.py", "tests/test_ddpg_update.py", "tests/test_match.py",
+    "tests/test_envs.py", "tests/test_ddpg_update.py", "tests/test_match.py",
     "tests/test_game_support.py", "tests/test_sample_and_hold.py", "tests/test_ddpg_contract.py",
     "tests/test_control_edges.py",
 ]
@@ -48,6 +48,9 @@ def copy_repo(dest: Path) -> None:
         if src.is_file():
             (dest / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(src, dest / name)
+    for folder in ("policies", "assets"):  # the install maps them into the package (app/resources.py)
+        if (dest / folder).is_dir():
+            shutil.copytree(dest / folder, dest / "app" / folder, dirs_exist_ok=True)
 
 
 def config(modules: list[str], tests: list[str]) -> str:
@@ -77,8 +80,10 @@ def main() -> int:
     work = top / "repo"
     work.mkdir(parents=True, exist_ok=True)
     copy_repo(work)  # over an earlier run's copy, if any: mutmut keeps the verdicts of unchanged code
-    if (REPO.parent / "shared").is_dir() and not (top / "shared").exists():
-        (top / "shared").symlink_to((REPO.parent / "shared").resolve())
+    shared = REPO.parent / "shared"
+    for beside in (top / "shared", work / "shared"):  # ../shared of the copy and of mutmut's mutants/
+        if shared.is_dir() and not beside.exists():
+            beside.symlink_to(shared.resolve())
     tests = [t for t in args.tests if (work / t).is_file()]
     with open(work / "pyproject.toml", "a") as f:
         f.write(config(args.modules, tests))

@@ -1,4 +1,5 @@
 import errno
+import json
 import os
 import shutil
 import signal
@@ -21,6 +22,8 @@ def test_write_json_is_stable_and_readable_by_others(tmp_path):
     first = path.read_bytes()
     atomic.write_json(path, {"a": [1.5, 2], "b": 1})
     assert path.read_bytes() == first  # sorted keys: same object, same bytes
+    assert first == b'{\n "a": [\n  1.5,\n  2\n ],\n "b": 1\n}\n'  # indented by one, a final newline
+    assert json.loads(first) == {"a": [1.5, 2], "b": 1}
     umask = os.umask(0)
     os.umask(umask)
     assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~umask
