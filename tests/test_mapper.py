@@ -248,12 +248,35 @@ def test_calibrator_on_the_still_hand_gives_the_floor(media: Path, manifest: dic
                 used.append(m.feature(hand))
                 c.add(i / fps, used[-1])
         cal = c.result()
+        # the floor is the right answer only because the still hand's own spread is smaller
+        spread = max(np.percentile(used, 95) - np.median(used), np.median(used) - np.percentile(used, 5))
+        assert 0 < spread < 0.6 * MIN_SPANS[mapping]
         assert c.done and cal.span == pytest.approx(MIN_SPANS[mapping])
         median = (math.radians(np.median([f["roll"] for f in frames])) if mapping == "roll"
                   else float(np.median([palm_centre(trace_hand(f))[0] for f in frames])))
         tolerance = math.radians(3.0) if mapping == "roll" else 0.02
         assert cal.neutral == pytest.approx(median, abs=tolerance)
         assert cal.neutral == pytest.approx(float(np.median(used)))
+
+
+def test_calibrating_on_a_rolling_hand_measures_its_range_from_the_trace(media: Path, manifest: dict) -> None:
+    fps, frames = load_trace(media, manifest, "one_hand_roll.mp4")
+    first = [math.radians(f["roll"]) for i, f in enumerate(frames[: int(3 * fps) + 1]) if f["k"]]
+    median = float(np.median(first))
+    p05, p95 = np.percentile(first, [5, 95])
+    m = GestureMapper(-1.0, 1.0, MapperConfig("roll", dead_zone=0.0))
+    c = m.calibrator(seconds=3.0)
+    for i, fr in enumerate(frames):
+        if not c.done and fr["k"]:
+            c.add(i / fps, m.feature(trace_hand(fr)))
+    cal = c.result()
+    assert cal.neutral == pytest.approx(median, abs=math.radians(2))
+    assert cal.span == pytest.approx(max(p95 - median, median - p05), abs=math.radians(2))
+    assert cal.span > 1.5 * MIN_SPANS["roll"]  # a real roll, well past the floor
+    m.calibrate(cal)
+    values = [m.update(i / fps, trace_hand(fr)).value for i, fr in enumerate(frames)]
+    assert min(values) == -1.0  # the calibrated roll reaches full torque one way
+    assert abs(np.median(values[: int(3 * fps)])) < 0.25  # and its median pose is near none
 
 
 def test_sweep_under_position_spans_and_follows_the_hand(media: Path, manifest: dict) -> None:
