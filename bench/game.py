@@ -53,20 +53,21 @@ def pct(xs, q: float) -> float:
 
 
 def run(env: str, clip: Path, seconds: float, model: str | None) -> dict:
-    from app.live import LiveOptions, run_live
-    from app.live_game import GameOptions
+    from app.game.match import MatchConfig
+    from app.play.driver import LiveOptions, run_live
+    from app.play.options import GameOptions
 
     ticks: list[tuple[float, float, int, float]] = []  # (loop t, wall t, steps, sim t)
 
-    def hook(game, now: float) -> None:
-        turn = game.turn
+    def hook(app, now: float) -> None:
+        turn = app.session.turn
         if turn is None:
             return
-        ticks.append((now, time.monotonic() - game.wall0, turn.clock.k, game.sim.sim(now)))
+        ticks.append((now, time.monotonic(), turn.clock.k, app.session.sim.sim(now)))
 
     source = Paced(clip)
-    opts = LiveOptions(game=GameOptions(env=env, mode="versus", rounds=1, round_seconds=seconds + 30,
-                                        countdown=0.0),
+    opts = LiveOptions(game=GameOptions(MatchConfig(env=env, mode="versus", rounds=1,
+                                                    round_seconds=seconds + 30), countdown=0.0),
                        headless=True, clock="wall", seconds=seconds, model=model,
                        scoreboard=str(Path(tempfile.mkdtemp()) / "bench.sqlite3"))
     holder = {}
@@ -76,7 +77,7 @@ def run(env: str, clip: Path, seconds: float, model: str | None) -> dict:
         hook(game, now)
 
     run_live(opts, source=source, hook=grab)
-    game = holder["game"]
+    game = holder["game"].session
     m = game.metrics
     lat = np.array(m.all_latency_ms[10:])  # skip the first frames (model warm-up)
     ready = np.array(m.all_captured[10:]) + lat / 1000  # loop time the action was ready

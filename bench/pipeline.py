@@ -40,7 +40,7 @@ def stages(clip: Path, model: bytes, env_name: str) -> dict[str, list[float]]:
     from app.envs import get_spec
     from app.game.arena import Arena
     from app.game.controllers import HandController
-    from app.replay import VideoRecorder, _solo_frame
+    from app.replay.recorder import VideoRecorder, solo_frame
     from app.vision.frames import VideoSource
     from app.vision.tracker import HandTracker
 
@@ -67,7 +67,7 @@ def stages(clip: Path, model: bytes, env_name: str) -> dict[str, list[float]]:
             t4 = time.perf_counter()
             env_rgb = arena.render()
             t5 = time.perf_counter()
-            rec._draw(rec.surface, _solo_frame(spec, frame.rgb, hf, d, arena, env_rgb))
+            rec._draw(rec.surface, solo_frame(spec, frame.rgb, hf, d, arena, env_rgb))
             t6 = time.perf_counter()
             import pygame
 
@@ -85,7 +85,7 @@ def stages(clip: Path, model: bytes, env_name: str) -> dict[str, list[float]]:
 
 def end_to_end(clip: Path, env_name: str, video: bool) -> float:
     """Frames per second of a whole `run_replay` on `clip`."""
-    from app.replay import ReplayOptions, run_replay
+    from app.replay.run import ReplayOptions, run_replay
 
     with tempfile.TemporaryDirectory() as tmp:
         t = time.perf_counter()

@@ -1,13 +1,17 @@
-"""Helpers for the game tests (no tests here): drive a Game headless from tracked clips or keys."""
+"""Helpers for the game tests (no tests here): drive a GameApp headless from tracked clips or keys."""
 
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
+from dataclasses import fields
 
 import pygame
 
+from app.game.match import MatchConfig
+from app.game.options import HandOptions
 from app.game.scoreboard import Scoreboard
-from app.live_game import Game, GameOptions
+from app.play.game import GameApp as Game
+from app.play.options import GameOptions
 from app.vision.tracker import HandFrame
 
 
@@ -21,12 +25,19 @@ def key(code: int, down: bool = True) -> pygame.event.Event:
     return pygame.event.Event(pygame.KEYDOWN if down else pygame.KEYUP, key=code, mod=0, unicode="")
 
 
+def options(**opts) -> GameOptions:
+    """GameOptions from flat keywords: the match's (env, mode, rounds, ...), the hand's, the game's."""
+    match = {f.name: opts.pop(f.name) for f in fields(MatchConfig) if f.name in opts}
+    hand = {f.name: opts.pop(f.name) for f in fields(HandOptions) if f.name in opts}
+    return GameOptions(match=MatchConfig(**match), hand=HandOptions(**hand), **opts)
+
+
 def make_game(tmp_path, camera: bool = True, render: bool = False, aspect: float = 16 / 9,
               **opts) -> Game:
     opts.setdefault("countdown", 0.0)
     opts.setdefault("banner_seconds", 0.2)
     board = Scoreboard(tmp_path / "scores.sqlite3")
-    return Game(GameOptions(**opts), has_camera=camera, aspect=aspect, scoreboard=board, render=render)
+    return Game(options(**opts), has_camera=camera, aspect=aspect, scoreboard=board, render=render)
 
 
 def drive(game: Game, frames: Iterable[HandFrame], script: dict[float, list] | None = None,
@@ -36,13 +47,13 @@ def drive(game: Game, frames: Iterable[HandFrame], script: dict[float, list] | N
     game.start(0.0)
     for hf in frames:
         now = hf.t
+        due = []
         while pending and pending[0][0] <= now:
-            for event in pending.pop(0)[1]:
-                pygame.event.post(event)
+            due += pending.pop(0)[1]
         if hook is not None:
             hook(game, now)
         game.on_frame(now, None, hf)
-        game.tick(now)
+        game.tick(now, due)
         if draw is not None:
             game.draw(draw, now)
         if game.quit:
@@ -57,12 +68,12 @@ def ticks(game: Game, seconds: float, fps: float = 30.0, script: dict[float, lis
     pending = sorted((script or {}).items())
     game.start(0.0)
     for hf in empty:
+        due = []
         while pending and pending[0][0] <= hf.t:
-            for event in pending.pop(0)[1]:
-                pygame.event.post(event)
+            due += pending.pop(0)[1]
         if hook is not None:
             hook(game, hf.t)
-        game.tick(hf.t)
+        game.tick(hf.t, due)
         if game.quit:
             break
     return game

@@ -111,7 +111,7 @@ def test_assist_blends_the_human_and_the_agent_by_the_share():
     turn = Turn(plan_turns("assist", 1)[0], cfg, agent, render_mode=None)
     turn.use("p1", push(-1.0))  # -2 N·m
     turn.advance(1.0)
-    cfg.assist_share = 0.75  # adjustable while playing (Up / Down)
+    turn.assist_share = 0.75  # a runtime knob of the turn: Up / Down change it while playing
     turn.advance(2.0)
     applied = np.array([r.action[0] for r in turn.lanes[0].records])
     own = np.array([float(a[0]) for _, a in agent.seen])

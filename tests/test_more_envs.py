@@ -17,7 +17,7 @@ from gymnasium.utils.env_checker import check_env
 from app import envs
 from app.control.discrete import ThreeWay
 from app.errors import UserError
-from app.replay import ReplayOptions, run_replay
+from app.replay.run import ReplayOptions, run_replay
 
 BOX2D = ("lunarlander", "bipedalwalker")
 NEW = ("acrobot", "acrobot-discrete", "mountaincar", *BOX2D)

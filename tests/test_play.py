@@ -15,7 +15,7 @@ from tracks import track_clip
 
 from app.cli import main
 from app.game.match import AGENT
-from app.replay import ReplayOptions, run_replay
+from app.replay.run import ReplayOptions, run_replay
 from app.vision.tracker import HandFrame
 
 ROLL = "one_hand_roll.mp4"  # 5.3 s, a hand rolling: Pendulum's knob
@@ -60,25 +60,25 @@ def test_headless_video_clock_gives_the_same_steps_as_replay(media, model_path, 
 
 def test_turns_alternate_from_the_same_seed_and_the_results_reach_the_scoreboard(tmp_path, roll):
     game = drive(make_game(tmp_path, mode="turns", rounds=2, round_seconds=0.8, seed=4), roll)
-    owners = [t["lanes"][0]["owner"] for t in game.turns_played]
+    owners = [t["lanes"][0]["owner"] for t in game.session.turns_played]
     assert owners == ["p1", AGENT, "p1", AGENT]
-    assert [t["lanes"][0]["episode_seeds"][0] for t in game.turns_played] == [4, 4, 104, 104]
-    assert [(t["round"], t["turn"]) for t in game.turns_played] == [(1, 1), (1, 2), (2, 1), (2, 2)]
-    human = game.turns_played[0]["lanes"][0]["steps"]
+    assert [t["lanes"][0]["episode_seeds"][0] for t in game.session.turns_played] == [4, 4, 104, 104]
+    assert [(t["round"], t["turn"]) for t in game.session.turns_played] == [(1, 1), (1, 2), (2, 1), (2, 2)]
+    human = game.session.turns_played[0]["lanes"][0]["steps"]
     assert len(human) == 16 and sum(s["hand"] for s in human) == 16  # 0.8 s of 0.05 s steps, hand seen
     assert len({s["action"][0] for s in human}) > 5  # the rolling hand moves the torque
-    assert game.phase == "results" and game.naming == ["p1"]
-    game.finish(game.now)
-    rows = game.scoreboard.top("pendulum")
+    assert game.phase == "results" and game.base.naming == ["p1"]
+    game.finish(game.session.now)
+    rows = game.session.scoreboard.top("pendulum")
     assert len(rows) == 1 and rows[0].name == "Player 1" and rows[0].mode == "turns"
     assert rows[0].rounds == 2 and rows[0].result in ("won", "lost", "draw")
-    out = game.match.outcome()
+    out = game.session.match.outcome()
     assert out.winner in ("p1", AGENT) and "wins" in out.headline
 
 
 def test_versus_steps_both_lanes_together_from_one_start(tmp_path, roll):
     game = drive(make_game(tmp_path, mode="versus", rounds=1, round_seconds=3.0, seed=2), roll)
-    (turn,) = game.turns_played
+    (turn,) = game.session.turns_played
     human, agent = turn["lanes"]
     assert (human["owner"], agent["owner"]) == ("p1", AGENT)
     assert len(human["steps"]) == len(agent["steps"]) == 60
@@ -90,7 +90,7 @@ def test_versus_steps_both_lanes_together_from_one_start(tmp_path, roll):
 
 def test_disturb_adds_the_hands_torque_to_the_agents(tmp_path, roll):
     game = drive(make_game(tmp_path, mode="disturb", rounds=1, round_seconds=4.0), roll)
-    lane = game.turns_played[0]["lanes"][0]
+    lane = game.session.turns_played[0]["lanes"][0]
     applied = np.array([s["action"][0] for s in lane["steps"]])
     own = np.array([d[AGENT][0] for d in lane["driver_actions"]])
     hand = np.array([d["p1"][0] for d in lane["driver_actions"]])
@@ -101,7 +101,7 @@ def test_disturb_adds_the_hands_torque_to_the_agents(tmp_path, roll):
 
 def test_assist_blends_the_hand_and_the_agent(tmp_path, roll):
     game = drive(make_game(tmp_path, mode="assist", rounds=1, round_seconds=4.0, assist_share=0.3), roll)
-    lane = game.turns_played[0]["lanes"][0]
+    lane = game.session.turns_played[0]["lanes"][0]
     applied = np.array([s["action"][0] for s in lane["steps"]])
     own = np.array([d[AGENT][0] for d in lane["driver_actions"]])
     hand = np.array([d["p1"][0] for d in lane["driver_actions"]])
@@ -111,12 +111,12 @@ def test_assist_blends_the_hand_and_the_agent(tmp_path, roll):
 
 def test_solo_and_watch(tmp_path, roll):
     solo = drive(make_game(tmp_path, mode="solo", rounds=1, round_seconds=2.0), roll)
-    assert [lane["owner"] for lane in solo.turns_played[0]["lanes"]] == ["p1"]
+    assert [lane["owner"] for lane in solo.session.turns_played[0]["lanes"]] == ["p1"]
     watch = drive(make_game(tmp_path / "w", mode="watch", rounds=2, round_seconds=1.0), roll)
-    assert [t["lanes"][0]["owner"] for t in watch.turns_played] == [AGENT, AGENT]
-    assert watch.naming == []  # nobody to name
-    watch.finish(watch.now)
-    assert watch.scoreboard.count() == 0
+    assert [t["lanes"][0]["owner"] for t in watch.session.turns_played] == [AGENT, AGENT]
+    assert watch.base.naming == []  # nobody to name
+    watch.finish(watch.session.now)
+    assert watch.session.scoreboard.count() == 0
 
 
 def test_two_players_each_drive_with_the_hand_in_their_half(tmp_path, media, model_path):
@@ -125,10 +125,10 @@ def test_two_players_each_drive_with_the_hand_in_their_half(tmp_path, media, mod
     frames = [HandFrame(k / 30, still.hands, k) for k in range(60)]
     game = drive(make_game(tmp_path, mode="versus", players=2, rounds=1, round_seconds=1.5,
                            env="cartpole", aspect=16 / 9), frames)
-    lanes = game.turns_played[0]["lanes"]
+    lanes = game.session.turns_played[0]["lanes"]
     assert [lane["owner"] for lane in lanes] == ["p1", "p2", AGENT]
     assert all(s["hand"] for lane in lanes[:2] for s in lane["steps"])
-    p1, p2 = (game.humans[i].hand for i in (0, 1))
+    p1, p2 = (game.session.humans[i].hand for i in (0, 1))
     assert (p1.mapper.calibration.neutral, p2.mapper.calibration.neutral) == (0.25, 0.75)
     # each hand sits left of its own half's centre or right of it: the two players differ
     a1, a2 = (lanes[i]["steps"][-1]["action"][0] for i in (0, 1))
@@ -139,14 +139,14 @@ def test_keys_drive_without_a_camera_and_the_screen_says_keys(tmp_path):
     game = make_game(tmp_path, camera=False, mode="solo", rounds=1, round_seconds=3.0)
     ticks(game, 2.9, script={0.5: [key(pygame.K_RIGHT)], 1.5: [key(pygame.K_RIGHT, False)],
                              2.0: [key(pygame.K_LEFT)]})
-    steps = game.turn.lanes[0].records
+    steps = game.session.turn.lanes[0].records
     by_t = {s.t: s.action[0] for s in steps}
     assert by_t[0.25] == 0.0
     assert by_t[1.2] == pytest.approx(2.0)  # held for 0.7 s: the ramp (4 a second) is full
     assert by_t[2.8] == pytest.approx(-2.0)
     assert all(not s.hand for s in steps)
-    assert game.humans[0].source == "KEYS"
-    assert game.frame().inputs == [("P1", "KEYS", game.frame().inputs[0][2])]
+    assert game.session.humans[0].source == "KEYS"
+    assert game.presenter.frame().inputs == [("P1", "KEYS", game.presenter.frame().inputs[0][2])]
 
 
 def test_the_mouse_drives_while_its_button_is_held(tmp_path):
@@ -155,8 +155,8 @@ def test_the_mouse_drives_while_its_button_is_held(tmp_path):
     up = pygame.event.Event(pygame.MOUSEBUTTONUP, button=1, pos=(960, 300))
     seen = {}
     ticks(game, 2.0, script={0.5: [down], 1.5: [up]},
-          hook=lambda g, t: seen.setdefault(round(t, 2), g.humans[0].source))
-    by_t = {s.t: s.action[0] for s in game.turn.lanes[0].records}
+          hook=lambda g, t: seen.setdefault(round(t, 2), g.session.humans[0].source))
+    by_t = {s.t: s.action[0] for s in game.session.turn.lanes[0].records}
     assert by_t[1.0] == pytest.approx((960 / 1280 * 2 - 1) * 2.0, abs=1e-5)
     assert seen[1.0] == "MOUSE" and seen[1.9] == "KEYS"
 
@@ -165,18 +165,19 @@ def test_space_pauses_and_the_simulation_waits(tmp_path):
     game = make_game(tmp_path, camera=False, mode="versus", rounds=1, round_seconds=10.0)
     counts = {}
     ticks(game, 4.0, script={1.0: [key(pygame.K_SPACE)], 3.0: [key(pygame.K_SPACE)]},
-          hook=lambda g, t: counts.setdefault(round(t, 2), g.turn.clock.k))
+          hook=lambda g, t: counts.setdefault(round(t, 2), g.session.turn.clock.k))
     assert counts[1.5] == counts[2.9] == 21  # paused at 1.0 s: steps 0..20 taken, none after
-    assert game.turn.clock.k == 41  # 2 s played: 0-1 s and 3-4 s (the sim goes on from 1.0 s)
-    assert [e for _, e in game.log if e in ("paused", "resumed")] == ["paused", "resumed"]
+    assert game.session.turn.clock.k == 41  # 2 s played: 0-1 s and 3-4 s (the sim goes on from 1.0 s)
+    assert [e for _, e in game.session.log if e in ("paused", "resumed")] == ["paused", "resumed"]
 
 
 def test_r_restarts_the_round_from_its_seed(tmp_path):
     game = make_game(tmp_path, camera=False, mode="versus", rounds=2, round_seconds=10.0, seed=9)
     turns = {}
-    ticks(game, 3.0, script={2.0: [key(pygame.K_r)]}, hook=lambda g, t: turns.setdefault(id(g.turn), g.turn))
+    ticks(game, 3.0, script={2.0: [key(pygame.K_r)]},
+          hook=lambda g, t: turns.setdefault(id(g.session.turn), g.session.turn))
     first, second = turns.values()
-    assert second is game.turn and game.match.plan.round == 1
+    assert second is game.session.turn and game.session.match.plan.round == 1
     assert len(first.lanes[0].records) == 40 and second.clock.k == 21  # 1 s since the restart at 2.0 s
     # the same start and the same (zero) input: the same rewards, step for step
     assert [r.reward for r in second.lanes[0].records] == [r.reward for r in first.lanes[0].records[:21]]
@@ -186,30 +187,30 @@ def test_r_restarts_the_round_from_its_seed(tmp_path):
 def test_slow_motion_slows_the_simulation_for_everyone(tmp_path):
     game = make_game(tmp_path, camera=False, mode="versus", rounds=1, round_seconds=10.0, slowmo=0.5)
     ticks(game, 2.0)
-    assert [len(lane.records) for lane in game.turn.lanes] == [21, 21]  # 1 simulated second
-    assert "slow motion 0.5x" in game.frame().info
+    assert [len(lane.records) for lane in game.session.turn.lanes] == [21, 21]  # 1 simulated second
+    assert "slow motion 0.5x" in game.presenter.frame().info
     game2 = make_game(tmp_path / "b", camera=False, mode="versus", rounds=1, round_seconds=10.0)
     ticks(game2, 2.0, script={1.0: [key(pygame.K_s)]})  # S: 1x -> 0.75x
-    assert game2.sim.rate == 0.75
-    assert game2.turn.clock.k == 21 + 15
+    assert game2.session.sim.rate == 0.75
+    assert game2.session.turn.clock.k == 21 + 15
 
 
 def test_tab_switches_env_and_gentle_presets_are_shown(tmp_path):
     game = make_game(tmp_path, camera=False, mode="versus", rounds=1)
     ticks(game, 0.5, script={0.1: [key(pygame.K_TAB)]})
-    assert game.spec.name == "cartpole" and game.turn.lanes[0].arena.env_name == "cartpole"
-    game.change_env("cartpole-gentle", game.now)
-    assert "gentle physics" in game.frame().info and "(gentle)" in game.frame().env_title
-    assert game.turn.lanes[0].arena.env.unwrapped.length == 1.5
+    assert game.session.spec.name == "cartpole" and game.session.turn.lanes[0].arena.env_name == "cartpole"
+    game.change_env("cartpole-gentle", game.session.now)
+    assert "gentle physics" in game.presenter.frame().info and "(gentle)" in game.presenter.frame().env_title
+    assert game.session.turn.lanes[0].arena.env.unwrapped.length == 1.5
 
 
 def test_help_pauses_f3_shows_debug_esc_quits(tmp_path):
     game = make_game(tmp_path, camera=False, mode="versus", rounds=1, round_seconds=10.0)
     ticks(game, 3.0, script={1.0: [key(pygame.K_h)], 2.0: [key(pygame.K_h), key(pygame.K_F3)],
                              2.5: [key(pygame.K_ESCAPE)]})
-    assert game.quit and game.debug and not game.help
-    assert game.turn.clock.k == 21 + 10  # 1 s before help, 0.5 s after
-    assert any("capture->action" in line for line in game.debug_lines())
+    assert game.quit and game.has("debug") and not game.has("help")
+    assert game.session.turn.clock.k == 21 + 10  # 1 s before help, 0.5 s after
+    assert any("capture->action" in line for line in game.presenter.debug_lines())
 
 
 def test_names_are_typed_on_the_results_screen(tmp_path):
@@ -219,22 +220,22 @@ def test_names_are_typed_on_the_results_screen(tmp_path):
                              1.8: [pygame.event.Event(pygame.TEXTINPUT, text="a")],
                              1.9: [key(pygame.K_RETURN)]})
     assert game.phase == "scoreboard"
-    (row,) = game.scoreboard.top("pendulum")
+    (row,) = game.session.scoreboard.top("pendulum")
     assert row.name == "Ada" and row.mode == "solo"
-    assert game.board_highlight == {0}
-    ticks_before = len(game.turns_played)
-    game.restart(game.now)  # R on the scoreboard: a new match
-    assert game.phase == "playing" and game.match.results == [] and ticks_before == 1
+    assert game.session.board_highlight == {0}
+    ticks_before = len(game.session.turns_played)
+    game.restart(game.session.now)  # R on the scoreboard: a new match
+    assert game.phase == "playing" and game.session.match.results == [] and ticks_before == 1
 
 
 def test_calibration_from_the_hand(tmp_path, roll):
     game = make_game(tmp_path, mode="solo", rounds=1, round_seconds=20.0)
     drive(game, roll, script={0.5: [key(pygame.K_c)]})
-    events = [e for _, e in game.log]
+    events = [e for _, e in game.session.log]
     assert "calibrating" in events and "calibrated" in events
-    cal = game.humans[0].hand.mapper.calibration
+    cal = game.session.humans[0].hand.mapper.calibration
     assert np.degrees(cal.span) >= 20  # the clip rolls the hand over tens of degrees
-    assert game.turn.clock.k < 5.3 / 0.05 - 3.0 / 0.05 + 2  # the round waited while calibrating
+    assert game.session.turn.clock.k < 5.3 / 0.05 - 3.0 / 0.05 + 2  # the round waited while calibrating
 
 
 def test_c_without_a_camera_says_so(tmp_path):
@@ -250,7 +251,7 @@ def test_a_discrete_env_has_no_agent(tmp_path):
         make_game(tmp_path, camera=False, mode="versus", env="cartpole-discrete")
     game = make_game(tmp_path, camera=False, mode="solo", env="cartpole-discrete", round_seconds=1.0)
     ticks(game, 0.5, script={0.1: [key(pygame.K_RIGHT)]})
-    assert {s.action[0] for s in game.turn.lanes[0].records} <= {0.0, 1.0}
+    assert {s.action[0] for s in game.session.turn.lanes[0].records} <= {0.0, 1.0}
 
 
 def test_bad_play_arguments_give_one_line(capsys, tmp_path):
@@ -266,13 +267,13 @@ def test_bad_play_arguments_give_one_line(capsys, tmp_path):
 def test_gauges_show_human_and_agent_on_one_scale(tmp_path, roll):
     game = make_game(tmp_path, mode="disturb", rounds=1, round_seconds=3.0)
     drive(game, roll[:40])
-    labels = [g.label for g in game._gauges()]
+    labels = [g.label for g in game.presenter.gauges()]
     assert labels[0].startswith("PLAYER 1") and labels[1] == "AGENT" and labels[2].startswith("APPLIED")
-    lane = game.turn.lanes[0]
-    values = [g.value for g in game._gauges()]
+    lane = game.session.turn.lanes[0]
+    values = [g.value for g in game.presenter.gauges()]
     assert values[1] == pytest.approx(lane.limits.value(lane.last[AGENT]))
     assert values[2] == pytest.approx(lane.limits.value(lane.applied))
-    assert replace(game.opts).mode == "disturb"
+    assert replace(game.session.opts).match.mode == "disturb"
 
 
 def test_train_then_challenge_from_the_window(tmp_path):
@@ -284,31 +285,31 @@ def test_train_then_challenge_from_the_window(tmp_path):
     t, drawn_lanes = 0.1, []
     while game.phase == "training" and t < 120:
         game.draw(surf, t)
-        drawn_lanes = [lane.title for lane in game.frame().lanes]
+        drawn_lanes = [lane.title for lane in game.presenter.frame().lanes]
         time.sleep(0.05)
         t += 0.05
         game.tick(t)
     assert drawn_lanes == ["AGENT LEARNING", "LEARNING CURVE"]
-    assert game.opponent.name == "fresh DDPG agent" and "4 episodes" in game.opponent.note
-    assert game.config.mode == "versus" and game.phase in ("countdown", "playing")
-    assert [lane.plan.owner for lane in game.turn.lanes] == ["p1", AGENT]
+    assert game.session.opponent.name == "fresh DDPG agent" and "4 episodes" in game.session.opponent.note
+    assert game.session.config.mode == "versus" and game.phase in ("countdown", "playing")
+    assert [lane.plan.owner for lane in game.session.turn.lanes] == ["p1", AGENT]
     game.new_match(t)
-    assert game.opponent.name == "fresh DDPG agent"  # kept for the next match on this env
+    assert game.session.opponent.name == "fresh DDPG agent"  # kept for the next match on this env
 
 
 @pytest.mark.parametrize("mode", ["solo", "watch", "turns", "versus", "disturb", "assist"])
 def test_every_mode_plays_to_its_results_from_the_keyboard(tmp_path, mode):
     game = make_game(tmp_path, camera=False, mode=mode, rounds=2, round_seconds=1.0)
     ticks(game, 6.0, script={0.2: [key(pygame.K_RIGHT)], 0.7: [key(pygame.K_RIGHT, False)]})
-    assert game.phase == "results" and game.match.finished
-    first = game.turns_played[0]["lanes"][0]
+    assert game.phase == "results" and game.session.match.finished
+    first = game.session.turns_played[0]["lanes"][0]
     if mode != "watch":
         pushed = [s["action"][0] for s in first["steps"] if 0.4 <= s["t"] <= 0.7]
         if mode in ("disturb", "assist"):
             pushed = [d["p1"][0] for d, s in zip(first["driver_actions"], first["steps"], strict=True)
                       if 0.4 <= s["t"] <= 0.7]
         assert pushed and min(pushed) > 0.5  # Right held: a positive torque
-        assert game.humans[0].source == "KEYS"
-    game.finish(game.now)
-    assert game.scoreboard.count() == (0 if mode == "watch" else 1)
-    assert game.match.outcome().headline
+        assert game.session.humans[0].source == "KEYS"
+    game.finish(game.session.now)
+    assert game.session.scoreboard.count() == (0 if mode == "watch" else 1)
+    assert game.session.match.outcome().headline

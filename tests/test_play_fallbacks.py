@@ -39,10 +39,11 @@ def test_no_display_plays_a_headless_round_and_keeps_its_frame_and_results(tmp_p
 def test_play_takes_the_mapper_flags_and_calibrates_from_the_clip(media, model_path, tmp_path):
     import math
 
-    from app.live import LiveOptions, run_live
-    from app.live_game import GameOptions
+    from test_game_support import options
 
-    game = GameOptions(mode="solo", rounds=1, round_seconds=4.0, countdown=0.0, calibrate=1.0)
+    from app.play.driver import LiveOptions, run_live
+
+    game = options(mode="solo", rounds=1, round_seconds=4.0, countdown=0.0, calibrate=1.0)
     report = run_live(LiveOptions(game=game, video=str(media / "one_hand_roll.mp4"), headless=True,
                                   model=str(model_path), scoreboard=str(tmp_path / "board.sqlite3")))
     said = [what for _, what in report["log"]]

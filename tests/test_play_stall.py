@@ -10,10 +10,10 @@ import time
 
 import pygame
 import pytest
+from test_game_support import options
 from tracks import clip_path
 
-from app.live import LiveOptions, run_live
-from app.live_game import GameOptions
+from app.play.driver import LiveOptions, run_live
 from app.vision.frames import CameraStalled, Frame, VideoSource
 
 
@@ -63,11 +63,12 @@ def test_a_stalled_camera_pauses_the_round_and_it_resumes(media, model_path, tmp
     source = StallingCamera(frames)
     seen: list[tuple[float, bool, int, str]] = []
     report = run_live(
-        LiveOptions(game=GameOptions(mode="versus", rounds=1, round_seconds=30.0, countdown=0.0),
+        LiveOptions(game=options(mode="versus", rounds=1, round_seconds=30.0, countdown=0.0),
                     headless=True, seconds=5.0, model=str(model_path),
                     scoreboard=str(tmp_path / "s.sqlite3"), screenshot=str(tmp_path / "stall.png")),
         source=source,
-        hook=lambda g, now: seen.append((source.since_start(), g.stalled, g.turn.clock.k, g.phase)),
+        hook=lambda g, now: seen.append((source.since_start(), g.has("stalled"), g.session.turn.clock.k,
+                                         g.phase)),
     )
     events = [e for _, e in report["log"]]
     assert "stalled" in events and "camera back" in events

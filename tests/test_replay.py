@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from app.errors import UserError
-from app.replay import ReplayOptions, run_replay
+from app.replay.run import ReplayOptions, run_replay
 
 
 @pytest.fixture(scope="module")

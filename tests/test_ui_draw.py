@@ -45,8 +45,8 @@ def played(tmp_path, clip, **opts):
 def test_every_panel_is_drawn(tmp_path, clip, size, mode):
     game = played(tmp_path, clip, mode=mode, rounds=2, round_seconds=10.0)
     surf = pygame.Surface(size)
-    game.draw(surf, game.now)
-    frame = game.frame()
+    game.draw(surf, game.session.now)
+    frame = game.presenter.frame()
     lay = layout(size, len(frame.lanes), len(frame.gauges))
     assert lay.top.w == size[0]
     regions = {"top": lay.top, "info": lay.info, "camera": lay.camera, "hint": lay.hint}
@@ -76,8 +76,8 @@ def test_three_lanes_for_two_players_and_the_camera_split(tmp_path, size, media,
         game.on_frame(k / 30, picture, type(still)(k / 30, still.hands, k))
         game.tick(k / 30)
     surf = pygame.Surface(size)
-    game.draw(surf, game.now)
-    frame = game.frame()
+    game.draw(surf, game.session.now)
+    frame = game.presenter.frame()
     assert [lane.title for lane in frame.lanes] == ["PLAYER 1", "PLAYER 2", "AGENT"]
     lay = layout(size, 3, len(frame.gauges))
     for header, env, score in lay.lanes:
@@ -95,8 +95,8 @@ def test_without_a_camera_the_panel_says_how_to_steer(tmp_path):
     game.draw(surf, 0.5)
     lay = layout((1280, 720), 2, 2)
     assert drawn(surf, lay.camera)
-    assert "arrow keys" in game.frame().camera_note
-    assert game.frame().inputs[0][1] == "KEYS"
+    assert "arrow keys" in game.presenter.frame().camera_note
+    assert game.presenter.frame().inputs[0][1] == "KEYS"
 
 
 @pytest.mark.parametrize("size", SIZES)
@@ -110,27 +110,27 @@ def test_overlays_draw_over_the_game(tmp_path, size):
 
     def look(name: str) -> None:
         surf = pygame.Surface(size)
-        game.draw(surf, game.now)
+        game.draw(surf, game.session.now)
         looks[name] = pygame.surfarray.array3d(surf)
         assert drawn(surf, surf.get_rect().inflate(-size[0] // 2, -size[1] // 2)), name
 
     look("countdown")
-    game.handle(key(pygame.K_h), game.now)
+    game.handle(key(pygame.K_h), game.session.now)
     look("help")
-    game.handle(key(pygame.K_h), game.now)
+    game.handle(key(pygame.K_h), game.session.now)
     game.tick(3.5)
     assert game.phase == "playing"
     look("playing")
-    game.handle(key(pygame.K_SPACE), game.now)
+    game.handle(key(pygame.K_SPACE), game.session.now)
     look("paused")
-    game.handle(key(pygame.K_SPACE), game.now)
+    game.handle(key(pygame.K_SPACE), game.session.now)
     game.tick(4.6)
     assert game.phase == "turn_over"
     look("round over")
     game.tick(5.0)
     assert game.phase == "results"
     look("results")
-    game.handle(key(pygame.K_F3), game.now)
+    game.handle(key(pygame.K_F3), game.session.now)
     look("debug")
     names = list(looks)
     for i, a in enumerate(names):

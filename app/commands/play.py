@@ -80,16 +80,17 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from app.live import LiveOptions, has_display, run_live
-    from app.live_game import GameOptions
+    from app.game.match import MatchConfig
+    from app.game.options import HandOptions
+    from app.play.driver import LiveOptions, has_display, run_live
+    from app.play.options import GameOptions
 
-    game = GameOptions(
-        env=args.env, mode=args.mode, rounds=args.rounds, players=args.players, seed=args.seed,
-        round_seconds=args.round_seconds, slowmo=args.slowmo, assist_share=args.assist_share,
-        max_rate=args.max_rate, mapping=args.mapping, policy=args.policy, countdown=args.countdown,
-        mapper=mapper_config(args, get_spec(args.env).default_mapping), calibrate=args.calibrate,
-        names=tuple(args.names), train_episodes=args.train_episodes,
-    )
+    match = MatchConfig(env=args.env, mode=args.mode, rounds=args.rounds, seed=args.seed, players=args.players,
+                        round_seconds=args.round_seconds, slowmo=args.slowmo, assist_share=args.assist_share,
+                        max_rate=args.max_rate)
+    hand = HandOptions(args.mapping, mapper_config(args, get_spec(args.env).default_mapping), args.calibrate)
+    game = GameOptions(match=match, hand=hand, policy=args.policy, countdown=args.countdown,
+                       names=tuple(args.names), train_episodes=args.train_episodes)
     opts = LiveOptions(
         game=game, camera=args.camera, video=args.video, mirror=args.mirror, model=args.model,
         fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,

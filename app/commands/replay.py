@@ -31,7 +31,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     os.environ["SDL_VIDEODRIVER"] = "dummy"  # headless even where a display exists
-    from app.replay import ReplayOptions, run_replay
+    from app.replay.run import ReplayOptions, run_replay
 
     spec = get_spec(args.env)
     opts = ReplayOptions(video=args.video, env=spec.name, mapping=args.mapping,

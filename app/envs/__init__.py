@@ -106,6 +106,11 @@ class EnvSpec:
     axis_order: tuple[int, int] = (0, 1)
     axis_labels: tuple[str, ...] = ()
     competence: Competence | None = None  # when an agent trained in class may be challenged
+    family: str = ""  # the env family, for score rules and the fallback policy ("" : the name's stem)
+
+    def __post_init__(self) -> None:
+        if not self.family:  # 'cartpole-gentle' -> 'cartpole', 'acrobot-discrete' -> 'acrobot'
+            object.__setattr__(self, "family", self.name.split("-")[0])
 
     def describe(self, action: Any) -> str:
         """An action as a person reads it: '+1.23 N·m', 'Tc 325.0 K', or 'push right'."""

@@ -97,4 +97,14 @@ class Arena:
         return self.env.render()
 
     def close(self) -> None:
-        self.env.close()
+        """Close the env without taking a live window down with it (see close_env)."""
+        close_env(self.env)
+
+
+def close_env(env: gym.Env) -> None:
+    """Close an env under a live pygame window: Gymnasium's classic envs call pygame.display.quit()
+    and pygame.quit() on close once they have rendered, which would end the game's window."""
+    inner = env.unwrapped
+    if getattr(inner, "screen", None) is not None:
+        inner.screen = None
+    env.close()

@@ -153,9 +153,12 @@ class Lane:
         return self.limits.value(self.last[player])
 
 
-@dataclass
+@dataclass(frozen=True)
 class MatchConfig:
-    """A match's settings (shown on screen): the env, mode, rounds, seed, players, pace, blend."""
+    """A match's settings (shown on screen): the env, mode, rounds, seed, players, pace, blend.
+
+    Frozen: the runtime knobs (slow motion, the assist share) live in the session, which makes a
+    config with `dataclasses.replace` at each match start."""
 
     env: str = "pendulum"
     mode: str = "versus"
@@ -174,7 +177,7 @@ class MatchConfig:
             raise UserError(f"slow motion must be between 0.05 and 1, not {self.slowmo}: e.g. --slowmo 0.5")
         if self.round_seconds is not None and not self.round_seconds > 0:
             raise UserError(f"a round must last more than 0 s, not {self.round_seconds}")
-        self.assist_share = float(np.clip(self.assist_share, 0.0, 1.0))
+        object.__setattr__(self, "assist_share", float(np.clip(self.assist_share, 0.0, 1.0)))
 
     @property
     def seconds(self) -> float:
@@ -194,6 +197,7 @@ class Turn:
         if AGENT in plan.players and agent is None:
             raise UserError(f"mode {config.mode} needs an agent: give --policy FILE or use --mode solo")
         self.plan, self.config, self.agent = plan, config, agent
+        self.assist_share = config.assist_share  # a runtime knob: Up / Down change it mid-turn
         self.lanes: list[Lane] = []
         for lane_plan in plan.lanes:
             arena = Arena(config.env, seed=plan.seed, render_mode=render_mode)
@@ -245,7 +249,7 @@ class Turn:
 
     def _step(self) -> None:
         t_k = round(self.clock.step_time() - self.clock.t0, 6)
-        share = self.config.assist_share
+        share = self.assist_share
         for lane in self.lanes:
             actions = []
             for p in lane.plan.drivers:
@@ -274,23 +278,13 @@ class Turn:
 
     def close(self) -> None:
         for lane in self.lanes:
-            close_arena(lane.arena)
+            lane.arena.close()
 
 
 def solo_turn(env: str, seed: int = 0) -> Turn:
     """One person alone on `env` with no time limit: what a replay of a recorded clip runs."""
     config = MatchConfig(env=env, mode="solo", rounds=1, seed=seed, round_seconds=UNLIMITED_SECONDS)
     return Turn(plan_turns("solo", 1, seed)[0], config, agent=None)
-
-
-def close_arena(arena: Arena) -> None:
-    """Close an arena without taking pygame down with it: Gymnasium's classic envs call
-    pygame.display.quit() and pygame.quit() on close once they have rendered, which would end the
-    game's window."""
-    inner = arena.env.unwrapped
-    if getattr(inner, "screen", None) is not None:
-        inner.screen = None
-    arena.close()
 
 
 def _combine(how: str, actions: Sequence[tuple[str, object]], share: float, limits: Limits):

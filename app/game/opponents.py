@@ -133,7 +133,7 @@ def policy_opponent(env_name: str, path: str | Path) -> Opponent:
 
 def family(env_name: str) -> str:
     """The env whose shipped policy a preset falls back on: 'cartpole-gentle' -> 'cartpole'."""
-    return env_name.split("-")[0]
+    return envs.get_spec(env_name).family
 
 
 def load_opponent(env_name: str, policy: str | Path | None = None) -> Opponent:

@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from app import envs
+
 PENDULUM_NOTHING = -1210.0  # zero torque, random starts, g = 9.81 (mean episode return)
 PENDULUM_BEST = -150.0  # near the best possible on average
 # (doing nothing, near the best) per Pendulum preset. g = 4, measured here over seeds 0-199: zero
@@ -33,12 +35,13 @@ def pendulum_score(ret: float, steps: int, nothing: float = PENDULUM_NOTHING,
     return 100.0 * (per_episode - nothing) / (best - nothing)
 
 
+SCORED_FAMILIES = ("pendulum", "cartpole")  # families with scores of their own; the rest: the return
+
+
 def kind_of(env_name: str) -> str:
-    """'pendulum', 'cartpole' or 'other': which scores apply to the env."""
-    for kind in ("pendulum", "cartpole"):
-        if env_name.startswith(kind):
-            return kind
-    return "other"
+    """'pendulum', 'cartpole' or 'other': which score rules apply to the env (by its family)."""
+    family = envs.get_spec(env_name).family
+    return family if family in SCORED_FAMILIES else "other"
 
 
 def is_upright(kind: str, obs: np.ndarray) -> bool:

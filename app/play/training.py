@@ -9,6 +9,7 @@ import time
 import numpy as np
 
 from app.errors import UserError
+from app.game.arena import close_env
 from app.game.opponents import Opponent
 
 PICTURE_PERIOD = 1 / 30  # seconds between pictures of the training env (rendering costs ~3 ms)
@@ -74,7 +75,5 @@ class TrainingRun:
     def stop(self) -> None:
         self.trainer.request_stop()
         self._thread.join(timeout=5.0)
-        inner = self.trainer.env.unwrapped
-        if getattr(inner, "screen", None) is not None:
-            inner.screen = None  # Gymnasium's close() would otherwise quit pygame under the window
+        close_env(self.trainer.env)  # before the trainer closes it: the window stays
         self.trainer.close()

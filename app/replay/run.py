@@ -5,30 +5,24 @@ source -> tracker -> mapper -> session (arena at its physical rate, on the video
 
 from __future__ import annotations
 
-import contextlib
 import os
-import queue
 import tempfile
-import threading
-from collections.abc import Iterator
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from app import atomic, envs
 from app.control.mapper import MapperConfig
 from app.errors import UserError
-from app.game.arena import Arena
-from app.game.controllers import Decision, HandController
-from app.game.match import HUMANS, Turn, close_arena, solo_turn
+from app.game.controllers import HandController
+from app.game.match import HUMANS, Turn, solo_turn
 from app.progress import Progress
-from app.vision.frames import CameraSource, Frame, FrameSource, open_source
+from app.replay.recorder import VideoRecorder, solo_frame
+from app.vision.frames import CameraSource, open_source
 from app.vision.model import load_model
-from app.vision.tracker import HandFrame, HandTracker
+from app.vision.tracker import HandTracker
+from app.vision.worker import tracked
 
-VIDEO_SIZE = (960, 540)
 PLAYER = HUMANS[0]
 
 
@@ -56,98 +50,6 @@ def check_out_dir(out: Path) -> None:
         os.unlink(probe)
     except OSError as exc:
         raise UserError(f"cannot write to {out} ({exc.strerror}): choose another --out DIR") from None
-
-
-class VideoRecorder:
-    """Draws each frame with the solo layout and encodes it to an mp4, written atomically.
-
-    Encoding runs on its own thread (OpenCV releases the GIL), overlapping the next frame's tracking.
-    """
-
-    def __init__(self, path: Path, fps: float, size: tuple[int, int] = VIDEO_SIZE) -> None:
-        import cv2
-        import pygame
-
-        from app.ui.solo_view import draw_solo
-
-        self._cv2, self._pygame, self._draw = cv2, pygame, draw_solo
-        pygame.init()
-        self.surface = pygame.Surface(size)
-        self.path, self.size = path, size
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
-        os.close(fd)
-        self.tmp = Path(tmp)
-        self.writer = cv2.VideoWriter(str(self.tmp), cv2.VideoWriter_fourcc(*"mp4v"), fps, size)
-        if not self.writer.isOpened():
-            self.tmp.unlink(missing_ok=True)
-            raise UserError(f"cannot encode mp4 video at {path}: check the OpenCV install (mp4v codec)")
-        self._queue: queue.Queue[bytes | None] = queue.Queue(maxsize=4)
-        self._error: BaseException | None = None
-        self._thread = threading.Thread(target=self._encode, name="encoder", daemon=True)
-        self._thread.start()
-
-    def write(self, frame) -> None:
-        """Draw `frame` (a SoloFrame) and queue it for encoding."""
-        if self._error is not None:
-            raise self._error
-        self._draw(self.surface, frame)
-        self._queue.put(self._pygame.image.tobytes(self.surface, "RGB"))
-
-    def _encode(self) -> None:
-        w, h = self.size
-        while (data := self._queue.get()) is not None:
-            if self._error is None:
-                try:
-                    rgb = np.frombuffer(data, np.uint8).reshape(h, w, 3)
-                    self.writer.write(self._cv2.cvtColor(rgb, self._cv2.COLOR_RGB2BGR))
-                except BaseException as exc:  # handed to the main thread by write()/finish()
-                    self._error = exc
-
-    def finish(self, ok: bool) -> None:
-        """Close the file; keep it under its real name only if the whole replay succeeded."""
-        self._queue.put(None)
-        self._thread.join()
-        self.writer.release()
-        if ok and self._error is None:
-            atomic.publish(self.tmp, self.path)
-        else:
-            self.tmp.unlink(missing_ok=True)
-            if ok and self._error is not None:
-                raise self._error
-
-
-def tracked(source: FrameSource, tracker: HandTracker, ahead: int = 2) -> Iterator[tuple[Frame, HandFrame]]:
-    """(frame, hand frame) in order, decoded and tracked on a worker thread up to `ahead` frames early.
-
-    MediaPipe and OpenCV release the GIL, so tracking frame i + 1 overlaps drawing frame i.
-    """
-    results: queue.Queue = queue.Queue(maxsize=ahead)
-    stop = threading.Event()
-    done = object()
-
-    def work() -> None:
-        try:
-            for frame in source:
-                if stop.is_set():
-                    return
-                results.put((frame, tracker.track(frame)))
-        except BaseException as exc:  # re-raised in the consumer
-            results.put(exc)
-        results.put(done)
-
-    worker = threading.Thread(target=work, name="tracker", daemon=True)
-    worker.start()
-    try:
-        while (item := results.get()) is not done:
-            if isinstance(item, BaseException):
-                raise item
-            yield item
-    finally:
-        stop.set()
-        while worker.is_alive():  # unblock a worker waiting on a full queue
-            with contextlib.suppress(queue.Empty):
-                results.get(timeout=0.05)
-        worker.join()
 
 
 def run_replay(opts: ReplayOptions) -> dict[str, Any]:
@@ -186,7 +88,7 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
                 if recorder is not None:
                     if arena.version != env_version:
                         env_rgb, env_version = arena.render(), arena.version
-                    recorder.write(_solo_frame(spec, frame.rgb, hf, decision, arena, env_rgb))
+                    recorder.write(solo_frame(spec, frame.rgb, hf, decision, arena, env_rgb))
                 bar.update(1, ret=arena.episode.ret)
         if frames == 0:
             raise UserError(f"{opts.video} has no frames that decode: check the file, or record a new clip")
@@ -194,29 +96,12 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     finally:
         bar.close()
         source.close()
-        close_arena(arena)
+        arena.close()
         if recorder is not None:
             recorder.finish(ok)
     results = _results(opts, spec, source.fps, turn, controller, frames, frames_with_hand)
     atomic.write_json(out / "results.json", results)
     return results
-
-
-def _solo_frame(spec, rgb, hf, decision: Decision, arena: Arena, env_rgb):
-    from app.ui.solo_view import SoloFrame
-
-    ep = arena.episode
-    return SoloFrame(
-        title=f"{spec.name}  ·  hand replay",
-        camera=rgb,
-        hands=[h.landmarks for h in hf.hands],
-        state=decision.state,
-        env_rgb=env_rgb,
-        value=decision.value,
-        readout=spec.describe(decision.action),
-        score=[("Return", f"{ep.ret:.1f}"), ("Time", f"{hf.t:.1f} s"),
-               ("Episode", str(len(arena.episodes)))],
-    )
 
 
 def _results(opts: ReplayOptions, spec: envs.EnvSpec, fps: float, turn: Turn,

@@ -1,0 +1,287 @@
+"""The game window's app: global keys, then the scene stack over the session; fed by the driver.
+
+`GameApp.on_frame(now, rgb, hand_frame)` and `GameApp.tick(now, events)` are called by the driver
+(app/play/driver.py): live on the wall clock, or headless on a video's clock. Base scenes: countdown
+-> playing -> turn over -> ... -> results (names typed) -> scoreboard, and training. Overlays (paused,
+stalled, help, calibrating, debug, toast) each say whether they hold the sim clock; it runs only while
+the base scene steps the sim and no overlay holds it. Slow motion slows it, for every player alike.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pygame
+
+from app import envs
+from app.errors import UserError
+from app.game.scoreboard import Scoreboard
+from app.play.inputs import Command, Inputs, Text
+from app.play.options import CALIBRATE_SECONDS, GAME_ENVS, SLOWMO_STEPS, GameOptions
+from app.play.present import Presenter
+from app.play.report import report, save_results
+from app.play.scenes import SCENES, Overlay, Scene
+from app.play.session import Session
+from app.ui.game_view import draw_game
+from app.ui.text import NO_CAMERA_NOTE
+
+
+class GameApp:
+    """One window's game: the session, the scene stack, the inputs and the presenter."""
+
+    def __init__(self, opts: GameOptions, has_camera: bool, aspect: float = 16 / 9,
+                 scoreboard: Scoreboard | None = None, camera_note: str = NO_CAMERA_NOTE,
+                 render: bool = True) -> None:
+        self.session = Session(opts, has_camera, aspect, scoreboard, render)
+        self.inputs = Inputs()
+        self.presenter = Presenter(self.session, camera_note)
+        self.base: Scene = SCENES["countdown"]()
+        self.overlays: list[Overlay] = []
+        self.quit = False
+        self.fullscreen_request = False
+        self.source_stalled = False  # the driver's word: the source says the camera stopped
+
+    # ---- the scene stack ----------------------------------------------------------------------
+
+    @property
+    def phase(self) -> str:
+        """The base scene's name: countdown, playing, turn_over, results, scoreboard, training."""
+        return self.base.name
+
+    def go(self, name: str, now: float, *args, **kwargs) -> Scene:
+        """Make the registered scene `name` the base scene."""
+        self.base = SCENES[name](*args, **kwargs)
+        self.session.note(now, name)
+        self.base.enter(self, now)
+        self.presenter.scene = self.base
+        return self.base
+
+    def has(self, name: str) -> bool:
+        return any(o.name == name for o in self.overlays)
+
+    def push(self, overlay: Overlay, now: float) -> None:
+        self.overlays.append(overlay)
+        overlay.enter(self, now)
+
+    def pop(self, overlay: Overlay | str) -> None:
+        self.overlays = [o for o in self.overlays if o is not overlay and o.name != overlay]
+
+    def toggle(self, name: str, now: float) -> bool:
+        """Show or hide the overlay `name`; returns whether it shows now (paused ones are logged)."""
+        on = not self.has(name)
+        if on:
+            self.push(SCENES[name](), now)
+        else:
+            self.pop(name)
+        if name == "paused":
+            self.session.note(now, "paused" if on else "resumed")
+        return on
+
+    def holds(self, what: str = "clock") -> bool:
+        """Whether an overlay holds the sim clock ("clock") or a countdown ("countdown")."""
+        return any(o.holds_clock if what == "clock" else o.holds_countdown for o in self.overlays)
+
+    def sync_clock(self, now: float) -> None:
+        self.session.set_clock(now, self.base.steps_sim and not self.holds())
+
+    @property
+    def stepping(self) -> bool:
+        """Whether hand decisions step the turn now (else they are held for when it runs)."""
+        return self.base.steps_sim and self.session.sim.running
+
+    @property
+    def wants_text(self) -> bool:
+        return self.base.wants_text
+
+    @property
+    def trainer(self):
+        return getattr(self.base, "run", None)
+
+    # ---- turns --------------------------------------------------------------------------------
+
+    def start(self, now: float) -> None:
+        """Begin the match at loop time `now`."""
+        self.session.now = now
+        self.begin_turn(now)
+        opts = self.session.opts
+        if opts.hand.calibrate and self.session.has_camera:
+            self.calibrate(now, opts.hand.calibrate)
+
+    def begin_turn(self, now: float) -> None:
+        self.session.new_turn(now)
+        self.presenter.forget_images()
+        if self.session.opts.countdown > 0:
+            self.go("countdown", now, now + self.session.opts.countdown)
+        else:
+            self.start_playing(now)
+
+    def start_playing(self, now: float) -> None:
+        self.go("playing", now)
+        self.sync_clock(now)
+        self.session.turn.clock.t0 = self.session.sim.sim(now)
+
+    def end_turn(self, now: float) -> None:
+        self.session.end_turn(now, lambda lane, i: self.presenter.lane_view(lane, live=False, key=i))
+        self.go("turn_over", now, now + self.session.opts.banner_seconds)
+
+    def restart_round(self, now: float) -> None:
+        """Play the current turn again from its start."""
+        self.pop("paused")
+        self.say("round restarted", now)
+        self.begin_turn(now)
+
+    def new_match(self, now: float) -> None:
+        self.session.close_turn()
+        self.session.setup(self.session.spec.name, keep_names=True)
+        self.start(now)
+
+    def change_env(self, name: str, now: float) -> None:
+        self.cancel_training(now)
+        self.session.close_turn()
+        self.session.setup(name)
+        self.say(f"now playing {name}", now)
+        self.start(now)
+
+    def switch_env(self, now: float) -> None:
+        names = [n for n in GAME_ENVS if n in envs.ENVS]
+        i = names.index(self.session.spec.name) if self.session.spec.name in names else -1
+        self.change_env(names[(i + 1) % len(names)], now)
+
+    def cancel_training(self, now: float) -> None:
+        if self.trainer is not None:
+            self.trainer.stop()
+            self.base.run = None
+            self.say("training stopped", now)
+
+    def start_training(self, now: float) -> None:
+        """T: train a fresh agent for this env in the background, then play against it."""
+        if self.trainer is not None:
+            self.say("already training", now)
+            return
+        from app.play.training import TrainingRun
+
+        s = self.session
+        try:
+            run = TrainingRun(s.spec.name, s.opts.train_episodes, seed=s.config.seed)
+        except UserError as exc:
+            self.say(str(exc), now, 5.0)
+            return
+        s.close_turn()
+        self.go("training", now, run)
+        self.sync_clock(now)
+
+    # ---- actions ------------------------------------------------------------------------------
+
+    def say(self, message: str, now: float, seconds: float = 2.5) -> None:
+        self.pop("toast")
+        self.push(SCENES["toast"](message, now + seconds), now)
+        self.session.note(now, f"say: {message}")
+
+    @property
+    def toast(self) -> tuple[str, float] | None:
+        t = next((o for o in self.overlays if o.name == "toast"), None)
+        return None if t is None else (t.message, t.end)
+
+    def set_slowmo(self, now: float, rate: float) -> None:
+        self.session.set_slowmo(now, rate)
+        self.say(f"slow motion {rate:g}x for everyone" if rate < 1 else "real time", now)
+
+    def restart(self, now: float) -> None:
+        """R: play the current round again from its start (or a new match from the results)."""
+        self.command(Command.RESTART, now)
+
+    def calibrate(self, now: float, seconds: float = CALIBRATE_SECONDS) -> None:
+        """C: measure each player's neutral and range over the next few seconds of hand frames."""
+        s = self.session
+        if not s.has_camera or not s.humans:
+            self.say("no camera: nothing to calibrate" if s.humans else "nobody plays: nothing to "
+                     "calibrate", now)
+            return
+        if s.calibrating:
+            s.cancel_calibration()
+            self.pop("calibrating")
+            self.say("calibration cancelled", now)
+            return
+        s.start_calibration(now, seconds)
+        self.push(SCENES["calibrating"](s), now)
+
+    # ---- input --------------------------------------------------------------------------------
+
+    def on_frame(self, now: float, rgb: np.ndarray | None, hf, captured: float | None = None) -> None:
+        """A tracked camera picture; `captured` is its capture time on the loop clock."""
+        self.session.track(now, rgb, hf, now if captured is None else captured, self.stepping)
+
+    def handle(self, event: pygame.event.Event, now: float) -> None:
+        """One pygame event."""
+        cmd = self.inputs.feed(event)
+        if cmd is not None:
+            self.command(cmd, now)
+
+    def command(self, cmd: Command | Text, now: float) -> None:
+        """Global commands first, then the base scene's, then the game's own."""
+        if cmd is Command.QUIT:
+            self.quit = True
+        elif cmd is Command.DEBUG:
+            self.toggle("debug", now)
+        elif cmd is Command.FULLSCREEN:
+            self.fullscreen_request = True
+        elif self.base.command(self, cmd, now):
+            pass
+        elif cmd is Command.HELP:
+            self.toggle("help", now)
+        elif cmd is Command.NEXT_ENV:
+            self.switch_env(now)
+        elif cmd is Command.SLOWMO:
+            rate = self.session.sim.rate
+            i = SLOWMO_STEPS.index(rate) if rate in SLOWMO_STEPS else -1
+            self.set_slowmo(now, SLOWMO_STEPS[(i + 1) % len(SLOWMO_STEPS)])
+        elif cmd is Command.TRAIN:
+            self.start_training(now)
+        elif cmd in (Command.SHARE_UP, Command.SHARE_DOWN) and self.session.config.mode == "assist":
+            s = self.session
+            s.set_share(s.assist_share + (0.1 if cmd is Command.SHARE_UP else -0.1))
+            self.say(f"your share: {s.assist_share:.0%}", now)
+        elif cmd is Command.CALIBRATE:
+            self.calibrate(now)
+        elif cmd is Command.RESTART:
+            self.restart_round(now)
+
+    # ---- the clock ----------------------------------------------------------------------------
+
+    def tick(self, now: float, events: list | tuple = ()) -> None:
+        """Handle events, then move the scenes and the simulation on to loop time `now`."""
+        s = self.session
+        s.now = now
+        for event in events:
+            self.handle(event, now)
+        s.steer(now, self.inputs.steering([h.id for h in s.humans]), self.stepping)
+        stalled = s.camera_stalled(now, self.source_stalled)
+        if stalled != self.has("stalled"):
+            self.toggle("stalled", now)
+            s.note(now, "stalled" if stalled else "camera back")
+        for overlay in list(self.overlays):
+            overlay.update(self, now)
+        self.sync_clock(now)
+        self.base.update(self, now)
+
+    def draw(self, surf: pygame.Surface, now: float) -> None:
+        """The game screen, then the base scene and the overlays in their layers."""
+        m = self.session.metrics
+        m.draws.append(now)
+        m.draws_total += 1
+        lay = draw_game(surf, self.presenter.frame())
+        for scene in sorted([self.base, *self.overlays], key=lambda sc: sc.layer):
+            scene.draw(self, surf, lay, now)
+
+    # ---- the end ------------------------------------------------------------------------------
+
+    def finish(self, now: float) -> None:
+        """Quitting: keep the scores of a finished match under the names typed so far."""
+        if self.phase in ("results", "scoreboard"):
+            save_results(self.session, now)
+        if self.session.turn is not None:
+            self.session.turn.close()  # kept: the report holds a turn cut short
+        if self.trainer is not None:
+            self.trainer.stop()
+
+    def report(self) -> dict:
+        return report(self.session, self.phase == "playing")

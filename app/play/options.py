@@ -1,0 +1,27 @@
+"""The game's options, written once: the match (frozen MatchConfig), the hand, and the window's extras."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from app.game.match import MatchConfig
+from app.game.options import HandOptions
+
+GAME_ENVS = ("pendulum", "cartpole", "pendulum-gentle", "cartpole-gentle")  # what Tab cycles
+SLOWMO_STEPS = (1.0, 0.75, 0.5, 0.25)
+STALL_AFTER = 0.6  # seconds without a new camera picture before the round pauses
+CALIBRATE_SECONDS = 3.0
+CALIBRATE_TIMEOUT = 8.0  # with the default seconds: how long to wait for a hand to calibrate from
+
+
+@dataclass(frozen=True)
+class GameOptions:
+    """What the game needs from the command line (the driver handles sources and windows)."""
+
+    match: MatchConfig = field(default_factory=MatchConfig)
+    hand: HandOptions = field(default_factory=HandOptions)
+    policy: str | None = None
+    countdown: float = 3.0
+    names: tuple[str, ...] = ()
+    train_episodes: int = 60
+    banner_seconds: float = 3.0  # how long a round's result shows before the next countdown

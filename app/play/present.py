@@ -1,0 +1,321 @@
+"""Session -> the view dataclasses the panels draw (GameFrame, LaneView, GaugeView, ResultsView, ...).
+
+A new thing on screen is a field on a view dataclass (app/ui) and a line here that fills it.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from app import envs
+from app.game.controllers import Decision
+from app.game.match import AGENT, HUMANS, MODE_HELP
+from app.game.scoring import Score, kind_of
+from app.play.report import board_modes
+from app.play.session import Session
+from app.ui import screens, text, theme
+from app.ui.game_view import PLAYER2, TEAM, GameFrame, GaugeView, LaneView
+from app.ui.plots import learning_curve
+
+COLOURS = {"p1": theme.HUMAN, "p2": PLAYER2, AGENT: theme.AGENT, "team": TEAM}
+DONE, READY = (90, 95, 110), (90, 95, 110)
+RETURN_RANGES = {"pendulum": (-1600.0, 0.0), "cartpole": (0.0, 500.0)}  # the learning curve's scale
+
+
+class Presenter:
+    """Builds what the screen shows from the session and the scene being played."""
+
+    def __init__(self, session: Session, camera_note: str = text.NO_CAMERA_NOTE) -> None:
+        self.s = session
+        self.camera_note = camera_note
+        self.scene: Any = None  # the base scene (the app keeps it current)
+        self._env_cache: dict[int, tuple[int, Any]] = {}
+
+    @property
+    def phase(self) -> str:
+        return getattr(self.scene, "name", "countdown")
+
+    @property
+    def trainer(self):
+        return getattr(self.scene, "run", None)
+
+    def forget_images(self) -> None:
+        self._env_cache.clear()
+
+    def _env_image(self, key: int, arena) -> Any:
+        cached = self._env_cache.get(key)
+        if cached is None or cached[0] != arena.version:
+            if self.s.render_mode is None:
+                return None
+            cached = (arena.version, arena.render())
+            self._env_cache[key] = cached
+        return cached[1]
+
+    def lane_view(self, lane, live: bool = True, key: int = 0) -> LaneView:
+        s = self.s
+        owner = lane.plan.owner
+        colour = COLOURS.get(owner, theme.TEXT)
+        if lane.plan.combine == "add":
+            title = "AGENT + " + ("YOUR PUSH" if s.config.players == 1 else "PUSHES")
+        elif lane.plan.combine == "blend":
+            title = f"{s.name_of('p1')} + AGENT"
+        else:
+            title = s.name_of(owner)
+        score = lane.score
+        big, label = text.headline(score)
+        image = self._env_image(key, lane.arena) if live else self._env_cache.get(key, (0, None))[1]
+        badge, badge_colour = ("PLAYING", (25, 27, 34)) if live else ("DONE", DONE)
+        if live and self.phase == "countdown":
+            badge, badge_colour = ("READY", READY)
+        elif live and self.phase == "playing" and not s.sim.running:
+            badge, badge_colour = ("PAUSED", theme.BAD)
+        if live and score.kind == "cartpole" and lane.arena.episode.steps == 0 and score.falls:
+            badge, badge_colour = ("FELL", theme.BAD)
+        return LaneView(title, colour, image, big, label, score.lines(headline=False), badge, badge_colour)
+
+    def frame(self) -> GameFrame:
+        """The game screen's content now."""
+        s = self.s
+        turn, cfg = s.turn, s.config
+        lanes: list[LaneView] = []
+        if turn is not None:
+            live = {lane.plan.owner: (i, lane) for i, lane in enumerate(turn.lanes)}
+            order = list(live)
+            if cfg.mode == "turns":
+                order = [*HUMANS[: cfg.players], AGENT]
+            for owner in order:
+                if owner in live:
+                    i, lane = live[owner]
+                    lanes.append(self.lane_view(lane, key=i))
+                elif owner in s.snapshots:
+                    lanes.append(s.snapshots[owner])
+                else:
+                    lanes.append(LaneView(s.name_of(owner), COLOURS[owner], None, "-",
+                                          "waits for its turn", [], "NEXT", DONE,
+                                          note="plays next, from the same start"))
+        elif self.trainer is not None:
+            lanes += self._training_lanes(self.trainer)
+        return GameFrame(
+            mode=cfg.mode, env_title=env_title(s.spec.name), info=self.info(),
+            round_text=self.round_text(), time_text=self.time_text(), turn_text=self.turn_text(),
+            inputs=[(h.id.upper(), h.source, theme.GOOD if h.source == "HAND" else theme.WARN)
+                    for h in s.humans],
+            camera=s.camera, hands=s.hands if s.has_camera else (),
+            hand_colours=[COLOURS["p1"], COLOURS["p2"]] if cfg.players == 2 else [theme.SKELETON],
+            hand_state=s.hand_state if s.has_camera and s.humans else "tracking",
+            camera_note=self.camera_note, split=cfg.players == 2, gauges=self.gauges(), lanes=lanes,
+            tips=self.tips(),
+        )
+
+    def _training_lanes(self, t) -> list[LaneView]:
+        rets = t.returns
+        best = f"{max(rets):.0f}" if rets else "-"
+        avg = f"{np.mean(rets[-10:]):.0f}" if rets else "-"
+        learning = LaneView("AGENT LEARNING", theme.AGENT, t.picture(), f"{t.episodes_done}",
+                            f"of {t.episodes} episodes", [("Last", f"{t.last_return:.0f}"), ("Best", best)],
+                            "TRAINING", theme.GOOD, note="starting...")
+        low, high = RETURN_RANGES.get(kind_of(self.s.spec.name), (None, None))
+        curve = learning_curve(rets, (640, 480), t.episodes, low, high)
+        return [learning, LaneView("LEARNING CURVE", theme.WARN, curve, avg, "return, last 10 on average", [])]
+
+    def tips(self) -> list[str]:
+        """How to play, in a line or three, for this env, mode and input."""
+        s = self.s
+        mapping = s.opts.hand.mapping or s.spec.default_mapping
+        family = s.spec.family
+        lines = []
+        if s.config.mode == "watch":
+            return ["Watch the agent play", "T: train a fresh one, then play it"]
+        if s.config.mode == "disturb":
+            lines.append("Push the agent's pendulum over!" if family == "pendulum" else
+                         "Push the agent's pole over!")
+        elif family in text.GOALS:
+            lines.append(text.GOALS[family])
+        if s.has_camera:
+            lines.append("Turn your hand like a knob" if mapping == "roll" else "Move your hand left and right")
+            if s.config.players == 2:
+                lines.append("P1 left half, P2 right half")
+        if s.config.players == 2:
+            lines.append("Keys: P1 A / D, P2 arrows")
+        else:
+            lines.append("No hand? Arrows or mouse steer" if s.has_camera else "Arrows (or A / D) steer")
+        return lines
+
+    def gauges(self) -> list[GaugeView]:
+        s = self.s
+        out = []
+        turn = s.turn
+        limits = turn.lanes[0].limits if turn is not None else None
+        for h in s.humans:
+            d = h.decision or Decision(0, 0.0, "lost", False)
+            value = limits.value(d.action) if limits is not None and h.decision is not None else 0.0
+            out.append(GaugeView(f"{s.name_of(h.id, short=True)}  {h.source}", COLOURS[h.id], value,
+                                 s.spec.describe(d.action) if h.decision is not None else ""))
+        if s.opponent is not None and turn is not None:
+            lane = next((la for la in turn.lanes if AGENT in la.plan.drivers), None)
+            a = lane.last.get(AGENT) if lane is not None else None
+            label = "AGENT" if lane is not None else "AGENT (waits)"
+            out.append(GaugeView(label, theme.AGENT, 0.0 if a is None else lane.limits.value(a),
+                                 "" if a is None else s.spec.describe(a)))
+            if lane is not None and lane.plan.combine in ("add", "blend"):
+                applied = lane.applied
+                out.append(GaugeView("APPLIED (sum)" if lane.plan.combine == "add" else "APPLIED (blend)",
+                                     TEAM, lane.limits.value(applied), s.spec.describe(applied)))
+        return out
+
+    def info(self) -> str:
+        s = self.s
+        rate = s.sim.rate
+        parts = [f"slow motion {rate:g}x, for everyone" if rate < 1 else "real time"]
+        if s.spec.name in text.PRESET_NOTES:
+            parts.append(text.PRESET_NOTES[s.spec.name])
+        if self.trainer is not None:
+            parts.append(f"a fresh DDPG agent learns for {self.trainer.episodes} episodes, then you play it")
+        elif s.opponent is not None:
+            o = s.opponent
+            parts.append(f"agent: {o.name}" + (f" ({o.note})" if o.note else ""))
+        if s.config.mode == "assist":
+            parts.append(f"your share {s.assist_share:.0%} (Up / Down)")
+        elif len(parts) < 3:
+            parts.append(MODE_HELP[s.config.mode])
+        return "   |   ".join(parts)
+
+    def round_text(self) -> str:
+        plan, cfg = self.s.match.plan, self.s.config
+        out = f"Round {plan.round}/{cfg.rounds}"
+        per_round = len(self.s.match.plans_of_round(plan.round))
+        if per_round > 1:
+            out += f"  turn {plan.turn}/{per_round}"
+        return out
+
+    def time_text(self) -> str:
+        if self.trainer is not None:
+            return f"learning for {self.s.now - self.scene.started:.0f} s"
+        if self.s.turn is None:
+            return ""
+        return f"{self.s.turn.time_left:4.1f} s left"
+
+    def turn_text(self) -> str:
+        s = self.s
+        plan, mode = s.match.plan, s.config.mode
+        if self.phase == "training":
+            return "the agent is learning"
+        if mode == "turns":
+            p = plan.players[0]
+            return "AGENT'S TURN" if p == AGENT else (
+                "YOUR TURN" if s.config.players == 1 else f"{s.match.names[p].upper()}'S TURN")
+        return {"solo": "your go" if s.config.players == 1 else "both players at once",
+                "watch": "watch the agent", "versus": "everyone at once, same start",
+                "disturb": "knock the agent over!", "assist": "you and the agent together"}[mode]
+
+    def round_banner(self) -> tuple[str, str, tuple[int, int, int]]:
+        """The banner after a turn: its title, the line under it, its colour."""
+        s = self.s
+        res = s.match.results[-1]
+        r = res.plan.round
+        done = len([x for x in s.match.results if x.plan.round == r]) == len(s.match.plans_of_round(r))
+        if not done:
+            nxt = s.match.plan.players[0]
+            return (f"Turn over: {text.headline_text(res.scores)}",
+                    f"next: {s.name_of(nxt)} from the same start", theme.WARN)
+        w = s.match.round_winner(r)
+        if w is None:
+            title = f"Round {r} over"
+        elif w == "humans":
+            title = f"Round {r}: you knocked it over!"
+        else:
+            title = f"Round {r}: {s.name_of(w).title()} wins" if w != "p1" or s.config.players > 1 \
+                else f"Round {r}: you win!"
+        scores = s.match.round_results(r)
+        sub = "   ".join(f"{s.name_of(o, short=True).title()} {text.headline(sc)[0]}"
+                         for o, sc in scores.items())
+        return title, sub, COLOURS.get(w, theme.WARN) if w else theme.WARN
+
+    def results_view(self, naming: list[str], typed: str) -> screens.ResultsView:
+        s = self.s
+        out = s.match.outcome()
+        family = kind_of(s.spec.name)
+        if family == "pendulum":
+            columns = ["", "Score", "Upright", "Return", "Rounds won"]
+        elif family == "cartpole":
+            columns = ["", "Longest balance", "Falls", "Return", "Rounds won"]
+        else:
+            columns = ["", "Return", "Rounds won"]
+        totals: dict[str, list[Score]] = {}
+        for res in s.match.results:
+            for owner, sc in res.scores.items():
+                totals.setdefault(owner, []).append(sc)
+        rows = []
+        for owner, scores in totals.items():
+            n = len(scores)
+            ret = f"{sum(x.ret for x in scores) / n:.0f}"
+            up = f"{sum(x.upright_s for x in scores) / n:.1f} s"
+            if family == "pendulum":
+                cells = [f"{sum(x.normalised for x in scores) / n:.0f}", up, ret]
+            elif family == "cartpole":
+                cells = [up, str(sum(x.falls for x in scores)), ret]
+            else:
+                cells = [ret]
+            rows.append(screens.ResultRow(s.name_of(owner, short=True).title(), COLOURS.get(owner, theme.TEXT),
+                                          [*cells, str(out.rounds_won.get(owner, 0))]))
+        prompt = f"Name for {s.match.names[naming[0]]} (type, then Enter):" if naming else ""
+        lines = [*out.lines[:1]] if out.lines and out.lines[0].startswith("Over all") else []
+        lines.append(f"figures per round; every player started from the same states (seed {s.config.seed})")
+        view = screens.ResultsView(out.headline, COLOURS.get(out.winner, theme.WARN), columns, rows,
+                                   lines, prompt, typed)
+        if naming:
+            view.footer = "Enter: save the name   Backspace: correct   Esc: quit"
+        return view
+
+    def board_view(self) -> screens.BoardView:
+        s = self.s
+        family = kind_of(s.spec.name)
+        modes = board_modes(s.config.mode)
+        top = s.scoreboard.top(s.spec.name, modes=modes) if s.scoreboard is not None else []
+        rows = []
+        for i, e in enumerate(top):
+            score = "-" if e.score is None else (
+                f"{e.score:.0f}" if family == "pendulum" else f"{e.score:.1f} s")
+            rows.append([f"{i + 1}. {e.name}", f"{e.ret:.0f}", score,
+                         e.mode, f"{e.slowmo:g}x", time.strftime("%d %b", time.localtime(e.created))])
+        col3 = "Score" if family == "pendulum" else "Longest"
+        which = {"disturb": "disturbers (lowest agent return first)", "assist": "teams with the agent"}
+        title = f"SCOREBOARD  {s.spec.name}  " + which.get(s.config.mode, "best hands")
+        note = s.scoreboard.note if s.scoreboard is not None else "no scoreboard"
+        agent = [res.scores[AGENT] for res in s.match.results if AGENT in res.scores]
+        if agent and not note and s.config.mode != "disturb":
+            a, n = Score.total(agent), len(agent)
+            figure = (f"{a.normalised:.0f} / 100" if family == "pendulum" else
+                      f"{a.upright_s / n:.1f} s" if family == "cartpole" else f"{a.ret / n:.0f}")
+            note = f"for comparison, the agent this match: {figure}"
+        return screens.BoardView(title, ["", "Return", col3, "Mode", "Speed", "Date"], rows,
+                                 s.board_highlight, note=note)
+
+    def debug_lines(self) -> list[str]:
+        s = self.s
+        m = s.metrics
+        lat = sorted(m.latency_ms)
+        p50 = lat[len(lat) // 2] if lat else float("nan")
+        p95 = lat[min(len(lat) - 1, int(0.95 * len(lat)))] if lat else float("nan")
+        dt = s.turn.dt if s.turn is not None else float("nan")
+        return [
+            f"draw {m.rate(m.draws):5.1f} fps",
+            f"tracking {m.rate(m.frames):5.1f} fps",
+            f"capture->action p50 {p50:5.1f} ms  p95 {p95:5.1f} ms",
+            f"env {m.rate(m.steps):5.1f} steps/s (target {s.sim.rate / dt:.1f})",
+            f"phase {self.phase}  sim {s.sim.sim(s.now):.2f} s",
+        ]
+
+
+def env_title(name: str) -> str:
+    """The env's name as the top bar shows it: 'Pendulum  g 9.81', 'CartPole  (gentle)'."""
+    spec = envs.get_spec(name)
+    pretty = {"Pendulum-v1": "Pendulum", envs.CARTPOLE_CONTINUOUS_ID: "CartPole"}.get(spec.env_id, name)
+    if spec.env_id == "Pendulum-v1":
+        pretty += f"  g {spec.kwargs.get('g', 10.0):g}"
+    if name.endswith("-gentle"):
+        pretty += "  (gentle)"
+    return pretty

@@ -1,0 +1,74 @@
+"""The end of a match: Results (with the players' names typed in) and the Scoreboard."""
+
+from __future__ import annotations
+
+from app.game.scoreboard import clean_name
+from app.play.inputs import Command, Text
+from app.play.report import save_results
+from app.play.scenes.base import Scene, register
+from app.ui import screens
+
+
+@register
+class Results(Scene):
+    """Who won; each human who played types a name (Enter), then the scores are saved."""
+
+    name = "results"
+    layer = 3
+
+    def __init__(self) -> None:
+        self.naming: list[str] = []
+        self.typed = ""
+
+    def enter(self, app, now: float) -> None:
+        s = app.session
+        played = {p for res in s.match.results for p in res.plan.humans}
+        self.naming = [h.id for h in s.humans if h.id in played and s.config.mode != "watch"]
+
+    @property
+    def wants_text(self) -> bool:
+        return bool(self.naming)
+
+    def command(self, app, cmd, now: float) -> bool:
+        if self.naming:  # letters type the name, so they are no commands here
+            if isinstance(cmd, Text):
+                self.typed = (self.typed + cmd.text)[:24]
+            elif cmd is Command.ERASE:
+                self.typed = self.typed[:-1]
+            elif cmd is Command.CONFIRM:
+                names = app.session.match.names
+                hid = self.naming.pop(0)
+                names[hid] = clean_name(self.typed, names[hid])
+                self.typed = ""
+                if not self.naming:
+                    save_results(app.session, now)
+                    app.go("scoreboard", now)
+            return True
+        if cmd is Command.CONFIRM:
+            save_results(app.session, now)
+            app.go("scoreboard", now)
+            return True
+        if cmd is Command.RESTART:
+            app.new_match(now)
+            return True
+        return False
+
+    def draw(self, app, surf, lay, now: float) -> None:
+        screens.results(surf, app.presenter.results_view(self.naming, self.typed))
+
+
+@register
+class Scoreboard(Scene):
+    """The best scores on this env; Enter or R play again."""
+
+    name = "scoreboard"
+    layer = 3
+
+    def command(self, app, cmd, now: float) -> bool:
+        if cmd in (Command.CONFIRM, Command.RESTART):
+            app.new_match(now)
+            return True
+        return False
+
+    def draw(self, app, surf, lay, now: float) -> None:
+        screens.scoreboard(surf, app.presenter.board_view())

@@ -1,0 +1,351 @@
+"""The match being played, without pygame: match, turn, sim clock, humans, opponent, metrics, log.
+
+Everything a test needs to drive a game without a window. Scenes decide when the clock runs and
+which screen shows; the session holds the state they act on and emits plain events (app.play.events).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from app import envs
+from app.control.calibration import Calibration
+from app.control.mapper import MapperConfig
+from app.game.controllers import Decision, HandController, KeyController
+from app.game.match import AGENT, HUMANS, Match, MatchConfig, Turn, needs_agent
+from app.game.opponents import Opponent, load_opponent
+from app.game.scoreboard import Scoreboard, clean_name
+from app.game.timeline import SimClock
+from app.play import events
+from app.play.events import Event
+from app.play.options import CALIBRATE_SECONDS, CALIBRATE_TIMEOUT, STALL_AFTER, GameOptions
+
+
+@dataclass
+class Human:
+    """A person at the table: their hand controller, their keys, and what drives now."""
+
+    id: str
+    hand: HandController | None
+    keys: KeyController
+    source: str = "KEYS"  # HAND | KEYS | MOUSE
+    decision: Decision | None = None
+    calibrator: Any = None
+    calibrated: str = ""
+
+
+@dataclass
+class Metrics:
+    """Measured while running, shown by F3: draw fps, tracking fps, capture-to-action latency."""
+
+    draws: deque = field(default_factory=lambda: deque(maxlen=120))
+    frames: deque = field(default_factory=lambda: deque(maxlen=120))
+    latency_ms: deque = field(default_factory=lambda: deque(maxlen=300))
+    all_latency_ms: list = field(default_factory=list)
+    all_captured: list = field(default_factory=list)  # each frame's capture time (loop clock)
+    steps: deque = field(default_factory=lambda: deque(maxlen=400))
+    frames_total: int = 0
+    draws_total: int = 0
+
+    @staticmethod
+    def rate(times: deque) -> float:
+        if len(times) < 2 or times[-1] <= times[0]:
+            return 0.0
+        return (len(times) - 1) / (times[-1] - times[0])
+
+    def latency(self, captured: float, ms: float) -> None:
+        """One frame's capture-to-action latency (measured by the driver on the wall clock)."""
+        self.latency_ms.append(ms)
+        self.all_latency_ms.append(ms)
+        self.all_captured.append(captured)
+
+
+class Session:
+    """One window's match: its players, the turn being played, the sim clock and what happened."""
+
+    def __init__(self, opts: GameOptions, has_camera: bool, aspect: float = 16 / 9,
+                 scoreboard: Scoreboard | None = None, render: bool = True) -> None:
+        self.opts = opts
+        self.has_camera = has_camera
+        self.aspect = aspect
+        self.scoreboard = scoreboard
+        self.render_mode = "rgb_array" if render else None
+        self.sim = SimClock(opts.match.slowmo)
+        self.sim.pause(0.0)
+        self.metrics = Metrics()
+        self.log: list[tuple[float, str]] = []  # (loop time, what happened): for tests and --results
+        self.listeners: list[Callable[[Event], None]] = []  # sounds, other presenters
+        self.turns_played: list[dict] = []
+        self.camera: np.ndarray | None = None
+        self.hands: tuple = ()
+        self.hand_state = "lost"
+        self.last_frame_at: float | None = None
+        self.now = 0.0
+        self.trained: Opponent | None = None  # the agent trained in this window
+        self.calib_start = self.calib_timeout = 0.0
+        self.setup(opts.match.env)
+
+    # ---- setting up ---------------------------------------------------------------------------
+
+    def setup(self, env_name: str, keep_names: bool = False) -> None:
+        """A new match on `env_name` (the config made afresh from the options and the knobs)."""
+        opts = self.opts
+        kept = dict(self.match.names) if keep_names else {}
+        self.spec = envs.get_spec(env_name)
+        names = {h: clean_name(n, f"Player {i + 1}") for i, (h, n) in enumerate(zip(HUMANS, opts.names,
+                                                                                   strict=False))}
+        self.config: MatchConfig = replace(opts.match, env=env_name, slowmo=self.sim.rate)
+        self.assist_share = self.config.assist_share
+        self.match = Match(self.config, names)
+        self.match.names.update(kept)
+        self.opponent: Opponent | None = None
+        if self.trained is not None and self.trained.trained_env == env_name:
+            self.opponent = self.trained  # the agent trained in this window, until the env changes
+        elif needs_agent(self.config.mode):
+            policy = opts.policy if env_name == opts.match.env else None
+            self.opponent = load_opponent(env_name, policy)
+        probe = envs.make(env_name)
+        space = probe.action_space
+        probe.close()
+        people = HUMANS[: self.config.players] if self.config.mode != "watch" else ()  # watch: nobody
+        self.humans = [self._human(h, space) for h in people]
+        self.snapshots: dict[str, Any] = {}  # lane views of turns played this round, by owner
+        self.results_saved = False
+        self.board_highlight: set[int] = set()
+        self.turn: Turn | None = None
+
+    def _human(self, hid: str, space) -> Human:
+        hand = None
+        if self.has_camera:
+            mapping = self.opts.hand.mapping or self.spec.default_mapping
+            # the rate limit is the Turn's, one for all
+            config = replace(self.opts.hand.mapper or MapperConfig(), mapping=mapping)
+            if self.config.players == 2 and mapping == "position":
+                centre = 0.25 if hid == "p1" else 0.75  # each player's own half of the picture
+                config = replace(config, calibration=Calibration(centre, 0.125))
+            hand = HandController(self.spec, space, mapping, config, aspect=self.aspect)
+        return Human(hid, hand, KeyController(self.spec, space), "HAND" if hand else "KEYS")
+
+    def note(self, now: float, what: str) -> None:
+        self.log.append((round(now, 6), what))
+
+    def emit(self, kind: str, now: float, **data: Any) -> None:
+        event = Event(kind, now, data)
+        for listen in self.listeners:
+            listen(event)
+
+    # ---- turns --------------------------------------------------------------------------------
+
+    def new_turn(self, now: float) -> Turn:
+        """Close the turn being played and set up the match's current one (its clock not started)."""
+        self.close_turn()
+        if self.match.plan.turn == 1:
+            self.snapshots = {}
+        agent = self.opponent.act if self.opponent is not None else None
+        self.turn = self.match.start(agent, self.sim.sim(now), self.render_mode)
+        self.turn.assist_share = self.assist_share
+        for h in self.humans:
+            if h.decision is not None:
+                self.turn.use(h.id, h.decision)
+        self.emit(events.TURN_STARTED, now, round=self.turn.plan.round, turn=self.turn.plan.turn)
+        return self.turn
+
+    def close_turn(self) -> None:
+        if self.turn is not None:
+            self.turn.close()
+            self.turn = None
+
+    def set_clock(self, now: float, running: bool) -> None:
+        if running:
+            self.sim.resume(now)
+        else:
+            self.sim.pause(now)
+
+    def advance(self, now: float) -> None:
+        """Step the turn up to the sim time of loop time `now`."""
+        turn = self.turn
+        falls = [lane.score.falls for lane in turn.lanes]
+        before = turn.clock.k
+        turn.advance(self.sim.sim(now))
+        for _ in range(turn.clock.k - before):
+            self.metrics.steps.append(now)
+        for lane, n in zip(turn.lanes, falls, strict=True):
+            if lane.score.falls > n:
+                self.emit(events.FELL, now, owner=lane.plan.owner)
+
+    def end_turn(self, now: float, snapshot: Callable[[Any, int], Any]) -> None:
+        """Record the finished turn; `snapshot(lane, i)` keeps how each lane looked at its end."""
+        turn = self.turn
+        self.turns_played.append(self.turn_report(turn))
+        for i, lane in enumerate(turn.lanes):
+            self.snapshots[lane.plan.owner] = snapshot(lane, i)
+        self.match.finish(turn)
+        self.emit(events.TURN_OVER, now, round=turn.plan.round, turn=turn.plan.turn)
+        r = turn.plan.round
+        if len([x for x in self.match.results if x.plan.round == r]) == len(self.match.plans_of_round(r)):
+            w = self.match.round_winner(r)
+            kind = events.ROUND_DRAWN if w is None else events.ROUND_LOST if w == AGENT else events.ROUND_WON
+            self.emit(kind, now, round=r, winner=w)
+        if self.match.finished:
+            self.emit(events.MATCH_OVER, now, winner=self.match.outcome().winner)
+
+    def undo_turn(self) -> None:
+        """Forget the turn just finished (R on its banner plays it again)."""
+        self.match.index -= 1
+        self.match.results.pop()
+        self.turns_played.pop()
+
+    def turn_report(self, turn: Turn, finished: bool = True) -> dict:
+        return {
+            "round": turn.plan.round, "turn": turn.plan.turn, "seed": turn.plan.seed,
+            "finished": finished,
+            "lanes": [{"owner": lane.plan.owner, "drivers": list(lane.plan.drivers),
+                       "combine": lane.plan.combine, "score": lane.score.as_dict(),
+                       "episode_seeds": [e.seed for e in lane.arena.episodes if e.steps],
+                       "steps": [r.as_dict() for r in lane.records],
+                       "driver_actions": lane.driver_actions} for lane in turn.lanes],
+        }
+
+    # ---- input --------------------------------------------------------------------------------
+
+    def track(self, now: float, rgb: np.ndarray | None, hf, captured: float, stepping: bool) -> None:
+        """A tracked camera picture (`captured`: its capture time on the loop clock)."""
+        self.now = now
+        self.camera = rgb
+        self.hands = tuple(h.landmarks for h in hf.hands)
+        self.last_frame_at = now
+        self.metrics.frames.append(now)
+        self.metrics.frames_total += 1
+        sim_t = self.sim.sim(captured)
+        driving: dict[str, Decision] = {}
+        for i, h in enumerate(self.humans):
+            if h.hand is None:
+                continue
+            lm = self._hand_of(hf, i)
+            if h.calibrator is not None and lm is not None:
+                h.calibrator.add(captured, h.hand.mapper.feature(lm))
+            d = h.hand.decide(captured, lm)  # filters and grace in real seconds, slow motion or not
+            if i == 0:
+                self.hand_state = d.state
+            if h.source == "HAND":
+                h.decision = driving[h.id] = d
+        self.drive(sim_t, driving, stepping)
+
+    def _hand_of(self, hf, index: int) -> np.ndarray | None:
+        """Player `index`'s hand: the only one with one player; with two, the best hand in their half."""
+        if not hf.hands:
+            return None
+        if self.config.players == 1:
+            return hf.hands[0].landmarks
+        side = [h for h in hf.hands if (float(h.landmarks[0, 0]) < 0.5) == (index == 0)]
+        return max(side, key=lambda h: h.score).landmarks if side else None
+
+    def drive(self, sim_t: float, decisions: dict[str, Decision], stepping: bool) -> None:
+        """Hand the decisions to the turn: stepping up to sim_t while playing, else held for later."""
+        if self.turn is None or not decisions:
+            return
+        if stepping:
+            self.turn.observe_all(sim_t, decisions)
+        else:
+            for player, d in decisions.items():
+                self.turn.use(player, d)
+
+    def steer(self, now: float, steering: list[tuple[bool, bool, float | None]], stepping: bool) -> None:
+        """Keys or the mouse drive a player while held (and always without a camera).
+
+        `steering[i]` is player i's (left held, right held, mouse value in [-1, 1] or None)."""
+        sim_t = self.sim.sim(now)
+        driving: dict[str, Decision] = {}
+        for h, (left, right, mouse) in zip(self.humans, steering, strict=False):
+            if mouse is not None or left or right or h.hand is None:
+                d = h.keys.decide(now, left, right, mouse)
+                h.source = "MOUSE" if mouse is not None else "KEYS"
+                h.decision = driving[h.id] = d
+            else:
+                h.keys.decide(now, False, False)
+                if h.source != "HAND":
+                    h.source = "HAND"
+                    if h.hand.last is not None:
+                        h.decision = driving[h.id] = h.hand.last
+        self.drive(sim_t, driving, stepping)
+
+    def camera_stalled(self, now: float, source_stalled: bool) -> bool:
+        """Whether the camera counts as stopped: the source says so, or no picture for STALL_AFTER s."""
+        if not self.has_camera:
+            return False
+        quiet = self.last_frame_at is None or now - self.last_frame_at > STALL_AFTER
+        return source_stalled or (quiet and self.last_frame_at is not None)
+
+    # ---- knobs and calibration ----------------------------------------------------------------
+
+    def set_slowmo(self, now: float, rate: float) -> None:
+        self.sim.set_rate(now, rate)
+        self.config = replace(self.config, slowmo=rate)
+
+    def set_share(self, share: float) -> None:
+        self.assist_share = round(float(np.clip(share, 0, 1)), 2)
+        if self.turn is not None:
+            self.turn.assist_share = self.assist_share
+
+    @property
+    def calibrating(self) -> bool:
+        return any(h.calibrator is not None for h in self.humans)
+
+    def start_calibration(self, now: float, seconds: float = CALIBRATE_SECONDS) -> None:
+        for h in self.humans:
+            h.calibrator = h.hand.mapper.calibrator(seconds)
+        self.calib_start = now
+        self.calib_timeout = CALIBRATE_TIMEOUT - CALIBRATE_SECONDS + seconds  # the hand may come late
+        self.note(now, "calibrating")
+
+    def cancel_calibration(self) -> None:
+        for h in self.humans:
+            h.calibrator = None
+
+    def calibration_due(self, now: float) -> bool:
+        return (all(h.calibrator is None or h.calibrator.done for h in self.humans)
+                or now - self.calib_start > self.calib_timeout)
+
+    def calibration_progress(self) -> float:
+        cal = [h.calibrator for h in self.humans if h.calibrator is not None]
+        return min(c.progress for c in cal) if cal else 1.0
+
+    def finish_calibration(self, now: float) -> list[str]:
+        """Apply each player's measured neutral and span; returns what to tell them."""
+        msgs = []
+        for h in self.humans:
+            cal = h.calibrator
+            if cal is None:
+                continue
+            h.calibrator = None
+            if cal.count == 0:
+                msgs.append(f"{h.id.upper()}: no hand seen, kept the old setting")
+                continue
+            result = cal.result()
+            h.hand.mapper.calibrate(result)
+            if h.hand.mapping == "roll":
+                msgs.append(f"{h.id.upper()}: upright at {math.degrees(result.neutral):+.0f} deg, "
+                            f"full at +/-{math.degrees(result.span):.0f} deg")
+            else:
+                msgs.append(f"{h.id.upper()}: centre at {result.neutral:.2f}, full at +/-{result.span:.2f}")
+        self.note(now, "calibrated")
+        return msgs
+
+    @property
+    def render_fps(self) -> float:
+        """The env's own render rate (Pendulum 30, CartPole 50), kept within 30..60 redraws a second."""
+        fps = 30.0
+        if self.turn is not None:
+            fps = float(self.turn.lanes[0].arena.env.metadata.get("render_fps", 30))
+        return min(60.0, max(30.0, fps))
+
+    def name_of(self, owner: str, short: bool = False) -> str:
+        if owner == "p1" and self.config.players == 1 and not short:
+            return "YOU"
+        return self.match.names.get(owner, owner).upper()
