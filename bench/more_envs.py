@@ -5,7 +5,7 @@
     .venv/bin/python bench/more_envs.py pictures [--out docs/envs]
 
 baselines: random (uniform) and do-nothing actions on the evaluation seeds `gesture-gym train` uses.
-cstr-vs-pi: the DDPG policy and the tuned PI (app/envs/cstr_pi.py) on the same seeded setpoint
+cstr-vs-pi: the DDPG policy and the tuned PI (app/agents/baselines/cstr_pi.py) on the same seeded setpoint
 schedules; --write stores the result in the policy's manifest under "baseline" (atomically).
 pictures: one frame of each env with its shipped policy playing (or random actions), as PNG.
 """
@@ -55,11 +55,11 @@ def baselines(episodes: int, seed: int) -> None:
 
 
 def cstr_vs_pi(policy_path: Path, episodes: int, seed: int, write: bool) -> dict:
+    from app.agents.baselines.cstr_pi import PIController, episode_return
     from app.agents.evaluate import evaluate
     from app.agents.policy import load_policy, manifest_path
     from app.atomic import write_json
     from app.envs.cstr import CSTREnv
-    from app.envs.cstr_pi import PIController, episode_return
 
     policy = load_policy(policy_path)
     seeds = range(seed, seed + episodes)
@@ -85,7 +85,7 @@ def cstr_vs_pi(policy_path: Path, episodes: int, seed: int, write: bool) -> dict
         out[name] = {"mean": round(float(r.mean()), 3), "std": round(float(r.std()), 3),
                      "min": round(float(r.min()), 3), "max": round(float(r.max()), 3),
                      "runaways": int(sum(ran for _, ran in res))}
-    out["pi"]["controller"] = "PI kp 12 K/K, ki 8 K/(K·min), anti-windup (app/envs/cstr_pi.py)"
+    out["pi"]["controller"] = "PI kp 12 K/K, ki 8 K/(K·min), anti-windup (app/agents/baselines/cstr_pi.py)"
     print(json.dumps(out, indent=1))
     if write:
         mpath = manifest_path(policy.path)

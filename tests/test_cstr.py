@@ -10,6 +10,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from app import envs
+from app.agents.baselines.cstr_pi import PIController, episode_return
 from app.envs.cstr import (
     CSTREnv,
     derivatives,
@@ -18,7 +19,6 @@ from app.envs.cstr import (
     tc_to_action,
     tracking_reward,
 )
-from app.envs.cstr_pi import PIController, episode_return
 
 
 def newton(guess: tuple[float, float], tc: float = 300.0) -> np.ndarray:

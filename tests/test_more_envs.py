@@ -180,9 +180,9 @@ def test_gauge_names_the_acrobot_torque():
 
 
 def test_shipped_cstr_policy_beats_the_tuned_pi_on_the_same_schedules():
+    from app.agents.baselines import cstr_pi
     from app.agents.evaluate import evaluate
     from app.agents.policy import load_policy, shipped_policy
-    from app.envs import cstr_pi
 
     policy = load_policy(shipped_policy("cstr"))
     ddpg = evaluate(policy.act, policy.make_env, episodes=10, seed=2000)

@@ -12,7 +12,7 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.envs.classic_control.acrobot import AcrobotEnv
 
-from app.control.discrete import ThreeWay
+from app.envs.choosers import ThreeWay
 
 TORQUES = (-1.0, 0.0, 1.0)  # Acrobot-v1's AVAIL_TORQUE, by action index
 

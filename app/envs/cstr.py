@@ -26,9 +26,9 @@ Design decisions:
   tests check it). An episode is 800 steps (8 min).
   The game steps it at `render_fps` = 20 a second, 0.2 reactor-minutes a second (40 s a round).
   Not faster: near 360 K the open-loop reactor diverges at 3.4 /min and oscillates at 4-6 rad/min
-  under feedback. The tuned PI (cstr_pi) survives 0.04 min of loop delay but runs away in 50 of 50
-  episodes with 0.08 min; a human's ~0.3 s (reaction + camera + tracking) is 0.06 min at this pace,
-  and would be 0.3 min at 1 min/s.
+  under feedback. The tuned PI (agents/baselines/cstr_pi) survives 0.04 min of loop delay but runs away
+  in 50 of 50 episodes with 0.08 min; a human's ~0.3 s (reaction + camera + tracking) is 0.06 min
+  at this pace, and would be 0.3 min at 1 min/s.
 - Start and setpoints: seeded. The reactor starts near the stable steady state (Ca 0.877 +- 0.03,
   T 324.5 +- 3 K); the setpoint has four plateaus (`setpoint_schedule`) joined by 30 K/min ramps, one
   plateau in the unstable band 345-365 K. Ramps, not jumps: after a 40 K jump a controller heats
@@ -223,7 +223,15 @@ class CSTREnv(gym.Env):
             from app.envs.cstr_render import CSTRRenderer
 
             self._renderer = CSTRRenderer(self.render_mode, self.metadata["render_fps"])
-        return self._renderer.draw(self)
+        return self._renderer.draw(self.snapshot())
+
+    def snapshot(self):
+        """The state and its trends as plain numbers, for the renderer."""
+        from app.envs.cstr_render import Snapshot
+
+        hist = np.asarray(self.history, dtype=np.float64).reshape(-1, 4)
+        return Snapshot(self.t, self.ca, self.tc, self.setpoint, self.steps, self.step_minutes, hist,
+                        self.history.maxlen or len(hist))
 
     def close(self) -> None:
         if self._renderer is not None:

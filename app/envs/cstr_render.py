@@ -3,13 +3,10 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from dataclasses import dataclass
 
 import numpy as np
 import pygame
-
-if TYPE_CHECKING:
-    from app.envs.cstr import CSTREnv
 
 WIDTH, HEIGHT = 960, 540
 BG = (18, 22, 30)
@@ -36,13 +33,27 @@ TANK = pygame.Rect(70, 120, 220, 330)  # the jacket's outer edge
 JACKET = 18  # px
 
 
+@dataclass(frozen=True)
+class Snapshot:
+    """What the picture shows, in plain numbers (K, mol/m³, minutes): the reactor now and its trends."""
+
+    t: float
+    ca: float
+    tc: float
+    setpoint: float
+    steps: int
+    step_minutes: float
+    history: np.ndarray  # (n, 4): T, Ca, Tc, setpoint per step, oldest first
+    capacity: int  # steps the trends span
+
+
 def temperature_colour(t: float) -> tuple[int, int, int]:
     """The colour of temperature t (K): blue when cold, through yellow, to red at runaway."""
     return tuple(int(np.interp(t, _STOPS, _COLOURS[:, i])) for i in range(3))  # type: ignore[return-value]
 
 
 class CSTRRenderer:
-    """Draws a CSTREnv into a 960x540 surface; shows it (human) or returns its pixels (rgb_array)."""
+    """Draws a CSTR snapshot into a 960x540 surface; shows it (human) or returns its pixels (rgb_array)."""
 
     def __init__(self, render_mode: str, fps: int) -> None:
         self.render_mode, self.fps = render_mode, fps
@@ -108,7 +119,7 @@ class CSTRRenderer:
         pts = np.column_stack([x, rect.bottom - f * rect.height])
         pygame.draw.lines(self.surf, colour, False, pts.tolist(), width)
 
-    def _tank(self, env: CSTREnv) -> None:
+    def _tank(self, env: Snapshot) -> None:
         s = self.surf
         pygame.draw.rect(s, temperature_colour(env.tc), TANK, border_radius=26)
         vessel = TANK.inflate(-2 * JACKET, -2 * JACKET)
@@ -138,7 +149,7 @@ class CSTRRenderer:
         pygame.draw.rect(self.surf, (24, 28, 36), plate, border_radius=10)
         self.surf.blit(img, img.get_rect(center=(cx, cy)))
 
-    def _header(self, env: CSTREnv) -> None:
+    def _header(self, env: Snapshot) -> None:
         s, x = self.surf, 380
         for text, colour in (
             (f"T {env.t:5.1f}", T_LINE),
@@ -161,13 +172,12 @@ class CSTRRenderer:
             pygame.draw.rect(s, DANGER, box.inflate(28, 12), border_radius=12)
             s.blit(img, box)
 
-    def draw(self, env: CSTREnv) -> np.ndarray | None:
-        """Draw env's state and trends; the pixels as (H, W, 3) uint8 for rgb_array, else None."""
+    def draw(self, env: Snapshot) -> np.ndarray | None:
+        """Draw the snapshot's state and trends; the pixels as (H, W, 3) uint8 for rgb_array, else None."""
         self.surf.blit(self.static, (0, 0))
         plot_t, plot_ca = self.plot_rects()
-        if env.history:
-            hist = np.asarray(env.history, dtype=np.float64)
-            cap = env.history.maxlen or len(hist)
+        if len(env.history):
+            hist, cap = env.history, env.capacity
             self._trend(hist[:, 3], T_AXIS, plot_t, SETPOINT_BAND, 10, cap)
             self._trend(hist[:, 2], T_AXIS, plot_t, COOLANT, 3, cap)
             self._trend(hist[:, 0], T_AXIS, plot_t, T_LINE, 4, cap)
@@ -186,37 +196,3 @@ class CSTRRenderer:
     def close(self) -> None:
         if self.render_mode == "human":
             pygame.display.quit()
-
-
-if __name__ == "__main__":
-    # python -m app.envs.cstr_render [out.png]: time the render and save a frame (docs/cstr.png),
-    # mid-episode under a PI with a hand's lag and jitter, so the trends wobble as a player's do.
-    import os
-    import sys
-    import time
-
-    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
-    from app.atomic import atomic_path
-    from app.envs.cstr import CSTREnv
-    from app.envs.cstr_pi import PIController
-
-    env = CSTREnv(render_mode="rgb_array")
-    obs, _ = env.reset(seed=2)
-    pi, rng = PIController(kp=7.0, ki=2.0), np.random.default_rng(0)
-    queue, hand = [np.zeros(1)] * 3, np.zeros(1)
-    for _ in range(480):
-        queue.append(pi.act(obs))
-        hand = 0.7 * hand + 0.3 * (queue.pop(0) + rng.normal(0.0, 0.03))
-        obs, *_ = env.step(hand.astype(np.float32))
-    frame = env.render()
-    times = []
-    for _ in range(200):
-        t0 = time.perf_counter()
-        env.render()
-        times.append(time.perf_counter() - t0)
-    print(f"render {WIDTH}x{HEIGHT}: median {np.median(times) * 1e3:.2f} ms, "
-          f"p95 {np.percentile(times, 95) * 1e3:.2f} ms over 200 frames")
-    out = sys.argv[1] if len(sys.argv) > 1 else "docs/cstr.png"
-    with atomic_path(out) as tmp:
-        pygame.image.save(pygame.surfarray.make_surface(frame.transpose(1, 0, 2)), str(tmp))
-    print(f"saved {out} (T {env.t:.1f} K, setpoint {env.setpoint:.1f} K)")

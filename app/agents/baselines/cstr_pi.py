@@ -5,7 +5,7 @@ conditional integration (the integral stops while the output is saturated in e's
 It knows no model: no feedforward, only the nominal coolant 300 K as bias.
 Gains from a grid search on seeds 0-19 (kp 3-40, ki 0-32): return rises with kp, but above kp 12
 a 0.04 min lag in the loop starts runaways; kp 12, ki 8 keeps that margin (766.5 of 800, none).
-`python -m app.envs.cstr_pi` evaluates it on held-out seeds.
+`python -m app.agents.baselines.cstr_pi` evaluates it on held-out seeds.
 """
 
 from __future__ import annotations
