@@ -44,6 +44,11 @@ def atomic_path(path: str | Path, suffix: str | None = None) -> Iterator[Path]:
         with open(tmp_path, "rb+") as f:
             os.fsync(f.fileno())
         publish(tmp_path, path)
+    except OSError as exc:
+        tmp_path.unlink(missing_ok=True)
+        if exc.filename is None or str(exc.filename) == str(tmp_path):
+            raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from exc  # the user's name
+        raise
     except BaseException:
         tmp_path.unlink(missing_ok=True)
         raise

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import errno
 import importlib
+import os
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -33,17 +36,59 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+_signals: list[int] = []  # SIGTERMs received: the exit status says which signal stopped us
+
+
+def _on_sigterm(signum: int, frame: object) -> None:
+    """SIGTERM does what Ctrl-C does now (a command may hold SIGINT for a graceful stop)."""
+    _signals.append(signum)
+    handler = signal.getsignal(signal.SIGINT)
+    if callable(handler):
+        handler(signal.SIGINT, frame)
+    else:
+        raise KeyboardInterrupt
+
+
+def install_signal_handlers() -> None:
+    """Route SIGTERM through the SIGINT handler; keep SDL from taking the signals over."""
+    os.environ.setdefault("SDL_NO_SIGNAL_HANDLERS", "1")  # else SDL turns SIGTERM into a quit event
+    signal.signal(signal.SIGTERM, _on_sigterm)
+
+
+_HINTS = {errno.ENOSPC: "free some disk space and run it again",
+          errno.EDQUOT: "free some disk space and run it again",
+          errno.EACCES: "check the permissions or choose another path",
+          errno.EPERM: "check the permissions or choose another path",
+          errno.EROFS: "the file system is read-only: choose another path"}
+
+
+def os_error_line(exc: OSError) -> str:
+    """An OSError as one line: what failed, on which path, and what to do."""
+    where = f" {exc.filename}" if exc.filename is not None else ""
+    what = exc.strerror or str(exc) or exc.__class__.__name__
+    return f"{what}:{where}: {_HINTS.get(exc.errno or 0, 'check the path and try again')}"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version, or a flag refused (one line, exit 2)
+        return exc.code if isinstance(exc.code, int) else 2
     if args.command is None:
         parser.print_help()
         return 2
+    install_signal_handlers()
     try:
-        return int(args.run(args) or 0)
+        code = int(args.run(args) or 0)
     except UserError as exc:
         sys.stderr.write(f"gesture-gym {args.command}: error: {exc}\n")
         return exc.exit_code
     except KeyboardInterrupt:
-        sys.stderr.write(f"gesture-gym {args.command}: interrupted\n")
-        return 130
+        sys.stderr.write(f"gesture-gym {args.command}: interrupted"
+                         f"{' (SIGTERM)' if _signals else ''}\n")
+        return 143 if _signals else 130
+    except OSError as exc:
+        sys.stderr.write(f"gesture-gym {args.command}: error: {os_error_line(exc)}\n")
+        return 2
+    return 143 if _signals and code == 130 else code

@@ -150,10 +150,10 @@ def test_ctrl_c_saves_and_exits_cleanly(tmp_path: Path, capsys: pytest.CaptureFi
     out = capsys.readouterr().out
     assert "stopped pendulum" in out and "--resume" in out
     m = json.loads((tmp_path / "pendulum.json").read_text())
-    assert 0 < m["training"]["episodes"] < 500 and m["training"]["complete"] is False
+    assert 0 <= m["training"]["episodes"] < 500 and m["training"]["complete"] is False
     resumed = Trainer.from_checkpoint(tmp_path / "pendulum.ckpt")
     assert resumed.episode == m["training"]["episodes"]
-    assert resumed.steps >= 200 * resumed.episode
+    assert resumed.steps == 200 * resumed.episode  # the interrupted episode leaves no trace
 
 
 def test_bad_flags_are_one_line_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -36,6 +36,8 @@ class ReplayBuffer:
         self.pos = 0  # the row the next transition goes to
         self.size = 0
         self._batch: np.ndarray | None = None
+        self._undo: list[tuple[int, np.ndarray]] | None = None  # rows overwritten since mark()
+        self._mark = (0, 0)
 
     def __len__(self) -> int:
         return self.size
@@ -45,6 +47,8 @@ class ReplayBuffer:
         terminal: bool,
     ) -> None:
         row = self.data[self.pos]
+        if self._undo is not None and self.pos < self.size:
+            self._undo.append((self.pos, row.copy()))
         c = self._cols
         row[c[0]] = obs
         row[c[1]] = action
@@ -53,6 +57,18 @@ class ReplayBuffer:
         row[c[4]] = 1.0 if terminal else 0.0
         self.pos = (self.pos + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
+
+    def mark(self) -> None:
+        """Remember the buffer as it is now, so that `rewind()` can bring it back."""
+        self._mark = (self.pos, self.size)
+        self._undo = []
+
+    def rewind(self) -> None:
+        """Undo every `add` since `mark()` (an interrupted episode leaves no trace)."""
+        for pos, row in reversed(self._undo or []):
+            self.data[pos] = row
+        self.pos, self.size = self._mark
+        self._undo = []
 
     def split(self, rows: np.ndarray) -> Batch:
         """Column views of a `(B, width)` table of rows."""

@@ -6,6 +6,7 @@ limit is not a terminal state), with the page's behaviour behind `truncation_as_
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass, fields
 from typing import Any
 
@@ -38,9 +39,12 @@ class DDPGConfig:
 
     def __post_init__(self) -> None:
         self.hidden = tuple(int(h) for h in self.hidden)
+        finite = all(math.isfinite(v) for v in (self.actor_lr, self.critic_lr, self.gamma, self.tau,
+                                                  self.noise))
         checks = {
+            "finite": finite,
             "hidden": bool(self.hidden) and min(self.hidden) >= 1,
-            "buffer_size": self.buffer_size >= 1,
+            "buffer_size": self.buffer_size >= max(1, self.batch_size),
             "actor_lr": self.actor_lr > 0,
             "critic_lr": self.critic_lr > 0,
             "batch_size": self.batch_size >= 1,

@@ -19,6 +19,7 @@ import torch
 from app.agents.external import EXTERNAL_SUFFIXES, load_external
 from app.agents.networks import Actor
 from app.atomic import write_bytes, write_json
+from app.envs.checked import checked_env
 from app.errors import UserError
 
 FORMAT = "gesture-gym-policy"
@@ -49,10 +50,11 @@ class Policy:
         return dict(self.manifest["env"].get("kwargs", {}))
 
     def make_env(self, render_mode: str | None = None) -> gym.Env:
-        """The env this policy was trained on (its id and kwargs from the manifest)."""
-        import app.envs  # noqa: F401  (registers the custom env ids)
+        """The env this policy was trained on (its manifest's, checked against the app's list)."""
+        from app.envs import make
 
-        env = gym.make(self.env_id, render_mode=render_mode, **self.env_kwargs)
+        spec = checked_env(self.env_name, self.env_id, self.env_kwargs)
+        env = make(spec.name, render_mode=render_mode, **self.env_kwargs)
         from app.agents.delay import DelayedAction, manifest_delay
 
         steps = manifest_delay(self.manifest)
@@ -106,6 +108,12 @@ def _read_manifest(path: Path) -> dict[str, Any]:
     if manifest.get("format_version") != FORMAT_VERSION:
         raise UserError(f"{mpath} has policy format version {manifest.get('format_version')!r}, "
                         f"this gesture-gym reads {FORMAT_VERSION}: retrain the policy")
+    try:
+        env = manifest.get("env") or {}
+        checked_env(env.get("name"), env.get("id"), env.get("kwargs", {}))
+    except (AttributeError, ValueError) as exc:
+        raise UserError(f"policy manifest {mpath} names an env gesture-gym does not offer ({exc}):"
+                        " use a policy trained by `gesture-gym train`") from None
     try:
         _check_fields(manifest)
     except (KeyError, TypeError, ValueError) as exc:

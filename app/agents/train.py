@@ -8,6 +8,7 @@ resumed run continues exactly where an uninterrupted one would have gone.
 from __future__ import annotations
 
 import io
+import math
 import platform
 import random
 import time
@@ -33,6 +34,10 @@ from app.errors import UserError
 
 CHECKPOINT_FORMAT = "gesture-gym-checkpoint"
 MOVING_AVERAGE = 10  # episodes in the moving average of the return
+
+
+class TrainingDiverged(UserError):
+    """A loss or weight went non-finite: the trainer is back at the end of the last finite episode."""
 
 
 @dataclass(frozen=True)
@@ -155,9 +160,11 @@ class Trainer:
         self._apply_schedule()
         t0 = time.perf_counter()
         callback_time = 0.0
+        start = self._snapshot()
         obs = self._reset()
         ret, length = 0.0, 0
-        with flush_denormals():
+        loss = 0.0
+        with flush_denormals(), np.errstate(over="ignore", invalid="ignore"):  # caught below
             while True:
                 if self.steps < cfg.warmup_steps:
                     action = rng.uniform(low, high).astype(F32)
@@ -169,7 +176,9 @@ class Trainer:
                 self.steps += 1
                 if self.steps >= starts:
                     for _ in range(cfg.updates_per_step):
-                        agent.update(buf.sample(rng, cfg.batch_size))
+                        loss = agent.update(buf.sample(rng, cfg.batch_size))
+                    if not math.isfinite(loss):
+                        break
                 ret += float(reward)
                 length += 1
                 self.episode_step = length
@@ -182,8 +191,15 @@ class Trainer:
                     break
         elapsed = time.perf_counter() - t0 - callback_time
         self.wall += elapsed
+        if not math.isfinite(loss) or not self.agent_finite():
+            self._restore(start)
+            raise TrainingDiverged(
+                f"training went non-finite in episode {self.episode + 1} (critic loss {loss:g}): "
+                f"stopped after episode {self.episode}, the last finite one; lower --actor-lr / "
+                "--critic-lr and train again")
         if not (terminated or truncated):
-            return None  # interrupted: the next episode starts afresh
+            self._restore(start)  # interrupted: as if the episode never began (resume is exact)
+            return None
         recent = [s.ret for s in self.history[-(MOVING_AVERAGE - 1):]] + [ret]
         stats = EpisodeStats(self.episode + 1, ret, length, float(np.mean(recent)), self.steps,
                              agent.updates, self.wall, length / max(elapsed, 1e-9))
@@ -197,6 +213,27 @@ class Trainer:
         now = scheduled(self.config, self.episode)
         self.agent.noise_std = now.noise * self.agent.scale
         self.agent.actor_opt.lr, self.agent.critic_opt.lr = now.actor_lr, now.critic_lr
+
+    def agent_finite(self) -> bool:
+        """Whether every weight of the actor and critic is finite."""
+        nets = (self.agent.actor, self.agent.critic)
+        return all(bool(np.isfinite(a).all()) for n in nets for a in (*n.weights, *n.biases))
+
+    def _snapshot(self) -> dict[str, Any]:
+        """The state at an episode boundary, to come back to if the episode does not finish."""
+        self.buffer.mark()
+        return {"agent": self.agent.state_dict(), "rng": _rng_state(self.rng),
+                "env_rng": _rng_state(self.env.unwrapped.np_random),
+                "env_seeded": self._env_seeded, "steps": self.steps}
+
+    def _restore(self, snap: dict[str, Any]) -> None:
+        self.agent.load_state_dict(snap["agent"])
+        self.buffer.rewind()
+        self.rng = _rng_from_state(snap["rng"])
+        self.env.unwrapped.np_random = _rng_from_state(snap["env_rng"])
+        self._env_seeded = snap["env_seeded"]
+        self.steps = snap["steps"]
+        self.episode_step = 0
 
     def run(self, episodes: int | None = None,
             on_step: Callable[[Trainer], None] | None = None) -> Iterator[EpisodeStats]:

@@ -7,6 +7,7 @@ import json
 import time
 from pathlib import Path
 
+from app.commands.checks import COUNT, SEED
 from app.errors import UserError
 
 
@@ -25,8 +26,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                           "`train --until-competent` or in the game); play one with --policy NAME")
     p.add_argument("--env", default=None,
                    help="the env an SB3 or CleanRL file plays (default for our files: their manifest's)")
-    p.add_argument("--episodes", type=int, default=100, help="episodes (default 100)")
-    p.add_argument("--seed", type=int, default=1000, help="first seed (default 1000)")
+    p.add_argument("--episodes", type=COUNT, default=100, help="episodes (default 100)")
+    p.add_argument("--seed", type=SEED, default=1000, help="first seed (default 1000)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(run=run)
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import math
 
+from app.commands.checks import SECONDS, numbers
 from app.control.calibration import Calibration
 from app.control.mapper import MAPPINGS, MapperConfig
 from app.control.two_axis import TWO_AXIS, TwoAxisConfig
@@ -17,37 +18,26 @@ from app.errors import UserError
 CHOICES = MAPPINGS  # the two-axis mappings join once the game and replay draw both values
 
 
-def _numbers(text: str) -> tuple[float, ...]:
-    """'0.1' or '0.1,0.2' -> the numbers (argparse type)."""
-    try:
-        values = tuple(float(part) for part in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number or two numbers A,B") from None
-    if len(values) > 2:
-        raise argparse.ArgumentTypeError(f"{text!r}: one number, or two (A,B) for a two-axis mapping")
-    return values
-
-
 def add_mapper_args(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("hand mapping (defaults: see README, 'How a hand becomes an action')")
     g.add_argument("--mapping", choices=CHOICES, default=None,
                    help="roll (turn the hand like a knob), position (palm left/right), height (palm "
                    "up/down), openness (fist..open); default: roll for pendulum, position for cartpole")
-    g.add_argument("--neutral", type=_numbers, default=None, metavar="N[,N]",
+    g.add_argument("--neutral", type=numbers(-360, 360), default=None, metavar="N[,N]",
                    help="feature value that gives zero action (roll: degrees, default 0; position, "
                    "height: 0..1 of the picture, default 0.5; openness 0..1, default 0.5)")
-    g.add_argument("--span", type=_numbers, default=None, metavar="S[,S]",
+    g.add_argument("--span", type=numbers(0, 360, lo_open=True), default=None, metavar="S[,S]",
                    help="distance from neutral that gives full action (roll: degrees, default 45; "
                    "position, height: default 0.25; openness: default 0.4)")
-    g.add_argument("--calibrate", type=float, default=None, metavar="SECONDS",
+    g.add_argument("--calibrate", type=SECONDS, default=None, metavar="SECONDS",
                    help="calibrate neutral and span from the first SECONDS of hand frames")
-    g.add_argument("--dead-zone", type=_numbers, default=(0.05,), metavar="D[,D]",
+    g.add_argument("--dead-zone", type=numbers(0, 1, hi_open=True), default=(0.05,), metavar="D[,D]",
                    help="zero band, 0..1 (default 0.05)")
-    g.add_argument("--gain", type=_numbers, default=(1.0,), metavar="G[,G]",
+    g.add_argument("--gain", type=numbers(0, 100, lo_open=True), default=(1.0,), metavar="G[,G]",
                    help="multiplies the value (default 1)")
-    g.add_argument("--min-cutoff", type=_numbers, default=None, metavar="HZ[,HZ]",
+    g.add_argument("--min-cutoff", type=numbers(0, None, lo_open=True), default=None, metavar="HZ[,HZ]",
                    help="One Euro min cutoff, Hz (default 1.0)")
-    g.add_argument("--beta", type=_numbers, default=None, metavar="B[,B]",
+    g.add_argument("--beta", type=numbers(0, 1000), default=None, metavar="B[,B]",
                    help="One Euro beta (default 2.0 roll and openness, 3.0 position and height)")
 
 

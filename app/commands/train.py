@@ -13,28 +13,31 @@ import time
 from pathlib import Path
 from typing import Any
 
+from app.commands.checks import COUNT, SEED, integer, number
+from app.commands.run_folder import RunFolder, check_name, move_aside
 from app.errors import UserError
 
+LR = number(0, 1, lo_open=True)
 # Hyperparameter flags: (flag, DDPGConfig field, type, help). Their defaults are DDPGConfig's.
 HYPER = (
-    ("--hidden", "hidden", int, "hidden layer sizes (default 128 128)"),
-    ("--buffer-size", "buffer_size", int, "replay buffer capacity (default 100000)"),
-    ("--actor-lr", "actor_lr", float, "actor Adam learning rate (default 1e-3)"),
-    ("--critic-lr", "critic_lr", float, "critic Adam learning rate (default 1e-3)"),
-    ("--batch-size", "batch_size", int, "minibatch size (default 64)"),
-    ("--gamma", "gamma", float, "discount (default 0.99)"),
-    ("--tau", "tau", float, "soft target update rate (default 0.005)"),
-    ("--noise", "noise", float, "exploration noise std as a fraction of max action (default 0.1)"),
-    ("--warmup-steps", "warmup_steps", int,
+    ("--hidden", "hidden", integer(1, 4096), "hidden layer sizes (default 128 128)"),
+    ("--buffer-size", "buffer_size", integer(1, 100_000_000), "replay buffer capacity (default 100000)"),
+    ("--actor-lr", "actor_lr", LR, "actor Adam learning rate (default 1e-3)"),
+    ("--critic-lr", "critic_lr", LR, "critic Adam learning rate (default 1e-3)"),
+    ("--batch-size", "batch_size", integer(1, 1_000_000), "minibatch size (default 64)"),
+    ("--gamma", "gamma", number(0, 1), "discount (default 0.99)"),
+    ("--tau", "tau", number(0, 1, lo_open=True), "soft target update rate (default 0.005)"),
+    ("--noise", "noise", number(0, 100), "exploration noise std as a fraction of max action (default 0.1)"),
+    ("--warmup-steps", "warmup_steps", integer(0, 1_000_000_000),
      "first steps with uniform random actions and no updates (default 0)"),
-    ("--noise-final", "noise_final", float,
+    ("--noise-final", "noise_final", number(0, 100),
      "noise decays linearly from --noise to this by the last episode (default: no decay)"),
-    ("--lr-decay", "lr_decay", float,
+    ("--lr-decay", "lr_decay", number(0, 1, lo_open=True),
      "both learning rates fall linearly to this fraction of their start (default 1: constant)"),
-    ("--delay-steps", "delay_steps", int,
+    ("--delay-steps", "delay_steps", integer(0, 100),
      "train under a delay: actions reach the env this many steps late, the ones in flight "
      "are in the observation (default 0)"),
-    ("--updates-per-step", "updates_per_step", int, "gradient updates per env step (default 1)"),
+    ("--updates-per-step", "updates_per_step", integer(1, 1000), "gradient updates per env step (default 1)"),
 )
 
 
@@ -45,8 +48,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "manifest), NAME-log.csv, NAME-curve.png and NAME.ckpt (for --resume) in --out.")
     p.add_argument("--env", default=None, help="env short name or Gymnasium id (default "
                    "pendulum; with --resume, the checkpoint's)")
-    p.add_argument("--episodes", type=int, default=None, help="episodes in all (default 200)")
-    p.add_argument("--seed", type=int, default=None, help="random seed (default 0)")
+    p.add_argument("--episodes", type=COUNT, default=None, help="episodes in all (default 200)")
+    p.add_argument("--seed", type=SEED, default=None, help="random seed (default 0)")
     p.add_argument("--out", type=Path, default=None,
                    help="output folder (default runs/ENV-seedS)")
     p.add_argument("--name", default=None, help="file name stem in --out (default: the env name)")
@@ -54,29 +57,29 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="continue the checkpoint in --out (with its settings)")
     p.add_argument("--force", action="store_true", help="start over even if --out holds a run")
     p.add_argument("--watch", action="store_true", help="show training live in a window")
-    p.add_argument("--render-every", type=int, default=10,
+    p.add_argument("--render-every", type=COUNT, default=10,
                    help="with --watch: draw every Nth episode step by step (default 10)")
-    p.add_argument("--watch-speed", type=float, default=3.0,
+    p.add_argument("--watch-speed", type=number(0, 1000, lo_open=True), default=3.0,
                    help="with --watch: drawn episodes run at this multiple of real time (default 3)")
-    p.add_argument("--checkpoint-every", type=int, default=10,
+    p.add_argument("--checkpoint-every", type=COUNT, default=10,
                    help="episodes between checkpoints (default 10)")
-    p.add_argument("--keep-best", type=int, default=0, metavar="N",
+    p.add_argument("--keep-best", type=integer(0, 10_000_000), default=0, metavar="N",
                    help="every N episodes validate the policy (seeds apart from the evaluation's) "
                         "and ship the best one instead of the last (default 0: the last)")
-    p.add_argument("--val-episodes", type=int, default=20,
+    p.add_argument("--val-episodes", type=COUNT, default=20,
                    help="with --keep-best: validation episodes (default 20)")
-    p.add_argument("--val-seed", type=int, default=100_000,
+    p.add_argument("--val-seed", type=SEED, default=100_000,
                    help="with --keep-best: first validation seed (default 100000)")
-    p.add_argument("--eval-episodes", type=int, default=100,
+    p.add_argument("--eval-episodes", type=COUNT, default=100,
                    help="evaluation episodes at the end (default 100)")
-    p.add_argument("--eval-seed", type=int, default=1000,
+    p.add_argument("--eval-seed", type=SEED, default=1000,
                    help="first evaluation seed (default 1000)")
     for flag, field, typ, help_ in HYPER:
         if field == "hidden":
             p.add_argument(flag, type=typ, nargs="+", default=None, help=help_)
         else:
             p.add_argument(flag, type=typ, default=None, help=help_)
-    p.add_argument("--snapshot-at", type=int, nargs="+", default=[], metavar="EP",
+    p.add_argument("--snapshot-at", type=COUNT, nargs="+", default=[], metavar="EP",
                    help="also write the policy after these episodes (NAME-epEP.pt + .json, "
                         "evaluated like the final one): the rungs of an agent ladder")
     p.add_argument("--with-critic", action="store_true",
@@ -85,7 +88,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="train with the env's in-class settings until it meets its competence "
                         "target (validated every few episodes) or --budget runs out; without "
                         "--out, keep it in the data folder (see `gesture-gym eval --list`)")
-    p.add_argument("--budget", type=float, default=None, metavar="SECONDS",
+    p.add_argument("--budget", type=number(0, 86_400, lo_open=True), default=None, metavar="SECONDS",
                    help="with --until-competent: the time budget (default 60)")
     p.add_argument("--record-competence", action="store_true",
                    help="validate every few episodes and record in the manifest when the env's "
@@ -158,12 +161,8 @@ def write_log(path: Path, rows: list[dict[str, Any]]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from app.agents.ddpg import DDPGConfig
-    from app.agents.evaluate import evaluate
-    from app.agents.policy import save_policy
-    from app.agents.snapshots import save_critic, write_snapshot
     from app.agents.train import Trainer
     from app.envs import get_spec
-    from app.progress import Progress
 
     env_name = args.env
     if env_name is None and args.resume and args.out is not None and args.name is None:
@@ -175,24 +174,32 @@ def run(args: argparse.Namespace) -> int:
     seed = 0 if args.seed is None else args.seed
     competent = competence_mode(args, spec.name)
     out: Path = args.out if args.out is not None else Path("runs") / f"{spec.name}-seed{seed}"
-    name = args.name or spec.name
+    name = check_name(args.name) if args.name else spec.name
     if competent is not None:
         out, name = competent.place(args, out, name)
     paths = {k: out / f"{name}{suffix}" for k, suffix in (
         ("policy", ".pt"), ("ckpt", ".ckpt"), ("log", "-log.csv"), ("curve", "-curve.png"))}
-    for flag, value in (("--checkpoint-every", args.checkpoint_every),
-                        ("--eval-episodes", args.eval_episodes),
-                        ("--render-every", args.render_every),
-                        ("--val-episodes", args.val_episodes)):
-        if value < 1:
-            raise UserError(f"{flag} must be at least 1")
-    if args.episodes is not None and args.episodes < 1:
-        raise UserError("--episodes must be at least 1")
-    if any(e < 1 for e in args.snapshot_at):
-        raise UserError("--snapshot-at takes episode numbers from 1")
     given = _given_hyper(args)
-    render_mode = "rgb_array" if args.watch else None
+    if not args.resume:
+        batch = given.get("batch_size", DDPGConfig.batch_size)
+        if given.get("buffer_size", DDPGConfig.buffer_size) < batch:
+            raise UserError(f"--buffer-size must be at least --batch-size ({batch}): a minibatch "
+                            "is drawn from the buffer")
+    with RunFolder(out):
+        return _train(args, spec, seed, out, name, paths, given, competent)
 
+
+def _train(args: argparse.Namespace, spec: Any, seed: int, out: Path, name: str,
+           paths: dict[str, Path], given: dict[str, Any], competent: Any) -> int:
+    """Train in the checked, locked --out folder."""
+    from app.agents.ddpg import DDPGConfig
+    from app.agents.evaluate import evaluate
+    from app.agents.policy import save_policy
+    from app.agents.snapshots import save_critic, write_snapshot
+    from app.agents.train import Trainer, TrainingDiverged
+    from app.progress import Progress
+
+    render_mode = "rgb_array" if args.watch else None
     if args.resume:
         trainer = Trainer.from_checkpoint(paths["ckpt"], render_mode=render_mode)
         if trainer.spec.name != spec.name or (args.seed is not None and args.seed != trainer.seed):
@@ -203,6 +210,9 @@ def run(args: argparse.Namespace) -> int:
             raise UserError(f"--resume keeps the checkpoint's settings; drop "
                             f"{', '.join('--' + k.replace('_', '-') for k in clash)}")
         if args.episodes is not None:
+            if args.episodes < trainer.episode:
+                raise UserError(f"{paths['ckpt']} has trained {trainer.episode} episodes already: "
+                                f"give --episodes {trainer.episode} or more, or drop --episodes")
             trainer.config.episodes = args.episodes
         seed = trainer.seed
         meta = trainer.meta
@@ -216,7 +226,11 @@ def run(args: argparse.Namespace) -> int:
                       else DDPGConfig(**given, **episodes))
         except ValueError as exc:
             raise UserError(f"{exc}: fix the flag") from None
-        out.mkdir(parents=True, exist_ok=True)
+        if args.force:
+            old = [*paths.values(), paths["policy"].with_suffix(".json")]
+            aside = move_aside(out, name, old)
+            if aside is not None:
+                sys.stderr.write(f"--force: moved the old {name} run to {aside}\n")
         trainer = Trainer(spec.name, config, seed, render_mode=render_mode)
         meta = trainer.meta
         meta["commands"] = []
@@ -292,6 +306,9 @@ def run(args: argparse.Namespace) -> int:
                 write_snapshot(trainer, out, name, cmd, args)
             if stats.episode % args.checkpoint_every == 0:
                 save_all(final=False)
+    except TrainingDiverged as exc:
+        save_all(final=False)  # the trainer is back at its last finite episode
+        raise UserError(f"{exc} (kept in {paths['ckpt']})") from None
     finally:
         if main_thread:
             signal.signal(signal.SIGINT, old_handler)
