@@ -155,10 +155,26 @@ def test_non_finite_training_stops_and_keeps_the_last_finite_checkpoint(
     assert kept.episode == 1 and kept.agent_finite()
 
 
+_PROCS: list[subprocess.Popen] = []
+
+
+@pytest.fixture(autouse=True)
+def _no_stray_trainings():
+    """Kill what a test started if it failed before its process ended."""
+    yield
+    while _PROCS:
+        proc = _PROCS.pop()
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait(timeout=30)
+
+
 def _train_proc(out: str, cwd: Path, *extra: str) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", "app", "train", "--out", out, *extra],
+    proc = subprocess.Popen([sys.executable, "-m", "app", "train", "--out", out, *extra],
                             cwd=cwd, text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             env={**os.environ, "PYTHONUNBUFFERED": "1", "SDL_VIDEODRIVER": "dummy"})
+    _PROCS.append(proc)
+    return proc
 
 
 def _wait_for(proc: subprocess.Popen, text: str, timeout: float = 120) -> None:

@@ -68,7 +68,7 @@ def test_without_ray_one_line_says_how_to_get_it(tmp_path, monkeypatch, capsys):
 
 def test_bad_numbers_are_refused_before_ray_starts(tmp_path, capsys):
     assert main(["sweep", "--seeds", "0", "--out", str(tmp_path)]) == 2
-    assert "--seeds must be at least 1" in capsys.readouterr().err
+    assert "--seeds" in capsys.readouterr().err
 
 
 def _log_returns(path):

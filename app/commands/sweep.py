@@ -10,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+from app.commands.checks import COUNT, integer
 from app.errors import UserError
 
 SPEC = "sweep.json"
@@ -25,16 +26,16 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--grid", action="append", default=[], metavar="NAME=V1,V2",
                    help="an axis: any train setting (noise, gamma, actor-lr, hidden=64x64, ...) or "
                         "bug=off,on (the page's truncation bug); repeat for more axes")
-    p.add_argument("--seeds", type=int, default=5, help="seeds 0..N-1 per setting (default 5)")
-    p.add_argument("--episodes", type=int, default=None, help="episodes per run (default train's 200)")
-    p.add_argument("--eval-episodes", type=int, default=100,
+    p.add_argument("--seeds", type=integer(1, 10_000), default=5, help="seeds 0..N-1 per setting (default 5)")
+    p.add_argument("--episodes", type=COUNT, default=None, help="episodes per run (default train's 200)")
+    p.add_argument("--eval-episodes", type=COUNT, default=100,
                    help="final evaluation episodes per run (default 100, seeds 1000 on)")
     p.add_argument("--out", type=Path, required=True, help="output folder")
     p.add_argument("--resume", action="store_true", help="keep --out's finished runs, run the rest")
     p.add_argument("--address", default=None,
                    help="an existing Ray cluster (e.g. 10.0.0.5:6379 or auto); default: start Ray "
                         "on this machine's cores")
-    p.add_argument("--cpus", type=int, default=None,
+    p.add_argument("--cpus", type=integer(1, 4096), default=None,
                    help="without --address: CPUs Ray may use here (default all)")
     p.set_defaults(run=run)
 

@@ -6,13 +6,19 @@ the process dies mid-write. A file that is not a scoreboard is moved aside, neve
 
 from __future__ import annotations
 
+import os
 import sqlite3
+import sys
+import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TypeVar
 
 from app.paths import data_dir
 
+T = TypeVar("T")
 FILE_NAME = "scoreboard.sqlite3"
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS scores (
@@ -92,24 +98,74 @@ def _row(e: Entry) -> tuple:
 
 
 class Scoreboard:
-    """`Scoreboard()` opens (or creates) the file in data_dir(); `add(entry)`; `top(env)`."""
+    """`Scoreboard()` opens (or creates) the file in data_dir(); `add(entry)`; `top(env)`.
 
-    def __init__(self, path: str | Path | None = None) -> None:
+    A board that cannot be used (a folder, locked, read-only) is left alone: the scores go to a
+    fallback board whose path `note` names (also written to stderr); only a file that really is a
+    damaged database is moved aside.
+    """
+
+    def __init__(self, path: str | Path | None = None, timeout: float = 5.0) -> None:
         self.path = Path(path) if path is not None else data_dir() / FILE_NAME
-        self.note = ""  # set when a damaged file had to be moved aside
-        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.note = ""  # set when a damaged file was moved aside or the board could not be used
+        self.timeout = timeout
+        self.fallback: Path | None = None  # where the scores go when `path` cannot take them
         try:
-            self._db = self._open()
-        except sqlite3.DatabaseError:
-            aside = self.path.with_name(f"{self.path.name}.damaged-{int(time.time())}")
+            self._db = self._open_board()
+        except _Unusable as exc:
+            self._db = self._use_fallback(str(exc))
+
+    def _open_board(self) -> sqlite3.Connection:
+        if self.path.exists() and not self.path.is_file():
+            raise _Unusable("it is not a file")
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            return self._open(self.path)
+        except sqlite3.OperationalError as exc:  # locked, read-only, cannot open: not damage
+            raise _Unusable(str(exc)) from None
+        except OSError as exc:
+            raise _Unusable(exc.strerror or str(exc)) from None
+        except sqlite3.DatabaseError:  # not a database, or corrupt: the one case to move aside
+            pass
+        aside = self.path.with_name(f"{self.path.name}.damaged-{int(time.time())}")
+        try:
             self.path.replace(aside)
             for extra in ("-wal", "-shm"):
                 Path(f"{self.path}{extra}").unlink(missing_ok=True)
-            self.note = f"the scoreboard file was damaged: moved to {aside.name}, started a new one"
-            self._db = self._open()
+            db = self._open(self.path)
+        except (OSError, sqlite3.DatabaseError) as exc:
+            raise _Unusable(f"it is damaged and could not be moved aside: {exc}") from None
+        self._tell(f"the scoreboard file was damaged: moved to {aside}, started a new one")
+        return db
 
-    def _open(self) -> sqlite3.Connection:
-        db = sqlite3.connect(self.path, timeout=5.0, isolation_level=None)
+    def _use_fallback(self, why: str) -> sqlite3.Connection:
+        """A board of its own for this session's scores, in the data folder or else the temp folder."""
+        stamp = time.strftime("%Y%m%d-%H%M%S")
+        for folder in (data_dir(), Path(tempfile.gettempdir())):
+            n = 1
+            candidate = folder / f"scoreboard-unsaved-{stamp}-{os.getpid()}.sqlite3"
+            while candidate.exists() or candidate == self.path:
+                n += 1
+                candidate = folder / f"scoreboard-unsaved-{stamp}-{os.getpid()}-{n}.sqlite3"
+            try:
+                folder.mkdir(parents=True, exist_ok=True)
+                db = self._open(candidate)
+            except (OSError, sqlite3.DatabaseError):
+                continue
+            self.fallback = candidate
+            self._tell(f"scoreboard {self.path} cannot be used ({why}): this session's scores go "
+                       f"to {candidate}")
+            return db
+        self._tell(f"scoreboard {self.path} cannot be used ({why}) and no folder takes a new one: "
+                   "scores are kept until the game closes")
+        return self._open(":memory:")
+
+    def _tell(self, line: str) -> None:
+        self.note = line
+        sys.stderr.write(f"gesture-gym: {line}\n")
+
+    def _open(self, path: Path | str) -> sqlite3.Connection:
+        db = sqlite3.connect(path, timeout=self.timeout, isolation_level=None)
         try:
             db.execute("PRAGMA journal_mode=WAL")
             db.execute("PRAGMA synchronous=FULL")
@@ -126,14 +182,28 @@ class Scoreboard:
 
     def add(self, entry: Entry) -> int:
         """Store one entry in its own transaction; returns its id."""
-        with self._transaction():
-            cur = self._db.execute(_INSERT, _row(entry))
-        return int(cur.lastrowid)
+        def write() -> int:
+            with self._transaction():
+                return int(self._db.execute(_INSERT, _row(entry)).lastrowid)
+        return self._kept(write)
 
     def add_many(self, entries: list[Entry]) -> None:
         """Store several entries in one transaction: all of them or none."""
-        with self._transaction():
-            self._db.executemany(_INSERT, [_row(e) for e in entries])
+        def write() -> None:
+            with self._transaction():
+                self._db.executemany(_INSERT, [_row(e) for e in entries])
+        self._kept(write)
+
+    def _kept(self, write: Callable[[], T]) -> T:
+        """`write()`; if the board refuses it (locked, read-only, full), on a fallback board."""
+        try:
+            return write()
+        except sqlite3.OperationalError as exc:
+            if self.fallback is not None:
+                raise
+            self._db.close()
+            self._db = self._use_fallback(str(exc))
+            return write()
 
     def _transaction(self):
         return _Transaction(self._db)
@@ -195,3 +265,7 @@ class _Transaction:
 
     def __exit__(self, exc_type, *rest) -> None:
         self.db.execute("ROLLBACK" if exc_type else "COMMIT")
+
+
+class _Unusable(Exception):
+    """The board's file cannot be used now (not a file, locked, read-only): never moved aside."""
