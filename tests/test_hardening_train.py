@@ -221,13 +221,14 @@ def test_a_signal_mid_episode_then_resume_gives_the_uninterrupted_policy(
     """Classes 9 and 11: Ctrl-C or SIGTERM saves like Ctrl-C did, and resuming is exact."""
     proc = _train_proc("cut", tmp_path, *SIGNALLED_RUN)
     _wait_for(proc, "episode 1/5")
+    time.sleep(0.08)  # into episode 2 (about 0.2 s long)
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == (130 if sig == signal.SIGINT else 143), err
     assert (tmp_path / "cut" / "pendulum.ckpt").is_file()
     if Trainer.from_checkpoint(tmp_path / "cut" / "pendulum.ckpt").done:
         pytest.skip("the signal came after the last episode: nothing was interrupted")
-    assert main(["train", "--out", str(tmp_path / "cut"), "--resume"]) == 0
+    assert main(["train", "--out", str(tmp_path / "cut"), "--resume", "--eval-episodes", "1"]) == 0
     b = torch.load(tmp_path / "cut" / "pendulum.pt", weights_only=True)
     assert all(torch.equal(straight[k], b[k]) for k in straight)
 

@@ -121,6 +121,22 @@ class VideoSource(_Source):
         self._cap: cv2.VideoCapture | None = cap
         self._first: np.ndarray | None = first
         self._open: set[cv2.VideoCapture] = set()
+        self.frames_read: int | None = None  # frames the last pass that reached the end decoded
+
+    @property
+    def partial(self) -> bool:
+        """Whether the last full pass decoded fewer frames than the container lists (damage, cut).
+
+        A frame or 1% short is allowed: some containers give the count from the duration."""
+        if self.frames_read is None or self.frame_count is None:
+            return False
+        return self.frames_read < self.frame_count - max(1, self.frame_count // 100)
+
+    def damage_line(self) -> str:
+        """One line on a partial read: frames read against the container's count."""
+        return (f"{self.path} is damaged or cut: decoding stopped after {self.frames_read} of the "
+                f"{self.frame_count} frames its container lists (decoder messages hidden; "
+                "GESTURE_GYM_VERBOSE=1 shows them)")
 
     def __iter__(self) -> Iterator[Frame]:
         """Every frame from the start; each call starts a new pass over the file."""
@@ -139,8 +155,10 @@ class VideoSource(_Source):
             bgr, index = first, 0
             while True:
                 yield Frame(to_rgb(bgr, self.mirror), index / self.fps, index)
-                ok, bgr = cap.read()
+                with quiet_native():  # a damaged stream makes FFmpeg talk at every frame
+                    ok, bgr = cap.read()
                 if not ok:
+                    self.frames_read = index + 1
                     return
                 index += 1
         finally:
