@@ -30,7 +30,7 @@ def test_grid_axes_any_train_setting_and_the_bug():
 
 
 @pytest.mark.parametrize("item, message", [
-    ("colour=1,2", "not a train setting"), ("noise", "NAME=V1,V2"), ("noise=a", "not a float"),
+    ("colour=1,2", "not a train setting"), ("noise", "NAME=V1,V2"), ("noise=a", "not a number"),
     ("bug=maybe", "not on or off"), ("noise=0.1,0.1", "listed twice"),
 ])
 def test_bad_grid_says_what_to_do(item, message):

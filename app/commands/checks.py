@@ -18,6 +18,8 @@ def _text(v: float) -> str:
 
 
 def _range_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) -> str:
+    if lo == 0 and lo_open:  # "positive" says it plainly
+        return "positive" + (f" and {'below' if hi_open else 'at most'} {_text(hi)}" if hi is not None else "")
     if lo is not None and hi is not None:
         return (f"{'above' if lo_open else 'from'} {_text(lo)} "
                 f"{'and below' if hi_open else 'to'} {_text(hi)}")

@@ -102,11 +102,13 @@ def _limit(action, low, high, last, max_rate: float | None, dt: float) -> np.nda
     low_a = np.asarray(low, dtype=np.float64)
     high_a = np.asarray(high, dtype=np.float64)
     out = np.clip(np.asarray(action, dtype=np.float64), low_a, high_a)
+    if max_rate is not None and not max_rate >= 0:  # negative or NaN: no such limit
+        raise ValueError(f"max rate must be a number >= 0 per second, got {max_rate}")
     if last is not None and max_rate is not None:
         step = max_rate * max(dt, 0.0) * (high_a - low_a) / 2.0
-        last_a = np.asarray(last, dtype=np.float64)
-        out = np.clip(out, np.maximum(last_a - step, low_a), np.minimum(last_a + step, high_a))
-    return out
+        last_a = np.clip(np.asarray(last, dtype=np.float64), low_a, high_a)
+        out = np.clip(out, last_a - step, last_a + step)
+    return np.clip(out, low_a, high_a)  # whatever came before, never outside the space
 
 
 def dead_zone(value: float, width: float) -> float:

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import argparse
 import itertools
 import shlex
 from dataclasses import dataclass
@@ -39,9 +40,9 @@ def _value(key: str, text: str) -> object:
         except ValueError:
             raise UserError(f"--grid hidden: {text!r} is not sizes like 64x64") from None
     try:
-        return typ(text)
-    except ValueError:
-        raise UserError(f"--grid {key.replace('_', '-')}: {text!r} is not a {typ.__name__}") from None
+        return typ(text)  # train's own checked type: range and finiteness too
+    except (ValueError, argparse.ArgumentTypeError) as exc:
+        raise UserError(f"--grid {key.replace('_', '-')}: {exc}") from None
 
 
 def parse_axes(items: list[str]) -> dict[str, list[object]]:
