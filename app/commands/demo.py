@@ -7,6 +7,7 @@ import os
 import sys
 from pathlib import Path
 
+from app.commands.checks import SEED
 from app.errors import UserError
 
 SUMMARY_TIMES = (1.5, 5.0, 9.0, 13.0)  # seconds into the clip of the summary's pictures
@@ -21,7 +22,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "the shipped agent from the same start).",
     )
     p.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
+    p.add_argument("--seed", type=SEED, default=0, help="seed of the first episode (default 0)")
     p.add_argument("--model", default=None, help="hand_landmarker.task to use (default: see `model`)")
     p.set_defaults(run=run)
 

@@ -7,6 +7,7 @@ import json
 import sys
 from pathlib import Path
 
+from app.commands.checks import COUNT, SEED
 from app.envs import ENVS
 
 
@@ -19,8 +20,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("agents", nargs="+", metavar="FILE_OR_DIR",
                    help="agent files, or folders of them (.pt with its .json, .zip, .cleanrl_model, .pth)")
     p.add_argument("--env", default="pendulum", help=f"one of {', '.join(ENVS)} (default pendulum)")
-    p.add_argument("--episodes", type=int, default=20, help="episodes per agent (default 20)")
-    p.add_argument("--seed", type=int, default=1000, help="first seed (default 1000)")
+    p.add_argument("--episodes", type=COUNT, default=20, help="episodes per agent (default 20)")
+    p.add_argument("--seed", type=SEED, default=1000, help="first seed (default 1000)")
     p.add_argument("--name", dest="names", action="append", default=[], metavar="NAME",
                    help="names for the files in order (default: each file's name)")
     p.add_argument("--json", action="store_true", help="print the results as JSON")
