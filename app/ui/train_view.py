@@ -17,6 +17,7 @@ import pygame
 
 from app.atomic import atomic_path
 from app.errors import UserError
+from app.ui import theme
 
 BG = (16, 20, 26)
 PANEL = (28, 34, 44)
@@ -27,16 +28,10 @@ RAW = (110, 150, 200)
 AVG = (255, 160, 40)
 GOOD = (90, 210, 120)
 
-_fonts: dict[int, pygame.font.Font] = {}
-
-
 def font(size: int) -> pygame.font.Font:
-    if not pygame.font.get_init():  # also after pygame.quit() (Gymnasium's env.close() calls it)
-        _fonts.clear()
-        pygame.font.init()
-    if size not in _fonts:
-        _fonts[size] = pygame.font.Font(None, size)
-    return _fonts[size]
+    """theme's cached font: it starts afresh after pygame.quit() even when another module re-inits
+    pygame.font first (a cache of its own here went stale then: "font module quit since font created")."""
+    return theme.font(size)
 
 
 def _nice_step(span: float, ticks: int = 5) -> float:
