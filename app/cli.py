@@ -15,7 +15,7 @@ from app.errors import UserError
 
 # Each module in app/commands/ defines `add_parser(subparsers)` and `run(args) -> int`.
 COMMANDS = ("play", "replay", "demo", "train", "eval", "sweep", "model", "cameras", "record", "ladder",
-            "league")
+            "league", "report")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -1,0 +1,1 @@
+"""The lesson report: one self-contained HTML page of the day's session (`gesture-gym report`)."""
