@@ -77,12 +77,15 @@ def main() -> None:
     gg("train", "--env", "pendulum", "--episodes", "30", "--out", str(work / "data" / "agents"),
        "--name", "pendulum-in-class", "--eval-episodes", "10")
     t = stage("an agent trained in class (30 episodes)", t)
-    results = work / "match.json"
-    gg("play", "--headless", "--video", str(ROOT / "assets" / "demo_open_close.mp4"), "--mode", "turns",
-       "--rounds", "1", "--round-seconds", "6", "--results", str(results), "--name", "Ada")
-    t = stage("a hand (the demo clip) against the agent, headless", t)
+    clip, results = str(ROOT / "assets" / "demo_open_close.mp4"), []
+    # the clip is 15 s: each match ends inside it, then the name is typed and kept on the scoreboard
+    for mode, name, typed in (("turns", "Ada", 12.5), ("versus", "Grace", 7.0)):
+        results.append(work / f"{mode}.json")
+        gg("play", "--headless", "--video", clip, "--mode", mode, "--rounds", "1", "--round-seconds", "3",
+           "--results", str(results[-1]), "--press", f"type:{name}@{typed}", "--press", f"return@{typed + 1}")
+    t = stage("a hand (the demo clip) against the agent, turns and versus, headless", t)
     out = work / "report.html"
-    print(gg("report", "--results", str(results), "--out", str(out)).strip())
+    print(gg("report", *(a for r in results for a in ("--results", str(r))), "--out", str(out)).strip())
     t = stage("report", t)
     args.shot.parent.mkdir(parents=True, exist_ok=True)
     screenshot(out, args.shot, 1280, args.height)

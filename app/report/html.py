@@ -21,8 +21,9 @@ table{border-collapse:collapse;margin:8px 0 14px}th,td{padding:4px 12px;text-ali
 th{background:#262c38;color:#a8acb6;font-weight:600}tr:nth-child(even) td{background:#1c212b}
 td.n,th.n{text-align:right;font-variant-numeric:tabular-nums}.won{color:#5cc46a}.lost{color:#e0507a}
 .cards{display:flex;gap:14px;flex-wrap:wrap;margin:14px 0}.card{background:#1f2430;border-radius:8px;
-padding:10px 16px;min-width:130px}.card b{font-size:26px;display:block}img,svg{max-width:100%;
-border-radius:6px;margin:4px 8px 4px 0}.row{display:flex;flex-wrap:wrap;align-items:flex-start}
+padding:10px 16px;min-width:130px}.card b{font-size:26px;display:block}svg{max-width:100%}
+img{max-width:min(100%,640px)}img,svg{border-radius:6px;margin:4px 8px 4px 0}
+.row{display:flex;flex-wrap:wrap;align-items:flex-start}
 """
 
 
@@ -104,13 +105,16 @@ def match_section(matches: list[Match]) -> str:
                  (lane.get("score") or {}).get("score"), (lane.get("score") or {}).get("upright_s")]
                 for i, turn in enumerate(d.get("turns", [])) for lane in turn.get("lanes", [])]
         out.append(_table(["round", "player", "return", "score", "upright s"], rows, {0, 2, 3, 4}))
+        turns = [_lane_curves(turn) for turn in d.get("turns", [])[:6]]
+        if turns and all(len(c) == 1 for c in turns):  # turn by turn from the same start: one chart
+            turns = [{f"{k} (turn {i + 1})": v for i, c in enumerate(turns) for k, v in c.items()}]
         charts = []
-        for i, turn in enumerate(d.get("turns", [])[:6]):
-            curves = _lane_curves(turn)
+        for i, curves in enumerate(turns):
             if curves and any(ys for _, ys in curves.values()):
                 xs = max(curves.values(), key=lambda c: len(c[0]))[0]
-                charts.append(line_chart({k: ys for k, (_, ys) in curves.items()},
-                                         f"round {i + 1}: return so far", "seconds", "return", xs))
+                title = "return so far" if len(turns) == 1 else f"round {i + 1}: return so far"
+                charts.append(line_chart({k: ys for k, (_, ys) in curves.items()}, title, "seconds",
+                                         "return", xs))
         out.append(f'<div class="row">{"".join(charts)}{"".join(_png(p) for p in m.pictures)}</div>')
     return "".join(out)
 
