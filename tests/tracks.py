@@ -16,21 +16,24 @@ import pytest
 from app.vision.frames import open_source
 from app.vision.tracker import HandFrame, HandTracker
 
-SHARED = Path(__file__).resolve().parents[1].parent / "shared"
+REPO = Path(__file__).resolve().parents[1]
+SHARED = REPO.parent / "shared"
 MEDIA = SHARED / "media"
 MODEL = SHARED / "models" / "hand_landmarker.task"
+SHIPPED = {"one_hand_open_close.mp4": REPO / "assets" / "demo_open_close.mp4"}  # the same bytes
 
 
 @functools.cache
 def _model() -> bytes:
-    if not MODEL.is_file():
-        pytest.skip("../shared/models/hand_landmarker.task is absent: it is the hand model")
-    return MODEL.read_bytes()
+    """../shared's model, else the one the repository ships (the same bundle)."""
+    return (MODEL if MODEL.is_file() else REPO / "assets" / "hand_landmarker.task").read_bytes()
 
 
 def clip_path(name: str) -> Path:
-    """../shared/media/<name>, or skip."""
+    """../shared/media/<name>, else the repository's own copy of it (assets/), or skip."""
     path = MEDIA / name
+    if not path.is_file() and name in SHIPPED:
+        return SHIPPED[name]
     if not path.is_file():
         pytest.skip(f"../shared/media/{name} is absent: the recorded hand clips live there")
     return path
