@@ -14,6 +14,7 @@ from app.game.controllers import Decision
 from app.game.match import AGENT, ROUND_SEED_STRIDE, Match, MatchConfig, Turn, plan_turns
 from app.game.opponents import cartpole_controller, classic_opponent, load_opponent, pendulum_controller
 from app.game.scoring import PENDULUM_BEST, PENDULUM_NOTHING, Score, pendulum_score
+from app.ui.text import outcome_headline, outcome_lines
 
 
 def push(value: float, scale: float = 2.0) -> Decision:
@@ -189,8 +190,8 @@ def test_the_agent_beats_a_human_who_does_nothing_and_the_results_say_by_how_muc
     assert m.round_winner(1) == AGENT and m.round_winner(2) == AGENT
     out = m.outcome()
     assert out.winner == AGENT and out.rounds_won == {AGENT: 2}
-    assert out.headline.startswith("Agent wins 2-0 in rounds")
-    assert "points" in out.lines[0]
+    assert outcome_headline(out, m.names).startswith("Agent wins 2-0 in rounds")
+    assert "points" in outcome_lines(out, m.names)[0]
     assert [r.plan.seed for r in m.results] == [0, 0, 100, 100]
 
 
@@ -198,7 +199,8 @@ def test_one_round_headline_gives_the_margin_in_points():
     m = _turns_match(0.0, rounds=1)
     s_h, s_a = m.round_results(1)["p1"], m.round_results(1)[AGENT]
     gap = round(abs(s_a.normalised - s_h.normalised))
-    assert m.outcome().headline == f"Agent wins by {gap} points ({s_a.ret:.0f} vs {s_h.ret:.0f})"
+    said = outcome_headline(m.outcome(), m.names)
+    assert said == f"Agent wins by {gap} points ({s_a.ret:.0f} vs {s_h.ret:.0f})"
 
 
 def test_disturb_outcome_says_whether_the_agent_held():
@@ -207,7 +209,8 @@ def test_disturb_outcome_says_whether_the_agent_held():
     t = m.start(pendulum_controller(), render_mode=None)
     play(t, 6.0, push(0.0))
     m.finish(t)
-    assert m.outcome().winner == AGENT and m.outcome().headline.startswith("Agent wins: upright")
+    assert m.outcome().winner == AGENT
+    assert outcome_headline(m.outcome(), m.names).startswith("Agent wins: upright")
     m2 = Match(cfg)
     t = m2.start(pendulum_controller(), render_mode=None)
     play(t, 6.0, push(-1.0))  # a full opposing torque cancels the agent's

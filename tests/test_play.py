@@ -16,6 +16,7 @@ from tracks import track_clip
 from app.cli import main
 from app.game.match import AGENT
 from app.replay.run import ReplayOptions, run_replay
+from app.ui.text import outcome_headline
 from app.vision.tracker import HandFrame
 
 ROLL = "one_hand_roll.mp4"  # 5.3 s, a hand rolling: Pendulum's knob
@@ -73,7 +74,7 @@ def test_turns_alternate_from_the_same_seed_and_the_results_reach_the_scoreboard
     assert len(rows) == 1 and rows[0].name == "Player 1" and rows[0].mode == "turns"
     assert rows[0].rounds == 2 and rows[0].result in ("won", "lost", "draw")
     out = game.session.match.outcome()
-    assert out.winner in ("p1", AGENT) and "wins" in out.headline
+    assert out.winner in ("p1", AGENT) and "wins" in outcome_headline(out, game.session.match.names)
 
 
 def test_versus_steps_both_lanes_together_from_one_start(tmp_path, roll):
@@ -312,4 +313,4 @@ def test_every_mode_plays_to_its_results_from_the_keyboard(tmp_path, mode):
         assert game.session.humans[0].source == "KEYS"
     game.finish(game.session.now)
     assert game.session.scoreboard.count() == (0 if mode == "watch" else 1)
-    assert game.session.match.outcome().headline
+    assert outcome_headline(game.session.match.outcome(), game.session.match.names)

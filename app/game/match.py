@@ -9,7 +9,7 @@ from the same seed, so human and agent face the same initial states.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import gymnasium as gym
 import numpy as np
@@ -20,7 +20,8 @@ from app.errors import UserError
 from app.game.arena import Arena, StepRecord
 from app.game.clock import StepClock
 from app.game.controllers import Decision, action_as_list
-from app.game.scoring import Score, kind_of, margin_text
+from app.game.outcome import AGENT, Outcome, decide
+from app.game.scoring import Score, kind_of
 
 MODES = ("solo", "watch", "turns", "versus", "disturb", "assist")
 MODE_HELP = {
@@ -31,7 +32,6 @@ MODE_HELP = {
     "disturb": "your torque is added to the agent's: knock it over",
     "assist": "your action and the agent's blended",
 }
-AGENT = "agent"
 HUMANS = ("p1", "p2")
 ROUND_SEED_STRIDE = 100  # round r starts from seed + 100 (r - 1); its episodes use seed + j
 DEFAULT_ROUND_SECONDS = {"pendulum": 10.0, "cartpole": 15.0, "other": 20.0}
@@ -309,16 +309,6 @@ class TurnResult:
                 "scores": {k: v.as_dict() for k, v in self.scores.items()}}
 
 
-@dataclass
-class Outcome:
-    """What the results screen says: a headline, detail lines, the winner ('p1', 'agent', None)."""
-
-    headline: str
-    lines: list[str] = field(default_factory=list)
-    winner: str | None = None
-    rounds_won: dict[str, int] = field(default_factory=dict)
-
-
 class Match:
     """The turns of a match in order, and their results; decides rounds and who won."""
 
@@ -389,56 +379,5 @@ class Match:
         return score.upright_s >= 0.5 * score.seconds
 
     def outcome(self) -> Outcome:
-        """Who won the match and by how much (or the score, in modes without a contest)."""
-        mode, names = self.config.mode, self.names
-        played = sorted({res.plan.round for res in self.results})
-        per_owner: dict[str, list[Score]] = {}
-        for res in self.results:
-            for owner, s in res.scores.items():
-                per_owner.setdefault(owner, []).append(s)
-        totals = {owner: Score.total(scores) for owner, scores in per_owner.items()}
-        if not totals:
-            return Outcome("No rounds played")
-        lines = [f"{names.get(o, o)}: " + ", ".join(f"{k.lower()} {v}" for k, v in s.lines())
-                 for o, s in totals.items()]
-        wins: dict[str, int] = {}
-        for r in played:
-            w = self.round_winner(r)
-            if w is not None:
-                wins[w] = wins.get(w, 0) + 1
-        if mode == "disturb":
-            agent = totals[AGENT]
-            knocks = agent.falls if self.kind == "cartpole" else agent.knockdowns
-            held = wins.get(AGENT, 0)
-            lost = wins.get("humans", 0)
-            people = " + ".join(names[h] for h in HUMANS[: self.config.players])
-            if lost > held:
-                head = f"{people} wins: knocked the agent over {knocks} times"
-                winner = "humans"
-            else:
-                upright = "balanced" if self.kind == "cartpole" else "upright"
-                head = f"Agent wins: {upright} {agent.upright_s:.1f} of {agent.seconds:.1f} s"
-                winner = AGENT
-            return Outcome(head, lines, winner, wins)
-        if len(totals) == 1:  # one player, or a match stopped before a second one played
-            (owner, s), = totals.items()
-            return Outcome(f"{names.get(owner, owner)}: {_headline_score(s)}", lines)
-        ranked = sorted(totals.items(), key=lambda kv: (wins.get(kv[0], 0), kv[1].points), reverse=True)
-        (first, s1), (second, s2) = ranked[0], ranked[1]
-        if wins.get(first, 0) == wins.get(second, 0) and s1.points == s2.points:
-            return Outcome("A draw", lines, None, wins)
-        who = names.get(first, first)
-        if len(played) > 1 and wins.get(first, 0) != wins.get(second, 0):
-            head = f"{who} wins {wins.get(first, 0)}-{wins.get(second, 0)} in rounds"
-            lines.insert(0, f"Over all rounds: {margin_text(self.kind, s1, s2)}")
-        else:
-            head = f"{who} wins {margin_text(self.kind, s1, s2)}"
-        return Outcome(head, lines, first, wins)
-
-
-def _headline_score(s: Score) -> str:
-    if s.kind == "pendulum":
-        return f"score {s.normalised:.0f} / 100, upright {s.upright_s:.1f} s"
-    if s.kind == "cartpole":
-        return f"longest balance {s.upright_s:.1f} of {s.seconds:.1f} s, {s.falls} falls"
-    return f"return {s.ret:.1f}"
+        """Who won the match and by how much, in numbers (app.ui.text says it in words)."""
+        return decide(self.results, self.round_winner, self.config.mode)

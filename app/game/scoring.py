@@ -115,20 +115,6 @@ class Score:
             return self.normalised
         return self.upright_s if self.kind == "cartpole" else None
 
-    def lines(self, headline: bool = True) -> list[tuple[str, str]]:
-        """Label / value rows for a score panel (without the headline figure if not `headline`)."""
-        ret = ("Return", f"{self.ret:.0f}" if abs(self.ret) >= 100 else f"{self.ret:.1f}")
-        if self.kind == "pendulum":
-            rows = [ret, ("Upright", f"{self.upright_s:.1f} s")]
-            if headline:
-                rows.append(("Score", f"{self.normalised:.0f} / 100"))
-        elif self.kind == "cartpole":
-            rows = [("Longest", f"{self.upright_s:.1f} s")] if headline else []
-            rows += [("Falls", str(self.falls)), ("Now up", f"{self.streak * self.dt:.1f} s")]
-        else:
-            rows = [ret]
-        return rows
-
     @classmethod
     def total(cls, scores: list[Score]) -> Score:
         """Several rounds' scores added up (for CartPole: the sum of each round's longest balance)."""
@@ -148,13 +134,3 @@ class Score:
         if self.kind == "pendulum":
             out["score"] = round(float(self.normalised), 3)
         return out
-
-
-def margin_text(kind: str, a: Score, b: Score) -> str:
-    """How much better `a` did than `b`, in the unit a class reads ('by 312 points', 'by 2.4 s')."""
-    if kind == "pendulum":
-        return f"by {abs(a.normalised - b.normalised):.0f} points ({a.ret:.0f} vs {b.ret:.0f})"
-    if kind == "cartpole":
-        gap = abs(a.upright_s - b.upright_s)
-        return f"by {gap:.1f} s of balance ({a.upright_s:.1f} vs {b.upright_s:.1f} s)"
-    return f"by {abs(a.ret - b.ret):.1f} ({a.ret:.1f} vs {b.ret:.1f})"

@@ -74,7 +74,8 @@ class Presenter:
             badge, badge_colour = ("PAUSED", theme.BAD)
         if live and score.kind == "cartpole" and lane.arena.episode.steps == 0 and score.falls:
             badge, badge_colour = ("FELL", theme.BAD)
-        return LaneView(title, colour, image, big, label, score.lines(headline=False), badge, badge_colour)
+        rows = text.score_rows(score, headline=False)
+        return LaneView(title, colour, image, big, label, rows, badge, badge_colour)
 
     def frame(self) -> GameFrame:
         """The game screen's content now."""
@@ -262,9 +263,11 @@ class Presenter:
             rows.append(screens.ResultRow(s.name_of(owner, short=True).title(), COLOURS.get(owner, theme.TEXT),
                                           [*cells, str(out.rounds_won.get(owner, 0))]))
         prompt = f"Name for {s.match.names[naming[0]]} (type, then Enter):" if naming else ""
-        lines = [*out.lines[:1]] if out.lines and out.lines[0].startswith("Over all") else []
+        said = text.outcome_lines(out, s.match.names)
+        lines = said[:1] if out.decided == "rounds" else []
         lines.append(f"figures per round; every player started from the same states (seed {s.config.seed})")
-        view = screens.ResultsView(out.headline, COLOURS.get(out.winner, theme.WARN), columns, rows,
+        headline = text.outcome_headline(out, s.match.names, s.config.players)
+        view = screens.ResultsView(headline, COLOURS.get(out.winner, theme.WARN), columns, rows,
                                    lines, prompt, typed)
         if naming:
             view.footer = "Enter: save the name   Backspace: correct   Esc: quit"

@@ -5,6 +5,7 @@ from __future__ import annotations
 from app.game.match import AGENT
 from app.game.scoreboard import Entry
 from app.play.session import Session
+from app.ui import text
 
 
 def board_modes(mode: str) -> tuple[str, ...]:
@@ -67,7 +68,8 @@ def report(s: Session, playing: bool) -> dict:
         "mode": s.config.mode, "rounds": s.config.rounds, "players": s.config.players,
         "seed": s.config.seed, "slowmo": s.config.slowmo,
         "agent": None if s.opponent is None else {"name": s.opponent.name, "note": s.opponent.note},
-        "turns": turns, "outcome": {"headline": out.headline, "winner": out.winner,
-                                    "rounds_won": out.rounds_won},
+        "turns": turns,
+        "outcome": {"headline": text.outcome_headline(out, s.match.names, s.config.players),
+                    "winner": out.winner, "rounds_won": out.rounds_won},
         "log": [list(e) for e in s.log],
     }

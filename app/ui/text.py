@@ -25,3 +25,70 @@ def headline(score) -> tuple[str, str]:
 def headline_text(scores) -> str:
     """Several scores' headlines in a line: '73 score / 100, 12 score / 100'."""
     return ", ".join(" ".join(headline(s)) for s in scores.values())
+
+
+def score_rows(s, headline: bool = True) -> list[tuple[str, str]]:
+    """Label / value rows for a score panel (without the headline figure if not `headline`)."""
+    ret = ("Return", f"{s.ret:.0f}" if abs(s.ret) >= 100 else f"{s.ret:.1f}")
+    if s.kind == "pendulum":
+        rows = [ret, ("Upright", f"{s.upright_s:.1f} s")]
+        if headline:
+            rows.append(("Score", f"{s.normalised:.0f} / 100"))
+    elif s.kind == "cartpole":
+        rows = [("Longest", f"{s.upright_s:.1f} s")] if headline else []
+        rows += [("Falls", str(s.falls)), ("Now up", f"{s.streak * s.dt:.1f} s")]
+    else:
+        rows = [ret]
+    return rows
+
+
+def margin(a, b) -> str:
+    """How much better `a` did than `b`, in the unit a class reads ('by 312 points', 'by 2.4 s')."""
+    if a.kind == "pendulum":
+        return f"by {abs(a.normalised - b.normalised):.0f} points ({a.ret:.0f} vs {b.ret:.0f})"
+    if a.kind == "cartpole":
+        gap = abs(a.upright_s - b.upright_s)
+        return f"by {gap:.1f} s of balance ({a.upright_s:.1f} vs {b.upright_s:.1f} s)"
+    return f"by {abs(a.ret - b.ret):.1f} ({a.ret:.1f} vs {b.ret:.1f})"
+
+
+def score_summary(s) -> str:
+    """One player's whole match in a line: 'score 73 / 100, upright 6.1 s'."""
+    if s.kind == "pendulum":
+        return f"score {s.normalised:.0f} / 100, upright {s.upright_s:.1f} s"
+    if s.kind == "cartpole":
+        return f"longest balance {s.upright_s:.1f} of {s.seconds:.1f} s, {s.falls} falls"
+    return f"return {s.ret:.1f}"
+
+
+def outcome_headline(out, names: dict[str, str], players: int = 1) -> str:
+    """The results screen's headline: 'Agent wins 2-0 in rounds', 'Ada wins by 12 points (...)'."""
+    if out.decided == "nothing":
+        return "No rounds played"
+    if out.decided == "alone":
+        (owner, s), = out.totals.items()
+        return f"{names.get(owner, owner)}: {score_summary(s)}"
+    if out.decided == "draw":
+        return "A draw"
+    if out.decided == "disturb":
+        agent = out.totals["agent"]
+        if out.winner == "humans":
+            knocks = agent.falls if agent.kind == "cartpole" else agent.knockdowns
+            people = " + ".join(names[h] for h in ("p1", "p2")[:players])
+            return f"{people} wins: knocked the agent over {knocks} times"
+        upright = "balanced" if agent.kind == "cartpole" else "upright"
+        return f"Agent wins: {upright} {agent.upright_s:.1f} of {agent.seconds:.1f} s"
+    who = names.get(out.winner, out.winner)
+    if out.decided == "rounds":
+        won = out.rounds_won
+        return f"{who} wins {won.get(out.winner, 0)}-{won.get(out.runner_up, 0)} in rounds"
+    return f"{who} wins {margin(out.totals[out.winner], out.totals[out.runner_up])}"
+
+
+def outcome_lines(out, names: dict[str, str]) -> list[str]:
+    """The lines under it: the margin over all rounds (when rounds decided), then each owner's totals."""
+    lines = [f"{names.get(o, o)}: " + ", ".join(f"{k.lower()} {v}" for k, v in score_rows(s))
+             for o, s in out.totals.items()]
+    if out.decided == "rounds":
+        lines.insert(0, f"Over all rounds: {margin(out.totals[out.winner], out.totals[out.runner_up])}")
+    return lines
