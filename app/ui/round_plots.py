@@ -16,7 +16,7 @@ import pygame
 
 from app.atomic import atomic_path
 from app.ui import theme
-from app.ui.train_view import _nice_step
+from app.ui.plots import nice_step as _nice_step
 
 GRID = (58, 66, 80)
 PLAYER_COLOURS = {"agent": theme.AGENT, "p1": theme.HUMAN, "p2": theme.GOOD}

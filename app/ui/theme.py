@@ -17,6 +17,7 @@ WARN = (240, 228, 66)  # yellow
 BAD = (213, 94, 0)  # vermillion
 SKELETON = (0, 158, 115)
 JOINT = (240, 228, 66)
+GRID = (58, 66, 80)  # chart grid lines
 
 
 def font(size: int, bold: bool = False) -> pygame.font.Font:
