@@ -11,6 +11,7 @@ from pathlib import Path
 
 import cv2
 import numpy as np
+import pygame
 import pytest
 
 from app.errors import UserError
@@ -42,13 +43,18 @@ def trace_at(media: Path, clip: str, fps: float, ts: np.ndarray, key: str) -> np
 
 def test_results_hold_what_the_issue_names(replay, manifest):
     r, out = replay("one_hand_sweep.mp4", "cartpole", "position", video=True)
-    for key in ("video", "env", "mapping", "seed", "frames", "frames_with_hand", "episode_return",
-                "steps", "episodes"):
-        assert key in r
+    # README: exactly these keys, and these in every step and episode
+    assert set(r) == {"video", "env", "env_id", "env_kwargs", "mapping", "calibration", "mirror", "seed",
+                      "fps", "dt", "frames", "frames_with_hand", "episode_return", "episodes", "steps"}
+    assert (r["env"], r["env_id"], r["mapping"], r["mirror"], r["seed"]) == (
+        "cartpole", "GestureGym/CartPoleContinuous-v1", "position", True, 0)
+    assert r["dt"] == 0.02 and set(r["calibration"]) == {"neutral", "span"}
+    assert all(set(s) == {"t", "hand", "action", "reward", "state", "episode"} for s in r["steps"])
+    assert all(set(e) == {"seed", "return", "steps", "terminated", "truncated"} for e in r["episodes"])
+    assert {s["state"] for s in r["steps"]} <= {"tracking", "holding", "lost"}
     m = manifest["one_hand_sweep.mp4"]
     assert r["frames"] == m["frames"]
     assert abs(r["frames_with_hand"] / r["frames"] - m["detected_fraction"]) <= 0.05
-    assert set(r["steps"][0]) >= {"t", "hand", "action", "reward"}
     assert json.loads((out / "results.json").read_text()) == r
 
 
@@ -131,17 +137,52 @@ def test_same_inputs_give_byte_identical_results(media, model_path, tmp_path):
     assert outs[0] == outs[1]
 
 
-def test_replay_video_is_the_annotated_picture(replay, manifest):
-    r, out = replay("one_hand_sweep.mp4", "cartpole", "position", video=True)
+def colour_count(img: np.ndarray, rgb: tuple[int, int, int], region) -> int:
+    """Pixels of a BGR frame within a few levels of `rgb` (the encoder blurs colours) in region."""
+    x, y, w, h = region
+    sub = img[y : y + h, x : x + w].astype(int)
+    return int((np.abs(sub - np.array(rgb[::-1])).max(axis=2) < 45).sum())
+
+
+def test_replay_video_is_the_annotated_picture(replay, manifest, media):
+    from app.ui import theme
+    from app.ui.panels import fit
+
+    clip = "one_hand_appear_disappear.mp4"  # a hand, gone, back, gone: every badge
+    r, out = replay(clip, "pendulum", video=True)
     cap = cv2.VideoCapture(str(out / "replay.mp4"))
-    n = int(cap.get(cv2.CAP_PROP_FRAME_COUNT))
-    assert n == r["frames"]
-    cap.set(cv2.CAP_PROP_POS_FRAMES, 120)
-    ok, img = cap.read()
+    frames = []
+    while (got := cap.read())[0]:
+        frames.append(got[1])
     cap.release()
-    assert ok and img.shape == (540, 960, 3)
-    left, right = img[:, :480], img[:, 480:]
-    assert left.std() > 20 and right.std() > 20  # camera picture; env, gauge and score drawn
+    assert len(frames) == r["frames"] and frames[0].shape == (540, 960, 3)
+    m = manifest[clip]
+    picture = fit((m["width"], m["height"]), pygame.Rect(8, 8, 464, 524))  # the camera, left half
+    corner = (picture.x, picture.y, 330, 60)  # where the badge sits
+    trace = json.loads((media / "traces" / f"{clip}.json").read_text())
+    fps, seen = r["fps"], set()
+    for i, img in enumerate(frames):
+        states = {s["state"] for s in r["steps"] if i / fps - 1e-9 <= s["t"] < (i + 1) / fps - 1e-9}
+        if len(states) != 1:
+            continue
+        (state,) = states
+        seen.add(state)
+        yellow = colour_count(img, theme.WARN, corner)  # "HAND LOST - holding"
+        red = colour_count(img, theme.BAD, corner)  # "NO HAND"
+        green = colour_count(img, theme.SKELETON, (picture.x, picture.y, picture.w, picture.h))
+        if state == "tracking":
+            assert green > 150 and yellow < 100 and red < 100, (i, green, yellow, red)
+            ys, xs = np.nonzero(np.abs(img.astype(int) - np.array(theme.SKELETON[::-1])).max(axis=2) < 45)
+            inside = (xs >= picture.left) & (xs < picture.right) & (ys >= picture.top) & (ys < picture.bottom)
+            cx = (xs[inside].mean() - picture.x) / picture.w
+            cy = (ys[inside].mean() - picture.y) / picture.h
+            if trace[i]["k"]:  # the skeleton is drawn where the hand is (mirrored picture)
+                assert abs(cx - (1 - trace[i]["x"])) < 0.15 and abs(cy - trace[i]["y"]) < 0.25, i
+        elif state == "holding":
+            assert yellow > 3000 and red < 100 and green < 60, (i, yellow)
+        else:
+            assert red > 2000 and yellow < 100 and green < 60, (i, red)
+    assert seen == {"tracking", "holding", "lost"}
     assert not list(out.glob(".*"))  # no temporary files left
 
 
@@ -179,7 +220,7 @@ def test_cli_errors_have_no_traceback(media, model_path, tmp_path):
         p = subprocess.run([sys.executable, "-m", "app", *argv, "--out", str(tmp_path / "o")]
                            if "--out" not in argv else [sys.executable, "-m", "app", *argv],
                            capture_output=True, text=True, timeout=120)
-        assert p.returncode != 0, argv
+        assert p.returncode == 2, argv  # README: bad input is exit status 2
         assert "Traceback" not in p.stderr, p.stderr
         lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
         assert len(lines) == 1 and "error" in lines[0], (argv, p.stderr)
