@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import time
-from dataclasses import replace
 
 import numpy as np
 import pygame
@@ -16,6 +15,7 @@ from tracks import track_clip
 from app.cli import main
 from app.game.match import AGENT
 from app.replay.run import ReplayOptions, run_replay
+from app.ui import theme
 from app.ui.text import outcome_headline
 from app.vision.tracker import HandFrame
 
@@ -72,9 +72,20 @@ def test_turns_alternate_from_the_same_seed_and_the_results_reach_the_scoreboard
     game.finish(game.session.now)
     rows = game.session.scoreboard.top("pendulum")
     assert len(rows) == 1 and rows[0].name == "Player 1" and rows[0].mode == "turns"
-    assert rows[0].rounds == 2 and rows[0].result in ("won", "lost", "draw")
+    # who won, from the turns' own returns: each round to the higher return, then the most rounds
+    # (a tie in rounds goes to the higher total)
+    ret = {(t["round"], t["lanes"][0]["owner"]): t["lanes"][0]["score"]["return"]
+           for t in game.session.turns_played}
+    wins = {"p1": 0, AGENT: 0}
+    for r in (1, 2):
+        wins[max(("p1", AGENT), key=lambda o, r=r: ret[(r, o)])] += 1
+    total = {o: ret[(1, o)] + ret[(2, o)] for o in wins}
+    expected = max(wins, key=lambda o: (wins[o], total[o]))
     out = game.session.match.outcome()
-    assert out.winner in ("p1", AGENT) and "wins" in outcome_headline(out, game.session.match.names)
+    assert out.winner == expected
+    assert rows[0].rounds == 2 and rows[0].result == ("won" if expected == "p1" else "lost")
+    who = "Player 1" if expected == "p1" else "Agent"
+    assert outcome_headline(out, game.session.match.names).startswith(f"{who} wins")
 
 
 def test_versus_steps_both_lanes_together_from_one_start(tmp_path, roll):
@@ -147,7 +158,7 @@ def test_keys_drive_without_a_camera_and_the_screen_says_keys(tmp_path):
     assert by_t[2.8] == pytest.approx(-2.0)
     assert all(not s.hand for s in steps)
     assert game.session.humans[0].source == "KEYS"
-    assert game.presenter.frame().inputs == [("P1", "KEYS", game.presenter.frame().inputs[0][2])]
+    assert game.presenter.frame().inputs == [("P1", "KEYS", theme.WARN)]  # the chip: keys, in amber
 
 
 def test_the_mouse_drives_while_its_button_is_held(tmp_path):
@@ -274,7 +285,8 @@ def test_gauges_show_human_and_agent_on_one_scale(tmp_path, roll):
     values = [g.value for g in game.presenter.gauges()]
     assert values[1] == pytest.approx(lane.limits.value(lane.last[AGENT]))
     assert values[2] == pytest.approx(lane.limits.value(lane.applied))
-    assert replace(game.session.opts).match.mode == "disturb"
+    assert lane.limits.value(lane.applied) == pytest.approx(
+        np.clip(lane.limits.value(lane.last["p1"]) + lane.limits.value(lane.last[AGENT]), -1, 1), abs=1e-5)
 
 
 def test_train_then_challenge_from_the_window(tmp_path):
@@ -292,7 +304,7 @@ def test_train_then_challenge_from_the_window(tmp_path):
         game.tick(t)
     assert drawn_lanes == ["AGENT LEARNING", "LEARNING CURVE"]
     assert game.session.opponent.name == "fresh DDPG agent" and "4 episodes" in game.session.opponent.note
-    assert game.session.config.mode == "versus" and game.phase in ("countdown", "playing")
+    assert game.session.config.mode == "versus" and game.phase == "playing"  # countdown 0: straight in
     assert [lane.plan.owner for lane in game.session.turn.lanes] == ["p1", AGENT]
     game.new_match(t)
     assert game.session.opponent.name == "fresh DDPG agent"  # kept for the next match on this env
@@ -313,4 +325,7 @@ def test_every_mode_plays_to_its_results_from_the_keyboard(tmp_path, mode):
         assert game.session.humans[0].source == "KEYS"
     game.finish(game.session.now)
     assert game.session.scoreboard.count() == (0 if mode == "watch" else 1)
-    assert outcome_headline(game.session.match.outcome(), game.session.match.names)
+    headline = outcome_headline(game.session.match.outcome(), game.session.match.names)
+    assert headline and "\n" not in headline
+    if mode in ("turns", "versus"):  # a contest: the headline names who won, or says it was a draw
+        assert headline.startswith(("Player 1 wins", "Agent wins", "A draw")), headline
