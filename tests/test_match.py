@@ -221,7 +221,7 @@ def test_disturb_outcome_says_whether_the_agent_held():
 def test_classic_opponents_balance_and_swing_up():
     from app.envs import make
 
-    assert load_opponent("pendulum").name in ("DDPG agent", "classic controller")
+    assert load_opponent("pendulum").name == "DDPG agent"  # the shipped policy; test_shipped.py: the fallback
     for name in ("cartpole", "cartpole-gentle"):
         env, act = make(name), classic_opponent(name).act
         for seed in range(5):
