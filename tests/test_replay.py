@@ -232,8 +232,17 @@ def test_calibrate_from_the_first_seconds_of_hand_frames(media, model_path, tmp_
                                  calibrate=2.0, out=str(tmp_path), model=str(model_path),
                                  write_video=False, progress=False))
     cal = r["calibration"]
-    # the clip starts with the hand tilted, not upright: the measured neutral moves off 0
-    assert cal["neutral"] != 0.0 and cal["span"] >= math.radians(20) - 1e-6
+    # against the manifest's own trace of the hand over those 2 s (roll per frame, on a 352x640 clip):
+    # neutral is its median, span the wider of p95 / p05 from it, or the 20-degree floor
+    fps = r["fps"]
+    trace = json.loads((media / "traces" / "one_hand_roll.mp4.json").read_text())
+    rolls = np.radians([f["roll"] for i, f in enumerate(trace) if f["k"] and i / fps <= 2.0 + 1e-9])
+    rolls = np.arctan(np.tan(rolls) * 352 / 640)  # the trace's angles are in normalised x, y: as seen
+    median = float(np.median(rolls))
+    p05, p95 = np.percentile(rolls, [5, 95])
+    assert cal["neutral"] == pytest.approx(median, abs=math.radians(3))
+    assert median < math.radians(-3)  # the clip starts tilted: neutral is not upright
+    assert cal["span"] == pytest.approx(max(p95 - median, median - p05, math.radians(20)), abs=math.radians(3))
 
 
 def test_mapper_flags_reach_the_mapper():
