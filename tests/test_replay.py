@@ -257,6 +257,6 @@ def test_mapper_flags_reach_the_mapper():
     assert (cfg.dead_zone, cfg.gain) == (0.1, 2.0)
     args = build_parser().parse_args(["replay", "x.mp4", "--span", "30"])
     assert mapper_config(args, "roll").calibration.span == pytest.approx(math.radians(30))
-    args = build_parser().parse_args(["replay", "x.mp4", "--span", "-1"])
-    with pytest.raises(UserError, match="--span"):
-        mapper_config(args, "roll")
+    from app.cli import main
+
+    assert main(["replay", "x.mp4", "--span", "-1"]) == 2  # refused as the flags are read (#10)
