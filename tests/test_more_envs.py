@@ -17,6 +17,7 @@ from gymnasium.utils.env_checker import check_env
 from app import envs
 from app.control.discrete import ThreeWay
 from app.errors import UserError
+from app.game.options import HandOptions
 from app.replay.run import ReplayOptions, run_replay
 
 BOX2D = ("lunarlander", "bipedalwalker")
@@ -100,8 +101,9 @@ def replay(media, model_path, tmp_path_factory):
     @cache
     def run(clip: str, env: str, mapping: str | None = None):
         out = tmp_path_factory.mktemp(f"{Path(clip).stem}-{env}")
-        return run_replay(ReplayOptions(video=str(media / clip), env=env, mapping=mapping, out=str(out),
-                                        model=str(model_path), write_video=False, progress=False))
+        return run_replay(ReplayOptions(video=str(media / clip), env=env, hand=HandOptions(mapping),
+                                        out=str(out), model=str(model_path), write_video=False,
+                                        progress=False))
 
     return run
 

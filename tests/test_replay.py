@@ -15,6 +15,7 @@ import pygame
 import pytest
 
 from app.errors import UserError
+from app.game.options import HandOptions
 from app.replay.run import ReplayOptions, run_replay
 
 
@@ -25,7 +26,7 @@ def replay(media, model_path, tmp_path_factory):
     @cache
     def run(clip: str, env: str, mapping: str | None = None, video: bool = False, seed: int = 0):
         out = tmp_path_factory.mktemp(f"{Path(clip).stem}-{env}")
-        r = run_replay(ReplayOptions(video=str(media / clip), env=env, mapping=mapping, seed=seed,
+        r = run_replay(ReplayOptions(video=str(media / clip), env=env, hand=HandOptions(mapping), seed=seed,
                                      out=str(out), model=str(model_path), write_video=video,
                                      progress=False))
         return r, out
@@ -229,7 +230,7 @@ def test_cli_errors_have_no_traceback(media, model_path, tmp_path):
 
 def test_calibrate_from_the_first_seconds_of_hand_frames(media, model_path, tmp_path):
     r = run_replay(ReplayOptions(video=str(media / "one_hand_roll.mp4"), env="pendulum",
-                                 calibrate=2.0, out=str(tmp_path), model=str(model_path),
+                                 hand=HandOptions(calibrate=2.0), out=str(tmp_path), model=str(model_path),
                                  write_video=False, progress=False))
     cal = r["calibration"]
     # against the manifest's own trace of the hand over those 2 s (roll per frame, on a 352x640 clip):

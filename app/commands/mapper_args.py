@@ -13,7 +13,9 @@ from app.commands.checks import SECONDS, numbers
 from app.control.calibration import Calibration
 from app.control.mapper import MAPPINGS, MapperConfig
 from app.control.two_axis import TWO_AXIS, TwoAxisConfig
+from app.envs import get_spec
 from app.errors import UserError
+from app.game.options import HandOptions
 
 CHOICES = MAPPINGS  # the two-axis mappings join once the game and replay draw both values
 
@@ -80,3 +82,8 @@ def mapper_config(args: argparse.Namespace, default_mapping: str) -> MapperConfi
         return TwoAxisConfig(mapping, (first, second))
     return _one_axis(args, mapping, 0, 1)
 
+
+
+def hand_options(args: argparse.Namespace, env: str) -> HandOptions:
+    """The hand's options (mapping, mapper, seconds to calibrate) for `env`, as play and replay take them."""
+    return HandOptions(args.mapping, mapper_config(args, get_spec(env).default_mapping), args.calibrate)

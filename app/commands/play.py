@@ -7,8 +7,8 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from app.commands.mapper_args import add_mapper_args, mapper_config
-from app.envs import ENVS, get_spec
+from app.commands.mapper_args import add_mapper_args, hand_options
+from app.envs import ENVS
 from app.game.match import MODE_HELP, MODES
 
 
@@ -81,14 +81,13 @@ def _size(text: str) -> tuple[int, int]:
 
 def run(args: argparse.Namespace) -> int:
     from app.game.match import MatchConfig
-    from app.game.options import HandOptions
     from app.play.driver import LiveOptions, has_display, run_live
     from app.play.options import GameOptions
 
     match = MatchConfig(env=args.env, mode=args.mode, rounds=args.rounds, seed=args.seed, players=args.players,
                         round_seconds=args.round_seconds, slowmo=args.slowmo, assist_share=args.assist_share,
                         max_rate=args.max_rate)
-    hand = HandOptions(args.mapping, mapper_config(args, get_spec(args.env).default_mapping), args.calibrate)
+    hand = hand_options(args, args.env)
     game = GameOptions(match=match, hand=hand, policy=args.policy, countdown=args.countdown,
                        names=tuple(args.names), train_episodes=args.train_episodes)
     opts = LiveOptions(

@@ -6,7 +6,7 @@ import argparse
 import os
 import sys
 
-from app.commands.mapper_args import add_mapper_args, mapper_config
+from app.commands.mapper_args import add_mapper_args, hand_options
 from app.envs import ENVS, get_spec
 
 
@@ -34,9 +34,7 @@ def run(args: argparse.Namespace) -> int:
     from app.replay.run import ReplayOptions, run_replay
 
     spec = get_spec(args.env)
-    opts = ReplayOptions(video=args.video, env=spec.name, mapping=args.mapping,
-                         mapper=mapper_config(args, spec.default_mapping),
-                         calibrate=args.calibrate, seed=args.seed,
+    opts = ReplayOptions(video=args.video, env=spec.name, hand=hand_options(args, spec.name), seed=args.seed,
                          out=args.out, mirror=args.mirror, model=args.model,
                          write_video=args.write_video)
     r = run_replay(opts)

@@ -64,6 +64,7 @@ class HandController:
             self.mapper = GestureMapper(action_space.low, action_space.high, config)
             self.hysteresis = None
         self.last: Decision | None = None
+        self.calibrated = None  # the last calibration measured from the hand
         self.calibrator: Calibrator | PairCalibrator | None = None
 
     def start_calibration(self, seconds: float = 3.0) -> None:
@@ -72,13 +73,22 @@ class HandController:
             raise UserError(f"calibration needs a positive number of seconds, got {seconds}")
         self.calibrator = self.mapper.calibrator(seconds)
 
+    def finish_calibration(self):
+        """Apply what the calibrator measured (done or not); None, the old setting kept, if it saw no
+        hand. The result is also kept in `calibrated`."""
+        cal, self.calibrator = self.calibrator, None
+        if cal is None or cal.count == 0:
+            return None
+        self.calibrated = cal.result()
+        self.mapper.calibrate(self.calibrated)
+        return self.calibrated
+
     def decide(self, t: float, landmarks: np.ndarray | None) -> Decision:
         """Map one hand frame (landmarks of the driving hand, or None) to a decision."""
         if self.calibrator is not None and landmarks is not None:
             self.calibrator.add(t, self.mapper.feature(landmarks))
             if self.calibrator.done:
-                self.mapper.calibrate(self.calibrator.result())
-                self.calibrator = None
+                self.finish_calibration()
         out = self.mapper.update(t, landmarks)
         action: np.ndarray | int = out.action
         if self.hysteresis is not None:

@@ -36,8 +36,7 @@ class Human:
     keys: KeyController
     source: str = "KEYS"  # HAND | KEYS | MOUSE
     decision: Decision | None = None
-    calibrator: Any = None
-    calibrated: str = ""
+    calibrating: bool = False  # their hand controller measures their range now
 
 
 @dataclass
@@ -228,8 +227,6 @@ class Session:
             if h.hand is None:
                 continue
             lm = self._hand_of(hf, i)
-            if h.calibrator is not None and lm is not None:
-                h.calibrator.add(captured, h.hand.mapper.feature(lm))
             d = h.hand.decide(captured, lm)  # filters and grace in real seconds, slow motion or not
             if i == 0:
                 self.hand_state = d.state
@@ -295,41 +292,44 @@ class Session:
 
     @property
     def calibrating(self) -> bool:
-        return any(h.calibrator is not None for h in self.humans)
+        return any(h.calibrating for h in self.humans)
 
     def start_calibration(self, now: float, seconds: float = CALIBRATE_SECONDS) -> None:
+        """Each player's hand controller measures their neutral and range (as replay's --calibrate)."""
         for h in self.humans:
-            h.calibrator = h.hand.mapper.calibrator(seconds)
+            h.hand.start_calibration(seconds)
+            h.calibrating = True
         self.calib_start = now
         self.calib_timeout = CALIBRATE_TIMEOUT - CALIBRATE_SECONDS + seconds  # the hand may come late
         self.note(now, "calibrating")
 
     def cancel_calibration(self) -> None:
         for h in self.humans:
-            h.calibrator = None
+            h.calibrating = False
+            h.hand.calibrator = None
 
     def calibration_due(self, now: float) -> bool:
-        return (all(h.calibrator is None or h.calibrator.done for h in self.humans)
+        return (all(not h.calibrating or h.hand.calibrator is None for h in self.humans)
                 or now - self.calib_start > self.calib_timeout)
 
     def calibration_progress(self) -> float:
-        cal = [h.calibrator for h in self.humans if h.calibrator is not None]
+        cal = [h.hand.calibrator for h in self.humans if h.calibrating and h.hand.calibrator is not None]
         return min(c.progress for c in cal) if cal else 1.0
 
     def finish_calibration(self, now: float) -> list[str]:
         """Apply each player's measured neutral and span; returns what to tell them."""
         msgs = []
         for h in self.humans:
-            cal = h.calibrator
-            if cal is None:
+            if not h.calibrating:
                 continue
-            h.calibrator = None
-            if cal.count == 0:
+            h.calibrating = False
+            result = h.hand.finish_calibration() if h.hand.calibrator is not None else h.hand.calibrated
+            if result is None:
                 msgs.append(f"{h.id.upper()}: no hand seen, kept the old setting")
                 continue
-            result = cal.result()
-            h.hand.mapper.calibrate(result)
-            if h.hand.mapping == "roll":
+            if isinstance(result, tuple):  # a two-axis mapping: one calibration per axis
+                msgs.append(f"{h.id.upper()}: both axes calibrated")
+            elif h.hand.mapping == "roll":
                 msgs.append(f"{h.id.upper()}: upright at {math.degrees(result.neutral):+.0f} deg, "
                             f"full at +/-{math.degrees(result.span):.0f} deg")
             else:

@@ -7,15 +7,15 @@ from __future__ import annotations
 
 import os
 import tempfile
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
 from app import atomic, envs
-from app.control.mapper import MapperConfig
 from app.errors import UserError
 from app.game.controllers import HandController
 from app.game.match import HUMANS, Turn, solo_turn
+from app.game.options import HandOptions
 from app.progress import Progress
 from app.replay.recorder import VideoRecorder, solo_frame
 from app.vision.frames import CameraSource, open_source
@@ -30,9 +30,7 @@ PLAYER = HUMANS[0]
 class ReplayOptions:
     video: str
     env: str = "pendulum"
-    mapping: str | None = None
-    mapper: MapperConfig | None = None  # dead zone, gain, calibration, filter (None: defaults)
-    calibrate: float | None = None  # seconds of hand frames to calibrate from
+    hand: HandOptions = field(default_factory=HandOptions)  # mapping, mapper, seconds to calibrate
     seed: int = 0
     out: str = "out/replay"
     mirror: bool = True
@@ -65,10 +63,10 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
         raise UserError("replay takes a video file: for a camera use `gesture-gym play --camera N`")
     turn = solo_turn(spec.name, opts.seed)  # the game's own stepping: a replay is what a class saw
     arena = turn.lanes[0].arena
-    controller = HandController(spec, arena.env.action_space, opts.mapping, opts.mapper,
+    controller = HandController(spec, arena.env.action_space, opts.hand.mapping, opts.hand.mapper,
                                 aspect=source.width / source.height)
-    if opts.calibrate is not None:
-        controller.start_calibration(opts.calibrate)
+    if opts.hand.calibrate is not None:
+        controller.start_calibration(opts.hand.calibrate)
     model = load_model(opts.model)
     recorder = VideoRecorder(out / "replay.mp4", source.fps) if opts.write_video else None
     frames = frames_with_hand = 0
