@@ -99,6 +99,6 @@ def learning_curve(returns: Sequence[float], size: tuple[int, int], episodes: in
     surf = pygame.Surface(size)
     surf.fill(theme.BG)
     vals = [float(r) for r in returns]
-    draw_curve(surf, surf.get_rect(), vals, moving_average(vals), episodes, label_size=max(20, size[1] // 18),
+    draw_curve(surf, surf.get_rect(), vals, moving_average(vals), episodes, label_size=max(20, size[1] // 14),
                bounds=(low, high))
     return surf

@@ -2,36 +2,48 @@
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 from app.play.scenes.base import Overlay, register
 from app.ui import screens, theme
 
 
+class Banner(Overlay):
+    """A banner over the lanes while a turn is being played (none over the other screens)."""
+
+    title: ClassVar[str] = ""
+    sub: ClassVar[str] = ""
+    colour: ClassVar[tuple[int, int, int]] = theme.WARN
+
+    def shows(self, app) -> bool:
+        return app.phase == "playing"
+
+    def draw(self, app, surf, lay, now: float) -> None:
+        if self.shows(app):
+            screens.banner(surf, lay, self.title, self.sub, self.colour)
+
+
 @register
-class Paused(Overlay):
+class Paused(Banner):
     """Space while playing: the round waits."""
 
     name = "paused"
     layer = 1
     holds_clock = True
+    title, sub = "PAUSED", "Space to go on"
 
-    def draw(self, app, surf, lay, now: float) -> None:
-        if app.phase == "playing" and not app.has("stalled"):
-            screens.banner(surf, lay, "PAUSED", "Space to go on")
+    def shows(self, app) -> bool:  # a stalled camera's banner says more
+        return super().shows(app) and not app.has("stalled")
 
 
 @register
-class Stalled(Overlay):
+class Stalled(Banner):
     """The camera sends no pictures: the round (or its countdown) waits until they come back."""
 
     name = "stalled"
     layer = 1
-    holds_clock = True
-    holds_countdown = True
-
-    def draw(self, app, surf, lay, now: float) -> None:
-        if app.phase == "playing":
-            screens.banner(surf, lay, "CAMERA STOPPED", "round paused: it goes on when pictures come back",
-                           theme.BAD)
+    holds_clock = holds_countdown = True
+    title, sub, colour = "CAMERA STOPPED", "round paused: it goes on when pictures come back", theme.BAD
 
 
 @register
@@ -71,8 +83,7 @@ class Help(Overlay):
 
     name = "help"
     layer = 4
-    holds_clock = True
-    holds_countdown = True
+    holds_clock = holds_countdown = True
 
     def draw(self, app, surf, lay, now: float) -> None:
         screens.help_screen(surf, "the round is paused while this shows")

@@ -1,0 +1,104 @@
+"""Re-shoot the game's screenshots (docs/screens/*.png) in a real window under Xvfb.
+
+    xvfb-run -a -s "-screen 0 1920x1080x24" .venv/bin/python docs/screens/shoot.py [NAME ...]
+
+Each picture is `gesture-gym play` on ../shared/media/one_hand_open_close.mp4 (the one clip whose
+licence lets it ship) with scripted keys, saved with --screenshot when it quits. `stalled` pauses
+the clip's frames for two seconds to show the camera-stopped banner.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parents[1]
+CLIP = REPO.parent / "shared" / "media" / "one_hand_open_close.mp4"
+
+CAM = ["--video", str(CLIP)]
+SHOTS: dict[str, list[str]] = {
+    "versus": [*CAM, "--mode", "versus", "--seconds", "9"],
+    "versus_1080": [*CAM, "--mode", "versus", "--size", "1920x1080", "--seconds", "9"],
+    "turns": [*CAM, "--mode", "turns", "--seconds", "1.5"],
+    "disturb": [*CAM, "--mode", "disturb", "--seconds", "9"],
+    "assist": [*CAM, "--mode", "assist", "--seconds", "9"],
+    "results": [*CAM, "--mode", "versus", "--rounds", "1", "--round-seconds", "4", "--press", "type:Ada@11",
+                "--seconds", "11.5"],
+    "scoreboard": [*CAM, "--mode", "versus", "--rounds", "1", "--round-seconds", "4",
+                   "--press", "type:Ada@11", "--press", "enter@11.5", "--seconds", "12.5"],
+    "training": [*CAM, "--mode", "versus", "--press", "t@1", "--seconds", "14"],
+    "two_players": [*CAM, "--mode", "versus", "--players", "2", "--env", "cartpole-gentle", "--slowmo", "0.5",
+                    "--countdown", "0", "--seconds", "7"],
+    "help": [*CAM, "--press", "h@4", "--seconds", "5"],
+    "debug": [*CAM, "--press", "f3@1", "--seconds", "7"],
+    "stalled": [*CAM, "--mode", "versus", "--seconds", "7.5"],
+    "solo_keys": ["--camera-none", "--mode", "solo", "--env", "cartpole-gentle", "--slowmo", "0.5",
+                  "--seconds", "7"],
+    "countdown": [*CAM, "--mode", "versus", "--seconds", "1.2"],
+    "watch": [*CAM, "--mode", "watch", "--seconds", "7"],
+    "calibrate": [*CAM, "--mode", "solo", "--countdown", "0", "--press", "c@3", "--seconds", "4.5"],
+    "paused": [*CAM, "--mode", "versus", "--press", "space@7", "--seconds", "8"],
+}
+
+
+def shoot(name: str, board: Path) -> None:
+    args = SHOTS[name]
+    out = HERE / f"{name}.png"
+    no_camera = "--camera-none" in args
+    args = [a for a in args if a != "--camera-none"]
+    base = ["play", *args, "--screenshot", str(out), "--scoreboard", str(board / f"{name}.sqlite3")]
+    if no_camera or name == "stalled":
+        code = _in_process(name, base, no_camera)
+    else:
+        code = subprocess.call([sys.executable, "-m", "app", *base], cwd=REPO)
+    print(f"{name}: {'ok' if code == 0 else f'exit {code}'} -> {out.relative_to(REPO)}")
+
+
+def _in_process(name: str, argv: list[str], no_camera: bool) -> int:
+    """The two shots a plain command line cannot give: no camera at all, and a camera that stops."""
+    code = f"""
+import sys, time
+from app.play import driver
+from app.vision.frames import VideoSource
+from app.errors import UserError
+if {no_camera!r}:
+    def _none(opts):
+        return None, "camera 0 did not open: no camera found"
+    driver._open_source = _none
+else:
+    class Stalling(VideoSource):
+        def __iter__(self):
+            for frame in super().__iter__():
+                if frame.index == 150:
+                    time.sleep(2.5)  # the camera goes quiet
+                yield frame
+    driver._open_source = lambda opts: (Stalling({str(CLIP)!r}, mirror=True), "")
+from app.cli import main
+sys.exit(main({argv!r}))
+"""
+    return subprocess.call([sys.executable, "-c", code], cwd=REPO)
+
+
+def main() -> int:
+    if not CLIP.is_file():
+        sys.stderr.write(f"needs ../shared/media/{CLIP.name} next to the repository\n")
+        return 2
+    if not os.environ.get("DISPLAY"):
+        sys.stderr.write("run under Xvfb: xvfb-run -a -s \"-screen 0 1920x1080x24\" python "
+                         "docs/screens/shoot.py\n")
+        return 2
+    names = sys.argv[1:] or list(SHOTS)
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in names:
+            shoot(name, Path(tmp))
+            time.sleep(0.2)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
