@@ -238,28 +238,15 @@ class Presenter:
     def results_view(self, naming: list[str], typed: str) -> screens.ResultsView:
         s = self.s
         out = s.match.outcome()
-        family = kind_of(s.spec.name)
-        if family == "pendulum":
-            columns = ["", "Score", "Upright", "Return", "Rounds won"]
-        elif family == "cartpole":
-            columns = ["", "Longest balance", "Falls", "Return", "Rounds won"]
-        else:
-            columns = ["", "Return", "Rounds won"]
+        fig = text.FIGURES[kind_of(s.spec.name)]
+        columns = ["", *fig.columns, "Rounds won"]
         totals: dict[str, list[Score]] = {}
         for res in s.match.results:
             for owner, sc in res.scores.items():
                 totals.setdefault(owner, []).append(sc)
         rows = []
         for owner, scores in totals.items():
-            n = len(scores)
-            ret = f"{sum(x.ret for x in scores) / n:.0f}"
-            up = f"{sum(x.upright_s for x in scores) / n:.1f} s"
-            if family == "pendulum":
-                cells = [f"{sum(x.normalised for x in scores) / n:.0f}", up, ret]
-            elif family == "cartpole":
-                cells = [up, str(sum(x.falls for x in scores)), ret]
-            else:
-                cells = [ret]
+            cells = fig.cells(scores)
             rows.append(screens.ResultRow(s.name_of(owner, short=True).title(), COLOURS.get(owner, theme.TEXT),
                                           [*cells, str(out.rounds_won.get(owner, 0))]))
         prompt = f"Name for {s.match.names[naming[0]]} (type, then Enter):" if naming else ""
@@ -275,26 +262,22 @@ class Presenter:
 
     def board_view(self) -> screens.BoardView:
         s = self.s
-        family = kind_of(s.spec.name)
+        fig = text.FIGURES[kind_of(s.spec.name)]
         modes = board_modes(s.config.mode)
         top = s.scoreboard.top(s.spec.name, modes=modes) if s.scoreboard is not None else []
         rows = []
         for i, e in enumerate(top):
-            score = "-" if e.score is None else (
-                f"{e.score:.0f}" if family == "pendulum" else f"{e.score:.1f} s")
+            score = "-" if e.score is None else fig.board(e.score)
             rows.append([f"{i + 1}. {e.name}", f"{e.ret:.0f}", score,
                          e.mode, f"{e.slowmo:g}x", time.strftime("%d %b", time.localtime(e.created))])
-        col3 = "Score" if family == "pendulum" else "Longest"
         which = {"disturb": "disturbers (lowest agent return first)", "assist": "teams with the agent"}
         title = f"SCOREBOARD  {s.spec.name}  " + which.get(s.config.mode, "best hands")
         note = s.scoreboard.note if s.scoreboard is not None else "no scoreboard"
         agent = [res.scores[AGENT] for res in s.match.results if AGENT in res.scores]
         if agent and not note and s.config.mode != "disturb":
             a, n = Score.total(agent), len(agent)
-            figure = (f"{a.normalised:.0f} / 100" if family == "pendulum" else
-                      f"{a.upright_s / n:.1f} s" if family == "cartpole" else f"{a.ret / n:.0f}")
-            note = f"for comparison, the agent this match: {figure}"
-        return screens.BoardView(title, ["", "Return", col3, "Mode", "Speed", "Date"], rows,
+            note = f"for comparison, the agent this match: {fig.agent(a, n)}"
+        return screens.BoardView(title, ["", "Return", fig.board_column, "Mode", "Speed", "Date"], rows,
                                  s.board_highlight, note=note)
 
     def debug_lines(self) -> list[str]:

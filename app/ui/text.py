@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
+
 NO_CAMERA_NOTE = "No camera found\nSteer with the arrow keys\nor hold the mouse button\nand move left / right"
 PRESET_NOTES = {
     "cartpole-gentle": "gentle physics: pole 3 m, g 4.9, track 7.2 m, falls at 24 deg",
@@ -92,3 +95,38 @@ def outcome_lines(out, names: dict[str, str]) -> list[str]:
     if out.decided == "rounds":
         lines.insert(0, f"Over all rounds: {margin(out.totals[out.winner], out.totals[out.runner_up])}")
     return lines
+
+
+def _mean(scores, key) -> float:
+    return sum(key(s) for s in scores) / len(scores)
+
+
+@dataclass(frozen=True)
+class Figures:
+    """How one score family reads on the results table and the scoreboard."""
+
+    columns: tuple[str, ...]  # the results table's figure columns
+    cells: Callable[[list], list[str]]  # one player's rounds -> those figures
+    board_column: str  # the scoreboard's figure column
+    board: Callable[[float], str]  # a scoreboard entry's figure
+    agent: Callable[[object, int], str]  # the agent's total over n rounds, for comparison
+
+
+def _ret(scores) -> str:
+    return f"{_mean(scores, lambda s: s.ret):.0f}"
+
+
+def _up(scores) -> str:
+    return f"{_mean(scores, lambda s: s.upright_s):.1f} s"
+
+
+FIGURES = {
+    "pendulum": Figures(("Score", "Upright", "Return"),
+                        lambda sc: [f"{_mean(sc, lambda s: s.normalised):.0f}", _up(sc), _ret(sc)],
+                        "Score", lambda v: f"{v:.0f}", lambda a, n: f"{a.normalised:.0f} / 100"),
+    "cartpole": Figures(("Longest balance", "Falls", "Return"),
+                        lambda sc: [_up(sc), str(sum(s.falls for s in sc)), _ret(sc)],
+                        "Longest", lambda v: f"{v:.1f} s", lambda a, n: f"{a.upright_s / n:.1f} s"),
+    "other": Figures(("Return",), lambda sc: [_ret(sc)],
+                     "Longest", lambda v: f"{v:.1f} s", lambda a, n: f"{a.ret / n:.0f}"),
+}
