@@ -28,18 +28,19 @@ def _check(name: str, data: bytes) -> None:
     assert data == path.read_bytes(), f"{name} changed: diff it against tests/golden/{name}"
 
 
-def test_play_report_is_pinned(media, model_path, tmp_path):
+def test_play_report_is_pinned(demo_clip, model_path, tmp_path):
     out = tmp_path / "play.json"
-    argv = ["play", "--headless", "--video", str(media / CLIP), *PLAY, "--results", str(out),
+    argv = ["play", "--headless", "--video", str(demo_clip), *PLAY, "--results", str(out),
             "--scoreboard", str(tmp_path / "s.sqlite3"), "--model", str(model_path)]
     assert main(argv) == 0
-    _check("play_versus_open_close.json", out.read_bytes())
+    # the shipped copy (assets/demo_open_close.mp4) is the same clip under another name
+    _check("play_versus_open_close.json", out.read_bytes().replace(demo_clip.name.encode(), CLIP.encode()))
 
 
 @pytest.mark.parametrize("env", ["pendulum", "cartpole"])
-def test_replay_results_are_pinned(media, model_path, tmp_path, env):
-    argv = ["replay", str(media / CLIP), "--env", env, "--seed", "7", "--out", str(tmp_path),
+def test_replay_results_are_pinned(demo_clip, model_path, tmp_path, env):
+    argv = ["replay", str(demo_clip), "--env", env, "--seed", "7", "--out", str(tmp_path),
             "--model", str(model_path), "--no-video"]
     assert main(argv) == 0
-    data = (tmp_path / "results.json").read_bytes().replace(str(media / CLIP).encode(), CLIP.encode())
+    data = (tmp_path / "results.json").read_bytes().replace(str(demo_clip).encode(), CLIP.encode())
     _check(f"replay_{env}_open_close.json", data)

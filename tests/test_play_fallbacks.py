@@ -23,11 +23,13 @@ def test_a_camera_asked_for_by_number_that_does_not_open_is_a_one_line_error(tmp
     assert "Traceback" not in p.stderr
 
 
-def test_no_display_plays_a_headless_round_and_keeps_its_frame_and_results(tmp_path):
+def test_no_display_and_no_camera_plays_the_demo_clip_and_keeps_its_frame_and_results(tmp_path):
     p = _play(["--countdown", "0", "--round-seconds", "2", "--rounds", "1"], tmp_path)
     assert p.returncode == 0, p.stderr
-    assert "no display" in p.stderr
+    assert "no display and no camera, so the demo clip plays headless" in p.stderr
     report = json.loads((tmp_path / "out" / "play" / "results.json").read_text())
+    assert report["source"].endswith("demo_open_close.mp4") and report["clock"] == "video"
+    assert any(s["hand"] for s in report["turns"][0]["lanes"][0]["steps"])  # the clip's hand plays
     lane = report["turns"][0]["lanes"]
     assert report["mode"] == "versus" and len(lane) == 2
     agent = next(x for x in lane if x["owner"] == "agent")

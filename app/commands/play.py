@@ -38,7 +38,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     src = p.add_mutually_exclusive_group()
     src.add_argument("--camera", type=int, default=None, metavar="N",
                      help="camera index (default: camera 0 if it opens, else the keys and mouse)")
-    src.add_argument("--video", default=None, metavar="FILE", help="a recorded clip instead of a camera")
+    src.add_argument("--video", default=None, metavar="FILE",
+                     help="a recorded clip instead of a camera; `demo` plays the shipped demo clip")
     p.add_argument("--seed", type=int, default=0, help="seed of the first round (default 0)")
     p.add_argument("--name", dest="names", action="append", default=[], metavar="NAME",
                    help="player names (repeat for player 2; default 'Player 1', 'Player 2')")
@@ -46,6 +47,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="do not mirror the picture (default: mirrored selfie view)")
     p.add_argument("--model", default=None, help="hand_landmarker.task to use")
     p.add_argument("--fullscreen", action="store_true", help="start in desktop fullscreen (F11)")
+    p.add_argument("--mute", action="store_true", help="start with the sounds off (M turns them on)")
     p.add_argument("--size", default="1280x720", help="window size WxH (default 1280x720)")
     p.add_argument("--countdown", type=float, default=3.0,
                    help="seconds of countdown before each round (default 3; 0 on a video's clock)")
@@ -91,10 +93,10 @@ def run(args: argparse.Namespace) -> int:
     game = GameOptions(match=match, hand=hand, policy=args.policy, countdown=args.countdown,
                        names=tuple(args.names), train_episodes=args.train_episodes)
     opts = LiveOptions(
-        game=game, camera=args.camera, video=args.video, mirror=args.mirror, model=args.model,
+        game=game, camera=args.camera, video=_video(args.video), mirror=args.mirror, model=args.model,
         fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,
         seconds=args.seconds, screenshot=args.screenshot, results=args.results,
-        scoreboard=args.scoreboard, press=tuple(args.press),
+        scoreboard=args.scoreboard, press=tuple(args.press), mute=args.mute,
     )
     if not args.headless and not has_display():
         opts = _no_display(opts, args)
@@ -104,13 +106,34 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _video(spec: str | None) -> str | None:
+    """`--video demo` is the shipped demo clip (unless a file of that name is here)."""
+    if spec == "demo" and not Path(spec).exists():
+        from app.resources import demo_clip
+
+        return str(demo_clip())
+    return spec
+
+
 def _no_display(opts, args: argparse.Namespace):
-    """No screen to open a window on: play one round headless and keep its last frame and results."""
+    """No screen to open a window on: play headless and keep the last frame and the results.
+
+    With no camera either (and no clip asked for), the shipped demo clip plays, on its own clock;
+    with a camera, one round on the wall clock.
+    """
+    from app.vision.frames import probe_camera
+
     out = Path("out/play")
     out.mkdir(parents=True, exist_ok=True)
+    screenshot, results = args.screenshot or str(out / "screen.png"), args.results or str(out / "results.json")
+    if opts.video is None and opts.camera is None and probe_camera(0) is None:
+        sys.stderr.write(f"gesture-gym play: no display and no camera, so the demo clip plays headless "
+                         f"(`--video demo`): the last frame goes to {screenshot} and the results to "
+                         f"{results} (on a desktop the window opens)\n")
+        return replace(opts, video=_video("demo"), headless=True, seconds=args.seconds,
+                       screenshot=screenshot, results=results)
     seconds = args.seconds or (args.countdown if args.countdown is not None else 3) + (
         args.round_seconds or 15) + 2
-    screenshot, results = args.screenshot or str(out / "screen.png"), args.results or str(out / "results.json")
     sys.stderr.write(f"gesture-gym play: no display, so {seconds:.0f} s run headless: the last frame goes "
                      f"to {screenshot} and the results to {results} (on a desktop the window opens)\n")
     return replace(opts, headless=True, seconds=seconds, screenshot=screenshot, results=results)

@@ -63,6 +63,7 @@ class Score:
     upright_steps: int = 0
     falls: int = 0  # episodes that ended by failing (CartPole's pole or cart out of bounds)
     knockdowns: int = 0  # times the pendulum went from upright to not (the disturb mode's count)
+    swing_ups: int = 0  # times the pendulum went from not upright to upright (a sound cue)
     streak: int = 0  # steps since the last fall
     best_streak: int = 0  # the longest run of steps without a fall, this one included
     _was_upright: bool = field(default=False, repr=False)
@@ -79,6 +80,8 @@ class Score:
         self.upright_steps += up
         if self.kind == "pendulum" and self._was_upright and not up:
             self.knockdowns += 1
+        if self.kind == "pendulum" and up and not self._was_upright:
+            self.swing_ups += 1
         self._was_upright = up
         self.streak += 1
         self.best_streak = max(self.best_streak, self.streak)

@@ -9,6 +9,7 @@ reads the wall clock, polls pygame's events and asks for the display surface."""
 
 from __future__ import annotations
 
+import contextlib
 import gc
 import os
 import sys
@@ -48,6 +49,7 @@ class LiveOptions:
     scoreboard: str | None = None  # the scoreboard file (default: in the per-user data folder)
     press: tuple[str, ...] = ()  # scripted keys: "h@2", "right@1-3" (held), "type:Ada@9"
     draw: bool = True
+    mute: bool = False  # start with the sounds off (M toggles them)
 
 
 def _open_source(opts: LiveOptions) -> tuple[FrameSource | None, str]:
@@ -83,12 +85,14 @@ def run_live(opts: LiveOptions, source: FrameSource | None = None,
     """
     if opts.headless:
         os.environ["SDL_VIDEODRIVER"] = "dummy"
-    os.environ.setdefault("SDL_AUDIODRIVER", "dummy")  # no sound is played; skip the sound device
+        os.environ.setdefault("SDL_AUDIODRIVER", "dummy")  # nobody listens: skip the sound device
     os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
     import pygame
 
     from app.game.scoreboard import Scoreboard
+    from app.ui.sound import Sounds
     from app.vision.model import load_model
+    from app.vision.quiet import quiet_native
 
     why = ""
     if source is None:
@@ -107,15 +111,18 @@ def run_live(opts: LiveOptions, source: FrameSource | None = None,
     try:
         if source is not None:
             tracker = HandTracker(load_model(opts.model), num_hands=2 if game_opts.match.players == 2 else 1)
-        pygame.init()
+        with quiet_native():  # with no sound card, SDL's audio prints its complaints on stderr
+            pygame.init()
+        _set_icon(pygame)
         _open_window(pygame, opts)
         pygame.display.set_caption("gesture-gym")
+        sounds = Sounds(muted=opts.mute)
         scoreboard = Scoreboard(opts.scoreboard)
         note = NO_CAMERA_NOTE
         if why:  # say which camera did not open, then how to steer
             note = "\n".join([why.split(":")[0], *NO_CAMERA_NOTE.split("\n")[1:]])
         aspect = source.width / source.height if source is not None else 16 / 9
-        app = GameApp(game_opts, source is not None, aspect, scoreboard, camera_note=note)
+        app = GameApp(game_opts, source is not None, aspect, scoreboard, camera_note=note, sounds=sounds)
         ticking = VideoClock(source, tracker) if clock == "video" else WallClock(source, tracker)
         try:
             run(app, ticking, Script(opts.press), opts, hook)
@@ -138,6 +145,14 @@ def run_live(opts: LiveOptions, source: FrameSource | None = None,
         if tracker is not None:
             tracker.close()
         pygame.quit()
+
+
+def _set_icon(pygame) -> None:
+    """The window icon (assets/icon.png); a missing or unreadable one is no reason not to play."""
+    from app.resources import ICON, assets_dir
+
+    with contextlib.suppress(pygame.error, OSError):
+        pygame.display.set_icon(pygame.image.load(str(assets_dir() / ICON)))
 
 
 def _open_window(pygame, opts: LiveOptions):

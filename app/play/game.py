@@ -15,13 +15,16 @@ import pygame
 from app import envs
 from app.errors import UserError
 from app.game.scoreboard import Scoreboard
+from app.play import events
 from app.play.inputs import Command, Inputs, Text
 from app.play.options import CALIBRATE_SECONDS, GAME_ENVS, SLOWMO_STEPS, GameOptions
 from app.play.present import Presenter
 from app.play.report import report, save_results
 from app.play.scenes import SCENES, Overlay, Scene
 from app.play.session import Session
+from app.play.sounds import SoundCues
 from app.ui.game_view import draw_game
+from app.ui.sound import Sounds
 from app.ui.text import NO_CAMERA_NOTE
 
 
@@ -30,8 +33,11 @@ class GameApp:
 
     def __init__(self, opts: GameOptions, has_camera: bool, aspect: float = 16 / 9,
                  scoreboard: Scoreboard | None = None, camera_note: str = NO_CAMERA_NOTE,
-                 render: bool = True) -> None:
+                 render: bool = True, sounds: Sounds | None = None) -> None:
         self.session = Session(opts, has_camera, aspect, scoreboard, render)
+        self.sounds = sounds  # None: a game with no sound at all (tests, benchmarks)
+        if sounds is not None:
+            self.session.listeners.append(SoundCues(sounds))
         self.inputs = Inputs()
         self.presenter = Presenter(self.session, camera_note)
         self.base: Scene = SCENES["countdown"]()
@@ -118,6 +124,7 @@ class GameApp:
         self.go("playing", now)
         self.sync_clock(now)
         self.session.turn.clock.t0 = self.session.sim.sim(now)
+        self.session.emit(events.PLAY_STARTED, now)
 
     def end_turn(self, now: float) -> None:
         self.session.end_turn(now, lambda lane, i: self.presenter.lane_view(lane, live=False, key=i))
@@ -181,6 +188,14 @@ class GameApp:
         t = next((o for o in self.overlays if o.name == "toast"), None)
         return None if t is None else (t.message, t.end)
 
+    def toggle_sound(self, now: float) -> None:
+        """M: sound off or on (a word on screen either way, and why there is none if so)."""
+        if self.sounds is None or not self.sounds.available:
+            why = self.sounds.reason if self.sounds is not None else "sound is off in this run"
+            self.say(f"no sound: {why}", now)
+            return
+        self.say("sound off (M)" if self.sounds.toggle_mute() else "sound on", now)
+
     def set_slowmo(self, now: float, rate: float) -> None:
         self.session.set_slowmo(now, rate)
         self.say(f"slow motion {rate:g}x for everyone" if rate < 1 else "real time", now)
@@ -242,6 +257,8 @@ class GameApp:
             self.say(f"your share: {s.assist_share:.0%}", now)
         elif cmd is Command.CALIBRATE:
             self.calibrate(now)
+        elif cmd is Command.MUTE:
+            self.toggle_sound(now)
         elif cmd is Command.RESTART:
             self.restart_round(now)
 

@@ -24,6 +24,7 @@ class Command(enum.Enum):
     PAUSE = "pause"  # Space: pause / resume, or skip a round's banner
     CONFIRM = "confirm"  # Enter
     ERASE = "erase"  # Backspace, while a name is typed
+    MUTE = "mute"  # M: sound off / on
 
 
 @dataclass(frozen=True)
@@ -39,7 +40,7 @@ KEY_COMMANDS = {
     pygame.K_t: Command.TRAIN, pygame.K_UP: Command.SHARE_UP, pygame.K_DOWN: Command.SHARE_DOWN,
     pygame.K_c: Command.CALIBRATE, pygame.K_r: Command.RESTART, pygame.K_SPACE: Command.PAUSE,
     pygame.K_RETURN: Command.CONFIRM, pygame.K_KP_ENTER: Command.CONFIRM,
-    pygame.K_BACKSPACE: Command.ERASE,
+    pygame.K_BACKSPACE: Command.ERASE, pygame.K_m: Command.MUTE,
 }
 KEYS_P1 = {pygame.K_LEFT: -1, pygame.K_RIGHT: 1, pygame.K_a: -1, pygame.K_d: 1}
 KEYS_2P = {"p1": {pygame.K_a: -1, pygame.K_d: 1}, "p2": {pygame.K_LEFT: -1, pygame.K_RIGHT: 1}}

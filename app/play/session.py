@@ -169,14 +169,22 @@ class Session:
     def advance(self, now: float) -> None:
         """Step the turn up to the sim time of loop time `now`."""
         turn = self.turn
-        falls = [lane.score.falls for lane in turn.lanes]
         before = turn.clock.k
-        turn.advance(self.sim.sim(now))
+        self._stepping(now, lambda: turn.advance(self.sim.sim(now)))
         for _ in range(turn.clock.k - before):
             self.metrics.steps.append(now)
-        for lane, n in zip(turn.lanes, falls, strict=True):
-            if lane.score.falls > n:
-                self.emit(events.FELL, now, owner=lane.plan.owner)
+
+    def _stepping(self, now: float, step: Callable[[], Any]) -> None:
+        """Run `step` (which steps the turn) and emit what it made happen to each lane."""
+        lanes = self.turn.lanes
+        counts = [(lane.score.falls, lane.score.swing_ups, lane.score.knockdowns) for lane in lanes]
+        step()
+        for lane, (falls, ups, downs) in zip(lanes, counts, strict=True):
+            score, owner = lane.score, lane.plan.owner
+            for kind, grew in ((events.FELL, score.falls > falls), (events.SWUNG_UP, score.swing_ups > ups),
+                               (events.DROPPED, score.knockdowns > downs)):
+                if grew:
+                    self.emit(kind, now, owner=owner)
 
     def end_turn(self, now: float, snapshot: Callable[[Any, int], Any]) -> None:
         """Record the finished turn; `snapshot(lane, i)` keeps how each lane looked at its end."""
@@ -248,7 +256,7 @@ class Session:
         if self.turn is None or not decisions:
             return
         if stepping:
-            self.turn.observe_all(sim_t, decisions)
+            self._stepping(self.now, lambda: self.turn.observe_all(sim_t, decisions))
         else:
             for player, d in decisions.items():
                 self.turn.use(player, d)

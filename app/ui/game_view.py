@@ -61,7 +61,7 @@ class GameFrame:
     gauges: list[GaugeView]
     lanes: list[LaneView]
     hint: str = ("H help   Space pause   R restart   C calibrate   Tab env   S slow motion   "
-                 "T train an agent   Esc quit")
+                 "T train an agent   M sound   Esc quit")
     tips: list[str] = field(default_factory=list)  # how to play, a line each
 
 

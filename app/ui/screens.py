@@ -22,6 +22,7 @@ HELP_KEYS = (
     ("S", "slow motion: 1x, 0.75x, 0.5x, 0.25x"),
     ("Up / Down", "assist mode: your share of the action"),
     ("T", "train a fresh agent, then challenge it"),
+    ("M", "sound off / on"),
     ("H", "this help"),
     ("F3", "debug: fps and measured latency"),
     ("F11", "fullscreen"),
