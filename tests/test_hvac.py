@@ -182,3 +182,35 @@ def test_shipped_policy_beats_both_baselines_on_the_same_days() -> None:
         base = summary(evaluate(make, seeds))
         assert agent["combined"] < 0.8 * base["combined"]
         assert agent["discomfort_kh"] <= base["discomfort_kh"] and agent["cost"] < base["cost"]
+
+
+def test_two_days_run_to_their_own_end() -> None:
+    env = envs.make("hvac", days=2)
+    env.reset(seed=0)
+    steps, truncated = 0, False
+    while not truncated:
+        *_, truncated, _ = env.step([0.0])
+        steps += 1
+    assert steps == 576
+
+
+def test_the_game_scores_comfort_energy_and_cost(tmp_path) -> None:
+    from app.game.match import MatchConfig, Turn, plan_turns
+    from app.game.scoring import kind_of
+    from app.ui import text
+
+    assert kind_of("hvac") == "hvac" and MatchConfig(env="hvac").seconds == pytest.approx(28.8)
+    config = MatchConfig(env="hvac", mode="watch", rounds=1, seed=1000)
+    policy_days = run_day(Thermostat().act, seed=1000)
+    turn = Turn(plan_turns("watch", 1, 1000, 1)[0], config, Thermostat().act, render_mode=None)
+    turn.advance(1e6)
+    assert turn.done
+    score = turn.lanes[0].score
+    assert score.kind == "hvac" and score.steps == 288
+    assert score.discomfort_kh == pytest.approx(policy_days.discomfort_kh, rel=1e-9)
+    assert score.energy_kwh == pytest.approx(policy_days.energy_kwh, rel=1e-9)
+    assert score.ret == pytest.approx(-policy_days.combined, rel=1e-9)
+    assert text.headline(score) == (f"{policy_days.combined:.2f}", "cost + K·h (low wins)")
+    rows = dict(text.score_rows(score))
+    assert rows["Energy"] == f"{policy_days.energy_kwh:.1f} kWh"
+    assert rows["Total"] == f"{policy_days.combined:.2f}"

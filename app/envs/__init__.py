@@ -35,7 +35,7 @@ if ACROBOT_CONTINUOUS_ID not in gym.registry:
 HVAC_ID = "GestureGym/HVAC-v0"
 
 if HVAC_ID not in gym.registry:
-    gym.register(id=HVAC_ID, entry_point="app.envs.hvac:HVACEnv", max_episode_steps=288)
+    gym.register(id=HVAC_ID, entry_point="app.envs.hvac:HVACEnv")  # it truncates itself after its days
 
 BOX2D_INSTALL = "pip install -e \".[box2d]\""  # the optional extra with Box2D
 
@@ -153,7 +153,8 @@ ENVS: dict[str, EnvSpec] = {
         competence=Competence.of_shipped(0.9, 788.3, episodes=10),
     ),
     # roll: the thermostat knob, full cooling to full heating; the gauge shows the heat pump's kW
-    "hvac": EnvSpec("hvac", HVAC_ID, {}, "roll", unit="kW", unit_scale=1.5, unit_label="heat pump"),
+    "hvac": EnvSpec("hvac", HVAC_ID, {}, "roll", unit="kW", unit_scale=1.5, competence=Competence(
+        -1.3, episodes=10, basis="better than the on/off thermostat's -1.32 a day (bench/hvac.py)")),
     "mountaincar": EnvSpec("mountaincar", "MountainCarContinuous-v0", {}, "position",
                            competence=Competence.of_shipped(0.9, 93.5, episodes=10)),
     # Acrobot-v1 through a three-way chooser with hysteresis: hand and agent share one Box action

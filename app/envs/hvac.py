@@ -50,8 +50,7 @@ class HVACEnv(gym.Env):
     0-1 K colder. `options` may give `state=(T_in, T_m)`.
 
     ## Episode end
-    Never terminates; truncates after `days` days (288 steps a day). Registered with
-    `max_episode_steps=288` (one day).
+    Never terminates; truncates itself after `days` days (288 steps a day).
 
     ## Arguments
     `days` (1 or 2) and `step_minutes` (5); `render_mode` "rgb_array" or "human" (10 steps a

@@ -72,7 +72,7 @@ class Arena:
 
     def _new_episode(self) -> None:
         seed = self.seed + len(self.episodes)
-        self.obs, _ = self.env.reset(seed=seed)
+        self.obs, self.info = self.env.reset(seed=seed)
         self.episodes.append(Episode(seed))
         self.version = getattr(self, "version", 0) + 1  # bumps whenever the state changes
 
@@ -82,7 +82,7 @@ class Arena:
 
     def step(self, action: np.ndarray | int) -> tuple[float, bool]:
         """Step once; if the episode ends, start the next one. Returns (reward, episode_ended)."""
-        self.obs, reward, terminated, truncated, _ = self.env.step(action)
+        self.obs, reward, terminated, truncated, self.info = self.env.step(action)
         ep = self.episode
         ep.ret += float(reward)
         ep.steps += 1

@@ -34,7 +34,7 @@ MODE_HELP = {
 }
 HUMANS = ("p1", "p2")
 ROUND_SEED_STRIDE = 100  # round r starts from seed + 100 (r - 1); its episodes use seed + j
-DEFAULT_ROUND_SECONDS = {"pendulum": 10.0, "cartpole": 15.0, "other": 20.0}
+DEFAULT_ROUND_SECONDS = {"pendulum": 10.0, "cartpole": 15.0, "hvac": 28.8, "other": 20.0}  # hvac: a day
 UNLIMITED_SECONDS = 1e9  # a turn that runs as long as its clip (about 32 years)
 
 
@@ -265,7 +265,7 @@ class Turn:
             episode = len(lane.arena.episodes) - 1
             reward, ended = lane.arena.step(action)
             terminated = ended and lane.arena.episodes[-2].terminated
-            lane.score.add(obs, reward, terminated)
+            lane.score.add(obs, reward, terminated, lane.arena.info)
             human = next((self.decisions[p] for p in lane.plan.drivers if p != AGENT), None)
             lane.records.append(StepRecord(
                 t_k, bool(human and human.hand), action_as_list(action), round(reward, 6),

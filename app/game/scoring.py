@@ -35,7 +35,7 @@ def pendulum_score(ret: float, steps: int, nothing: float = PENDULUM_NOTHING,
     return 100.0 * (per_episode - nothing) / (best - nothing)
 
 
-SCORED_FAMILIES = ("pendulum", "cartpole")  # families with scores of their own; the rest: the return
+SCORED_FAMILIES = ("pendulum", "cartpole", "hvac")  # families with scores of their own; the rest: the return
 
 
 def kind_of(env_name: str) -> str:
@@ -66,15 +66,22 @@ class Score:
     swing_ups: int = 0  # times the pendulum went from not upright to upright (a sound cue)
     streak: int = 0  # steps since the last fall
     best_streak: int = 0  # the longest run of steps without a fall, this one included
+    discomfort_kh: float = 0.0  # HVAC: K*h outside the comfort band
+    energy_kwh: float = 0.0  # HVAC: the heat pump's electricity
+    cost: float = 0.0  # HVAC: that electricity at its time-of-use price
     _was_upright: bool = field(default=False, repr=False)
 
     @classmethod
     def for_env(cls, env_name: str, dt: float) -> Score:
         return cls(kind_of(env_name), dt, PENDULUM_ANCHORS.get(env_name, PENDULUM_ANCHORS["pendulum"]))
 
-    def add(self, obs: np.ndarray, reward: float, terminated: bool) -> None:
-        """One env step: the observation it acted on, its reward, and whether it failed."""
+    def add(self, obs: np.ndarray, reward: float, terminated: bool, info: dict | None = None) -> None:
+        """One env step: the observation it acted on, its reward, whether it failed, and its info."""
         self.ret += float(reward)
+        if self.kind == "hvac" and info:
+            self.discomfort_kh += float(info["discomfort_kh"])
+            self.energy_kwh += float(info["energy_kwh"])
+            self.cost += float(info["cost"])
         self.steps += 1
         up = not terminated and is_upright(self.kind, obs)
         self.upright_steps += up
@@ -113,9 +120,12 @@ class Score:
 
     @property
     def board_score(self) -> float | None:
-        """The scoreboard's figure: the 0-100 score (Pendulum), the longest balance (CartPole)."""
+        """The scoreboard's figure: the 0-100 score (Pendulum), the longest balance (CartPole), the
+        return (HVAC: minus discomfort and cost, so higher is better as everywhere)."""
         if self.kind == "pendulum":
             return self.normalised
+        if self.kind == "hvac":
+            return self.ret
         return self.upright_s if self.kind == "cartpole" else None
 
     @classmethod
@@ -129,6 +139,9 @@ class Score:
             out.falls += s.falls
             out.knockdowns += s.knockdowns
             out.best_streak += s.best_streak
+            out.discomfort_kh += s.discomfort_kh
+            out.energy_kwh += s.energy_kwh
+            out.cost += s.cost
         return out
 
     def as_dict(self) -> dict:
@@ -136,4 +149,7 @@ class Score:
                "upright_s": round(self.upright_s, 6), "knockdowns": self.knockdowns}
         if self.kind == "pendulum":
             out["score"] = round(float(self.normalised), 3)
+        if self.kind == "hvac":
+            out.update(discomfort_kh=round(self.discomfort_kh, 6), energy_kwh=round(self.energy_kwh, 6),
+                       cost=round(self.cost, 6))
         return out

@@ -13,7 +13,7 @@ PRESET_NOTES = {
 GOALS = {"pendulum": "Swing it up, keep it upright", "cartpole": "Keep the pole from falling",
          "cstr": "Hold the reactor on its setpoint", "mountaincar": "Rock the car up to the flag",
          "acrobot": "Swing the tip above the line", "lunarlander": "Land softly between the flags",
-         "bipedalwalker": "Walk as far as you can"}
+         "bipedalwalker": "Walk as far as you can", "hvac": "Keep the class comfortable, cheaply"}
 
 
 def headline(score) -> tuple[str, str]:
@@ -22,6 +22,8 @@ def headline(score) -> tuple[str, str]:
         return f"{score.normalised:.0f}", "score / 100"
     if score.kind == "cartpole":
         return f"{score.upright_s:.1f} s", "longest balance"
+    if score.kind == "hvac":
+        return f"{-score.ret:.2f}", "cost + K·h (low wins)"
     return f"{score.ret:.1f}", "return"
 
 
@@ -40,6 +42,11 @@ def score_rows(s, headline: bool = True) -> list[tuple[str, str]]:
     elif s.kind == "cartpole":
         rows = [("Longest", f"{s.upright_s:.1f} s")] if headline else []
         rows += [("Falls", str(s.falls)), ("Now up", f"{s.streak * s.dt:.1f} s")]
+    elif s.kind == "hvac":
+        rows = [("Discomfort", f"{s.discomfort_kh:.1f} K·h"), ("Energy", f"{s.energy_kwh:.1f} kWh"),
+                ("Cost", f"{s.cost:.2f}")]
+        if headline:
+            rows.append(("Total", f"{-s.ret:.2f}"))
     else:
         rows = [ret]
     return rows
@@ -52,6 +59,9 @@ def margin(a, b) -> str:
     if a.kind == "cartpole":
         gap = abs(a.upright_s - b.upright_s)
         return f"by {gap:.1f} s of balance ({a.upright_s:.1f} vs {b.upright_s:.1f} s)"
+    if a.kind == "hvac":
+        return (f"by {abs(a.ret - b.ret):.2f} ({a.discomfort_kh:.2f} vs {b.discomfort_kh:.2f} K·h, "
+                f"{a.energy_kwh:.1f} vs {b.energy_kwh:.1f} kWh)")
     return f"by {abs(a.ret - b.ret):.1f} ({a.ret:.1f} vs {b.ret:.1f})"
 
 
@@ -61,6 +71,8 @@ def score_summary(s) -> str:
         return f"score {s.normalised:.0f} / 100, upright {s.upright_s:.1f} s"
     if s.kind == "cartpole":
         return f"longest balance {s.upright_s:.1f} of {s.seconds:.1f} s, {s.falls} falls"
+    if s.kind == "hvac":
+        return f"{s.discomfort_kh:.2f} K·h too hot or cold, {s.energy_kwh:.2f} kWh, cost {s.cost:.2f}"
     return f"return {s.ret:.1f}"
 
 
@@ -127,6 +139,11 @@ FIGURES = {
     "cartpole": Figures(("Longest balance", "Falls", "Return"),
                         lambda sc: [_up(sc), str(sum(s.falls for s in sc)), _ret(sc)],
                         "Longest", lambda v: f"{v:.1f} s", lambda a, n: f"{a.upright_s / n:.1f} s"),
+    "hvac": Figures(("Discomfort", "Energy", "Cost", "Total"),
+                    lambda sc: [f"{_mean(sc, lambda s: s.discomfort_kh):.2f} K·h",
+                                f"{_mean(sc, lambda s: s.energy_kwh):.2f} kWh",
+                                f"{_mean(sc, lambda s: s.cost):.2f}", f"{-_mean(sc, lambda s: s.ret):.2f}"],
+                    "Total", lambda v: f"{-v:.2f}", lambda a, n: f"{-a.ret / n:.2f} cost + K·h"),
     "other": Figures(("Return",), lambda sc: [_ret(sc)],
                      "Longest", lambda v: f"{v:.1f} s", lambda a, n: f"{a.ret / n:.0f}"),
 }
