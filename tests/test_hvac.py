@@ -214,3 +214,14 @@ def test_the_game_scores_comfort_energy_and_cost(tmp_path) -> None:
     rows = dict(text.score_rows(score))
     assert rows["Energy"] == f"{policy_days.energy_kwh:.1f} kWh"
     assert rows["Total"] == f"{policy_days.combined:.2f}"
+
+
+def test_results_table_and_board_read_in_kwh_and_kh() -> None:
+    from app.game.scoring import Score
+    from app.ui import text
+
+    s = Score("hvac", 0.1, ret=-1.5, discomfort_kh=0.5, energy_kwh=4.0, cost=1.0)
+    fig = text.FIGURES["hvac"]
+    assert fig.cells([s]) == ["0.50 K·h", "4.00 kWh", "1.00", "1.50"]
+    assert s.board_score == -1.5 and fig.board(s.board_score) == "1.50"
+    assert s.as_dict()["energy_kwh"] == 4.0
