@@ -93,7 +93,7 @@ def test_a_match_runs_through_its_screens_and_emits_events(tmp_path):
     assert app.phase == "scoreboard" and app.session.match.names["p1"] == "Ada"
     assert app.session.scoreboard.count() == 1
     kinds = [e.kind for e in seen]
-    assert kinds[:3] == [events.TURN_STARTED, events.COUNTDOWN_TICK, events.TURN_OVER]
+    assert kinds[:4] == [events.TURN_STARTED, events.COUNTDOWN_TICK, events.PLAY_STARTED, events.TURN_OVER]
     assert [e.data["left"] for e in seen if e.kind == events.COUNTDOWN_TICK] == [1]
     assert kinds[-1] == events.MATCH_OVER
     assert any(k in kinds for k in (events.ROUND_WON, events.ROUND_LOST, events.ROUND_DRAWN))
