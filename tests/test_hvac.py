@@ -225,3 +225,17 @@ def test_results_table_and_board_read_in_kwh_and_kh() -> None:
     assert fig.cells([s]) == ["0.50 K·h", "4.00 kWh", "1.00", "1.50"]
     assert s.board_score == -1.5 and fig.board(s.board_score) == "1.50"
     assert s.as_dict()["energy_kwh"] == 4.0
+
+
+def test_a_recorded_hand_replays_on_hvac(tmp_path, demo_clip, model_path) -> None:
+    import json
+
+    from app.replay.run import ReplayOptions, run_replay
+
+    results = run_replay(ReplayOptions(str(demo_clip), env="hvac", out=str(tmp_path), model=str(model_path),
+                                       write_video=False, progress=False))
+    saved = json.loads((tmp_path / "results.json").read_text())
+    assert saved["env"] == "hvac" and saved == json.loads(json.dumps(results))
+    steps = saved["steps"]
+    assert len(steps) > 20 and all(-1.0 <= s["action"][0] <= 1.0 for s in steps)
+    assert any(s["hand"] for s in steps) and len({round(s["action"][0], 3) for s in steps}) > 3
