@@ -22,8 +22,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--env", default="pendulum", help=f"one of {', '.join(ENVS)} (default pendulum)")
     p.add_argument("--mode", choices=MODES, default="versus", help="default versus")
-    p.add_argument("--players", type=int, choices=(1, 2), default=1,
-                   help="2: two hands, the left and right halves of the picture (default 1)")
+    p.add_argument("--players", type=int, choices=(0, 1, 2), default=1,
+                   help="2: two hands, the left and right halves of the picture; 0: a league of "
+                        "agents alone (default 1)")
     p.add_argument("--rounds", type=int, default=3, help="rounds in a match (default 3)")
     p.add_argument("--round-seconds", type=float, default=None,
                    help="simulated seconds a round lasts (default: Pendulum 10, CartPole 15)")
@@ -33,8 +34,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="assist mode: your share of the blended action, 0..1 (default 0.5)")
     p.add_argument("--max-rate", type=float, default=None,
                    help="one rate limit for human and agent, in action ranges a second (default none)")
-    p.add_argument("--policy", default=None, metavar="FILE",
-                   help="the agent's policy file (default: the shipped one for the env)")
+    p.add_argument("--policy", action="append", default=[], metavar="FILE",
+                   help="the agent: our .pt, an SB3 .zip or a CleanRL save (default: the shipped one for "
+                        "the env); --mode league: repeat it, or give a folder (up to six agents)")
     src = p.add_mutually_exclusive_group()
     src.add_argument("--camera", type=int, default=None, metavar="N",
                      help="camera index (default: camera 0 if it opens, else the keys and mouse)")
@@ -90,7 +92,10 @@ def run(args: argparse.Namespace) -> int:
                         round_seconds=args.round_seconds, slowmo=args.slowmo, assist_share=args.assist_share,
                         max_rate=args.max_rate)
     hand = hand_options(args, args.env)
-    game = GameOptions(match=match, hand=hand, policy=args.policy, countdown=args.countdown,
+    policy, league = _agents(args)
+    if league:
+        match = replace(match, agents=len(league))
+    game = GameOptions(match=match, hand=hand, policy=policy, league=league, countdown=args.countdown,
                        names=tuple(args.names), train_episodes=args.train_episodes)
     opts = LiveOptions(
         game=game, camera=args.camera, video=_video(args.video), mirror=args.mirror, model=args.model,
@@ -103,6 +108,10 @@ def run(args: argparse.Namespace) -> int:
     report = run_live(opts)
     if opts.headless and (headline := report.get("outcome", {}).get("headline")):
         sys.stdout.write(f"{headline}\n")
+    if report.get("turns"):
+        from app.commands.report import keep_match
+
+        sys.stderr.write(f"gesture-gym play: today's lesson report: {keep_match(report)}\n")
     return 0
 
 
@@ -113,6 +122,26 @@ def _video(spec: str | None) -> str | None:
 
         return str(demo_clip())
     return spec
+
+
+def _agents(args: argparse.Namespace) -> tuple[str | None, tuple[str, ...]]:
+    """(the one --policy, or None; the league's files): several files only in league mode."""
+    from app.errors import UserError
+    from app.game.league import agent_files
+    from app.game.match import LEAGUE_MAX
+
+    if args.mode != "league":
+        if len(args.policy) > 1:
+            raise UserError("several --policy files race only in --mode league: give one, or add "
+                            "--mode league")
+        return (args.policy[0] if args.policy else None), ()
+    if not args.policy:
+        raise UserError("--mode league needs its agents: --policy FILE (repeat) or --policy FOLDER")
+    files = agent_files(args.policy)
+    if len(files) > LEAGUE_MAX:
+        raise UserError(f"{len(files)} agents: the window races at most {LEAGUE_MAX}; rank them all with "
+                        f"`gesture-gym league {' '.join(args.policy)} --env {args.env}`")
+    return None, tuple(str(f) for f in files)
 
 
 def _no_display(opts, args: argparse.Namespace):

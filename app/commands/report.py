@@ -27,11 +27,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from app.atomic import write_bytes
     from app.errors import UserError
     from app.game import journal
-    from app.report.html import render
-    from app.report.lesson import gather
 
     if args.day is not None:
         try:
@@ -47,9 +44,30 @@ def run(args: argparse.Namespace) -> int:
     out = args.out if args.out is not None else journal.day_dir(args.day) / "report.html"
     if out.exists() and out.is_dir():
         raise UserError(f"--out {out} is a folder: give a file name ending in .html")
-    lesson = gather(args.day, args.scoreboard, args.results, args.runs)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    write_bytes(out, render(lesson).encode("utf-8"))
+    lesson = write_report(out, args.day, args.scoreboard, args.results, args.runs)
     note = " (nothing recorded that day yet)" if lesson.empty else ""
     print(f"lesson report: {out}{note}")
     return 0
+
+
+def write_report(out: Path, day: str | None = None, scoreboard: str | None = None,
+                 results: list[Path] = (), runs: list[Path] = ()):
+    """Gather the day and write its page to `out` (atomically); returns what it gathered."""
+    from app.atomic import write_bytes
+    from app.report.html import render
+    from app.report.lesson import gather
+
+    lesson = gather(day, scoreboard, list(results), list(runs))
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_bytes(out, render(lesson).encode("utf-8"))
+    return lesson
+
+
+def keep_match(report: dict, scoreboard: str | None = None) -> Path:
+    """A played match into the day's session, and the day's report rewritten: returns the report's path."""
+    from app.game import journal
+
+    journal.record("match", report)
+    out = journal.day_dir() / "report.html"
+    write_report(out, scoreboard=scoreboard)
+    return out

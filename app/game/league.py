@@ -158,6 +158,7 @@ class LeagueResult:
     refused: list[tuple[str, str]]
     seconds: float
     created: float = field(default_factory=time.time)
+    seed_stride: int = 1  # episode i starts from seed + stride * i (the window's rounds: 100)
 
     @property
     def table(self) -> list[Standing]:
@@ -168,7 +169,7 @@ class LeagueResult:
         files = {e.name: (str(e.path) if e.path else None) for e in self.entrants}
         return {
             "kind": "league", "env": spec.name, "env_id": spec.env_id, "env_kwargs": dict(spec.kwargs),
-            "episodes": self.episodes, "seeds": [self.seed, self.seed + self.episodes - 1],
+            "episodes": self.episodes, "seeds": [self.seed, self.seed + self.seed_stride * (self.episodes - 1)],
             "created": time.strftime("%Y-%m-%dT%H:%M:%S%z", time.localtime(self.created)),
             "seconds": round(self.seconds, 3),
             "standings": [{**s.to_dict(), "file": files[s.name]} for s in self.table],

@@ -23,7 +23,7 @@ from app.game.controllers import Decision, action_as_list
 from app.game.outcome import AGENT, Outcome, decide
 from app.game.scoring import Score, kind_of
 
-MODES = ("solo", "watch", "turns", "versus", "disturb", "assist")
+MODES = ("solo", "watch", "turns", "versus", "disturb", "assist", "league")
 MODE_HELP = {
     "solo": "you alone",
     "watch": "the agent alone",
@@ -31,8 +31,19 @@ MODE_HELP = {
     "versus": "you and the agent at once, same start",
     "disturb": "your torque is added to the agent's: knock it over",
     "assist": "your action and the agent's blended",
+    "league": "up to six agents from files (and your hands) at once, same start",
 }
 HUMANS = ("p1", "p2")
+LEAGUE_MAX = 6  # agents a league shows side by side
+
+
+def league_agent(i: int) -> str:
+    """The driver id of the league's agent i (from 1): 'agent:1'."""
+    return f"{AGENT}:{i}"
+
+
+def is_agent(player: str) -> bool:
+    return player == AGENT or player.startswith(f"{AGENT}:")
 ROUND_SEED_STRIDE = 100  # round r starts from seed + 100 (r - 1); its episodes use seed + j
 DEFAULT_ROUND_SECONDS = {"pendulum": 10.0, "cartpole": 15.0, "hvac": 28.8, "other": 20.0}  # hvac: a day
 UNLIMITED_SECONDS = 1e9  # a turn that runs as long as its clip (about 32 years)
@@ -70,17 +81,20 @@ class TurnPlan:
 
     @property
     def humans(self) -> tuple[str, ...]:
-        return tuple(p for p in self.players if p != AGENT)
+        return tuple(p for p in self.players if not is_agent(p))
 
 
-def plan_turns(mode: str, rounds: int, seed: int = 0, players: int = 1) -> list[TurnPlan]:
+def plan_turns(mode: str, rounds: int, seed: int = 0, players: int = 1, agents: int = 1) -> list[TurnPlan]:
     """The turns of a match, in order."""
     if mode not in MODES:
         raise UserError(f"unknown mode {mode!r}: choose one of {', '.join(MODES)}")
     if rounds < 1:
         raise UserError(f"a match needs at least one round, not {rounds}: use --rounds 1 or more")
-    if players not in (1, 2):
+    if players not in (1, 2) and not (mode == "league" and players == 0):
         raise UserError(f"1 or 2 players can play, not {players}: use --players 1 or 2")
+    if mode == "league" and not 1 <= agents <= LEAGUE_MAX:
+        raise UserError(f"a league in the window has 1 to {LEAGUE_MAX} agents, not {agents}: rank more "
+                        "with `gesture-gym league DIR`")
     people = HUMANS[:players]
     out: list[TurnPlan] = []
     for r in range(1, rounds + 1):
@@ -93,6 +107,9 @@ def plan_turns(mode: str, rounds: int, seed: int = 0, players: int = 1) -> list[
             out.extend(TurnPlan(r, i + 1, s, (LanePlan((p,)),)) for i, p in enumerate((*people, AGENT)))
         elif mode == "versus":
             out.append(TurnPlan(r, 1, s, tuple(LanePlan((p,)) for p in (*people, AGENT))))
+        elif mode == "league":
+            racers = (*people, *(league_agent(i + 1) for i in range(agents)))
+            out.append(TurnPlan(r, 1, s, tuple(LanePlan((p,)) for p in racers)))
         elif mode == "disturb":
             out.append(TurnPlan(r, 1, s, (LanePlan((AGENT, *people), "add"),)))
         else:  # assist
@@ -169,10 +186,11 @@ class MatchConfig:
     slowmo: float = 1.0  # the simulation runs at this fraction of real time
     assist_share: float = 0.5  # the human's share of the blended action in assist mode
     max_rate: float | None = None  # a rate limit for every player (normalised units a second)
+    agents: int = 1  # league: how many agents race (drivers agent:1 .. agent:N)
 
     def __post_init__(self) -> None:
         envs.get_spec(self.env)
-        plan_turns(self.mode, self.rounds, self.seed, self.players)
+        plan_turns(self.mode, self.rounds, self.seed, self.players, self.agents)
         if not 0.05 <= self.slowmo <= 1.0:
             raise UserError(f"slow motion must be between 0.05 and 1, not {self.slowmo}: e.g. --slowmo 0.5")
         if self.round_seconds is not None and not self.round_seconds > 0:
@@ -187,14 +205,15 @@ class MatchConfig:
 
 
 AgentAct = Callable[[np.ndarray], object]
+Agents = AgentAct | dict[str, AgentAct]  # one agent, or a league's by driver id
 
 
 class Turn:
     """The lanes of one turn stepped in lockstep from one step clock (sample and hold)."""
 
-    def __init__(self, plan: TurnPlan, config: MatchConfig, agent: AgentAct | None, t0: float = 0.0,
+    def __init__(self, plan: TurnPlan, config: MatchConfig, agent: Agents | None, t0: float = 0.0,
                  render_mode: str | None = "rgb_array") -> None:
-        if AGENT in plan.players and agent is None:
+        if any(is_agent(p) for p in plan.players) and agent is None:
             raise UserError(f"mode {config.mode} needs an agent: give --policy FILE or use --mode solo")
         self.plan, self.config, self.agent = plan, config, agent
         self.assist_share = config.assist_share  # a runtime knob: Up / Down change it mid-turn
@@ -209,7 +228,7 @@ class Turn:
         self.decisions: dict[str, Decision] = {
             p: Decision(centre, 0.0, "lost", False) for p in plan.humans
         }
-        if self.lanes[0].limits.discrete and AGENT in plan.players:
+        if self.lanes[0].limits.discrete and any(is_agent(p) for p in plan.players):
             raise UserError(f"{config.env} has no agent (a two-way env): use --mode solo, or --env cartpole")
 
     @property
@@ -253,7 +272,7 @@ class Turn:
         for lane in self.lanes:
             actions = []
             for p in lane.plan.drivers:
-                raw = self.agent(lane.arena.obs) if p == AGENT else self.decisions[p].action
+                raw = self._act(p, lane.arena.obs) if is_agent(p) else self.decisions[p].action
                 a = lane.limits.clip(raw, lane.last.get(p), self.dt)
                 lane.last[p] = a
                 actions.append((p, a))
@@ -266,12 +285,15 @@ class Turn:
             reward, ended = lane.arena.step(action)
             terminated = ended and lane.arena.episodes[-2].terminated
             lane.score.add(obs, reward, terminated, lane.arena.info)
-            human = next((self.decisions[p] for p in lane.plan.drivers if p != AGENT), None)
+            human = next((self.decisions[p] for p in lane.plan.drivers if not is_agent(p)), None)
             lane.records.append(StepRecord(
                 t_k, bool(human and human.hand), action_as_list(action), round(reward, 6),
                 human.state if human else AGENT, episode,
             ))
         self.clock.advance()
+
+    def _act(self, player: str, obs: np.ndarray):
+        return self.agent[player](obs) if isinstance(self.agent, dict) else self.agent(obs)
 
     def scores(self) -> dict[str, Score]:
         return {lane.plan.owner: lane.score for lane in self.lanes}
@@ -314,7 +336,7 @@ class Match:
 
     def __init__(self, config: MatchConfig, names: dict[str, str] | None = None) -> None:
         self.config = config
-        self.plans = plan_turns(config.mode, config.rounds, config.seed, config.players)
+        self.plans = plan_turns(config.mode, config.rounds, config.seed, config.players, config.agents)
         self.index = 0
         self.results: list[TurnResult] = []
         self.names = {"p1": "Player 1", "p2": "Player 2", AGENT: "Agent", "team": "Team"}
@@ -332,7 +354,7 @@ class Match:
     def kind(self) -> str:
         return kind_of(self.config.env)
 
-    def start(self, agent: AgentAct | None, t0: float = 0.0, render_mode: str | None = "rgb_array") -> Turn:
+    def start(self, agent: Agents | None, t0: float = 0.0, render_mode: str | None = "rgb_array") -> Turn:
         """The current turn, ready to step from time t0."""
         return Turn(self.plan, self.config, agent, t0, render_mode)
 

@@ -149,6 +149,9 @@ class GameApp:
         self.start(now)
 
     def switch_env(self, now: float) -> None:
+        if self.session.config.mode == "league":
+            self.say("a league stays on the env its agents were given for", now)
+            return
         names = [n for n in GAME_ENVS if n in envs.ENVS]
         i = names.index(self.session.spec.name) if self.session.spec.name in names else -1
         self.change_env(names[(i + 1) % len(names)], now)
@@ -163,6 +166,9 @@ class GameApp:
         """T: train a fresh agent for this env in the background, then play against it."""
         if self.trainer is not None:
             self.say("already training", now)
+            return
+        if self.session.config.mode == "league":
+            self.say("a league plays the agents from their files: train with `gesture-gym train`", now)
             return
         from app.play.training import TrainingRun
 

@@ -21,6 +21,7 @@ class GameOptions:
     match: MatchConfig = field(default_factory=MatchConfig)
     hand: HandOptions = field(default_factory=HandOptions)
     policy: str | None = None
+    league: tuple[str, ...] = ()  # --mode league: the agents' files, in lane order
     countdown: float = 3.0
     names: tuple[str, ...] = ()
     train_episodes: int = 60

@@ -12,16 +12,18 @@ import numpy as np
 
 from app import envs
 from app.game.controllers import Decision
-from app.game.match import AGENT, HUMANS, MODE_HELP
+from app.game.match import AGENT, HUMANS, MODE_HELP, is_agent
 from app.game.scoring import Score, kind_of
 from app.play.report import board_modes
 from app.play.session import Session
 from app.ui import screens, text, theme
 from app.ui.game_view import PLAYER2, TEAM, GameFrame, GaugeView, LaneView
+from app.ui.league_view import LEAGUE_COLOURS
 from app.ui.plots import learning_curve
 
 COLOURS = {"p1": theme.HUMAN, "p2": PLAYER2, AGENT: theme.AGENT, "team": TEAM}
 DONE, READY = (90, 95, 110), (90, 95, 110)
+COLOURS.update({f"{AGENT}:{i + 1}": c for i, c in enumerate(LEAGUE_COLOURS)})
 RETURN_RANGES = {"pendulum": (-1600.0, 0.0), "cartpole": (0.0, 500.0)}  # the learning curve's scale
 
 
@@ -75,7 +77,28 @@ class Presenter:
         if live and score.kind == "cartpole" and lane.arena.episode.steps == 0 and score.falls:
             badge, badge_colour = ("FELL", theme.BAD)
         rows = text.score_rows(score, headline=False)
-        return LaneView(title, colour, image, big, label, rows, badge, badge_colour)
+        view = LaneView(title, colour, image, big, label, rows, badge, badge_colour)
+        if s.config.mode == "league":
+            agent = s.league.get(owner)
+            view.note = f"{label}  |  {agent.name.removesuffix(' agent') if agent else 'your hand'}"
+            if live and self.phase == "playing" and s.turn is not None:
+                view.badge, view.badge_colour = f"#{self._ranks().get(owner, '-')}", (25, 27, 34)
+        return view
+
+    def _ranks(self) -> dict[str, int]:
+        """League: each lane's place by its score so far (1 = best)."""
+        lanes = sorted(self.s.turn.lanes, key=lambda la: la.score.points, reverse=True)
+        return {la.plan.owner: i + 1 for i, la in enumerate(lanes)}
+
+    def standings(self) -> list[tuple[str, str, tuple[int, int, int], str]]:
+        """League: (rank, name, colour, headline) for every lane of the turn, best first."""
+        s = self.s
+        if s.config.mode != "league" or s.turn is None:
+            return []
+        ranks = self._ranks()
+        rows = [(str(ranks[la.plan.owner]), s.match.names.get(la.plan.owner, la.plan.owner),
+                 COLOURS.get(la.plan.owner, theme.TEXT), text.headline(la.score)[0]) for la in s.turn.lanes]
+        return sorted(rows, key=lambda r: int(r[0]))
 
     def frame(self) -> GameFrame:
         """The game screen's content now."""
@@ -108,7 +131,7 @@ class Presenter:
             hand_colours=[COLOURS["p1"], COLOURS["p2"]] if cfg.players == 2 else [theme.SKELETON],
             hand_state=s.hand_state if s.has_camera and s.humans else "tracking",
             camera_note=self.camera_note, split=cfg.players == 2, gauges=self.gauges(), lanes=lanes,
-            tips=self.tips(),
+            tips=self.tips(), standings=self.standings(),
         )
 
     def _training_lanes(self, t) -> list[LaneView]:
@@ -155,7 +178,7 @@ class Presenter:
             value = limits.value(d.action) if limits is not None and h.decision is not None else 0.0
             out.append(GaugeView(f"{s.name_of(h.id, short=True)}  {h.source}", COLOURS[h.id], value,
                                  s.spec.describe(d.action) if h.decision is not None else ""))
-        if s.opponent is not None and turn is not None:
+        if s.opponent is not None and turn is not None and s.config.mode != "league":
             lane = next((la for la in turn.lanes if AGENT in la.plan.drivers), None)
             a = lane.last.get(AGENT) if lane is not None else None
             label = "AGENT" if lane is not None else "AGENT (waits)"
@@ -178,6 +201,8 @@ class Presenter:
         elif s.opponent is not None:
             o = s.opponent
             parts.append(f"agent: {o.name}" + (f" ({o.note})" if o.note else ""))
+        elif s.league:
+            parts.append(f"{len(s.league)} agents from files")
         if s.config.mode == "assist":
             parts.append(f"your share {s.assist_share:.0%} (Up / Down)")
         elif len(parts) < 3:
@@ -210,7 +235,8 @@ class Presenter:
                 "YOUR TURN" if s.config.players == 1 else f"{s.match.names[p].upper()}'S TURN")
         return {"solo": "your go" if s.config.players == 1 else "both players at once",
                 "watch": "watch the agent", "versus": "everyone at once, same start",
-                "disturb": "knock the agent over!", "assist": "you and the agent together"}[mode]
+                "disturb": "knock the agent over!", "assist": "you and the agent together",
+                "league": "everyone races from the same start"}[mode]
 
     def round_banner(self) -> tuple[str, str, tuple[int, int, int]]:
         """The banner after a turn: its title, the line under it, its colour."""
@@ -247,8 +273,12 @@ class Presenter:
         rows = []
         for owner, scores in totals.items():
             cells = fig.cells(scores)
-            rows.append(screens.ResultRow(s.name_of(owner, short=True).title(), COLOURS.get(owner, theme.TEXT),
-                                          [*cells, str(out.rounds_won.get(owner, 0))]))
+            name = s.match.names[owner] if is_agent(owner) else s.name_of(owner, short=True).title()
+            rows.append(screens.ResultRow(name, COLOURS.get(owner, theme.TEXT),
+                                          [*cells, str(out.rounds_won.get(owner, 0))],
+                                          sum(x.points for x in scores)))
+        if s.config.mode == "league":  # the standings: best first
+            rows.sort(key=lambda row: (-int(row.cells[-1]), -row.points))
         prompt = f"Name for {s.match.names[naming[0]]} (type, then Enter):" if naming else ""
         said = text.outcome_lines(out, s.match.names)
         lines = said[:1] if out.decided == "rounds" else []

@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
-from app.game.match import AGENT
+from pathlib import Path
+
+import numpy as np
+
+from app.game import journal
+from app.game.league import Entrant, LeagueResult
+from app.game.match import AGENT, ROUND_SEED_STRIDE
 from app.game.scoreboard import Entry
 from app.play.session import Session
 from app.ui import text
@@ -52,7 +58,27 @@ def save_results(s: Session, now: float) -> None:
         top = s.scoreboard.top(s.spec.name, modes=board_modes(s.config.mode))
         s.board_highlight = {i for i, e in enumerate(top)
                              if any(e.name == r.name and abs(e.ret - r.ret) < 1e-9 for r in rows)}
+    if s.config.mode == "league" and s.scoreboard is not None:
+        league = league_result(s)
+        s.scoreboard.add_league([{**row, "league": league.created, "env": s.spec.name,
+                                  "episodes": league.episodes, "seed": s.config.seed, "agent": row["label"]}
+                                 for row in league.to_dict()["standings"]])
+        s.league_file = str(journal.record("league", league.to_dict(), league.created))
     s.note(now, f"saved {len(rows)} scores")
+
+
+def league_result(s: Session) -> LeagueResult:
+    """A window league's rounds as a league: every lane's return per round, standings by points."""
+    owners = [lane.owner for lane in s.match.plans[0].lanes]
+    entrants = []
+    for o in owners:
+        agent = s.league.get(o)
+        label = agent.name.removesuffix(" agent") if agent is not None else "hand"
+        path = Path(s.opts.league[int(o.split(":")[1]) - 1]) if agent is not None else None
+        entrants.append(Entrant(s.match.names.get(o, o), path, label, agent.act if agent else None))
+    returns = np.array([[res.scores[o].ret for o in owners] for res in s.match.results])
+    return LeagueResult(s.spec.name, len(returns), s.config.seed, entrants, returns, [], 0.0,
+                        seed_stride=ROUND_SEED_STRIDE)
 
 
 def report(s: Session, playing: bool) -> dict:
@@ -68,6 +94,9 @@ def report(s: Session, playing: bool) -> dict:
         "mode": s.config.mode, "rounds": s.config.rounds, "players": s.config.players,
         "seed": s.config.seed, "slowmo": s.config.slowmo,
         "agent": None if s.opponent is None else {"name": s.opponent.name, "note": s.opponent.note},
+        "league": [{"lane": d, "name": s.match.names.get(d, d), "agent": o.name, "note": o.note,
+                    "file": s.opts.league[i]} for i, (d, o) in enumerate(s.league.items())] or None,
+        "league_file": s.league_file,
         "turns": turns,
         "outcome": {"headline": text.outcome_headline(out, s.match.names, s.config.players),
                     "winner": out.winner, "rounds_won": out.rounds_won},

@@ -18,7 +18,7 @@ from app import envs
 from app.control.calibration import Calibration
 from app.control.mapper import MapperConfig
 from app.game.controllers import Decision, HandController, KeyController
-from app.game.match import AGENT, HUMANS, Match, MatchConfig, Turn, needs_agent
+from app.game.match import AGENT, HUMANS, Match, MatchConfig, Turn, league_agent, needs_agent
 from app.game.opponents import Opponent, load_opponent
 from app.game.scoreboard import Scoreboard, clean_name
 from app.game.timeline import SimClock
@@ -104,7 +104,10 @@ class Session:
         self.match = Match(self.config, names)
         self.match.names.update(kept)
         self.opponent: Opponent | None = None
-        if self.trained is not None and self.trained.trained_env == env_name:
+        self.league: dict[str, Opponent] = {}  # --mode league: the agents by driver id
+        if self.config.mode == "league":
+            self._load_league(env_name)
+        elif self.trained is not None and self.trained.trained_env == env_name:
             self.opponent = self.trained  # the agent trained in this window, until the env changes
         elif needs_agent(self.config.mode):
             policy = opts.policy if env_name == opts.match.env else None
@@ -116,8 +119,22 @@ class Session:
         self.humans = [self._human(h, space) for h in people]
         self.snapshots: dict[str, Any] = {}  # lane views of turns played this round, by owner
         self.results_saved = False
+        self.league_file: str | None = None  # --mode league: the standings kept in the day's session
         self.board_highlight: set[int] = set()
         self.turn: Turn | None = None
+
+    def _load_league(self, env_name: str) -> None:
+        """The league's agents from their files, named by --name (after the players') or file name."""
+        from pathlib import Path
+
+        from app.game.opponents import policy_opponent
+
+        names = self.opts.names[self.config.players:]
+        for i, path in enumerate(self.opts.league):
+            driver = league_agent(i + 1)
+            self.league[driver] = policy_opponent(env_name, path)
+            given = names[i] if i < len(names) else ""
+            self.match.names[driver] = clean_name(given, Path(path).stem)
 
     def _human(self, hid: str, space) -> Human:
         hand = None
@@ -147,6 +164,8 @@ class Session:
         if self.match.plan.turn == 1:
             self.snapshots = {}
         agent = self.opponent.act if self.opponent is not None else None
+        if self.league:
+            agent = {driver: o.act for driver, o in self.league.items()}
         self.turn = self.match.start(agent, self.sim.sim(now), self.render_mode)
         self.turn.assist_share = self.assist_share
         for h in self.humans:

@@ -63,6 +63,7 @@ class GameFrame:
     hint: str = ("H help   Space pause   R restart   C calibrate   Tab env   S slow motion   "
                  "T train an agent   M sound   Esc quit")
     tips: list[str] = field(default_factory=list)  # how to play, a line each
+    standings: list[tuple[str, str, tuple[int, int, int], str]] = field(default_factory=list)  # league
 
 
 @dataclass(frozen=True)
@@ -123,12 +124,17 @@ def layout(size: tuple[int, int], lanes: int, gauges: int, aspect: float = 4 / 3
 
 def draw_game(surf: pygame.Surface, f: GameFrame) -> Layout:
     """Draw `f` over the whole of `surf`; returns the layout used."""
+    if f.mode == "league":
+        from app.ui.league_view import draw_league
+
+        draw_league(surf, f, top_bar)
+        return layout(surf.get_size(), 1, len(f.gauges))
     size = surf.get_size()
     aspect = f.camera.shape[1] / f.camera.shape[0] if f.camera is not None else 4 / 3
     lay = layout(size, len(f.lanes), len(f.gauges), aspect)
     u = lay.unit
     surf.fill(theme.BG)
-    _top_bar(surf, lay, f)
+    top_bar(surf, lay, f)
     text(surf, f.info, px(u, 24), theme.MUTED, lay.info.midleft, "midleft", max_w=lay.info.w)
     colours = list(f.hand_colours) or [theme.SKELETON]
     panels.draw_camera(surf, lay.camera, f.camera, f.hands, f.hand_state, colours=colours,
@@ -149,7 +155,7 @@ def draw_game(surf: pygame.Surface, f: GameFrame) -> Layout:
     return lay
 
 
-def _top_bar(surf: pygame.Surface, lay: Layout, f: GameFrame) -> None:
+def top_bar(surf: pygame.Surface, lay: Layout, f: GameFrame) -> None:
     u, top = lay.unit, lay.top
     pygame.draw.rect(surf, theme.PANEL, top)
     pad = px(u, 12)

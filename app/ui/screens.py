@@ -35,6 +35,7 @@ class ResultRow:
     name: str
     colour: tuple[int, int, int]
     cells: list[str]
+    points: float = 0.0  # what orders a league's rows
 
 
 @dataclass
@@ -159,7 +160,7 @@ def results(surf: pygame.Surface, v: ResultsView) -> pygame.Rect:
              max_w=box.w - px(u, 40))
     y = r.bottom + px(u, 24)
     y = _table(surf, box, y, u, v.columns, [(row.colour, [row.name, *row.cells], False)
-                                              for row in v.rows], px(u, 40))
+                                              for row in v.rows], px(u, 40 if len(v.rows) <= 4 else 30))
     y += px(u, 8)
     for line in v.lines:
         text(surf, line, px(u, 26), theme.MUTED, (box.centerx, y), "midtop", max_w=box.w - px(u, 40))
