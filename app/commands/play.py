@@ -111,7 +111,8 @@ def run(args: argparse.Namespace) -> int:
     if report.get("turns"):
         from app.commands.report import keep_match
 
-        sys.stderr.write(f"gesture-gym play: today's lesson report: {keep_match(report)}\n")
+        where = keep_match(report, opts.scoreboard, opts.results)
+        sys.stderr.write(f"gesture-gym play: today's lesson report: {where}\n")
     return 0
 
 

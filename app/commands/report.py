@@ -63,11 +63,12 @@ def write_report(out: Path, day: str | None = None, scoreboard: str | None = Non
     return lesson
 
 
-def keep_match(report: dict, scoreboard: str | None = None) -> Path:
-    """A played match into the day's session, and the day's report rewritten: returns the report's path."""
+def keep_match(report: dict, scoreboard: str | None = None, results: str | None = None) -> Path:
+    """A played match into the day's session (with where its --results file is, for the pictures
+    beside it), and the day's report rewritten: returns the report's path."""
     from app.game import journal
 
-    journal.record("match", report)
+    journal.record("match", {**report, "results_file": str(Path(results).resolve()) if results else None})
     out = journal.day_dir() / "report.html"
     write_report(out, scoreboard=scoreboard)
     return out

@@ -119,7 +119,15 @@ def gather(day: str | None = None, scoreboard: str | Path | None = None, results
     finally:
         board.close()
     leagues = [data for _, data in journal.records(day, "league")]
-    matches = [m for p, _ in journal.records(day, "match") if (m := match(p)) is not None]
-    matches += [m for p in results if (m := match(p)) is not None]
+    matches, seen = [], set()
+    for p, data in journal.records(day, "match"):
+        kept = Path(data["results_file"]) if data.get("results_file") else None
+        m = match(kept) if kept is not None and kept.is_file() else None  # with the pictures beside it
+        if m is not None:
+            seen.add(kept.resolve())
+        elif (m := match(p)) is None:
+            continue
+        matches.append(m)
+    matches += [m for p in results if p.resolve() not in seen and (m := match(p)) is not None]
     agents = _agents(day, [agents_dir(), *agent_folders])
     return Lesson(day, entries, top, leagues, matches, agents)
