@@ -50,7 +50,8 @@ def test_gather_takes_the_day_only(day: dict[str, Path]) -> None:
     assert [e.name for e in lesson.top["pendulum"]][:1] == ["Yesterday"]  # the all-time best
     assert [s["name"] for s in lesson.leagues[-1]["standings"]] == ["energy_pump", "idle"]
     assert [a.name for a in lesson.agents] == ["class-agent"] and len(lesson.agents[0].returns) == 3
-    assert lesson.matches[0].pictures == [day["picture"]]
+    (ours,) = [m for m in lesson.matches if m.path == day["results"].resolve()]  # once, not twice
+    assert ours.pictures == [day["picture"]]
     assert gather("2001-01-01", day["board"]).empty
 
 
