@@ -8,9 +8,9 @@ from dataclasses import dataclass
 import numpy as np
 import pygame
 
+from app.envs.panel_render import PanelRenderer
+
 WIDTH, HEIGHT = 960, 540
-BG = (18, 22, 30)
-PANEL = (28, 34, 46)
 GRID = (58, 66, 84)
 TEXT = (236, 240, 246)
 DIM = (150, 160, 178)
@@ -52,30 +52,16 @@ def temperature_colour(t: float) -> tuple[int, int, int]:
     return tuple(int(np.interp(t, _STOPS, _COLOURS[:, i])) for i in range(3))  # type: ignore[return-value]
 
 
-class CSTRRenderer:
+class CSTRRenderer(PanelRenderer):
     """Draws a CSTR snapshot into a 960x540 surface; shows it (human) or returns its pixels (rgb_array)."""
 
     def __init__(self, render_mode: str, fps: int) -> None:
-        self.render_mode, self.fps = render_mode, fps
-        pygame.font.init()
-        if render_mode == "human":
-            pygame.display.init()
-            self.screen = pygame.display.set_mode((WIDTH, HEIGHT))
-            pygame.display.set_caption("CSTR")
-            self.clock = pygame.time.Clock()
-        self.surf = pygame.Surface((WIDTH, HEIGHT))
-        self.big = pygame.font.Font(None, 54)
-        self.mid = pygame.font.Font(None, 34)
-        self.small = pygame.font.Font(None, 26)
+        super().__init__(render_mode, fps, "CSTR", (WIDTH, HEIGHT))
         self.static = self._static_layer()
 
     def _static_layer(self) -> pygame.Surface:
         """Everything that never changes: panels, axes, grid labels, titles."""
-        s = pygame.Surface((WIDTH, HEIGHT))
-        s.fill(BG)
-        pygame.draw.rect(s, PANEL, (12, 12, 336, HEIGHT - 24), border_radius=14)
-        pygame.draw.rect(s, PANEL, (360, 12, WIDTH - 372, HEIGHT - 24), border_radius=14)
-        s.blit(self.mid.render("CSTR   A -> B", True, DIM), (30, 26))
+        s = self.backdrop("CSTR   A -> B")
         plot_t, plot_ca = self.plot_rects()
         for k in (250, 300, 350):
             y = self._y(k, T_AXIS, plot_t)
@@ -184,15 +170,4 @@ class CSTRRenderer:
             self._trend(hist[:, 1], (0.0, 1.0), plot_ca, CA_LINE, 3, cap)
         self._tank(env)
         self._header(env)
-        if self.render_mode == "human":
-            self.screen.blit(self.surf, (0, 0))
-            pygame.event.pump()
-            self.clock.tick(self.fps)
-            pygame.display.flip()
-            return None
-        pixels = bytearray(pygame.image.tobytes(self.surf, "RGB"))  # faster than surfarray
-        return np.frombuffer(pixels, dtype=np.uint8).reshape(HEIGHT, WIDTH, 3)
-
-    def close(self) -> None:
-        if self.render_mode == "human":
-            pygame.display.quit()
+        return self.present()

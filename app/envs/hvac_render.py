@@ -14,7 +14,7 @@ import pygame
 from app.envs.panel_render import PanelRenderer
 
 WIDTH, HEIGHT = 960, 540
-BG, PANEL, GRID = (18, 22, 30), (28, 34, 46), (58, 66, 84)
+GRID = (58, 66, 84)
 TEXT, DIM = (236, 240, 246), (150, 160, 178)
 BAND = (60, 120, 80)
 INDOOR, OUTDOOR, PRICE = (255, 190, 80), (120, 180, 255), (200, 140, 255)
@@ -53,11 +53,7 @@ class HVACRenderer(PanelRenderer):
         return pygame.Rect(420, 96, 516, 250), pygame.Rect(420, 372, 516, 48), pygame.Rect(420, 446, 516, 64)
 
     def _static_layer(self) -> pygame.Surface:
-        s = pygame.Surface((WIDTH, HEIGHT))
-        s.fill(BG)
-        pygame.draw.rect(s, PANEL, (12, 12, 336, HEIGHT - 24), border_radius=14)
-        pygame.draw.rect(s, PANEL, (360, 12, WIDTH - 372, HEIGHT - 24), border_radius=14)
-        s.blit(self.mid.render("Classroom HVAC", True, DIM), (30, 26))
+        s = self.backdrop("Classroom HVAC")
         temps, prices, power = self.plot_rects()
         for v in (0, 10, 20, 30):
             y = _y(v, T_AXIS, temps)

@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pygame
 
+BG, PANEL, DIM = (18, 22, 30), (28, 34, 46), (150, 160, 178)
+
 
 class PanelRenderer:
     """A `width` x `height` surface an env draws into; `present()` shows it (human) or returns pixels."""
@@ -20,6 +22,15 @@ class PanelRenderer:
             self.clock = pygame.time.Clock()
         self.surf = pygame.Surface(size)
         self.big, self.mid, self.small = (pygame.font.Font(None, n) for n in (54, 34, 26))
+
+    def backdrop(self, title: str) -> pygame.Surface:
+        """The static layer's start: a state panel on the left, a trends panel on the right, a title."""
+        s = pygame.Surface((self.width, self.height))
+        s.fill(BG)
+        pygame.draw.rect(s, PANEL, (12, 12, 336, self.height - 24), border_radius=14)
+        pygame.draw.rect(s, PANEL, (360, 12, self.width - 372, self.height - 24), border_radius=14)
+        s.blit(self.mid.render(title, True, DIM), (30, 26))
+        return s
 
     def present(self) -> np.ndarray | None:
         """Show the surface at `fps` (human; None), or its pixels as (H, W, 3) uint8 (rgb_array)."""
