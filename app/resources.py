@@ -20,7 +20,11 @@ TRUTH = "truth"  # the ground-truth clips and their schedules (scripts/make_trut
 
 
 def _folder(package: str) -> Path:
-    return Path(str(files(package)))
+    try:
+        return Path(str(files(package)))
+    except ModuleNotFoundError:  # run from a checkout that was never installed
+        raise UserError(f"{package} is not installed: install gesture-gym (`pip install -e .` in the "
+                        "repository, or `pip install` its wheel)") from None
 
 
 def policies_dir() -> Path:

@@ -236,7 +236,10 @@ def _read_user_model(path: str | Path, source: str) -> ModelChoice:
 
 def _bundled(progress: bool) -> ModelChoice | None:
     """The shipped copy, checked; None (and a word why) when the install lacks it or it is damaged."""
-    path = bundled_model_path()
+    try:
+        path = bundled_model_path()
+    except UserError:
+        return None
     try:
         data = path.read_bytes()
         check_bundle(data, name=str(path))
