@@ -37,6 +37,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--policy", action="append", default=[], metavar="FILE",
                    help="the agent: our .pt, an SB3 .zip or a CleanRL save (default: the shipped one for "
                         "the env); --mode league: repeat it, or give a folder (up to six agents)")
+    p.add_argument("--agent-level", type=int, default=None, metavar="N",
+                   help="play the agent ladder's level N (1-5: a beginner's agent to the master; "
+                        "L in the window changes it; default: the shipped agent)")
+    p.add_argument("--agent-delay", default="0", metavar="MS",
+                   help="the agent acts on what it saw MS ms ago, like a hand through a camera; "
+                        "'fair': this machine's capture-to-action latency + the camera's (default 0)")
     src = p.add_mutually_exclusive_group()
     src.add_argument("--camera", type=int, default=None, metavar="N",
                      help="camera index (default: camera 0 if it opens, else the keys and mouse)")
@@ -84,9 +90,20 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def run(args: argparse.Namespace) -> int:
+    from app.errors import UserError
+    from app.game.fair import agent_delay_ms
     from app.game.match import MatchConfig
     from app.play.driver import LiveOptions, has_display, run_live
     from app.play.options import GameOptions
+
+    try:
+        delay = agent_delay_ms(args.agent_delay)
+    except ValueError as exc:
+        raise UserError(str(exc)) from None
+    if args.agent_level is not None:
+        from app.game.ladder import pick_level
+
+        pick_level(args.env, args.agent_level)  # a wrong level is refused before a window opens
 
     match = MatchConfig(env=args.env, mode=args.mode, rounds=args.rounds, seed=args.seed, players=args.players,
                         round_seconds=args.round_seconds, slowmo=args.slowmo, assist_share=args.assist_share,
@@ -96,7 +113,8 @@ def run(args: argparse.Namespace) -> int:
     if league:
         match = replace(match, agents=len(league))
     game = GameOptions(match=match, hand=hand, policy=policy, league=league, countdown=args.countdown,
-                       names=tuple(args.names), train_episodes=args.train_episodes)
+                       names=tuple(args.names), train_episodes=args.train_episodes,
+                       agent_level=args.agent_level, agent_delay_ms=delay, results=args.results)
     opts = LiveOptions(
         game=game, camera=args.camera, video=_video(args.video), mirror=args.mirror, model=args.model,
         fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,
@@ -166,4 +184,5 @@ def _no_display(opts, args: argparse.Namespace):
         args.round_seconds or 15) + 2
     sys.stderr.write(f"gesture-gym play: no display, so {seconds:.0f} s run headless: the last frame goes "
                      f"to {screenshot} and the results to {results} (on a desktop the window opens)\n")
-    return replace(opts, headless=True, seconds=seconds, screenshot=screenshot, results=results)
+    return replace(opts, headless=True, seconds=seconds, screenshot=screenshot, results=results,
+                   game=replace(opts.game, results=results))

@@ -101,3 +101,28 @@ def reset_agent(act: object) -> None:
     if callable(reset):
         reset()
 
+
+
+def value_source(env_name: str, level: Level | None, policy: str | None = None):
+    """The policy file whose critic draws Pendulum's value map: the level's, or `policy` if it
+    has a critic, else the top of the ladder (the master); None off Pendulum or with none."""
+    from pathlib import Path
+
+    if not env_name.startswith("pendulum"):
+        return None
+    for path in ([level.policy] if level is not None else []) + ([Path(policy)] if policy else []):
+        if path.with_name(f"{path.stem}-critic.pt").is_file():
+            return path
+    try:
+        return load_ladder(env_name)[-1].policy
+    except UserError:
+        return None
+
+
+def value_model(path):
+    """(batched act, critic) of the policy in `path`, for app.agents.value_map."""
+    from app.agents.policy import load_policy
+    from app.agents.snapshots import load_critic
+
+    policy = load_policy(path)
+    return policy.act, load_critic(path, policy.manifest)

@@ -160,6 +160,7 @@ class Lane:
         self.limits = limits
         self.score = Score.for_env(arena.env_name, arena.dt)
         self.records: list[StepRecord] = []
+        self.observations: list[list[float]] = []  # per step: the observation acted on (for plots)
         self.driver_actions: list[dict[str, list[float]]] = []  # per step: each driver's own action
         self.applied = limits.centre()  # the action last sent to the env
         # each driver's last (limited) action; the rate limit starts everyone from the centre
@@ -285,6 +286,7 @@ class Turn:
             reward, ended = lane.arena.step(action)
             terminated = ended and lane.arena.episodes[-2].terminated
             lane.score.add(obs, reward, terminated, lane.arena.info)
+            lane.observations.append([float(v) for v in np.ravel(obs)])
             human = next((self.decisions[p] for p in lane.plan.drivers if not is_agent(p)), None)
             lane.records.append(StepRecord(
                 t_k, bool(human and human.hand), action_as_list(action), round(reward, 6),

@@ -128,7 +128,29 @@ class GameApp:
 
     def end_turn(self, now: float) -> None:
         self.session.end_turn(now, lambda lane, i: self.presenter.lane_view(lane, live=False, key=i))
+        self.save_pictures(self.session.match.results[-1].plan.round)
         self.go("turn_over", now, now + self.session.opts.banner_seconds)
+
+    def save_pictures(self, r: int) -> None:
+        """Round r's plots beside the results JSON (RESULTS-roundR.png, -phase.png, .json, .csv)."""
+        from app.play.pictures import save_round
+
+        s = self.session
+        if s.opts.results and r in s.round_plots:
+            save_round(s, r, s.opts.results)
+
+    def change_level(self, now: float, level: int | None = None) -> None:
+        """L: play the agent ladder's next level (or `level`), from a new match."""
+        from app.game.ladder import cycle_level
+
+        s = self.session
+        top = s.ladder_top
+        if top is None or s.opponent is None:
+            self.say(f"no agent ladder for {s.spec.name}", now)
+            return
+        s.agent_level = cycle_level(s.agent_level, top) if level is None else level
+        self.new_match(now)
+        self.say(f"agent {s.level.label}" if s.level else "the shipped agent", now, 4.0)
 
     def restart_round(self, now: float) -> None:
         """Play the current turn again from its start."""
@@ -265,6 +287,13 @@ class GameApp:
             self.calibrate(now)
         elif cmd is Command.MUTE:
             self.toggle_sound(now)
+        elif cmd is Command.LEVEL:
+            self.change_level(now)
+        elif cmd is Command.VALUE:
+            if self.session.value_map() is None:
+                self.say("the value map is Pendulum's (an agent with a critic)", now)
+            else:
+                self.toggle("value", now)
         elif cmd is Command.RESTART:
             self.restart_round(now)
 

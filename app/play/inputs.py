@@ -25,6 +25,9 @@ class Command(enum.Enum):
     CONFIRM = "confirm"  # Enter
     ERASE = "erase"  # Backspace, while a name is typed
     MUTE = "mute"  # M: sound off / on
+    LEVEL = "agent level"  # L: the agent ladder's next level
+    VALUE = "value map"  # V: what the agent thinks of each lane's state now
+    PICTURES = "pictures"  # P on the results: each round's plots, full size
 
 
 @dataclass(frozen=True)
@@ -41,6 +44,8 @@ KEY_COMMANDS = {
     pygame.K_c: Command.CALIBRATE, pygame.K_r: Command.RESTART, pygame.K_SPACE: Command.PAUSE,
     pygame.K_RETURN: Command.CONFIRM, pygame.K_KP_ENTER: Command.CONFIRM,
     pygame.K_BACKSPACE: Command.ERASE, pygame.K_m: Command.MUTE,
+    pygame.K_l: Command.LEVEL, pygame.K_v: Command.VALUE,
+    pygame.K_p: Command.PICTURES,
 }
 KEYS_P1 = {pygame.K_LEFT: -1, pygame.K_RIGHT: 1, pygame.K_a: -1, pygame.K_d: 1}
 KEYS_2P = {"p1": {pygame.K_a: -1, pygame.K_d: 1}, "p2": {pygame.K_LEFT: -1, pygame.K_RIGHT: 1}}

@@ -26,3 +26,6 @@ class GameOptions:
     names: tuple[str, ...] = ()
     train_episodes: int = 60
     banner_seconds: float = 3.0  # how long a round's result shows before the next countdown
+    agent_level: int | None = None  # the agent ladder's level (None: the shipped agent)
+    agent_delay_ms: float = 0.0  # the agent acts on what it saw this long ago
+    results: str | None = None  # the results JSON: each round's pictures are saved beside it

@@ -14,6 +14,7 @@ from app import envs
 from app.game.controllers import Decision
 from app.game.match import AGENT, HUMANS, MODE_HELP, is_agent
 from app.game.scoring import Score, kind_of
+from app.play.pictures import RoundPictures
 from app.play.report import board_modes
 from app.play.session import Session
 from app.ui import screens, text, theme
@@ -35,6 +36,7 @@ class Presenter:
         self.camera_note = camera_note
         self.scene: Any = None  # the base scene (the app keeps it current)
         self._env_cache: dict[int, tuple[int, Any]] = {}
+        self.pictures = RoundPictures()  # the last round's plots, drawn once
 
     @property
     def phase(self) -> str:
@@ -66,6 +68,8 @@ class Presenter:
             title = f"{s.name_of('p1')} + AGENT"
         else:
             title = s.name_of(owner)
+        if owner == AGENT and s.level is not None:
+            title += f"  LEVEL {s.level.level}"
         score = lane.score
         big, label = text.headline(score)
         image = self._env_image(key, lane.arena) if live else self._env_cache.get(key, (0, None))[1]
@@ -283,12 +287,48 @@ class Presenter:
         said = text.outcome_lines(out, s.match.names)
         lines = said[:1] if out.decided == "rounds" else []
         lines.append(f"figures per round; every player started from the same states (seed {s.config.seed})")
+        lines.extend(self.ladder_lines(out.winner))
         headline = text.outcome_headline(out, s.match.names, s.config.players)
         view = screens.ResultsView(headline, COLOURS.get(out.winner, theme.WARN), columns, rows,
                                    lines, prompt, typed)
         if naming:
             view.footer = "Enter: save the name   Backspace: correct   Esc: quit"
         return view
+
+    def ladder_lines(self, winner: str | None) -> list[str]:
+        """Beat it to climb: what the results say about the agent ladder."""
+        from app.game.ladder import next_level
+
+        s = self.s
+        if s.level is None:
+            return [] if s.ladder_top is None else ["L: play the agent ladder from level 1"]
+        nxt = next_level(s.level.level, s.ladder_top or s.level.level, winner in HUMANS)
+        if nxt is not None:
+            return [f"You beat agent level {s.level.level}! L: climb to level {nxt}"]
+        if winner in HUMANS:
+            return [f"You beat the top level ({s.level.level}): the master"]
+        return [f"agent {s.level.label}: beat it to climb (R: again)"]
+
+    def value_view(self):
+        """The V overlay's view: the value map and, for each lane now, V(s) and the torque."""
+        import math
+
+        from app.agents.value_map import value_and_torque
+        from app.ui.value_overlay import ValueDot, ValueOverlayView
+
+        s = self.s
+        model = s.value_map()
+        if model is None or s.turn is None:
+            return None
+        act, critic, vmap = model
+        dots = []
+        for lane in s.turn.lanes:
+            obs = np.asarray(lane.arena.obs, np.float64)
+            theta, speed = math.atan2(obs[1], obs[0]), float(obs[2])
+            v, u = value_and_torque(act, critic, [theta], [speed])
+            dots.append(ValueDot(lane.plan.owner, s.name_of(lane.plan.owner, short=True), theta, speed,
+                                 float(v[0]), float(u[0])))
+        return ValueOverlayView(vmap.theta, vmap.speed, vmap.value, tuple(dots))
 
     def board_view(self) -> screens.BoardView:
         s = self.s
@@ -299,7 +339,8 @@ class Presenter:
         for i, e in enumerate(top):
             score = "-" if e.score is None else fig.board(e.score)
             rows.append([f"{i + 1}. {e.name}", f"{e.ret:.0f}", score,
-                         e.mode, f"{e.slowmo:g}x", time.strftime("%d %b", time.localtime(e.created))])
+                         e.mode, f"{e.slowmo:g}x", "-" if e.beaten is None else f"level {e.beaten}",
+                         time.strftime("%d %b", time.localtime(e.created))])
         which = {"disturb": "disturbers (lowest agent return first)", "assist": "teams with the agent"}
         title = f"SCOREBOARD  {s.spec.name}  " + which.get(s.config.mode, "best hands")
         note = s.scoreboard.note if s.scoreboard is not None else "no scoreboard"
@@ -307,7 +348,10 @@ class Presenter:
         if agent and not note and s.config.mode != "disturb":
             a, n = Score.total(agent), len(agent)
             note = f"for comparison, the agent this match: {fig.agent(a, n)}"
-        return screens.BoardView(title, ["", "Return", fig.board_column, "Mode", "Speed", "Date"], rows,
+        if s.level is not None and (nxt := self.ladder_lines(s.match.outcome().winner)):
+            note = f"{nxt[0]}   |   {note}" if note else nxt[0]
+        return screens.BoardView(title, ["", "Return", fig.board_column, "Mode", "Speed", "Beat", "Date"],
+                                 rows,
                                  s.board_highlight, note=note)
 
     def debug_lines(self) -> list[str]:

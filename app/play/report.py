@@ -43,7 +43,7 @@ def entries(s: Session) -> list[Entry]:
         rows.append(Entry(s.match.names[hid], s.spec.name, mode, n, s.config.seed,
                           s.config.slowmo, sum(sc.ret for sc in owned) / n,
                           sum(board) / n if board else None, sum(sc.upright_s for sc in owned) / n,
-                          result))
+                          result, level=None if s.level is None else s.level.level))
     return rows
 
 

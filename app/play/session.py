@@ -17,11 +17,15 @@ import numpy as np
 from app import envs
 from app.control.calibration import Calibration
 from app.control.mapper import MapperConfig
+from app.errors import UserError
+from app.game.contest import Contest, contest_opponent, reset_agent, value_model, value_source
 from app.game.controllers import Decision, HandController, KeyController
+from app.game.ladder import Level, load_ladder
 from app.game.match import AGENT, HUMANS, Match, MatchConfig, Turn, league_agent, needs_agent
 from app.game.opponents import Opponent, load_opponent
 from app.game.scoreboard import Scoreboard, clean_name
 from app.game.timeline import SimClock
+from app.game.trajectory import PlayerTrack, family_of, plot_data
 from app.play import events
 from app.play.events import Event
 from app.play.options import CALIBRATE_SECONDS, CALIBRATE_TIMEOUT, STALL_AFTER, GameOptions
@@ -88,6 +92,7 @@ class Session:
         self.now = 0.0
         self.trained: Opponent | None = None  # the agent trained in this window
         self.calib_start = self.calib_timeout = 0.0
+        self.agent_level: int | None = opts.agent_level  # L changes it
         self.setup(opts.match.env)
 
     # ---- setting up ---------------------------------------------------------------------------
@@ -105,13 +110,20 @@ class Session:
         self.match.names.update(kept)
         self.opponent: Opponent | None = None
         self.league: dict[str, Opponent] = {}  # --mode league: the agents by driver id
+        self.level: Level | None = None  # the ladder level played, if one
         if self.config.mode == "league":
             self._load_league(env_name)
         elif self.trained is not None and self.trained.trained_env == env_name:
             self.opponent = self.trained  # the agent trained in this window, until the env changes
         elif needs_agent(self.config.mode):
-            policy = opts.policy if env_name == opts.match.env else None
-            self.opponent = load_opponent(env_name, policy)
+            policy = opts.policy if env_name == opts.match.env and self.agent_level is None else None
+            if self.agent_level is None and not opts.agent_delay_ms and policy is None:
+                self.opponent = load_opponent(env_name, policy)
+            else:
+                self.opponent, self.level = contest_opponent(
+                    env_name, Contest(self.agent_level, opts.agent_delay_ms), policy)
+        self.round_tracks: dict[int, list[PlayerTrack]] = {}  # each round's lanes, for its plots
+        self.round_plots: dict[int, dict] = {}  # each finished round's plot data
         probe = envs.make(env_name)
         space = probe.action_space
         probe.close()
@@ -164,6 +176,7 @@ class Session:
         if self.match.plan.turn == 1:
             self.snapshots = {}
         agent = self.opponent.act if self.opponent is not None else None
+        reset_agent(agent)  # a delayed agent forgets what it saw last turn
         if self.league:
             agent = {driver: o.act for driver, o in self.league.items()}
         self.turn = self.match.start(agent, self.sim.sim(now), self.render_mode)
@@ -211,6 +224,7 @@ class Session:
         self.turns_played.append(self.turn_report(turn))
         for i, lane in enumerate(turn.lanes):
             self.snapshots[lane.plan.owner] = snapshot(lane, i)
+        self.keep_tracks(turn)
         self.match.finish(turn)
         self.emit(events.TURN_OVER, now, round=turn.plan.round, turn=turn.plan.turn)
         r = turn.plan.round
@@ -220,6 +234,41 @@ class Session:
             self.emit(kind, now, round=r, winner=w)
         if self.match.finished:
             self.emit(events.MATCH_OVER, now, winner=self.match.outcome().winner)
+
+    def keep_tracks(self, turn: Turn) -> None:
+        """Keep the turn's lanes as plot tracks; a round's plot data once all its turns are in."""
+        r = turn.plan.round
+        tracks = self.round_tracks.setdefault(r, [])
+        for lane in turn.lanes:
+            track = PlayerTrack(lane.plan.owner)
+            for rec, obs in zip(lane.records, lane.observations, strict=True):
+                track.add(rec.t, obs, rec.action, rec.episode)
+            tracks[:] = [t for t in tracks if t.player != track.player] + [track]
+        done = len([x for x in self.match.results if x.plan.round == r]) + 1
+        if done == len(self.match.plans_of_round(r)) and family_of(self.spec.name):
+            title = f"round {r}: what each player did ({self.spec.name})"
+            self.round_plots[r] = plot_data(self.spec.name, tracks, title)
+
+    @property
+    def ladder_top(self) -> int | None:
+        """The highest level of this env's ladder (None: it has none)."""
+        try:
+            return load_ladder(self.spec.name)[-1].level
+        except UserError:
+            return None
+
+    def value_map(self):
+        """(batched act, critic, the grid) of the agent's value map on Pendulum, else None; made
+        once per env and agent."""
+        path = value_source(self.spec.name, self.level, self.opts.policy)
+        if path is None:
+            return None
+        if getattr(self, "_value", (None,))[0] != path:
+            from app.agents.value_map import value_map
+
+            act, critic = value_model(path)
+            self._value = (path, act, critic, value_map(act, critic))
+        return self._value[1:]
 
     def undo_turn(self) -> None:
         """Forget the turn just finished (R on its banner plays it again)."""

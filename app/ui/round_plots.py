@@ -239,3 +239,25 @@ def save_round_pictures(stem: str | Path, data: dict[str, Any], vmap=None,
         paths["phase"] = save_png(stem.with_name(f"{stem.name}-phase.png"),
                                   phase_surface(vmap, data, (size[0], size[1] * 4 // 5)))
     return paths
+
+
+def draw_pictures(surf: pygame.Surface, rect: pygame.Rect, pictures: Sequence[pygame.Surface],
+                  caption: str = "") -> None:
+    """Pictures side by side, each scaled to fit its share of `rect`, a caption under them."""
+    if not pictures:
+        return
+    h = rect.h - (30 if caption else 0)
+    w = (rect.w - 10 * (len(pictures) - 1)) // len(pictures)
+    x = rect.x
+    for pic in pictures:
+        pw, ph = pic.get_size()
+        scale = min(w / pw, h / ph)
+        size = (max(1, int(pw * scale)), max(1, int(ph * scale)))
+        cell = pygame.Rect(x, rect.y, w, h)
+        dst = pygame.Rect((0, 0), size)
+        dst.center = cell.center
+        surf.blit(pygame.transform.smoothscale(pic, size), dst)
+        x += w + 10
+    if caption:
+        t = theme.font(26).render(caption, True, theme.MUTED)
+        surf.blit(t, (rect.centerx - t.get_width() / 2, rect.bottom - t.get_height()))

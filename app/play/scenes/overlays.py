@@ -6,6 +6,8 @@ from typing import ClassVar
 
 from app.play.scenes.base import Overlay, register
 from app.ui import screens, theme
+from app.ui.round_plots import draw_pictures
+from app.ui.value_overlay import draw_value_overlay
 
 
 class Banner(Overlay):
@@ -116,3 +118,29 @@ class Toast(Overlay):
 
     def draw(self, app, surf, lay, now: float) -> None:
         screens.toast(surf, self.message)
+
+
+@register
+class Value(Overlay):
+    """V: the agent's value map with each lane's pendulum now, and what the agent would do there."""
+
+    name = "value"
+    layer = 2
+
+    def draw(self, app, surf, lay, now: float) -> None:
+        view = app.presenter.value_view()
+        if view is not None:
+            draw_value_overlay(surf, lay.camera, view, max(14, round(24 * lay.unit)))
+
+
+@register
+class Pictures(Overlay):
+    """P on the results: the last round's plots, full size (P or Enter closes)."""
+
+    name = "pictures"
+    layer = 4
+
+    def draw(self, app, surf, lay, now: float) -> None:
+        pics = app.presenter.pictures.of(app.session)
+        surf.fill(theme.BG)
+        draw_pictures(surf, surf.get_rect().inflate(-40, -40), pics, "P: back to the results")

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import pygame
+
 from app.game.scoreboard import clean_name
 from app.play.inputs import Command, Text
 from app.play.report import save_results
 from app.play.scenes.base import Scene, register
 from app.ui import screens
+from app.ui.round_plots import draw_pictures
 
 
 @register
@@ -30,6 +33,10 @@ class Results(Scene):
         return bool(self.naming)
 
     def command(self, app, cmd, now: float) -> bool:
+        if cmd is Command.PICTURES or (cmd is Command.CONFIRM and app.has("pictures")):
+            if app.presenter.pictures.of(app.session):
+                app.toggle("pictures", now)
+            return True
         if self.naming:  # letters type the name, so they are no commands here
             if isinstance(cmd, Text):
                 self.typed = (self.typed + cmd.text)[:24]
@@ -54,7 +61,11 @@ class Results(Scene):
         return False
 
     def draw(self, app, surf, lay, now: float) -> None:
-        screens.results(surf, app.presenter.results_view(self.naming, self.typed))
+        box = screens.results(surf, app.presenter.results_view(self.naming, self.typed))
+        pics = app.presenter.pictures.of(app.session)
+        if pics:  # the last round's pictures in the panel's lower part (P: full size)
+            area = pygame.Rect(box.x + 20, box.y + box.h * 66 // 100, box.w - 40, box.h * 25 // 100)
+            draw_pictures(surf, area, pics, "")
 
 
 @register
