@@ -74,8 +74,7 @@ def test_game_scores() -> None:
 
 
 def test_shipped_ladders_span_beginner_to_master() -> None:
-    if not (ladder_dir() / "pendulum.json").is_file():
-        pytest.skip("no shipped ladder yet")
+    assert (ladder_dir() / "pendulum.json").is_file()
     for env in ("pendulum", "cartpole"):
         levels = load_ladder(env)
         assert [lv.level for lv in levels] == [1, 2, 3, 4, 5]
@@ -83,4 +82,5 @@ def test_shipped_ladders_span_beginner_to_master() -> None:
         assert levels[0].mean < levels[-1].mean
         assert all(lv.policy.is_file() for lv in levels)
     assert load_ladder("pendulum")[0].mean <= -900
-    assert load_ladder("pendulum")[-1].mean >= -149.3
+    assert load_ladder("pendulum")[-1].mean >= -149.3  # the shipped agent or better
+    assert load_ladder("cartpole")[-1].mean == 500.0

@@ -61,7 +61,7 @@ class GameFrame:
     gauges: list[GaugeView]
     lanes: list[LaneView]
     hint: str = ("H help   Space pause   R restart   C calibrate   Tab env   S slow motion   "
-                 "T train an agent   M sound   Esc quit")
+                 "T train an agent   L level   V value   M sound   Esc quit")
     tips: list[str] = field(default_factory=list)  # how to play, a line each
     standings: list[tuple[str, str, tuple[int, int, int], str]] = field(default_factory=list)  # league
 

@@ -23,9 +23,9 @@ HELP_KEYS = (
     ("Up / Down", "assist mode: your share of the action"),
     ("T", "train a fresh agent, then challenge it"),
     ("M", "sound off / on"),
+    ("L / V", "next agent level (the ladder) / the agent's value map, live (Pendulum)"),
     ("H", "this help"),
-    ("F3", "debug: fps and measured latency"),
-    ("F11", "fullscreen"),
+    ("F3 / F11", "debug: fps and measured latency / fullscreen"),
     ("Esc", "quit"),
 )
 
