@@ -15,6 +15,8 @@ import sys
 import time
 from pathlib import Path
 
+import gymnasium as gym
+
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
@@ -63,8 +65,8 @@ def main() -> None:
         t0 = time.perf_counter()
         try:
             name, cells = row(path, n)
-        except UserError as exc:
-            print(f"| {path.stem} | skipped: {exc} |")
+        except (UserError, gym.error.DependencyNotInstalled) as exc:
+            print(f"| {path.stem} | skipped: {str(exc).splitlines()[0]} |")
             continue
         print(f"| {name} | {n} | " + " | ".join(cells) + f" |  <!-- {time.perf_counter() - t0:.0f} s -->",
               flush=True)
