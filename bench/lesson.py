@@ -1,7 +1,9 @@
 """A lesson end to end, then its report in real headless Chromium: students' SB3 and CleanRL agents in
-a league, a hand (the demo clip) against the agent, an agent trained in class, `gesture-gym report`.
+a league (headless, then in the window with a hand), a hand (the demo clip) against the agent, an agent
+trained in class, `gesture-gym report`.
 
     .venv/bin/python bench/lesson.py [--steps 3000] [--episodes 20] [--shot docs/report.png]
+                                     [--league-shot docs/league.png]
 
 Needs the `dev` extra (SB3 trains the students' agents) and Debian's chromium. Works in a fresh data
 folder of its own; prints each stage's wall time, the league table and the report's size.
@@ -56,6 +58,7 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=3000, help="SB3/CleanRL training steps per student agent")
     ap.add_argument("--episodes", type=int, default=20, help="league episodes")
     ap.add_argument("--shot", type=Path, default=ROOT / "docs" / "report.png")
+    ap.add_argument("--league-shot", type=Path, default=ROOT / "docs" / "league.png")
     ap.add_argument("--height", type=int, default=2600, help="screenshot height in pixels")
     args = ap.parse_args()
     work = Path(tempfile.mkdtemp(prefix="gesture-gym-lesson-"))
@@ -69,15 +72,21 @@ def main() -> None:
     zoo.sb3_zip("SAC", subs / "grace_sac", args.steps, seed=2)
     zoo.sb3_zip("PPO", subs / "alan_ppo", args.steps * 4, seed=3)
     zoo.cleanrl_save(subs / "edsger_ddpg.cleanrl_model", steps=args.steps, seed=4, hidden=256)
+    zoo.sb3_zip("DDPG", subs / "barbara_ddpg", args.steps, seed=5)
     for suffix in (".pt", ".json"):
         shutil.copy(ROOT / "policies" / f"pendulum{suffix}", subs / f"shipped{suffix}")
     t = stage(f"students' agents ({args.steps} steps each; PPO {args.steps * 4})", t)
     print(gg("league", str(subs), "--env", "pendulum", "--episodes", str(args.episodes)))
     t = stage("league", t)
+    clip = str(ROOT / "assets" / "demo_open_close.mp4")
+    args.league_shot.parent.mkdir(parents=True, exist_ok=True)
+    gg("play", "--headless", "--mode", "league", "--policy", str(subs), "--video", clip, "--rounds", "1",
+       "--round-seconds", "6", "--seconds", "4", "--name", "Alice", "--screenshot", str(args.league_shot))
+    t = stage("the same agents and a hand (the demo clip) in the window's league, 4 s", t)
     gg("train", "--env", "pendulum", "--episodes", "30", "--out", str(work / "data" / "agents"),
        "--name", "pendulum-in-class", "--eval-episodes", "10")
     t = stage("an agent trained in class (30 episodes)", t)
-    clip, results = str(ROOT / "assets" / "demo_open_close.mp4"), []
+    results = []
     # the clip is 15 s: each match ends inside it, then the name is typed and kept on the scoreboard
     for mode, name, typed in (("turns", "Ada", 12.5), ("versus", "Grace", 7.0)):
         results.append(work / f"{mode}.json")

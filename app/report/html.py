@@ -98,14 +98,19 @@ def match_section(matches: list[Match]) -> str:
     for m in matches:
         d = m.data
         head = (d.get("outcome") or {}).get("headline", "")
+        names = {a.get("lane"): a.get("name") for a in d.get("league") or []}
+        agent = f"{len(names)} agents" if names else (d.get("agent") or {}).get("name", "-")
         out.append(f"<h3>{escape(str(d.get('mode', '')))} on {escape(str(d.get('env', '')))}: "
-                   f"{escape(str(head))}</h3><p class='muted'>{escape(m.path.name)}, agent "
-                   f"{escape(str((d.get('agent') or {}).get('name', '-')))}</p>")
-        rows = [[i + 1, lane.get("owner"), (lane.get("score") or {}).get("return"),
-                 (lane.get("score") or {}).get("score"), (lane.get("score") or {}).get("upright_s")]
-                for i, turn in enumerate(d.get("turns", [])) for lane in turn.get("lanes", [])]
+                   f"{escape(str(head))}</h3><p class='muted'>{escape(m.path.name)}, "
+                   f"{escape(str(agent))}</p>")
+        rows = []
+        for i, turn in enumerate(d.get("turns", [])):
+            for lane in turn.get("lanes", []):
+                sc = lane.get("score") or {}
+                who = names.get(lane.get("owner"), lane.get("owner"))
+                rows.append([i + 1, who, sc.get("return"), sc.get("score"), sc.get("upright_s")])
         out.append(_table(["round", "player", "return", "score", "upright s"], rows, {0, 2, 3, 4}))
-        turns = [_lane_curves(turn) for turn in d.get("turns", [])[:6]]
+        turns = [{names.get(k, k): v for k, v in _lane_curves(turn).items()} for turn in d.get("turns", [])[:6]]
         if turns and all(len(c) == 1 for c in turns):  # turn by turn from the same start: one chart
             turns = [{f"{k} (turn {i + 1})": v for i, c in enumerate(turns) for k, v in c.items()}]
         charts = []

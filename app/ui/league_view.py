@@ -11,6 +11,7 @@ from app.ui.panels import chip, px, text
 # Okabe-Ito after the hands' orange and purple: blue, sky blue, green, yellow, vermillion, grey
 LEAGUE_COLOURS = ((0, 114, 178), (86, 180, 233), (0, 158, 115), (240, 228, 66), (213, 94, 0),
                   (190, 190, 200))
+HINT = "H help   Space pause   R restart the round   C calibrate   S slow motion   M sound   Esc quit"
 
 
 def grid(n: int) -> tuple[int, int]:
@@ -58,7 +59,7 @@ def draw_league(surf: pygame.Surface, f, top_bar) -> list[pygame.Rect]:
     for rect, lane in zip(lane_rects(right, len(f.lanes), pad), f.lanes, strict=True):
         _lane(surf, rect, lane, u)
     pygame.draw.rect(surf, theme.PANEL, lay.hint)
-    text(surf, f.hint, px(u, 22), theme.MUTED, lay.hint.center, "center", max_w=lay.hint.w - 20)
+    text(surf, HINT, px(u, 22), theme.MUTED, lay.hint.center, "center", max_w=lay.hint.w - 20)
     return lane_rects(right, len(f.lanes), pad)
 
 
