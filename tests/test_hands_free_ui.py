@@ -6,7 +6,7 @@ import pygame
 import pytest
 
 from app.ui import theme
-from app.ui.hands_free import RingView, draw_gauges, draw_ring
+from app.ui.hands_free import RingView, draw_gauges, draw_ring, gauge_rows
 
 
 @pytest.fixture
@@ -35,8 +35,12 @@ def test_ring_fills_clockwise_from_the_top(surf) -> None:
 
 
 def test_two_gauges_show_each_value(surf) -> None:
-    rect = pygame.Rect(0, 0, 400, 200)
-    draw_gauges(surf, rect, [1.0, -1.0], ["main", "side"], "P1 HAND", theme.HUMAN, "main +1.00")
-    top, bottom = rect.y + 80, rect.y + 180  # inside each gauge's bar
-    assert _colour_at(surf, 380, top) == theme.HUMAN and _colour_at(surf, 20, top) != theme.HUMAN
-    assert _colour_at(surf, 20, bottom) == theme.HUMAN and _colour_at(surf, 380, bottom) != theme.HUMAN
+    rect = pygame.Rect(0, 0, 400, 88)  # the game's gauge size at 1280x720
+    draw_gauges(surf, rect, [1.0, -0.5], ["main", "side"], "P1 HAND", theme.HUMAN, "main +1.00")
+    first, second = gauge_rows(rect, 2)
+    assert first.bottom <= second.top and second.bottom <= rect.bottom and first.h >= 10
+    y1, y2 = first.centery, second.centery
+    assert _colour_at(surf, first.right - 3, y1) == theme.HUMAN  # +1: full to the right
+    assert _colour_at(surf, first.x + 3, y1) != theme.HUMAN
+    assert _colour_at(surf, second.x + second.w // 4 + 3, y2) == theme.HUMAN  # -0.5: half left
+    assert _colour_at(surf, second.x + 3, y2) != theme.HUMAN

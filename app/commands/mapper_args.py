@@ -17,14 +17,16 @@ from app.envs import get_spec
 from app.errors import UserError
 from app.game.options import HandOptions
 
-CHOICES = MAPPINGS  # the two-axis mappings join once the game and replay draw both values
+CHOICES = (*MAPPINGS, *TWO_AXIS)
 
 
 def add_mapper_args(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("hand mapping (defaults: see README, 'How a hand becomes an action')")
     g.add_argument("--mapping", choices=CHOICES, default=None,
                    help="roll (turn the hand like a knob), position (palm left/right), height (palm "
-                   "up/down), openness (fist..open); default: roll for pendulum, position for cartpole")
+                   "up/down), openness (fist..open), or two values at once: roll+height, roll+openness, "
+                   "position+height (numbers then take A,B per axis); default: roll for pendulum, "
+                   "position for cartpole, roll+height for lunarlander")
     g.add_argument("--neutral", type=numbers(-360, 360), default=None, metavar="N[,N]",
                    help="feature value that gives zero action (roll: degrees, default 0; position, "
                    "height: 0..1 of the picture, default 0.5; openness 0..1, default 0.5)")

@@ -166,7 +166,7 @@ ENVS: dict[str, EnvSpec] = {
     ),
     # Box2D (optional extra): lander's main and side engines (a two-axis mapping: main from the
     # lifting axis, side engines from the steering one); the walker's four hip/knee torques
-    "lunarlander": EnvSpec("lunarlander", "LunarLanderContinuous-v3", {}, "position",
+    "lunarlander": EnvSpec("lunarlander", "LunarLanderContinuous-v3", {}, "roll+height",
                            axis_order=(1, 0), axis_labels=("main", "side")),
     "bipedalwalker": EnvSpec("bipedalwalker", "BipedalWalker-v3", {}, "position"),
 }

@@ -145,6 +145,14 @@ class Limits:
         a = float(np.ravel(action)[0])
         return float(np.clip((2.0 * a - low - high) / (high - low), -1.0, 1.0))
 
+    def values(self, action) -> tuple[float, ...]:
+        """Each component of a Box action as a value in [-1, 1] (for a gauge of several values)."""
+        if self.discrete:
+            return (self.value(action),)
+        a = np.ravel(np.asarray(action, dtype=np.float64))
+        low, high = np.ravel(self.space.low), np.ravel(self.space.high)
+        return tuple(float(v) for v in np.clip((2.0 * a - low - high) / (high - low), -1.0, 1.0))
+
     def centre(self):
         if self.discrete:
             return 0

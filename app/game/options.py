@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from app.control.mapper import MapperConfig
+from app.control.two_axis import TwoAxisConfig
 
 
 @dataclass(frozen=True)
@@ -12,5 +13,5 @@ class HandOptions:
     """The mapping (None: the env's default), the mapper's settings, and seconds to calibrate from."""
 
     mapping: str | None = None
-    mapper: MapperConfig | None = None  # dead zone, gain, neutral and span, filter (None: defaults)
+    mapper: MapperConfig | TwoAxisConfig | None = None  # dead zone, gain, neutral and span, filter
     calibrate: float | None = None  # seconds of hand frames to calibrate from when play starts

@@ -16,10 +16,10 @@ import numpy as np
 
 from app import envs
 from app.control.calibration import Calibration
-from app.control.mapper import MapperConfig
+from app.control.two_axis import TWO_AXIS
 from app.errors import UserError
 from app.game.contest import Contest, contest_opponent, reset_agent, value_model, value_source
-from app.game.controllers import Decision, HandController, KeyController
+from app.game.controllers import Decision, HandController, KeyController, config_for
 from app.game.ladder import Level, load_ladder
 from app.game.match import AGENT, HUMANS, Match, MatchConfig, Turn, league_agent, needs_agent
 from app.game.opponents import Opponent, load_opponent
@@ -29,6 +29,14 @@ from app.game.trajectory import PlayerTrack, family_of, plot_data
 from app.play import events
 from app.play.events import Event
 from app.play.options import CALIBRATE_SECONDS, CALIBRATE_TIMEOUT, STALL_AFTER, GameOptions
+
+
+def _calibrated(feature: str, cal: Calibration) -> str:
+    """What a calibration measured, as a person reads it."""
+    if feature == "roll":
+        return f"upright at {math.degrees(cal.neutral):+.0f} deg, full at +/-{math.degrees(cal.span):.0f} deg"
+    name = "centre" if feature in ("position", "height") else "half-open"
+    return f"{name} at {cal.neutral:.2f}, full at +/-{cal.span:.2f}"
 
 
 @dataclass
@@ -153,7 +161,7 @@ class Session:
         if self.has_camera:
             mapping = self.opts.hand.mapping or self.spec.default_mapping
             # the rate limit is the Turn's, one for all
-            config = replace(self.opts.hand.mapper or MapperConfig(), mapping=mapping)
+            config = config_for(mapping, self.opts.hand.mapper, self.aspect)
             if self.config.players == 2 and mapping == "position":
                 centre = 0.25 if hid == "p1" else 0.75  # each player's own half of the picture
                 config = replace(config, calibration=Calibration(centre, 0.125))
@@ -403,13 +411,11 @@ class Session:
             if result is None:
                 msgs.append(f"{h.id.upper()}: no hand seen, kept the old setting")
                 continue
-            if isinstance(result, tuple):  # a two-axis mapping: one calibration per axis
-                msgs.append(f"{h.id.upper()}: both axes calibrated")
-            elif h.hand.mapping == "roll":
-                msgs.append(f"{h.id.upper()}: upright at {math.degrees(result.neutral):+.0f} deg, "
-                            f"full at +/-{math.degrees(result.span):.0f} deg")
+            if isinstance(result, tuple):  # a two-axis mapping: each axis its own
+                parts = zip(TWO_AXIS[h.hand.mapping], result, strict=True)
+                msgs.append(f"{h.id.upper()}: " + "; ".join(_calibrated(f, c) for f, c in parts))
             else:
-                msgs.append(f"{h.id.upper()}: centre at {result.neutral:.2f}, full at +/-{result.span:.2f}")
+                msgs.append(f"{h.id.upper()}: {_calibrated(h.hand.mapping, result)}")
         self.note(now, "calibrated")
         return msgs
 

@@ -88,6 +88,8 @@ def solo_frame(spec, rgb, hf, decision: Decision, arena: Arena, env_rgb):
         env_rgb=env_rgb,
         value=decision.value,
         readout=spec.describe(decision.action),
+        values=tuple(float(a) for a in np.ravel(decision.action)) if spec.axis_labels else (),
+        labels=spec.axis_labels,
         score=[("Return", f"{ep.ret:.1f}"), ("Time", f"{hf.t:.1f} s"),
                ("Episode", str(len(arena.episodes)))],
     )

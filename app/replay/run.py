@@ -102,6 +102,13 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     return results
 
 
+def calibration_dict(calibration) -> dict[str, float] | list[dict[str, float]]:
+    """A calibration for results.json: {"neutral", "span"}, or one per axis of a two-axis mapping."""
+    if isinstance(calibration, tuple):
+        return [calibration_dict(c) for c in calibration]
+    return {k: round(v, 6) for k, v in asdict(calibration).items()}
+
+
 def _results(opts: ReplayOptions, spec: envs.EnvSpec, fps: float, turn: Turn,
              controller: HandController, frames: int, frames_with_hand: int) -> dict[str, Any]:
     lane = turn.lanes[0]
@@ -112,7 +119,7 @@ def _results(opts: ReplayOptions, spec: envs.EnvSpec, fps: float, turn: Turn,
         "env_id": spec.env_id,
         "env_kwargs": spec.kwargs,
         "mapping": controller.mapping,
-        "calibration": {k: round(v, 6) for k, v in asdict(controller.mapper.calibration).items()},
+        "calibration": calibration_dict(controller.mapper.calibration),
         "mirror": opts.mirror,
         "seed": opts.seed,
         "fps": round(fps, 6),

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pygame
 
-from app.ui import panels, theme
+from app.ui import hands_free, panels, theme
 from app.ui.panels import chip, px, text
 
 PLAYER2 = (204, 121, 167)  # Okabe-Ito reddish purple
@@ -39,6 +39,8 @@ class GaugeView:
     colour: tuple[int, int, int]
     value: float
     readout: str
+    values: tuple[float, ...] = ()  # an action of several values (LunarLander: main, side), one bar each
+    labels: tuple[str, ...] = ()
 
 
 @dataclass
@@ -145,7 +147,10 @@ def draw_game(surf: pygame.Surface, f: GameFrame) -> Layout:
         chip(surf, "P1", theme.HUMAN, (where.x + 8, where.bottom - 8), px(u, 24), "bottomleft")
         chip(surf, "P2", PLAYER2, (where.right - 8, where.bottom - 8), px(u, 24), "bottomright")
     for rect, g in zip(lay.gauges, f.gauges, strict=False):
-        panels.draw_gauge(surf, rect, g.value, g.label, g.colour, g.readout, u)
+        if g.values:
+            hands_free.draw_gauges(surf, rect, g.values, g.labels, g.label, g.colour, g.readout, u)
+        else:
+            panels.draw_gauge(surf, rect, g.value, g.label, g.colour, g.readout, u)
     for (header, env, score), lane in zip(lay.lanes, f.lanes, strict=False):
         _lane(surf, header, env, score, lane, u)
     if lay.tips is not None and f.tips:

@@ -43,16 +43,34 @@ def draw_ring(surf: pygame.Surface, picture: pygame.Rect, ring: RingView, u: flo
                 "midtop", bold=True)
 
 
+def gauge_rows(rect: pygame.Rect, n: int, u: float = 1.0) -> list[pygame.Rect]:
+    """The bars of an n-value gauge in `rect`: under a title line, one row each, a label left."""
+    inner = rect.inflate(-panels.px(u, 20), -panels.px(u, 12))
+    top = inner.y + panels.px(u, 30)
+    row_h = (inner.bottom - top) // max(1, n)
+    label_w = panels.px(u, 70)
+    return [pygame.Rect(inner.x + label_w, top + i * row_h + 2, inner.w - label_w, max(4, row_h - 4))
+            for i in range(n)]
+
+
 def draw_gauges(surf: pygame.Surface, rect: pygame.Rect, values: Sequence[float],
                 labels: Sequence[str], title: str, colour: tuple[int, int, int], readout: str = "",
                 u: float = 1.0) -> None:
-    """One gauge per value stacked in `rect` (a two-axis hand: main and side engines); the first
-    carries `title` and `readout`, each its own label."""
+    """A gauge of several values in [-1, 1] (a two-axis hand: main and side engines): the title
+    and readout on top, then a bar per value, zero in the middle, its label at its left."""
     if len(values) < 2:
         panels.draw_gauge(surf, rect, values[0] if values else 0.0, title, colour, readout, u)
         return
-    h = rect.h // len(values)
-    for i, (value, label) in enumerate(zip(values, labels, strict=False)):
-        part = pygame.Rect(rect.x, rect.y + i * h, rect.w, h - (2 if i < len(values) - 1 else 0))
-        name = f"{title}  {label}" if i == 0 else label
-        panels.draw_gauge(surf, part, value, name, colour, f"{value:+.2f}" if i else readout, u)
+    pygame.draw.rect(surf, theme.PANEL, rect, border_radius=panels.px(u, 10))
+    inner = rect.inflate(-panels.px(u, 20), -panels.px(u, 12))
+    panels.text(surf, title, panels.px(u, 28), colour, inner.topleft, bold=True, max_w=inner.w // 2)
+    panels.text(surf, readout, panels.px(u, 24), theme.TEXT, inner.topright, "topright", bold=True)
+    for bar, value, label in zip(gauge_rows(rect, len(values), u), values, labels, strict=False):
+        panels.text(surf, label, panels.px(u, 22), theme.MUTED, (inner.x, bar.centery), "midleft")
+        pygame.draw.rect(surf, (60, 64, 78), bar, border_radius=panels.px(u, 4))
+        v = max(-1.0, min(1.0, float(value)))
+        fill = pygame.Rect(0, bar.y, round(abs(v) * bar.w / 2), bar.h)
+        fill.x = round(bar.centerx - (fill.w if v < 0 else 0))
+        if fill.w:
+            pygame.draw.rect(surf, colour, fill, border_radius=panels.px(u, 4))
+        pygame.draw.line(surf, theme.TEXT, (bar.centerx, bar.y - 2), (bar.centerx, bar.bottom + 2), 2)

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pygame
 
-from app.ui import panels, theme
+from app.ui import hands_free, panels, theme
 
 
 @dataclass
@@ -28,6 +28,8 @@ class SoloFrame:
     score: list[tuple[str, str]] = field(default_factory=list)
     input_label: str = "HAND"
     camera_note: str = "no camera picture"
+    values: Sequence[float] = ()  # an action of several values (LunarLander: main, side), a bar each
+    labels: Sequence[str] = ()
 
 
 def draw_solo(surf: pygame.Surface, f: SoloFrame) -> None:
@@ -41,13 +43,16 @@ def draw_solo(surf: pygame.Surface, f: SoloFrame) -> None:
     title_px = max(24, h // 18)
     title = theme.font(title_px, bold=True).render(f.title, True, theme.TEXT)
     surf.blit(title, (right.x, right.y))
-    gauge_h = max(70, h // 7)
+    gauge_h = max(70, h // 7) if not f.values else max(90, h // 5)
     lines_h = len(f.score) * (max(22, h // 22) + 6) + 20
     env_rect = pygame.Rect(right.x, right.y + title_px + pad,
                            right.w, right.h - title_px - gauge_h - lines_h - 3 * pad)
     pygame.draw.rect(surf, theme.PANEL, env_rect)
     panels.draw_image(surf, env_rect, f.env_rgb)
     gauge = pygame.Rect(right.x, env_rect.bottom + pad, right.w, gauge_h)
-    panels.draw_gauge(surf, gauge, f.value, f.input_label, theme.HUMAN, f.readout)
+    if f.values:
+        hands_free.draw_gauges(surf, gauge, f.values, f.labels, f.input_label, theme.HUMAN, f.readout)
+    else:
+        panels.draw_gauge(surf, gauge, f.value, f.input_label, theme.HUMAN, f.readout)
     lines = pygame.Rect(right.x, gauge.bottom + pad, right.w, lines_h)
     panels.draw_lines(surf, lines, f.score, size=max(22, h // 22))
