@@ -44,8 +44,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="the agent acts on what it saw MS ms ago, like a hand through a camera; "
                         "'fair': this machine's capture-to-action latency + the camera's (default 0)")
     src = p.add_mutually_exclusive_group()
-    src.add_argument("--camera", type=int, default=None, metavar="N",
-                     help="camera index (default: camera 0 if it opens, else the keys and mouse)")
+    src.add_argument("--camera", default=None, metavar="N|URL",
+                     help="camera index, or a phone's stream: an MJPEG URL (http://PHONE-IP:8080/video) or "
+                     "rtsp://... (default: camera 0 if it opens, else the keys and mouse)")
     src.add_argument("--video", default=None, metavar="FILE",
                      help="a recorded clip instead of a camera; `demo` plays the shipped demo clip")
     p.add_argument("--seed", type=int, default=0, help="seed of the first round (default 0)")
@@ -71,6 +72,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="write what happened (per-step actions and rewards, scores, outcome)")
     p.add_argument("--scoreboard", default=None, metavar="FILE",
                    help="the scoreboard database (default: scoreboard.sqlite3 in the data folder)")
+    p.add_argument("--gestures", action=argparse.BooleanOptionalAction, default=None,
+                   help="hands-free commands: hold an open palm (start / pause), thumbs up (next / OK), a "
+                   "fist (cancel), pointing up (calibrate) for 1 s; during a round only a second hand "
+                   "(default: on with a camera, off with --video)")
     p.add_argument("--press", action="append", default=[], metavar="KEY@S",
                    help="scripted keys for demos: h@2 taps H at 2 s, right@1-3 holds Right, type:Ada@9")
     add_mapper_args(p)
@@ -112,11 +117,16 @@ def run(args: argparse.Namespace) -> int:
     policy, league = _agents(args)
     if league:
         match = replace(match, agents=len(league))
+    from app.vision.frames import camera_spec
+
+    camera = None if args.camera is None else camera_spec(args.camera)
+    gestures = args.video is None if args.gestures is None else args.gestures
     game = GameOptions(match=match, hand=hand, policy=policy, league=league, countdown=args.countdown,
                        names=tuple(args.names), train_episodes=args.train_episodes,
-                       agent_level=args.agent_level, agent_delay_ms=delay, results=args.results)
+                       agent_level=args.agent_level, agent_delay_ms=delay, results=args.results,
+                       gestures=gestures)
     opts = LiveOptions(
-        game=game, camera=args.camera, video=_video(args.video), mirror=args.mirror, model=args.model,
+        game=game, camera=camera, video=_video(args.video), mirror=args.mirror, model=args.model,
         fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,
         seconds=args.seconds, screenshot=args.screenshot, results=args.results,
         scoreboard=args.scoreboard, press=tuple(args.press), mute=args.mute,

@@ -25,7 +25,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("record", help="record a clip from a camera, for replay or play --video",
                        description="Record a clip from a camera after a countdown. Stop with Ctrl-C "
                        "or --seconds; the file appears only when the recording is complete.")
-    p.add_argument("--camera", type=int, default=0, metavar="N", help="camera index (default 0)")
+    p.add_argument("--camera", default="0", metavar="N|URL",
+                   help="camera index, or a phone's stream URL (http://PHONE-IP:8080/video) (default 0)")
     p.add_argument("--out", required=True, metavar="FILE.mp4", help="where to save the clip (.mp4 or .avi)")
     p.add_argument("--seconds", type=float, default=None, help="stop after this long (default: Ctrl-C)")
     p.add_argument("--countdown", type=int, default=3, help="seconds of countdown first (default 3)")
@@ -103,20 +104,20 @@ def paced(camera, fps: float, seconds: float | None, stall_after: float = 2.0) -
 
 
 def run(args: argparse.Namespace) -> int:
-    from app.vision.frames import CameraSource, CameraStalled
+    from app.vision.frames import CameraSource, CameraStalled, camera_spec
 
     out = check_out(args.out)
     if args.seconds is not None and not args.seconds > 0:
         raise UserError(f"--seconds {args.seconds}: record for more than 0 seconds")
-    camera = CameraSource(args.camera, mirror=False)  # a missing camera: one line, nothing written
+    camera = CameraSource(camera_spec(args.camera), mirror=False)  # a missing camera: one line, nothing written
     fps = float(args.fps or camera.fps)
     say = sys.stderr.write
     try:
         for n in range(max(0, args.countdown), 0, -1):
-            say(f"\rrecording camera {args.camera} in {n}...  ")
+            say(f"\rrecording {camera.name} in {n}...  ")
             sys.stderr.flush()
             time.sleep(1.0)
-        say(f"\rREC  camera {args.camera} -> {out}  ({fps:g} fps; Ctrl-C to stop)\n")
+        say(f"\rREC  {camera.name} -> {out}  ({fps:g} fps; Ctrl-C to stop)\n")
         started = time.monotonic()
         count, why = write_clip(paced(camera, fps, args.seconds), out, fps,
                                 on_frame=lambda k: k % int(fps) == 0 and say(f"\r{k / fps:6.1f} s"),
@@ -124,7 +125,7 @@ def run(args: argparse.Namespace) -> int:
     finally:
         camera.close()
     if why and why != "KeyboardInterrupt":
-        say(f"\rcamera {args.camera} stopped ({why}): kept what was recorded\n")
+        say(f"\r{camera.name} stopped ({why}): kept what was recorded\n")
     took = time.monotonic() - started
     say(f"\rsaved {out}: {count} frames, {count / fps:.1f} s (recorded in {took:.1f} s)\n")
     return 0

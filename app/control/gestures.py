@@ -19,6 +19,7 @@ from app.control import geometry
 GESTURES = ("open_palm", "fist", "thumbs_up", "pointing_up")
 COMMANDS = {"open_palm": "pause", "thumbs_up": "confirm", "fist": "cancel", "pointing_up": "calibrate"}
 LABELS = {"open_palm": "open palm", "fist": "fist", "thumbs_up": "thumbs up", "pointing_up": "pointing up"}
+DOES = {"pause": "start / pause", "confirm": "next / OK", "cancel": "cancel", "calibrate": "calibrate"}
 
 TIPS, PIPS = (8, 12, 16, 20), (6, 10, 14, 18)
 THUMB_TIP, THUMB_MCP, INDEX_TIP = 4, 2, 8

@@ -35,7 +35,7 @@ class LiveOptions:
     """Everything `gesture-gym play` takes."""
 
     game: GameOptions = field(default_factory=GameOptions)
-    camera: int | None = None  # None: camera 0 if it opens, else the keys and mouse
+    camera: int | str | None = None  # an index or a stream URL; None: camera 0 if it opens, else keys
     video: str | None = None
     mirror: bool = True
     model: str | None = None
@@ -60,7 +60,8 @@ def _open_source(opts: LiveOptions) -> tuple[FrameSource | None, str]:
     if opts.video is not None:
         return open_source(opts.video, mirror=opts.mirror), ""
     if opts.camera is not None:
-        return open_source(int(opts.camera), mirror=opts.mirror), ""
+        camera = opts.camera if isinstance(opts.camera, str) else int(opts.camera)
+        return open_source(camera, mirror=opts.mirror), ""
     try:
         return open_source(0, mirror=opts.mirror), ""
     except UserError as exc:
@@ -110,7 +111,9 @@ def run_live(opts: LiveOptions, source: FrameSource | None = None,
     tracker = None
     try:
         if source is not None:
-            tracker = HandTracker(load_model(opts.model), num_hands=2 if game_opts.match.players == 2 else 1)
+            # a second hand is looked for when two play, or to make gestures while one steers
+            two = game_opts.match.players == 2 or game_opts.gestures
+            tracker = HandTracker(load_model(opts.model), num_hands=2 if two else 1)
         with quiet_native():  # with no sound card, SDL's audio prints its complaints on stderr
             pygame.init()
         _set_icon(pygame)

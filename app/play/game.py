@@ -13,6 +13,7 @@ import numpy as np
 import pygame
 
 from app import envs
+from app.control.gestures import COMMANDS, DOES, LABELS, HandsFree
 from app.errors import UserError
 from app.game.scoreboard import Scoreboard
 from app.play import events
@@ -23,7 +24,9 @@ from app.play.report import report, save_results
 from app.play.scenes import SCENES, Overlay, Scene
 from app.play.session import Session
 from app.play.sounds import SoundCues
+from app.ui import panels
 from app.ui.game_view import draw_game
+from app.ui.hands_free import RingView, draw_ring
 from app.ui.sound import Sounds
 from app.ui.text import NO_CAMERA_NOTE
 
@@ -45,6 +48,8 @@ class GameApp:
         self.quit = False
         self.fullscreen_request = False
         self.source_stalled = False  # the driver's word: the source says the camera stopped
+        self.hands_free = HandsFree() if opts.gestures and has_camera else None
+        self.ring: RingView | None = None  # a gesture being held, drawn over the camera picture
 
     # ---- the scene stack ----------------------------------------------------------------------
 
@@ -252,6 +257,23 @@ class GameApp:
     def on_frame(self, now: float, rgb: np.ndarray | None, hf, captured: float | None = None) -> None:
         """A tracked camera picture; `captured` is its capture time on the loop clock."""
         self.session.track(now, rgb, hf, now if captured is None else captured, self.stepping)
+        if self.hands_free is not None and hf is not None:
+            self._gesture(now, hf)
+
+    def _gesture(self, now: float, hf) -> None:
+        """Held gestures -> the commands keys give; while a round plays only a hand that does not steer."""
+        s = self.session
+        playing = self.phase == "playing" and not self.has("paused")
+        steers = sum(h.hand is not None for h in s.humans)
+        state = self.hands_free.update(now, [h.landmarks for h in hf.hands], playing, s.aspect, steers)
+        hold = state.hold
+        self.ring = None
+        if hold.gesture is not None and state.palm is not None and hold.progress >= 0.1:
+            label = f"{LABELS[hold.gesture]}: {DOES[COMMANDS[hold.gesture]]}"
+            self.ring = RingView(*state.palm, hold.progress, label, hold.progress >= 1.0)
+        if hold.fired:
+            s.note(now, f"gesture: {hold.fired}")
+            self.command(Command(hold.command), now)
 
     def handle(self, event: pygame.event.Event, now: float) -> None:
         """One pygame event."""
@@ -294,8 +316,19 @@ class GameApp:
                 self.say("the value map is Pendulum's (an agent with a critic)", now)
             else:
                 self.toggle("value", now)
+        elif cmd is Command.CANCEL:
+            self.cancel(now)
         elif cmd is Command.RESTART:
             self.restart_round(now)
+
+    def cancel(self, now: float) -> None:
+        """A held fist: stop calibrating, else close the help, else resume a paused round."""
+        if self.session.calibrating:
+            self.calibrate(now)  # a second C cancels
+        elif self.has("help"):
+            self.toggle("help", now)
+        elif self.has("paused"):
+            self.toggle("paused", now)
 
     # ---- the clock ----------------------------------------------------------------------------
 
@@ -323,6 +356,10 @@ class GameApp:
         lay = draw_game(surf, self.presenter.frame())
         for scene in sorted([self.base, *self.overlays], key=lambda sc: sc.layer):
             scene.draw(self, surf, lay, now)
+        camera = self.session.camera
+        if self.ring is not None and camera is not None:
+            picture = panels.fit((camera.shape[1], camera.shape[0]), lay.camera)
+            draw_ring(surf, picture, self.ring, lay.unit)
 
     # ---- the end ------------------------------------------------------------------------------
 

@@ -28,6 +28,7 @@ class Command(enum.Enum):
     LEVEL = "agent level"  # L: the agent ladder's next level
     VALUE = "value map"  # V: what the agent thinks of each lane's state now
     PICTURES = "pictures"  # P on the results: each round's plots, full size
+    CANCEL = "cancel"  # a held fist (no key): stop calibrating, close help, resume
 
 
 @dataclass(frozen=True)

@@ -29,3 +29,4 @@ class GameOptions:
     agent_level: int | None = None  # the agent ladder's level (None: the shipped agent)
     agent_delay_ms: float = 0.0  # the agent acts on what it saw this long ago
     results: str | None = None  # the results JSON: each round's pictures are saved beside it
+    gestures: bool = False  # hands-free commands from held gestures (app/control/gestures.py)

@@ -163,7 +163,7 @@ class Presenter:
         elif family in text.GOALS:
             lines.append(text.GOALS[family])
         if s.has_camera:
-            lines.append("Turn your hand like a knob" if mapping == "roll" else "Move your hand left and right")
+            lines.append(text.HAND_TIPS.get(mapping, text.HAND_TIPS["position"]))
             if s.config.players == 2:
                 lines.append("P1 left half, P2 right half")
         if s.config.players == 2:

@@ -16,6 +16,7 @@ import numpy as np
 
 from app import envs
 from app.control.calibration import Calibration
+from app.control.geometry import palm_centre
 from app.control.two_axis import TWO_AXIS
 from app.errors import UserError
 from app.game.contest import Contest, contest_opponent, reset_agent, value_model, value_source
@@ -95,6 +96,7 @@ class Session:
         self.turns_played: list[dict] = []
         self.camera: np.ndarray | None = None
         self.hands: tuple = ()
+        self.steer_palm: tuple[float, float] | None = None  # one player: the steering palm last frame
         self.hand_state = "lost"
         self.last_frame_at: float | None = None
         self.now = 0.0
@@ -319,11 +321,17 @@ class Session:
         self.drive(sim_t, driving, stepping)
 
     def _hand_of(self, hf, index: int) -> np.ndarray | None:
-        """Player `index`'s hand: the only one with one player; with two, the best hand in their half."""
+        """Player `index`'s hand: with one player the one nearest where the steering hand was (a
+        second hand in view only makes gestures); with two, the best hand in their half."""
         if not hf.hands:
             return None
         if self.config.players == 1:
-            return hf.hands[0].landmarks
+            hands = [h.landmarks for h in hf.hands]
+            if len(hands) > 1 and self.steer_palm is not None:
+                last = self.steer_palm
+                hands.sort(key=lambda lm: math.dist(palm_centre(lm), last))
+            self.steer_palm = palm_centre(hands[0])
+            return hands[0]
         side = [h for h in hf.hands if (float(h.landmarks[0, 0]) < 0.5) == (index == 0)]
         return max(side, key=lambda h: h.score).landmarks if side else None
 

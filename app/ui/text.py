@@ -147,3 +147,10 @@ FIGURES = {
     "other": Figures(("Return",), lambda sc: [_ret(sc)],
                      "Longest", lambda v: f"{v:.1f} s", lambda a, n: f"{a.ret / n:.0f}"),
 }
+HAND_TIPS = {  # how a hand drives, per mapping (a two-axis mapping: steering; lifting)
+    "roll": "Turn your hand like a knob", "position": "Move your hand left and right",
+    "height": "Raise and lower your hand", "openness": "Open and close your hand",
+    "roll+height": "Lean your hand to steer; raise it to lift",
+    "roll+openness": "Lean your hand to steer; open it to lift",
+    "position+height": "Move your hand: left / right steers, up lifts",
+}

@@ -212,6 +212,17 @@ def is_stream_url(spec: object) -> bool:
     return isinstance(spec, str) and spec.strip().lower().startswith(STREAM_SCHEMES)
 
 
+def camera_spec(text: str) -> int | str:
+    """`--camera`'s value: a camera index, or a stream URL (UserError for anything else)."""
+    text = text.strip()
+    if text.isdigit():
+        return int(text)
+    if is_stream_url(text):
+        return text
+    raise UserError(f"--camera {text!r}: give a camera index (0, 1, ...) or a stream URL "
+                    "(http://PHONE-IP:8080/video, rtsp://...)")
+
+
 def redact(url: str) -> str:
     """The URL without a user:password@ part, for names and messages."""
     scheme, sep, rest = url.partition("://")
