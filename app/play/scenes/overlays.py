@@ -88,7 +88,9 @@ class Help(Overlay):
     holds_clock = holds_countdown = True
 
     def draw(self, app, surf, lay, now: float) -> None:
-        screens.help_screen(surf, "the round is paused while this shows")
+        hands_free = "   Hands-free, held 1 s: open palm = Space, thumbs up = Enter, fist = cancel, " \
+            "pointing up = C" if app.hands_free is not None else ""
+        screens.help_screen(surf, "the round is paused while this shows" + hands_free)
 
 
 @register
