@@ -142,3 +142,14 @@ def test_a_phone_stream_drives_a_round_and_survives_a_restart(media, model_path,
     before = [k for t, _, k in seen if t <= events["stop"]]
     assert before[-1] >= 20  # it was playing from the stream before
     assert time.monotonic() > 0
+
+
+def test_tab_from_the_lander_to_a_one_value_env_falls_back_to_its_mapping() -> None:
+    from app.play.session import Session
+
+    s = Session(options(env="lunarlander", mapping="roll+height", mode="solo"), has_camera=True, render=False)
+    assert s.humans[0].hand.mapping == "roll+height"
+    s.setup("pendulum")
+    assert s.humans[0].hand.mapping == "roll"
+    with pytest.raises(UserError, match="two-value action"):  # asked for outright: one line
+        Session(options(env="pendulum", mapping="roll+height", mode="solo"), has_camera=True, render=False)

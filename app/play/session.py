@@ -17,7 +17,7 @@ import numpy as np
 from app import envs
 from app.control.calibration import Calibration
 from app.control.geometry import palm_centre
-from app.control.two_axis import TWO_AXIS
+from app.control.two_axis import TWO_AXIS, is_two_axis
 from app.errors import UserError
 from app.game.contest import Contest, contest_opponent, reset_agent, value_model, value_source
 from app.game.controllers import Decision, HandController, KeyController, config_for
@@ -30,6 +30,11 @@ from app.game.trajectory import PlayerTrack, family_of, plot_data
 from app.play import events
 from app.play.events import Event
 from app.play.options import CALIBRATE_SECONDS, CALIBRATE_TIMEOUT, STALL_AFTER, GameOptions
+
+
+def env_switched(session: Session, space) -> bool:
+    """Whether the env is not the one the options asked for and its action is not two values."""
+    return session.spec.name != session.opts.match.env and getattr(space, "shape", None) != (2,)
 
 
 def _calibrated(feature: str, cal: Calibration) -> str:
@@ -162,6 +167,8 @@ class Session:
         hand = None
         if self.has_camera:
             mapping = self.opts.hand.mapping or self.spec.default_mapping
+            if is_two_axis(mapping) and env_switched(self, space):
+                mapping = self.spec.default_mapping  # Tab from the lander: this env takes one value
             # the rate limit is the Turn's, one for all
             config = config_for(mapping, self.opts.hand.mapper, self.aspect)
             if self.config.players == 2 and mapping == "position":
