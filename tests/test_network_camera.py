@@ -69,3 +69,16 @@ def test_stream_that_does_not_open_is_one_line() -> None:
     message = str(err.value)
     assert message.startswith(f"camera http://127.0.0.1:{port}/video did not open within 0.5 s")
     assert "pw" not in message and "\n" not in message
+
+
+def test_record_takes_a_stream_url(server: MjpegServer, tmp_path: Path, capsys) -> None:
+    from app.cli import main
+    from app.vision.frames import VideoSource
+
+    out = tmp_path / "phone.mp4"
+    assert main(["record", "--camera", server.url, "--out", str(out), "--seconds", "1.5",
+                 "--countdown", "0", "--fps", "10"]) == 0
+    assert f"REC  camera {server.url}" in capsys.readouterr().err
+    with VideoSource(out, mirror=False) as clip:
+        assert (clip.width, clip.height) == (640, 360) and 10 <= clip.frame_count <= 16
+    assert main(["record", "--camera", "phone", "--out", str(tmp_path / "x.mp4")]) == 2
