@@ -14,6 +14,13 @@ GOALS = {"pendulum": "Swing it up, keep it upright", "cartpole": "Keep the pole 
          "cstr": "Hold the reactor on its setpoint", "mountaincar": "Rock the car up to the flag",
          "acrobot": "Swing the tip above the line", "lunarlander": "Land softly between the flags",
          "bipedalwalker": "Walk as far as you can", "hvac": "Keep the class comfortable, cheaply"}
+HAND_TIPS = {  # how a hand drives, per mapping (a two-axis mapping: steering; lifting)
+    "roll": "Turn your hand like a knob", "position": "Move your hand left and right",
+    "height": "Raise and lower your hand", "openness": "Open and close your hand",
+    "roll+height": "Lean your hand to steer; raise it to lift",
+    "roll+openness": "Lean your hand to steer; open it to lift",
+    "position+height": "Move your hand: left / right steers, up lifts",
+}
 
 
 def headline(score) -> tuple[str, str]:
@@ -146,11 +153,4 @@ FIGURES = {
                     "Total", lambda v: f"{-v:.2f}", lambda a, n: f"{-a.ret / n:.2f} cost + K·h"),
     "other": Figures(("Return",), lambda sc: [_ret(sc)],
                      "Longest", lambda v: f"{v:.1f} s", lambda a, n: f"{a.ret / n:.0f}"),
-}
-HAND_TIPS = {  # how a hand drives, per mapping (a two-axis mapping: steering; lifting)
-    "roll": "Turn your hand like a knob", "position": "Move your hand left and right",
-    "height": "Raise and lower your hand", "openness": "Open and close your hand",
-    "roll+height": "Lean your hand to steer; raise it to lift",
-    "roll+openness": "Lean your hand to steer; open it to lift",
-    "position+height": "Move your hand: left / right steers, up lifts",
 }
