@@ -13,6 +13,7 @@ from tracks import clip_path
 
 from app.cli import main
 from app.errors import UserError
+from app.game.options import HandOptions
 from app.play.driver import LiveOptions, run_live
 from app.replay import ReplayOptions, run_replay
 from app.vision.frames import camera_spec
@@ -21,7 +22,7 @@ pytest.importorskip("Box2D", reason="LunarLander needs the box2d extra")
 
 
 def lander_replay(tmp_path, clip: str, mapping: str | None = None, video: bool = False) -> dict:
-    return run_replay(ReplayOptions(video=str(clip_path(clip)), env="lunarlander", mapping=mapping,
+    return run_replay(ReplayOptions(video=str(clip_path(clip)), env="lunarlander", hand=HandOptions(mapping),
                                     out=str(tmp_path), write_video=video, progress=False))
 
 
