@@ -302,6 +302,8 @@ class Presenter:
                                    lines, prompt, typed)
         if naming:
             view.footer = "Enter: save the name   Backspace: correct   Esc: quit"
+        elif s.round_plots:
+            view.footer = "Enter: the scoreboard   P: the round's pictures   R: play again   Esc: quit"
         return view
 
     def ladder_lines(self, winner: str | None) -> list[str]:
@@ -359,9 +361,11 @@ class Presenter:
             note = f"for comparison, the agent this match: {fig.agent(a, n)}"
         if s.level is not None and (nxt := self.ladder_lines(s.match.outcome().winner)):
             note = f"{nxt[0]}   |   {note}" if note else nxt[0]
-        return screens.BoardView(title, ["", "Return", fig.board_column, "Mode", "Speed", "Beat", "Date"],
-                                 rows,
-                                 s.board_highlight, note=note)
+        view = screens.BoardView(title, ["", "Return", fig.board_column, "Mode", "Speed", "Beat", "Date"],
+                                 rows, s.board_highlight, note=note)
+        if s.round_plots:
+            view.footer = "Enter or R: play again   P: the last round's pictures   Tab: switch env   Esc: quit"
+        return view
 
     def debug_lines(self) -> list[str]:
         s = self.s

@@ -247,17 +247,14 @@ def draw_pictures(surf: pygame.Surface, rect: pygame.Rect, pictures: Sequence[py
     if not pictures:
         return
     h = rect.h - (30 if caption else 0)
-    w = (rect.w - 10 * (len(pictures) - 1)) // len(pictures)
-    x = rect.x
-    for pic in pictures:
-        pw, ph = pic.get_size()
-        scale = min(w / pw, h / ph)
-        size = (max(1, int(pw * scale)), max(1, int(ph * scale)))
-        cell = pygame.Rect(x, rect.y, w, h)
-        dst = pygame.Rect((0, 0), size)
-        dst.center = cell.center
-        surf.blit(pygame.transform.smoothscale(pic, size), dst)
-        x += w + 10
+    gap = 12
+    widths = [p.get_width() * h / p.get_height() for p in pictures]  # all at the full height
+    scale = min(1.0, (rect.w - gap * (len(pictures) - 1)) / sum(widths))
+    sizes = [(max(1, int(w * scale)), max(1, int(h * scale))) for w in widths]
+    x = rect.centerx - (sum(s[0] for s in sizes) + gap * (len(sizes) - 1)) // 2
+    for pic, size in zip(pictures, sizes, strict=True):
+        surf.blit(pygame.transform.smoothscale(pic, size), (x, rect.y + (h - size[1]) // 2))
+        x += size[0] + gap
     if caption:
         t = theme.font(26).render(caption, True, theme.MUTED)
         surf.blit(t, (rect.centerx - t.get_width() / 2, rect.bottom - t.get_height()))

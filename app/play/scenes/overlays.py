@@ -145,4 +145,4 @@ class Pictures(Overlay):
     def draw(self, app, surf, lay, now: float) -> None:
         pics = app.presenter.pictures.of(app.session)
         surf.fill(theme.BG)
-        draw_pictures(surf, surf.get_rect().inflate(-40, -40), pics, "P: back to the results")
+        draw_pictures(surf, surf.get_rect().inflate(-40, -40), pics, "P: back")

@@ -64,7 +64,7 @@ class Results(Scene):
         box = screens.results(surf, app.presenter.results_view(self.naming, self.typed))
         pics = app.presenter.pictures.of(app.session)
         if pics:  # the last round's pictures in the panel's lower part (P: full size)
-            area = pygame.Rect(box.x + 20, box.y + box.h * 66 // 100, box.w - 40, box.h * 25 // 100)
+            area = pygame.Rect(box.x + 20, box.y + box.h * 70 // 100, box.w - 40, box.h * 23 // 100)
             draw_pictures(surf, area, pics, "")
 
 
@@ -76,6 +76,10 @@ class Scoreboard(Scene):
     layer = 3
 
     def command(self, app, cmd, now: float) -> bool:
+        if cmd is Command.PICTURES or (cmd is Command.CONFIRM and app.has("pictures")):
+            if app.presenter.pictures.of(app.session):
+                app.toggle("pictures", now)
+            return True
         if cmd in (Command.CONFIRM, Command.RESTART):
             app.new_match(now)
             return True
