@@ -1,8 +1,9 @@
 """The ground-truth clips (assets/truth/): the mapper's roll and position follow the known schedules.
 
-Real MediaPipe on the shipped clips, so these run on a fresh clone without ../shared. Measured on
-this machine (mediapipe 1.2.3): roll within 4.5 degrees of the schedule on every frame (p95 3.6,
-rms 1.7), palm x within 0.009 of the width (p95 0.008); the tolerances below leave a margin.
+Real MediaPipe on the shipped clips, so these run on a fresh clone without ../shared. Measured by
+bench/truth_clips.py (mediapipe 1.2.3): roll within 4.53 degrees of the schedule on every frame
+(p95 3.59, rms 1.65), palm x within 0.0093 of the width (p95 0.0077); the tolerances below leave
+a margin.
 """
 
 from __future__ import annotations
