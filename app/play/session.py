@@ -217,17 +217,15 @@ class Session:
 
     def advance(self, now: float) -> None:
         """Step the turn up to the sim time of loop time `now`."""
-        turn = self.turn
-        before = turn.clock.k
-        self._stepping(now, lambda: turn.advance(self.sim.sim(now)))
-        for _ in range(turn.clock.k - before):
-            self.metrics.steps.append(now)
+        self._stepping(now, lambda: self.turn.advance(self.sim.sim(now)))
 
     def _stepping(self, now: float, step: Callable[[], Any]) -> None:
-        """Run `step` (which steps the turn) and emit what it made happen to each lane."""
-        lanes = self.turn.lanes
+        """Run `step` (which steps the turn), count its env steps (F3) and emit what it made happen."""
+        lanes, before = self.turn.lanes, self.turn.clock.k
         counts = [(lane.score.falls, lane.score.swing_ups, lane.score.knockdowns) for lane in lanes]
         step()
+        for _ in range(self.turn.clock.k - before):  # a hand frame's steps count too
+            self.metrics.steps.append(now)
         for lane, (falls, ups, downs) in zip(lanes, counts, strict=True):
             score, owner = lane.score, lane.plan.owner
             for kind, grew in ((events.FELL, score.falls > falls), (events.SWUNG_UP, score.swing_ups > ups),

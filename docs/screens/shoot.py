@@ -3,8 +3,9 @@
     xvfb-run -a -s "-screen 0 1920x1080x24" .venv/bin/python docs/screens/shoot.py [NAME ...]
 
 Each picture is `gesture-gym play` on ../shared/media/one_hand_open_close.mp4 (the one clip whose
-licence lets it ship) with scripted keys, saved with --screenshot when it quits. `stalled` pauses
-the clip's frames for two seconds to show the camera-stopped banner.
+licence lets it ship) on the clip's own clock, with scripted keys, saved with --screenshot when it
+quits. `stalled` runs on the wall clock and holds the clip's frames back for 2.5 s to show the
+camera-stopped banner; `solo_keys` has no camera at all.
 """
 
 from __future__ import annotations
@@ -20,29 +21,31 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
 CLIP = REPO.parent / "shared" / "media" / "one_hand_open_close.mp4"
 
-CAM = ["--video", str(CLIP)]
+CAM = ["--video", str(CLIP), "--clock", "video"]  # every frame tracked: the same picture on a busy machine
+COUNTDOWN = ["--countdown", "2.99"]  # the video clock skips the default countdown; this shows "3"
 SHOTS: dict[str, list[str]] = {
-    "versus": [*CAM, "--mode", "versus", "--seconds", "9"],
-    "versus_1080": [*CAM, "--mode", "versus", "--size", "1920x1080", "--seconds", "9"],
-    "turns": [*CAM, "--mode", "turns", "--seconds", "1.5"],
-    "disturb": [*CAM, "--mode", "disturb", "--seconds", "9"],
-    "assist": [*CAM, "--mode", "assist", "--seconds", "9"],
-    "results": [*CAM, "--mode", "versus", "--rounds", "1", "--round-seconds", "4", "--press", "type:Ada@11",
-                "--seconds", "11.5"],
+    "versus": [*CAM, "--mode", "versus", "--seconds", "6"],
+    "versus_1080": [*CAM, "--mode", "versus", "--size", "1920x1080", "--seconds", "6"],
+    "turns": [*CAM, "--mode", "turns", "--rounds", "2", "--round-seconds", "6", "--seconds", "10.5"],
+    "disturb": [*CAM, "--mode", "disturb", "--seconds", "6"],
+    "assist": [*CAM, "--mode", "assist", "--seconds", "6"],
+    "results": [*CAM, "--mode", "versus", "--rounds", "1", "--round-seconds", "4", "--press", "type:Ada@7.5",
+                "--seconds", "8"],
     "scoreboard": [*CAM, "--mode", "versus", "--rounds", "1", "--round-seconds", "4",
-                   "--press", "type:Ada@11", "--press", "enter@11.5", "--seconds", "12.5"],
+                   "--press", "type:Ada@7.5", "--press", "enter@8", "--seconds", "8.5"],
     "training": [*CAM, "--mode", "versus", "--press", "t@1", "--seconds", "14"],
     "two_players": [*CAM, "--mode", "versus", "--players", "2", "--env", "cartpole-gentle", "--slowmo", "0.5",
-                    "--countdown", "0", "--seconds", "7"],
+                    "--seconds", "5"],
     "help": [*CAM, "--press", "h@4", "--seconds", "5"],
-    "debug": [*CAM, "--press", "f3@1", "--seconds", "7"],
-    "stalled": [*CAM, "--mode", "versus", "--seconds", "7.5"],
+    "debug": ["--video", str(CLIP), "--press", "f3@1", "--seconds", "7"],  # live figures: the wall clock
+    # the wall clock: a camera that stops is a wall-clock matter
+    "stalled": ["--video", str(CLIP), "--mode", "versus", "--seconds", "7.5"],
     "solo_keys": ["--camera-none", "--mode", "solo", "--env", "cartpole-gentle", "--slowmo", "0.5",
                   "--seconds", "7"],
-    "countdown": [*CAM, "--mode", "versus", "--seconds", "1.2"],
-    "watch": [*CAM, "--mode", "watch", "--seconds", "7"],
-    "calibrate": [*CAM, "--mode", "solo", "--countdown", "0", "--press", "c@3", "--seconds", "4.5"],
-    "paused": [*CAM, "--mode", "versus", "--press", "space@7", "--seconds", "8"],
+    "countdown": [*CAM, *COUNTDOWN, "--mode", "versus", "--seconds", "1.2"],
+    "watch": [*CAM, "--mode", "watch", "--seconds", "4"],
+    "calibrate": [*CAM, "--mode", "versus", "--press", "c@3", "--seconds", "4.5"],
+    "paused": [*CAM, "--mode", "versus", "--press", "space@4", "--seconds", "5"],
 }
 
 
@@ -52,11 +55,24 @@ def shoot(name: str, board: Path) -> None:
     no_camera = "--camera-none" in args
     args = [a for a in args if a != "--camera-none"]
     base = ["play", *args, "--screenshot", str(out), "--scoreboard", str(board / f"{name}.sqlite3")]
+    if name == "scoreboard":
+        _earlier_players(board / f"{name}.sqlite3")
     if no_camera or name == "stalled":
         code = _in_process(name, base, no_camera)
     else:
         code = subprocess.call([sys.executable, "-m", "app", *base], cwd=REPO)
     print(f"{name}: {'ok' if code == 0 else f'exit {code}'} -> {out.relative_to(REPO)}")
+
+
+def _earlier_players(path: Path) -> None:
+    """A class's earlier rows on the board, so the new one shows among them."""
+    from app.game.scoreboard import Entry, Scoreboard
+
+    board = Scoreboard(path)
+    board.add_many([Entry(who, "pendulum", "versus", 1, 0, 1.0, ret, score, 0.0, "lost")
+                    for who, ret, score in (("Eve", -397, 20), ("Di", -399, 20), ("Bo", -429, 13),
+                                            ("Cy", -491, -2))])
+    board.close()
 
 
 def _in_process(name: str, argv: list[str], no_camera: bool) -> int:
