@@ -3,6 +3,7 @@ mouse fallback from posted pygame events, and the video clock reproducing `gestu
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import time
 
@@ -289,25 +290,78 @@ def test_gauges_show_human_and_agent_on_one_scale(tmp_path, roll):
         np.clip(lane.limits.value(lane.last["p1"]) + lane.limits.value(lane.last[AGENT]), -1, 1), abs=1e-5)
 
 
-def test_train_then_challenge_from_the_window(tmp_path):
-    game = make_game(tmp_path, camera=False, render=True, mode="solo", rounds=1, train_episodes=4)
+@pytest.fixture
+def class_env(tmp_path, monkeypatch):
+    """Pendulum with a chosen competence target, and a data folder of the test's own."""
+    from app import envs
+
+    monkeypatch.setenv("GESTURE_GYM_DATA", str(tmp_path / "data"))
+
+    def set_target(target):
+        spec = dataclasses.replace(envs.ENVS["pendulum"], competence=target)
+        monkeypatch.setitem(envs.ENVS, "pendulum", spec)
+    return set_target
+
+
+def _train_until(game, surf, t, done, limit=120.0):
+    end = time.monotonic() + limit
+    while not done(game) and time.monotonic() < end:
+        game.draw(surf, t)
+        time.sleep(0.05)
+        t += 0.05
+        game.tick(t)
+    return t
+
+
+def test_train_until_competent_then_challenge_from_the_window(tmp_path, class_env):
+    from app.agents.kept import list_agents
+    from app.envs import Competence
+
+    class_env(Competence(-5000.0, episodes=1, check_every=1))  # met at the first check
+    game = make_game(tmp_path, camera=False, render=True, mode="solo", rounds=1)
     game.start(0.0)
     game.handle(key(pygame.K_t), 0.1)
     assert game.phase == "training"
     surf = pygame.Surface((1280, 720))
-    t, drawn_lanes = 0.1, []
-    while game.phase == "training" and t < 120:
-        game.draw(surf, t)
-        drawn_lanes = [lane.title for lane in game.presenter.frame().lanes]
-        time.sleep(0.05)
-        t += 0.05
-        game.tick(t)
-    assert drawn_lanes == ["AGENT LEARNING", "LEARNING CURVE"]
-    assert game.session.opponent.name == "fresh DDPG agent" and "4 episodes" in game.session.opponent.note
+    game.draw(surf, 0.1)
+    frame = game.presenter.frame()
+    assert [lane.title for lane in frame.lanes] == ["AGENT LEARNING", "LEARNING CURVE"]
+    assert frame.time_text.endswith("s left") and "validation mean >= -5000" in frame.info
+    t = _train_until(game, surf, 0.1, lambda g: g.phase != "training")
+    opponent = game.session.opponent
+    assert opponent.name == "fresh DDPG agent" and "competent after 1 episodes in" in opponent.note
     assert game.session.config.mode == "versus" and game.phase == "playing"  # countdown 0: straight in
     assert [lane.plan.owner for lane in game.session.turn.lanes] == ["p1", AGENT]
+    (kept,) = list_agents()
+    assert kept.competence == "competent" and kept.name in opponent.note
     game.new_match(t)
     assert game.session.opponent.name == "fresh DDPG agent"  # kept for the next match on this env
+
+
+def test_out_of_budget_says_so_and_offers_train_on_or_the_shipped_agent(tmp_path, class_env):
+    from app.agents.kept import list_agents
+    from app.envs import Competence
+
+    class_env(Competence(1.0, episodes=1, check_every=1))  # Pendulum's return is never positive
+    game = make_game(tmp_path, camera=False, render=True, mode="solo", rounds=1, train_budget=0.5)
+    game.start(0.0)
+    game.handle(key(pygame.K_t), 0.1)
+    surf = pygame.Surface((1280, 720))
+    t = _train_until(game, surf, 0.1, lambda g: g.presenter.trainer.out_of_budget)
+    run = game.presenter.trainer
+    frame = game.presenter.frame()
+    assert game.phase == "training" and frame.time_text == "out of time"
+    assert "not competent within" in frame.tips[0] and "T: train on" in frame.tips[1]
+    assert frame.lanes[0].badge == "OUT OF TIME"
+    steps = run.run.trainer.steps
+    game.handle(key(pygame.K_t), t)  # T again: trains on
+    t = _train_until(game, surf, t + 0.05, lambda g: g.presenter.trainer.out_of_budget)
+    assert run.run.trainer.steps > steps and run.run.outcome.seconds >= 1.0
+    game.handle(key(pygame.K_RETURN), t)  # Enter: the shipped agent
+    assert game.phase in ("countdown", "playing")
+    assert game.session.opponent.name == "DDPG agent"  # the shipped policy, not a silent weak one
+    (kept,) = list_agents()
+    assert kept.competence == "budget"
 
 
 @pytest.mark.parametrize("mode", ["solo", "watch", "turns", "versus", "disturb", "assist"])

@@ -137,8 +137,8 @@ class CompetenceRun:
         return max(0.0, self.budget - self.elapsed)
 
     def extend(self, seconds: float) -> None:
-        """Give a run that ran out `seconds` more (the window's T again)."""
-        self.budget += float(seconds)
+        """Give a run that ran out `seconds` more from now (the window's T again)."""
+        self.budget = self.elapsed + float(seconds)
         self.outcome.reason = "running"
 
     def _on_step(self, inner: Callable[[Trainer], None] | None) -> Callable[[Trainer], None]:
@@ -179,7 +179,8 @@ class CompetenceRun:
                 if met:
                     reason = "competent"
                     break
-                if t.stopped:
+                if t.stopped:  # by the budget at an episode's last step, or by the caller
+                    reason = "budget" if self.elapsed >= self.budget else "stopped"
                     break
         finally:
             self._spent = self.elapsed

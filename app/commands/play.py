@@ -60,8 +60,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--size", default="1280x720", help="window size WxH (default 1280x720)")
     p.add_argument("--countdown", type=float, default=3.0,
                    help="seconds of countdown before each round (default 3; 0 on a video's clock)")
-    p.add_argument("--train-episodes", type=int, default=60,
-                   help="episodes the T key trains a fresh agent for (default 60)")
+    p.add_argument("--train-budget", type=float, default=60.0, metavar="SECONDS",
+                   help="T trains a fresh agent until its env's competence target is met, for at "
+                        "most this long (default 60; T again trains on)")
     p.add_argument("--headless", action="store_true",
                    help="no window (SDL dummy driver); with --video it runs on the video's clock")
     p.add_argument("--clock", choices=("auto", "wall", "video"), default="auto",
@@ -122,7 +123,7 @@ def run(args: argparse.Namespace) -> int:
     camera = None if args.camera is None else camera_spec(args.camera)
     gestures = args.video is None if args.gestures is None else args.gestures
     game = GameOptions(match=match, hand=hand, policy=policy, league=league, countdown=args.countdown,
-                       names=tuple(args.names), train_episodes=args.train_episodes,
+                       names=tuple(args.names), train_budget=args.train_budget,
                        agent_level=args.agent_level, agent_delay_ms=delay, results=args.results,
                        gestures=gestures)
     opts = LiveOptions(

@@ -201,7 +201,7 @@ class GameApp:
 
         s = self.session
         try:
-            run = TrainingRun(s.spec.name, s.opts.train_episodes, seed=s.config.seed)
+            run = TrainingRun(s.spec.name, s.opts.train_budget, seed=s.config.seed)
         except UserError as exc:
             self.say(str(exc), now, 5.0)
             return

@@ -24,7 +24,7 @@ class GameOptions:
     league: tuple[str, ...] = ()  # --mode league: the agents' files, in lane order
     countdown: float = 3.0
     names: tuple[str, ...] = ()
-    train_episodes: int = 60
+    train_budget: float = 60.0  # seconds T may train for before it says it ran out
     banner_seconds: float = 3.0  # how long a round's result shows before the next countdown
     agent_level: int | None = None  # the agent ladder's level (None: the shipped agent)
     agent_delay_ms: float = 0.0  # the agent acts on what it saw this long ago

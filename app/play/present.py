@@ -142,12 +142,18 @@ class Presenter:
         rets = t.returns
         best = f"{max(rets):.0f}" if rets else "-"
         avg = f"{np.mean(rets[-10:]):.0f}" if rets else "-"
+        checks = t.run.checks
+        val = "-" if not checks else (f"{checks[-1].score:.0%}" if t.target.rule == "share"
+                                      else f"{checks[-1].score:.0f}")
+        status, colour = ("OUT OF TIME", theme.WARN) if t.out_of_budget else ("TRAINING", theme.GOOD)
         learning = LaneView("AGENT LEARNING", theme.AGENT, t.picture(), f"{t.episodes_done}",
-                            f"of {t.episodes} episodes", [("Last", f"{t.last_return:.0f}"), ("Best", best)],
-                            "TRAINING", theme.GOOD, note="starting...")
+                            "episodes", [("Last", f"{t.last_return:.0f}"), ("Best", best),
+                                         ("Validation", val)],
+                            status, colour, note=t.line() if t.out_of_budget else "starting...")
         low, high = RETURN_RANGES.get(kind_of(self.s.spec.name), (None, None))
-        curve = learning_curve(rets, (640, 480), t.episodes, low, high)
-        return [learning, LaneView("LEARNING CURVE", theme.WARN, curve, avg, "return, last 10 on average", [])]
+        curve = learning_curve(rets, (640, 480), t.episodes, low, high, target=t.target_line)
+        return [learning, LaneView("LEARNING CURVE", theme.WARN, curve, avg,
+                                   f"target: {t.target.describe()}", [])]
 
     def tips(self) -> list[str]:
         """How to play, in a line or three, for this env, mode and input."""
@@ -155,6 +161,12 @@ class Presenter:
         mapping = s.opts.hand.mapping or s.spec.default_mapping
         family = s.spec.family
         lines = []
+        if self.trainer is not None and self.trainer.out_of_budget:
+            return [self.trainer.line(), "T: train on for another "
+                    f"{self.trainer.budget:.0f} s   Enter: play the shipped agent instead"]
+        if self.trainer is not None:
+            return [f"The agent trains until {self.trainer.target.describe()}, then you play it",
+                    "R: stop training and play the shipped agent"]
         if s.config.mode == "watch":
             return ["Watch the agent play", "T: train a fresh one, then play it"]
         if s.config.mode == "disturb":
@@ -210,7 +222,8 @@ class Presenter:
         if s.spec.name in text.PRESET_NOTES:
             parts.append(text.PRESET_NOTES[s.spec.name])
         if self.trainer is not None:
-            parts.append(f"a fresh DDPG agent learns for {self.trainer.episodes} episodes, then you play it")
+            parts.append(f"a fresh DDPG agent learns until {self.trainer.target.describe()} "
+                         f"(at most {self.trainer.budget:.0f} s), then you play it")
         elif s.opponent is not None:
             o = s.opponent
             parts.append(f"agent: {o.name}" + (f" ({o.note})" if o.note else ""))
@@ -232,7 +245,7 @@ class Presenter:
 
     def time_text(self) -> str:
         if self.trainer is not None:
-            return f"learning for {self.s.now - self.scene.started:.0f} s"
+            return "out of time" if self.trainer.out_of_budget else f"{self.trainer.time_left:.0f} s left"
         if self.s.turn is None:
             return ""
         return f"{self.s.turn.time_left:4.1f} s left"
@@ -241,7 +254,7 @@ class Presenter:
         s = self.s
         plan, mode = s.match.plan, s.config.mode
         if self.phase == "training":
-            return "the agent is learning"
+            return "not competent in time" if self.trainer.out_of_budget else "the agent is learning"
         if mode == "turns":
             p = plan.players[0]
             return "AGENT'S TURN" if p == AGENT else (

@@ -1,79 +1,98 @@
-"""Train, then challenge: a fresh DDPG agent learns on a background thread while the window shows
-its env (about 30 pictures a second) and its learning curve; then it becomes the opponent."""
+"""Train, then challenge (#17): the in-class run (app.agents.class_run) as the window sees it: a
+fresh DDPG agent learns on a background thread until its env's competence target is met or the
+time budget runs out; then it becomes the opponent (and is kept in the data folder)."""
 
 from __future__ import annotations
 
-import threading
-import time
+import math
 
 import numpy as np
 
 from app.errors import UserError
-from app.game.arena import close_env
 from app.game.opponents import Opponent
 
-PICTURE_PERIOD = 1 / 30  # seconds between pictures of the training env (rendering costs ~3 ms)
+DEFAULT_BUDGET = 60.0  # seconds: the lesson-sized wait (app.agents.competence.DEFAULT_BUDGET)
 
 
 class TrainingRun:
-    """`TrainingRun(env, episodes)` starts training at once; poll `finished`, `returns`, `picture()`."""
+    """`TrainingRun(env, budget)` starts at once; poll `finished` (competent), `out_of_budget`,
+    `returns`, `time_left`, `picture()`; `train_on()` after a spent budget; `opponent()`."""
 
-    def __init__(self, env_name: str, episodes: int = 60, seed: int = 0, warmup_steps: int = 2000) -> None:
+    def __init__(self, env_name: str, budget: float = DEFAULT_BUDGET, seed: int = 0) -> None:
         try:
-            from app.agents.ddpg import DDPGConfig
-            from app.agents.train import Trainer
+            from app.agents.class_run import ClassTraining
         except ImportError as exc:  # pragma: no cover - the agents package ships with the app
             raise UserError(f"training is not available here ({exc})") from None
-        if episodes < 1:
-            raise UserError(f"train for at least one episode, not {episodes}: use --train-episodes 60")
-        self.env_name, self.episodes = env_name, int(episodes)
-        self.trainer = Trainer(env_name, DDPGConfig(episodes=self.episodes, warmup_steps=warmup_steps),
-                               seed=seed, render_mode="rgb_array")
-        self.returns: list[float] = []
-        self.error: BaseException | None = None
-        self.finished = False
-        self.started = time.monotonic()
-        self.seconds = 0.0
-        self._picture: np.ndarray | None = None
-        self._last_picture = 0.0
-        self._thread = threading.Thread(target=self._run, name="training", daemon=True)
-        self._thread.start()
+        if not (math.isfinite(budget) and budget > 0):
+            raise UserError(f"the training budget must be a positive number of seconds, not {budget}: "
+                            "use --train-budget 60")
+        self.env_name, self.budget = env_name, float(budget)
+        self.run = ClassTraining(env_name, budget, seed=seed)
+        self.target = self.run.target
+        self.kept_name: str | None = None
 
-    def _run(self) -> None:
-        try:
-            for stats in self.trainer.run(self.episodes, on_step=self._on_step):
-                self.returns.append(float(stats.ret))
-            self.finished = not self.trainer.stopped
-        except BaseException as exc:  # shown by the window
-            self.error = exc
-        finally:
-            self.seconds = time.monotonic() - self.started
+    # What the window shows -------------------------------------------------------------------
+    @property
+    def returns(self) -> list[float]:
+        return self.run.returns
 
-    def _on_step(self, trainer) -> None:
-        now = time.monotonic()
-        if now - self._last_picture >= PICTURE_PERIOD:
-            self._last_picture = now
-            self._picture = trainer.env.render()
+    @property
+    def error(self) -> BaseException | None:
+        return self.run.error
+
+    @property
+    def finished(self) -> bool:
+        """Competent: the challenge can start."""
+        return self.run.competent
+
+    @property
+    def out_of_budget(self) -> bool:
+        return self.run.ended and self.run.outcome.reason == "budget"
+
+    @property
+    def time_left(self) -> float:
+        return self.run.time_left
 
     @property
     def episodes_done(self) -> int:
-        return len(self.returns)
+        return self.run.episodes
+
+    @property
+    def episodes(self) -> int:
+        """The curve's width in episodes: it grows as training goes on."""
+        return max(20, int(self.episodes_done * 1.25) + 1)
 
     @property
     def last_return(self) -> float:
         return self.returns[-1] if self.returns else float("nan")
 
+    @property
+    def target_line(self) -> float:
+        """The target on the return axis (CartPole's: the whole episode's 500)."""
+        return float(self.target.target)
+
+    def line(self) -> str:
+        return self.run.line()
+
     def picture(self) -> np.ndarray | None:
-        return self._picture
+        return self.run.picture()
+
+    # What the teacher can do -----------------------------------------------------------------
+    def train_on(self) -> None:
+        """T after a spent budget: another budget's worth, from where it stopped."""
+        self.run.train_on(self.budget)
+
+    def keep(self) -> str:
+        """Save the agent in the data folder (once); its name for `--policy`."""
+        if self.kept_name is None:
+            self.kept_name = self.run.keep().stem
+        return self.kept_name
 
     def opponent(self) -> Opponent:
         """The trained policy as the agent to beat."""
-        policy = self.trainer.policy()
-        note = f"trained here: {self.episodes_done} episodes in {self.seconds:.0f} s"
+        policy = self.run.policy()
+        note = f"{self.run.outcome.line(self.target)}; kept as {self.keep()}"
         return Opponent("fresh DDPG agent", policy.act, note, self.env_name)
 
     def stop(self) -> None:
-        self.trainer.request_stop()
-        self._thread.join(timeout=5.0)
-        close_env(self.trainer.env)  # before the trainer closes it: the window stays
-        self.trainer.close()
+        self.run.stop()  # closes the env without quitting pygame under the window

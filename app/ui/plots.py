@@ -92,13 +92,15 @@ def draw_curve(
 
 
 def learning_curve(returns: Sequence[float], size: tuple[int, int], episodes: int,
-                   low: float | None = None, high: float | None = None) -> pygame.Surface:
-    """The learning curve as a picture of `size`: returns, their 10-episode average, `episodes` wide.
+                   low: float | None = None, high: float | None = None,
+                   target: float | None = None) -> pygame.Surface:
+    """The learning curve as a picture of `size`: returns, their 10-episode average, `episodes` wide,
+    and the competence target as a line if given.
 
     `low` and `high` widen the return axis to the env's range (a curve starts inside it)."""
     surf = pygame.Surface(size)
     surf.fill(theme.BG)
     vals = [float(r) for r in returns]
     draw_curve(surf, surf.get_rect(), vals, moving_average(vals), episodes, label_size=max(20, size[1] // 14),
-               bounds=(low, high))
+               target=target, bounds=(low, high))
     return surf
