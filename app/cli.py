@@ -8,6 +8,7 @@ import importlib
 import os
 import signal
 import sys
+import threading
 from collections.abc import Sequence
 
 from app import __version__
@@ -52,7 +53,8 @@ def _on_sigterm(signum: int, frame: object) -> None:
 def install_signal_handlers() -> None:
     """Route SIGTERM through the SIGINT handler; keep SDL from taking the signals over."""
     os.environ.setdefault("SDL_NO_SIGNAL_HANDLERS", "1")  # else SDL turns SIGTERM into a quit event
-    signal.signal(signal.SIGTERM, _on_sigterm)
+    if threading.current_thread() is threading.main_thread():  # a sweep's Ray worker runs us off it
+        signal.signal(signal.SIGTERM, _on_sigterm)
 
 
 _HINTS = {errno.ENOSPC: "free some disk space and run it again",

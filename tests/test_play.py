@@ -343,7 +343,7 @@ def test_out_of_budget_says_so_and_offers_train_on_or_the_shipped_agent(tmp_path
     from app.envs import Competence
 
     class_env(Competence(1.0, episodes=1, check_every=1))  # Pendulum's return is never positive
-    game = make_game(tmp_path, camera=False, render=True, mode="solo", rounds=1, train_budget=0.5)
+    game = make_game(tmp_path, camera=False, render=True, mode="solo", rounds=1, train_budget=2.0)
     game.start(0.0)
     game.handle(key(pygame.K_t), 0.1)
     surf = pygame.Surface((1280, 720))
@@ -353,10 +353,12 @@ def test_out_of_budget_says_so_and_offers_train_on_or_the_shipped_agent(tmp_path
     assert game.phase == "training" and frame.time_text == "out of time"
     assert "not competent within" in frame.tips[0] and "T: train on" in frame.tips[1]
     assert frame.lanes[0].badge == "OUT OF TIME"
-    steps = run.run.trainer.steps
-    game.handle(key(pygame.K_t), t)  # T again: trains on
+    spent = run.run.run.elapsed
+    game.handle(key(pygame.K_t), t)  # T again: trains on, with a fresh budget
+    assert not run.out_of_budget and game.presenter.frame().time_text.endswith("s left")
     t = _train_until(game, surf, t + 0.05, lambda g: g.presenter.trainer.out_of_budget)
-    assert run.run.trainer.steps > steps and run.run.outcome.seconds >= 1.0
+    assert run.error is None, run.error
+    assert run.run.run.elapsed >= spent + 2.0
     game.handle(key(pygame.K_RETURN), t)  # Enter: the shipped agent
     assert game.phase in ("countdown", "playing")
     assert game.session.opponent.name == "DDPG agent"  # the shipped policy, not a silent weak one
