@@ -35,7 +35,7 @@ TESTS = [
     "tests/test_discrete3.py", "tests/test_clock.py", "tests/test_arena.py", "tests/test_scoreboard.py",
     "tests/test_envs.py", "tests/test_ddpg_update.py", "tests/test_match.py",
     "tests/test_game_support.py", "tests/test_sample_and_hold.py", "tests/test_ddpg_contract.py",
-    "tests/test_control_edges.py",
+    "tests/test_control_edges.py", "tests/test_mutants.py",
 ]
 
 
