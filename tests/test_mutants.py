@@ -209,3 +209,40 @@ def test_ddpg_refuses_unbounded_or_empty_spaces_and_seeds_its_networks():
     np.testing.assert_array_equal(a.actor.flat, b.actor.flat)
     assert not np.array_equal(a.actor.flat, c.actor.flat) and np.abs(a.actor.flat).max() > 0
     assert terminal_flag(False, True) is False and terminal_flag(True, False) is True
+
+
+# --- the arena -----------------------------------------------------------------------------------
+
+class _Still(gym.Env):
+    """An env with no dt or tau: the arena steps it at its render rate."""
+
+    observation_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+    action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+
+    def __init__(self, metadata: dict, dt: float | None = None) -> None:
+        self.metadata = metadata
+        if dt is not None:
+            self.dt = dt
+
+
+def test_the_step_period_is_dt_or_tau_else_the_render_rate():
+    from app.game.arena import step_period
+
+    assert step_period(envs.make("pendulum")) == 0.05 and step_period(envs.make("cartpole")) == 0.02
+    cart = envs.make("cartpole")
+    cart.metadata = {**cart.metadata, "render_fps": 25}  # tau wins over the render rate
+    assert step_period(cart) == 0.02
+    assert step_period(_Still({"render_fps": 40})) == 0.025
+    assert step_period(_Still({})) == pytest.approx(1 / 30)  # no render rate either: 30 a second
+    assert step_period(_Still({"render_fps": 40}, dt=0.0)) == 0.025  # a zero dt is no period
+
+
+def test_step_and_episode_records_are_what_results_files_hold():
+    from app.game.arena import Episode, StepRecord
+
+    rec = StepRecord(0.05, True, [1.5], -0.25, "tracking", 0)
+    assert rec.as_dict() == {"t": 0.05, "hand": True, "action": [1.5], "reward": -0.25,
+                             "state": "tracking", "episode": 0}
+    ep = Episode(7, ret=-12.3456789123, steps=200, terminated=False, truncated=True)
+    assert ep.as_dict() == {"seed": 7, "return": -12.345679, "steps": 200, "terminated": False,
+                            "truncated": True}
