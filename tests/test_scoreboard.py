@@ -194,3 +194,25 @@ def test_the_board_is_journaled_and_synced(tmp_path):
     other = sqlite3.connect(board.path)
     assert other.execute("PRAGMA journal_mode").fetchone()[0] == "wal"  # kept in the file
     other.close()
+
+
+def test_top_gives_ten_by_default(tmp_path):
+    board = Scoreboard(tmp_path / "b.sqlite3")
+    board.add_many([entry(f"p{i}", -100.0 - i) for i in range(12)])
+    assert [e.name for e in board.top("pendulum")] == [f"p{i}" for i in range(10)]
+
+
+def test_a_damaged_boards_stale_journal_files_do_not_spoil_the_new_one(tmp_path):
+    path = tmp_path / "board.sqlite3"
+    junk = b"not a journal, a leftover from the damaged file" * 50
+    path.write_bytes(b"this is not a database" * 100)
+    for extra in ("-wal", "-shm"):
+        Path(f"{path}{extra}").write_bytes(junk)
+    board = Scoreboard(path)
+    assert "damaged" in board.note
+    board.add(entry("Ada", -200.0))
+    for extra in ("-wal", "-shm"):
+        left = Path(f"{path}{extra}")
+        assert not left.exists() or not left.read_bytes().startswith(junk[:40])
+    board.close()
+    assert Scoreboard(path).count() == 1
