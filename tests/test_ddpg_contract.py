@@ -31,8 +31,8 @@ def test_the_defaults_are_the_readmes():
     assert c.learning_starts == 64 and DDPGConfig(warmup_steps=500).learning_starts == 500
 
 
-EDGES = [  # (field, the last accepted value, the first refused one)
-    ("hidden", (1,), (0,)), ("hidden", (4, 1), ()), ("buffer_size", 1, 0), ("actor_lr", 1e-12, 0.0),
+EDGES = [  # (field, the last accepted value, the first refused one); the buffer holds a batch (64)
+    ("hidden", (1,), (0,)), ("hidden", (4, 1), ()), ("buffer_size", 64, 63), ("actor_lr", 1e-12, 0.0),
     ("critic_lr", 1e-12, 0.0), ("batch_size", 1, 0), ("gamma", 0.0, -0.01), ("gamma", 1.0, 1.01),
     ("tau", 1.0, 1.01), ("tau", 1e-9, 0.0), ("noise", 0.0, -0.1), ("episodes", 0, -1),
     ("warmup_steps", 0, -1), ("noise_final", 0.0, -0.1), ("lr_decay", 1.0, 1.5), ("lr_decay", 1e-9, 0.0),
