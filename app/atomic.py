@@ -63,3 +63,27 @@ def write_bytes(path: str | Path, data: bytes) -> None:
 def write_json(path: str | Path, obj: Any) -> None:
     """Write `obj` as indented, key-sorted JSON (stable bytes for the same object), atomically."""
     write_bytes(path, (json.dumps(obj, indent=1, sort_keys=True) + "\n").encode())
+
+
+def check_video(tmp: str | Path, frames: int, path: str | Path) -> None:
+    """Before a video is renamed into place: it must decode all `frames` frames, or UserError.
+
+    OpenCV's VideoWriter never reports a failed write (a full disk, a vanished folder), so the file
+    is read back; the caller removes `tmp` on the error."""
+    import cv2
+
+    from app.errors import UserError
+    from app.vision.quiet import quiet_native
+
+    readable = 0
+    with quiet_native():
+        cap = cv2.VideoCapture(str(tmp))
+        try:
+            while cap.isOpened() and cap.grab():
+                readable += 1
+        finally:
+            cap.release()
+    if readable < frames:
+        raise UserError(f"{path} could not be written completely ({readable} of {frames} frames "
+                        "readable): the disk may be full or the folder not writable; free some space "
+                        "and run it again (nothing was left under that name)")

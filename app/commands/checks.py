@@ -92,3 +92,36 @@ def numbers(lo: float | None = None, hi: float | None = None, lo_open: bool = Fa
 
     parse.__name__ = "numbers"
     return parse
+
+
+def check_output_file(path: str | None, flag: str) -> None:
+    """Before long work: `path` (a file the command writes at its end) can be written, or UserError."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    from app.errors import UserError
+
+    if path is None:
+        return
+    target = Path(path)
+    if target.is_dir():
+        raise UserError(f"{flag} {path} is a folder: give a file name, e.g. {target / 'out'}{target.suffix}")
+    folder = target.parent
+    if not folder.is_dir():
+        raise UserError(f"{flag} {path}: the folder {folder} does not exist: create it or choose another path")
+    try:
+        fd, probe = tempfile.mkstemp(dir=folder, prefix=".write-test-")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise UserError(f"{flag} {path}: cannot write in {folder} ({exc.strerror}): choose another "
+                        "folder") from None
+
+
+def camera(text: str) -> str:
+    """An argparse type: a camera index 0-99 (as text, as the sources take it) or a stream URL."""
+    if "://" in text:
+        return text
+    CAMERA(text)  # a whole number in range, or the one-line refusal
+    return str(int(text))

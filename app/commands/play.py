@@ -7,6 +7,7 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
+from app.commands.checks import SECONDS, SEED, camera, check_output_file, integer, number
 from app.commands.mapper_args import add_mapper_args, hand_options
 from app.envs import ENVS
 from app.game.match import MODE_HELP, MODES
@@ -25,14 +26,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--players", type=int, choices=(0, 1, 2), default=1,
                    help="2: two hands, the left and right halves of the picture; 0: a league of "
                         "agents alone (default 1)")
-    p.add_argument("--rounds", type=int, default=3, help="rounds in a match (default 3)")
-    p.add_argument("--round-seconds", type=float, default=None,
+    p.add_argument("--rounds", type=integer(1, 100), default=3, help="rounds in a match (default 3)")
+    p.add_argument("--round-seconds", type=SECONDS, default=None,
                    help="simulated seconds a round lasts (default: Pendulum 10, CartPole 15)")
-    p.add_argument("--slowmo", type=float, default=1.0,
+    p.add_argument("--slowmo", type=number(0, 10, lo_open=True), default=1.0,
                    help="the simulation runs at this fraction of real time, for everyone (default 1)")
-    p.add_argument("--assist-share", type=float, default=0.5,
+    p.add_argument("--assist-share", type=number(0, 1), default=0.5,
                    help="assist mode: your share of the blended action, 0..1 (default 0.5)")
-    p.add_argument("--max-rate", type=float, default=None,
+    p.add_argument("--max-rate", type=number(0, None, lo_open=True), default=None,
                    help="one rate limit for human and agent, in action ranges a second (default none)")
     p.add_argument("--policy", action="append", default=[], metavar="FILE",
                    help="the agent: our .pt, an SB3 .zip or a CleanRL save (default: the shipped one for "
@@ -44,12 +45,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="the agent acts on what it saw MS ms ago, like a hand through a camera; "
                         "'fair': this machine's capture-to-action latency + the camera's (default 0)")
     src = p.add_mutually_exclusive_group()
-    src.add_argument("--camera", default=None, metavar="N|URL",
+    src.add_argument("--camera", type=camera, default=None, metavar="N|URL",
                      help="camera index, or a phone's stream: an MJPEG URL (http://PHONE-IP:8080/video) or "
                      "rtsp://... (default: camera 0 if it opens, else the keys and mouse)")
     src.add_argument("--video", default=None, metavar="FILE",
                      help="a recorded clip instead of a camera; `demo` plays the shipped demo clip")
-    p.add_argument("--seed", type=int, default=0, help="seed of the first round (default 0)")
+    p.add_argument("--seed", type=SEED, default=0, help="seed of the first round (default 0)")
     p.add_argument("--name", dest="names", action="append", default=[], metavar="NAME",
                    help="player names (repeat for player 2; default 'Player 1', 'Player 2')")
     p.add_argument("--no-mirror", dest="mirror", action="store_false",
@@ -58,16 +59,16 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--fullscreen", action="store_true", help="start in desktop fullscreen (F11)")
     p.add_argument("--mute", action="store_true", help="start with the sounds off (M turns them on)")
     p.add_argument("--size", default="1280x720", help="window size WxH (default 1280x720)")
-    p.add_argument("--countdown", type=float, default=3.0,
+    p.add_argument("--countdown", type=number(0, 60), default=3.0,
                    help="seconds of countdown before each round (default 3; 0 on a video's clock)")
-    p.add_argument("--train-budget", type=float, default=60.0, metavar="SECONDS",
+    p.add_argument("--train-budget", type=SECONDS, default=60.0, metavar="SECONDS",
                    help="T trains a fresh agent until its env's competence target is met, for at "
                         "most this long (default 60; T again trains on)")
     p.add_argument("--headless", action="store_true",
                    help="no window (SDL dummy driver); with --video it runs on the video's clock")
     p.add_argument("--clock", choices=("auto", "wall", "video"), default="auto",
                    help="auto: the video's clock for --headless --video, else the wall clock")
-    p.add_argument("--seconds", type=float, default=None, help="quit after this many seconds")
+    p.add_argument("--seconds", type=SECONDS, default=None, help="quit after this many seconds")
     p.add_argument("--screenshot", default=None, metavar="PNG", help="save the last frame on quit")
     p.add_argument("--results", default=None, metavar="JSON",
                    help="write what happened (per-step actions and rewards, scores, outcome)")
@@ -102,6 +103,8 @@ def run(args: argparse.Namespace) -> int:
     from app.play.driver import LiveOptions, has_display, run_live
     from app.play.options import GameOptions
 
+    check_output_file(args.results, "--results")  # before the match, not after it
+    check_output_file(args.screenshot, "--screenshot")
     try:
         delay = agent_delay_ms(args.agent_delay)
     except ValueError as exc:

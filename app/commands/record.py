@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from app import atomic
+from app.commands.checks import SECONDS, camera, integer, number
 from app.errors import UserError
 
 SUFFIXES = {".mp4": "mp4v", ".avi": "MJPG"}
@@ -25,12 +26,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("record", help="record a clip from a camera, for replay or play --video",
                        description="Record a clip from a camera after a countdown. Stop with Ctrl-C "
                        "or --seconds; the file appears only when the recording is complete.")
-    p.add_argument("--camera", default="0", metavar="N|URL",
+    p.add_argument("--camera", type=camera, default="0", metavar="N|URL",
                    help="camera index, or a phone's stream URL (http://PHONE-IP:8080/video) (default 0)")
     p.add_argument("--out", required=True, metavar="FILE.mp4", help="where to save the clip (.mp4 or .avi)")
-    p.add_argument("--seconds", type=float, default=None, help="stop after this long (default: Ctrl-C)")
-    p.add_argument("--countdown", type=int, default=3, help="seconds of countdown first (default 3)")
-    p.add_argument("--fps", type=float, default=None, help="frame rate to write (default: the camera's)")
+    p.add_argument("--seconds", type=SECONDS, default=None, help="stop after this long (default: Ctrl-C)")
+    p.add_argument("--countdown", type=integer(0, 60), default=3, help="seconds of countdown first (default 3)")
+    p.add_argument("--fps", type=number(0, 240, lo_open=True), default=None,
+                   help="frame rate to write (default: the camera's)")
     p.set_defaults(run=run)
 
 
@@ -54,6 +56,8 @@ def write_clip(frames: Iterable[np.ndarray], out: Path, fps: float,
     An exception in `keep_on` (Ctrl-C) ends the clip and keeps it; any other leaves no file."""
     import cv2
 
+    from app.vision.quiet import quiet_native
+
     count, why = 0, ""
     with atomic.atomic_path(out) as tmp:
         writer = None
@@ -66,7 +70,8 @@ def write_clip(frames: Iterable[np.ndarray], out: Path, fps: float,
                         writer = cv2.VideoWriter(str(tmp), fourcc, fps, (w, h))
                         if not writer.isOpened():
                             raise UserError(f"cannot encode {out.suffix} video: check the OpenCV install")
-                    writer.write(bgr)
+                    with quiet_native():  # a failed write warns per frame; check_video finds it
+                        writer.write(bgr)
                     count += 1
                     if on_frame is not None:
                         on_frame(count)
@@ -76,7 +81,9 @@ def write_clip(frames: Iterable[np.ndarray], out: Path, fps: float,
                 raise UserError("no picture was recorded: check the camera, or record for longer")
         finally:
             if writer is not None:
-                writer.release()
+                with quiet_native():
+                    writer.release()
+        atomic.check_video(tmp, count, out)  # the writer never says the disk was full
     return count, why
 
 

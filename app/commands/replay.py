@@ -6,6 +6,7 @@ import argparse
 import os
 import sys
 
+from app.commands.checks import SEED
 from app.commands.mapper_args import add_mapper_args, hand_options
 from app.envs import ENVS, get_spec
 
@@ -18,13 +19,16 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("video", help="a video file (mp4, avi, webm) or a still image")
     p.add_argument("--env", default="pendulum", help=f"one of {', '.join(ENVS)} (default pendulum)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
+    p.add_argument("--seed", type=SEED, default=0, help="seed of the first episode (default 0)")
     p.add_argument("--out", default="out/replay", help="output folder (default out/replay)")
     p.add_argument("--no-mirror", dest="mirror", action="store_false",
                    help="use frames as recorded (default: mirrored, the selfie view a webcam user sees)")
     p.add_argument("--model", default=None, help="hand_landmarker.task to use (default: see `model`)")
     p.add_argument("--no-video", dest="write_video", action="store_false",
                    help="write results.json only (faster)")
+    p.add_argument("--allow-partial", action="store_true",
+                   help="accept a damaged or cut clip: replay what decodes and exit 0 (results.json "
+                        "says partial); default: the same results, exit 2")
     add_mapper_args(p)
     p.set_defaults(run=run)
 
@@ -36,7 +40,7 @@ def run(args: argparse.Namespace) -> int:
     spec = get_spec(args.env)
     opts = ReplayOptions(video=args.video, env=spec.name, hand=hand_options(args, spec.name), seed=args.seed,
                          out=args.out, mirror=args.mirror, model=args.model,
-                         write_video=args.write_video)
+                         write_video=args.write_video, allow_partial=args.allow_partial)
     r = run_replay(opts)
     video = " and replay.mp4" if opts.write_video else ""
     sys.stdout.write(

@@ -14,6 +14,7 @@ from app import atomic
 from app.errors import UserError
 from app.game.arena import Arena
 from app.game.controllers import Decision
+from app.vision.quiet import quiet_native
 
 VIDEO_SIZE = (960, 540)
 
@@ -41,6 +42,7 @@ class VideoRecorder:
         if not self.writer.isOpened():
             self.tmp.unlink(missing_ok=True)
             raise UserError(f"cannot encode mp4 video at {path}: check the OpenCV install (mp4v codec)")
+        self.frames = 0  # frames encoded
         self._queue: queue.Queue[bytes | None] = queue.Queue(maxsize=4)
         self._error: BaseException | None = None
         self._thread = threading.Thread(target=self._encode, name="encoder", daemon=True)
@@ -59,7 +61,9 @@ class VideoRecorder:
             if self._error is None:
                 try:
                     rgb = np.frombuffer(data, np.uint8).reshape(h, w, 3)
-                    self.writer.write(self._cv2.cvtColor(rgb, self._cv2.COLOR_RGB2BGR))
+                    with quiet_native():  # a failed write warns per frame; finish() checks the file
+                        self.writer.write(self._cv2.cvtColor(rgb, self._cv2.COLOR_RGB2BGR))
+                    self.frames += 1
                 except BaseException as exc:  # handed to the main thread by write()/finish()
                     self._error = exc
 
@@ -67,8 +71,14 @@ class VideoRecorder:
         """Close the file; keep it under its real name only if the whole replay succeeded."""
         self._queue.put(None)
         self._thread.join()
-        self.writer.release()
+        with quiet_native():
+            self.writer.release()
         if ok and self._error is None:
+            try:
+                atomic.check_video(self.tmp, self.frames, self.path)  # a full disk writes no error
+            except BaseException:
+                self.tmp.unlink(missing_ok=True)
+                raise
             atomic.publish(self.tmp, self.path)
         else:
             self.tmp.unlink(missing_ok=True)

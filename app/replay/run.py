@@ -6,6 +6,7 @@ source -> tracker -> mapper -> session (arena at its physical rate, on the video
 from __future__ import annotations
 
 import os
+import sys
 import tempfile
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -18,7 +19,7 @@ from app.game.match import HUMANS, Turn, solo_turn
 from app.game.options import HandOptions
 from app.progress import Progress
 from app.replay.recorder import VideoRecorder, solo_frame
-from app.vision.frames import CameraSource, open_source
+from app.vision.frames import VideoSource, open_file
 from app.vision.model import load_model
 from app.vision.tracker import HandTracker
 from app.vision.worker import tracked
@@ -36,6 +37,7 @@ class ReplayOptions:
     mirror: bool = True
     model: str | None = None
     write_video: bool = True
+    allow_partial: bool = False  # a damaged or cut clip: exit 0 all the same (results say partial)
     progress: bool | None = None  # None: when stderr is a terminal
 
 
@@ -56,11 +58,16 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     os.environ.setdefault("SDL_AUDIODRIVER", "dummy")  # envs call pygame.init(): no sound device
     spec = envs.get_spec(opts.env)
     out = Path(opts.out)
+    outputs = {out / "results.json", out / "replay.mp4"}
+    if Path(opts.video).resolve() in {p.resolve() for p in outputs}:
+        raise UserError(f"{opts.video} is an output of a replay into {out}: it would be overwritten; "
+                        "choose another --out DIR")
     check_out_dir(out)
-    source = open_source(opts.video, mirror=opts.mirror)
-    if isinstance(source, CameraSource):
-        source.close()
-        raise UserError("replay takes a video file: for a camera use `gesture-gym play --camera N`")
+    try:
+        source = open_file(opts.video, mirror=opts.mirror)  # a file only: "5" is not camera 5
+    except UserError as exc:
+        hint = "; for a camera use `gesture-gym play --camera N`" if opts.video.strip().isdigit() else ""
+        raise UserError(f"{exc}{hint}") from None
     turn = solo_turn(spec.name, opts.seed)  # the game's own stepping: a replay is what a class saw
     arena = turn.lanes[0].arena
     controller = HandController(spec, arena.env.action_space, opts.hand.mapping, opts.hand.mapper,
@@ -98,7 +105,17 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
         if recorder is not None:
             recorder.finish(ok)
     results = _results(opts, spec, source.fps, turn, controller, frames, frames_with_hand)
+    partial = isinstance(source, VideoSource) and source.partial
+    if partial:
+        results["partial"] = {"frames_read": source.frames_read, "frame_count": source.frame_count}
     atomic.write_json(out / "results.json", results)
+    if not opts.write_video:
+        (out / "replay.mp4").unlink(missing_ok=True)  # an older run's video would not match these results
+    if partial:
+        if not opts.allow_partial:
+            raise UserError(f"{source.damage_line()}: {out / 'results.json'} is marked partial; "
+                            "pass --allow-partial to accept it")
+        sys.stderr.write(f"gesture-gym replay: warning: {source.damage_line()}\n")
     return results
 
 

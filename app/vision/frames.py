@@ -389,9 +389,14 @@ def open_source(spec: str | int | Path, mirror: bool = True) -> FrameSource:
         return CameraSource(spec, mirror=mirror)
     if isinstance(spec, str) and spec.strip().isdigit():
         return CameraSource(int(spec), mirror=mirror)
-    if Path(spec).suffix.lower() in IMAGE_SUFFIXES:
-        return ImageSource(spec, mirror=mirror)
-    return VideoSource(spec, mirror=mirror)
+    return open_file(spec, mirror)
+
+
+def open_file(path: str | Path, mirror: bool = True) -> VideoSource | ImageSource:
+    """A file only (never a camera, even for "5"): an ImageSource for an image suffix, else a video."""
+    if Path(path).suffix.lower() in IMAGE_SUFFIXES:
+        return ImageSource(path, mirror=mirror)
+    return VideoSource(path, mirror=mirror)
 
 
 def probe_camera(index: int) -> tuple[int, int] | None:
