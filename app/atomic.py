@@ -87,3 +87,24 @@ def check_video(tmp: str | Path, frames: int, path: str | Path) -> None:
         raise UserError(f"{path} could not be written completely ({readable} of {frames} frames "
                         "readable): the disk may be full or the folder not writable; free some space "
                         "and run it again (nothing was left under that name)")
+
+
+_IMAGE_ENDS = {".png": b"IEND\xaeB`\x82", ".jpg": b"\xff\xd9", ".jpeg": b"\xff\xd9"}  # last bytes
+
+
+def check_image(tmp: str | Path, path: str | Path) -> None:
+    """Inside `atomic_path`: the PNG or JPEG at `tmp` is whole (SDL does not report a failed write),
+    or UserError."""
+    from app.errors import UserError
+
+    end = _IMAGE_ENDS.get(Path(path).suffix.lower(), _IMAGE_ENDS[".png"] if str(tmp).endswith(".png")
+                          else None)
+    if end is None:
+        return
+    with open(tmp, "rb") as f:
+        f.seek(0, os.SEEK_END)
+        f.seek(max(0, f.tell() - len(end)))
+        whole = f.read() == end
+    if not whole:
+        raise UserError(f"{path} could not be written completely: the disk may be full or the folder "
+                        "not writable; free some space and run it again (nothing was left under that name)")

@@ -279,3 +279,22 @@ def test_resume_with_fewer_episodes_than_done_is_refused(tmp_path: Path,
     assert main(["train", "--out", str(tmp_path), "--resume", "--episodes", "1"]) == 2
     assert "2 episodes" in _one_line(capsys.readouterr().err)
     assert _policy_sha(tmp_path / "pendulum.pt") == before
+
+
+def test_a_picture_cut_short_by_a_full_disk_is_not_kept(tmp_path: Path) -> None:
+    """Class 2: SDL writes a PNG on a full disk without a word; the curve (and every PNG the app
+    saves) is checked whole before it gets its name."""
+    _need_root_tool("unshare")
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    code = ("import numpy as np; from app.ui.train_view import save_curve; "
+            "r = list(np.random.default_rng(0).normal(-500, 300, 400)); "
+            "save_curve('disk/curve.png', r, r, 'noise to fill the picture')")
+    script = (f"mount -t tmpfs -o size=16k tmpfs {disk} && cd {tmp_path} && "
+              f"SDL_VIDEODRIVER=dummy {sys.executable} -c \"{code}\"; echo rc=$?; ls -A disk")
+    r = subprocess.run(["unshare", "-m", "sh", "-c", script], text=True, capture_output=True,
+                       timeout=120)
+    if "rc=" not in r.stdout:
+        pytest.skip(f"cannot mount a tmpfs here: {r.stderr.strip()}")
+    assert "could not be written completely" in r.stderr
+    assert r.stdout.split("rc=", 1)[1].split()[1:] == []  # no curve.png, no temp file

@@ -136,6 +136,7 @@ def run_live(opts: LiveOptions, source: FrameSource | None = None,
         if opts.screenshot:
             with atomic.atomic_path(opts.screenshot) as tmp:
                 pygame.image.save(pygame.display.get_surface(), str(tmp))
+                atomic.check_image(tmp, opts.screenshot)
         report = app.report()
         report["clock"] = clock
         report["source"] = getattr(source, "name", None)

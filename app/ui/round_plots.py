@@ -14,7 +14,7 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 import numpy as np
 import pygame
 
-from app.atomic import atomic_path
+from app.atomic import atomic_path, check_image
 from app.ui import theme
 from app.ui.plots import nice_step as _nice_step
 
@@ -226,6 +226,7 @@ def save_png(path: str | Path, surf: pygame.Surface) -> Path:
     """Write `surf` as a PNG, atomically."""
     with atomic_path(path, suffix=".png") as tmp:
         pygame.image.save(surf, str(tmp))
+        check_image(tmp, path)
     return Path(path)
 
 

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pygame
 
-from app.atomic import atomic_path
+from app.atomic import atomic_path, check_image
 from app.ui import theme
 from app.ui.panels import draw_image, draw_lines, text
 
@@ -103,3 +103,4 @@ def save_summary(path: str | Path, view: SummaryView, size: tuple[int, int] = SI
     draw_summary(surf, view)
     with atomic_path(path, suffix=".png") as tmp:
         pygame.image.save(surf, str(tmp))
+        check_image(tmp, path)

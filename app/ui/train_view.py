@@ -15,7 +15,7 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 import numpy as np
 import pygame
 
-from app.atomic import atomic_path
+from app.atomic import atomic_path, check_image
 from app.errors import UserError
 from app.ui.plots import AVG, RAW, draw_curve
 from app.ui.theme import BG, MUTED, PANEL, TEXT, font
@@ -47,6 +47,7 @@ def save_curve(path: str | Path, returns: Sequence[float], moving: Sequence[floa
     surf = curve_surface(returns, moving, title)
     with atomic_path(path, suffix=".png") as tmp:
         pygame.image.save(surf, str(tmp))
+        check_image(tmp, path)
 
 
 class TrainView:
