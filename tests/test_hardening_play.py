@@ -68,7 +68,7 @@ def test_sigterm_stops_the_game_as_ctrl_c_does(tmp_path: Path) -> None:
     with exit 143, like Ctrl-C's 130, and the --results of a stopped game are not written."""
     proc = _play(tmp_path, "--seconds", "120", "--results", "r.json", "--clock", "wall")
     try:
-        time.sleep(8.0)  # the window is up and the match running (headless: the dummy driver)
+        time.sleep(12.0)  # the window is up and the match running (headless: the dummy driver)
         assert proc.poll() is None, proc.communicate()[1]
         t0 = time.monotonic()
         proc.send_signal(signal.SIGTERM)
