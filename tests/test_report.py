@@ -55,6 +55,18 @@ def test_gather_takes_the_day_only(day: dict[str, Path]) -> None:
     assert gather("2001-01-01", day["board"]).empty
 
 
+def test_an_agent_kept_from_the_game_shows_its_curve(day: dict[str, Path], tmp_path: Path) -> None:
+    import json
+
+    manifest = json.loads((day["runs"] / "class-agent.json").read_text())
+    folder = tmp_path / "kept"
+    folder.mkdir()
+    (folder / "pendulum-kept.pt").write_bytes((day["runs"] / "class-agent.pt").read_bytes())
+    (folder / "pendulum-kept.json").write_text(json.dumps({**manifest, "curve": [-1500.0, -900.5, -300.25]}))
+    (agent,) = [a for a in gather(None, day["board"], [], [folder]).agents if a.name == "pendulum-kept"]
+    assert agent.returns == [-1500.0, -900.5, -300.25] and agent.moving_avg == []
+
+
 def test_report_is_one_self_contained_page(day: dict[str, Path], tmp_path: Path,
                                           capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "lesson.html"

@@ -78,8 +78,8 @@ def contest_opponent(env_name: str, contest: Contest, policy: str | None = None
         if policy is not None:
             raise UserError("give --policy or --agent-level, not both")
         opp, level = level_opponent(env_name, contest.level)
-    elif policy is not None and policy_delay(policy):
-        trained_delay = policy_delay(policy)
+    elif policy is not None and policy_delay(policy, env_name):
+        trained_delay = policy_delay(policy, env_name)
         opp = fair_opponent(env_name, policy)
     else:
         opp = load_opponent(env_name, policy)
@@ -88,11 +88,12 @@ def contest_opponent(env_name: str, contest: Contest, policy: str | None = None
     return opp, level
 
 
-def policy_delay(path: str) -> int:
-    """The delay in env steps the policy in `path` was trained under (0: none)."""
+def policy_delay(path: str, env_name: str | None = None) -> int:
+    """The delay in env steps the policy in `path` was trained under (0: none; an SB3 or CleanRL
+    file, read for `env_name`, has none)."""
     from app.agents.policy import load_policy
 
-    return manifest_delay(load_policy(path).manifest)
+    return manifest_delay(load_policy(path, env_name).manifest)
 
 
 def reset_agent(act: object) -> None:

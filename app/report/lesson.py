@@ -73,9 +73,12 @@ def trained_agent(manifest_file: Path) -> TrainedAgent | None:
         training = m.get("training") or {}
         ev = (m.get("evaluation") or {}).get("mean")
         picture = manifest_file.with_name(f"{stem.name}-curve.png")
+        # `train` writes NAME-log.csv; an agent kept from the game (T) has its curve in the manifest
+        returns = _floats(rows, "return") or [float(r) for r in m.get("curve") or []]
         return TrainedAgent(stem.name, str(m["env"]["name"]), str(m.get("created", "")),
-                            int(training.get("episodes", len(rows))), float(training.get("wall_seconds", 0.0)),
-                            None if ev is None else float(ev), _floats(rows, "return"),
+                            int(training.get("episodes", len(returns))),
+                            float(training.get("wall_seconds", 0.0)),
+                            None if ev is None else float(ev), returns,
                             _floats(rows, "moving_avg"), picture if picture.is_file() else None)
     except (OSError, ValueError, KeyError, TypeError, AttributeError):
         return None
