@@ -107,14 +107,15 @@ def train_argv(env: str, seed: int, episodes: int | None, params: dict[str, obje
 
 def expand(env: str, axes: dict[str, list[object]], seeds: list[int], episodes: int | None,
            extra: tuple[str, ...] = ()) -> list[Run]:
-    """Every combination of the axes (in the order given) x every seed."""
+    """Every combination of the axes (in the order given) x every seed, seed by seed: the first
+    runs to finish cover every setting (a sweep stopped early still compares them all)."""
     keys = list(axes)
     runs = []
-    for combo in itertools.product(*(axes[k] for k in keys)):
-        params = dict(zip(keys, combo, strict=True))
-        setting = " ".join(f"{'bug' if k == BUG else k.replace('_', '-')}={_show(v)}"
-                           for k, v in params.items())
-        for seed in seeds:
+    for seed in seeds:
+        for combo in itertools.product(*(axes[k] for k in keys)):
+            params = dict(zip(keys, combo, strict=True))
+            setting = " ".join(f"{'bug' if k == BUG else k.replace('_', '-')}={_show(v)}"
+                               for k, v in params.items())
             runs.append(Run(setting, tuple(params.items()), seed,
                             train_argv(env, seed, episodes, params, extra)))
     return runs
