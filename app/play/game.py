@@ -21,7 +21,8 @@ from app.play.inputs import Command, Inputs, Text
 from app.play.options import CALIBRATE_SECONDS, GAME_ENVS, SLOWMO_STEPS, GameOptions
 from app.play.present import Presenter
 from app.play.report import report, save_results
-from app.play.scenes import SCENES, Overlay, Scene
+from app.play.scenes import SCENES
+from app.play.scenes.stack import SceneStack
 from app.play.session import Session
 from app.play.sounds import SoundCues
 from app.ui import panels
@@ -31,7 +32,7 @@ from app.ui.sound import Sounds
 from app.ui.text import NO_CAMERA_NOTE
 
 
-class GameApp:
+class GameApp(SceneStack):
     """One window's game: the session, the scene stack, the inputs and the presenter."""
 
     def __init__(self, opts: GameOptions, has_camera: bool, aspect: float = 16 / 9,
@@ -43,69 +44,13 @@ class GameApp:
             self.session.listeners.append(SoundCues(sounds))
         self.inputs = Inputs()
         self.presenter = Presenter(self.session, camera_note)
-        self.base: Scene = SCENES["countdown"]()
-        self.overlays: list[Overlay] = []
+        self.base = SCENES["countdown"]()
+        self.overlays = []
         self.quit = False
         self.fullscreen_request = False
         self.source_stalled = False  # the driver's word: the source says the camera stopped
         self.hands_free = HandsFree() if opts.gestures and has_camera else None
         self.ring: RingView | None = None  # a gesture being held, drawn over the camera picture
-
-    # ---- the scene stack ----------------------------------------------------------------------
-
-    @property
-    def phase(self) -> str:
-        """The base scene's name: countdown, playing, turn_over, results, scoreboard, training."""
-        return self.base.name
-
-    def go(self, name: str, now: float, *args, **kwargs) -> Scene:
-        """Make the registered scene `name` the base scene."""
-        self.base = SCENES[name](*args, **kwargs)
-        self.session.note(now, name)
-        self.base.enter(self, now)
-        self.presenter.scene = self.base
-        return self.base
-
-    def has(self, name: str) -> bool:
-        return any(o.name == name for o in self.overlays)
-
-    def push(self, overlay: Overlay, now: float) -> None:
-        self.overlays.append(overlay)
-        overlay.enter(self, now)
-
-    def pop(self, overlay: Overlay | str) -> None:
-        self.overlays = [o for o in self.overlays if o is not overlay and o.name != overlay]
-
-    def toggle(self, name: str, now: float) -> bool:
-        """Show or hide the overlay `name`; returns whether it shows now (paused ones are logged)."""
-        on = not self.has(name)
-        if on:
-            self.push(SCENES[name](), now)
-        else:
-            self.pop(name)
-        if name == "paused":
-            self.session.note(now, "paused" if on else "resumed")
-        return on
-
-    def holds(self, what: str = "clock") -> bool:
-        """Whether an overlay holds the sim clock ("clock") or a countdown ("countdown")."""
-        return any(o.holds_clock if what == "clock" else o.holds_countdown for o in self.overlays)
-
-    def sync_clock(self, now: float) -> None:
-        self.session.set_clock(now, self.base.steps_sim and not self.holds())
-
-    @property
-    def stepping(self) -> bool:
-        """Whether hand decisions step the turn now (else they are held for when it runs)."""
-        return self.base.steps_sim and self.session.sim.running
-
-    @property
-    def wants_text(self) -> bool:
-        return self.base.wants_text
-
-    @property
-    def trainer(self):
-        return getattr(self.base, "run", None)
 
     # ---- turns --------------------------------------------------------------------------------
 

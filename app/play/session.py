@@ -7,9 +7,8 @@ which screen shows; the session holds the state they act on and emits plain even
 from __future__ import annotations
 
 import math
-from collections import deque
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -17,7 +16,7 @@ import numpy as np
 from app import envs
 from app.control.calibration import Calibration
 from app.control.geometry import palm_centre
-from app.control.two_axis import TWO_AXIS, is_two_axis
+from app.control.two_axis import is_two_axis
 from app.errors import UserError
 from app.game.contest import Contest, contest_opponent, reset_agent, value_model, value_source
 from app.game.controllers import Decision, HandController, KeyController, config_for
@@ -28,8 +27,10 @@ from app.game.scoreboard import Scoreboard, clean_name
 from app.game.timeline import SimClock
 from app.game.trajectory import PlayerTrack, family_of, plot_data
 from app.play import events
+from app.play.calibrating import Calibrating
 from app.play.events import Event
-from app.play.options import CALIBRATE_SECONDS, CALIBRATE_TIMEOUT, STALL_AFTER, GameOptions
+from app.play.options import STALL_AFTER, GameOptions
+from app.play.players import Human, Metrics
 
 
 def env_switched(session: Session, space) -> bool:
@@ -37,53 +38,7 @@ def env_switched(session: Session, space) -> bool:
     return session.spec.name != session.opts.match.env and getattr(space, "shape", None) != (2,)
 
 
-def _calibrated(feature: str, cal: Calibration) -> str:
-    """What a calibration measured, as a person reads it."""
-    if feature == "roll":
-        return f"upright at {math.degrees(cal.neutral):+.0f} deg, full at +/-{math.degrees(cal.span):.0f} deg"
-    name = "centre" if feature in ("position", "height") else "half-open"
-    return f"{name} at {cal.neutral:.2f}, full at +/-{cal.span:.2f}"
-
-
-@dataclass
-class Human:
-    """A person at the table: their hand controller, their keys, and what drives now."""
-
-    id: str
-    hand: HandController | None
-    keys: KeyController
-    source: str = "KEYS"  # HAND | KEYS | MOUSE
-    decision: Decision | None = None
-    calibrating: bool = False  # their hand controller measures their range now
-
-
-@dataclass
-class Metrics:
-    """Measured while running, shown by F3: draw fps, tracking fps, capture-to-action latency."""
-
-    draws: deque = field(default_factory=lambda: deque(maxlen=120))
-    frames: deque = field(default_factory=lambda: deque(maxlen=120))
-    latency_ms: deque = field(default_factory=lambda: deque(maxlen=300))
-    all_latency_ms: list = field(default_factory=list)
-    all_captured: list = field(default_factory=list)  # each frame's capture time (loop clock)
-    steps: deque = field(default_factory=lambda: deque(maxlen=400))
-    frames_total: int = 0
-    draws_total: int = 0
-
-    @staticmethod
-    def rate(times: deque) -> float:
-        if len(times) < 2 or times[-1] <= times[0]:
-            return 0.0
-        return (len(times) - 1) / (times[-1] - times[0])
-
-    def latency(self, captured: float, ms: float) -> None:
-        """One frame's capture-to-action latency (measured by the driver on the wall clock)."""
-        self.latency_ms.append(ms)
-        self.all_latency_ms.append(ms)
-        self.all_captured.append(captured)
-
-
-class Session:
+class Session(Calibrating):
     """One window's match: its players, the turn being played, the sim clock and what happened."""
 
     def __init__(self, opts: GameOptions, has_camera: bool, aspect: float = 16 / 9,
@@ -386,51 +341,6 @@ class Session:
         self.assist_share = round(float(np.clip(share, 0, 1)), 2)
         if self.turn is not None:
             self.turn.assist_share = self.assist_share
-
-    @property
-    def calibrating(self) -> bool:
-        return any(h.calibrating for h in self.humans)
-
-    def start_calibration(self, now: float, seconds: float = CALIBRATE_SECONDS) -> None:
-        """Each player's hand controller measures their neutral and range (as replay's --calibrate)."""
-        for h in self.humans:
-            h.hand.start_calibration(seconds)
-            h.calibrating = True
-        self.calib_start = now
-        self.calib_timeout = CALIBRATE_TIMEOUT - CALIBRATE_SECONDS + seconds  # the hand may come late
-        self.note(now, "calibrating")
-
-    def cancel_calibration(self) -> None:
-        for h in self.humans:
-            h.calibrating = False
-            h.hand.calibrator = None
-
-    def calibration_due(self, now: float) -> bool:
-        return (all(not h.calibrating or h.hand.calibrator is None for h in self.humans)
-                or now - self.calib_start > self.calib_timeout)
-
-    def calibration_progress(self) -> float:
-        cal = [h.hand.calibrator for h in self.humans if h.calibrating and h.hand.calibrator is not None]
-        return min(c.progress for c in cal) if cal else 1.0
-
-    def finish_calibration(self, now: float) -> list[str]:
-        """Apply each player's measured neutral and span; returns what to tell them."""
-        msgs = []
-        for h in self.humans:
-            if not h.calibrating:
-                continue
-            h.calibrating = False
-            result = h.hand.finish_calibration() if h.hand.calibrator is not None else h.hand.calibrated
-            if result is None:
-                msgs.append(f"{h.id.upper()}: no hand seen, kept the old setting")
-                continue
-            if isinstance(result, tuple):  # a two-axis mapping: each axis its own
-                parts = zip(TWO_AXIS[h.hand.mapping], result, strict=True)
-                msgs.append(f"{h.id.upper()}: " + "; ".join(_calibrated(f, c) for f, c in parts))
-            else:
-                msgs.append(f"{h.id.upper()}: {_calibrated(h.hand.mapping, result)}")
-        self.note(now, "calibrated")
-        return msgs
 
     @property
     def render_fps(self) -> float:
