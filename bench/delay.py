@@ -57,9 +57,9 @@ def main() -> None:
     print("| policy | episodes | " + " | ".join(f"{ms} ms" for ms in DELAYS) + " |")
     print("|---|---|" + "---|" * len(DELAYS))
     paths = [policies_dir() / f"{e}.pt" for e in args.envs]
-    fair = policies_dir() / "pendulum-fair.pt"
-    if "pendulum" in args.envs and fair.is_file():
-        paths.insert(1, fair)
+    if "pendulum" in args.envs:  # the policies trained under a delay, beside the shipped one
+        paths[1:1] = [p for p in (policies_dir() / "pendulum-fair.pt",
+                                  policies_dir() / "pendulum-delay100.pt") if p.is_file()]
     for path in paths:
         n = args.episodes if path.stem.split("-")[0] in GAME else args.other_episodes
         t0 = time.perf_counter()

@@ -125,3 +125,7 @@ def test_the_fair_policy_plays_at_its_own_delay(tmp_path):
     assert app.phase == "results"
     with pytest.raises(UserError, match="--agent-delay 50"):
         make_game(tmp_path, camera=False, mode="versus", policy=fair)
+    slow = str(policies_dir() / "pendulum-delay100.pt")  # trained under 100 ms: 2 steps
+    app = make_game(tmp_path, camera=False, mode="versus", rounds=1, round_seconds=1.0, policy=slow,
+                    agent_delay_ms=100.0)
+    assert "sees 100 ms late" in app.session.opponent.note
