@@ -154,3 +154,25 @@ def test_tab_from_the_lander_to_a_one_value_env_falls_back_to_its_mapping() -> N
     assert s.humans[0].hand.mapping == "roll"
     with pytest.raises(UserError, match="two-value action"):  # asked for outright: one line
         Session(options(env="pendulum", mapping="roll+height", mode="solo"), has_camera=True, render=False)
+
+
+def test_a_fist_cancels_calibration_help_and_pause(tmp_path) -> None:
+    from test_game_support import make_game
+
+    from app.play.inputs import Command
+
+    game = make_game(tmp_path, gestures=True, mode="solo")
+    game.start(0.0)
+    assert game.hands_free is not None
+    game.command(Command.CALIBRATE, 0.1)
+    assert game.session.calibrating
+    game.command(Command.CANCEL, 0.2)
+    assert not game.session.calibrating
+    game.command(Command.HELP, 0.3)
+    game.command(Command.CANCEL, 0.4)
+    assert not game.has("help")
+    game.command(Command.PAUSE, 0.5)
+    assert game.has("paused")
+    game.command(Command.CANCEL, 0.6)
+    assert not game.has("paused")
+    assert make_game(tmp_path, gestures=True, camera=False).hands_free is None  # no camera, no gestures
