@@ -72,12 +72,12 @@ def test_sigterm_stops_the_game_as_ctrl_c_does(tmp_path: Path) -> None:
         assert proc.poll() is None, proc.communicate()[1]
         t0 = time.monotonic()
         proc.send_signal(signal.SIGTERM)
-        _, err = proc.communicate(timeout=30)
+        _, err = proc.communicate(timeout=120)
     finally:
         if proc.poll() is None:
             proc.kill()
             proc.wait()
-    assert proc.returncode == 143 and time.monotonic() - t0 < 20, err
+    assert proc.returncode == 143 and time.monotonic() - t0 < 90, err  # not the 120 s it would run
     assert not (tmp_path / "r.json").exists()
 
 

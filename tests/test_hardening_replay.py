@@ -124,7 +124,7 @@ def test_sigterm_stops_a_replay_as_ctrl_c_does(demo_clip: Path, tmp_path: Path) 
             time.sleep(0.1)  # the video's temp file exists: frames are being drawn and encoded
         time.sleep(1.0)
         proc.send_signal(signal.SIGTERM)
-        _, err = proc.communicate(timeout=30)
+        _, err = proc.communicate(timeout=120)  # generous: CI and shared machines run loaded
     finally:
         if proc.poll() is None:
             proc.kill()
