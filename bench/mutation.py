@@ -67,6 +67,8 @@ def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--modules", nargs="+", default=MODULES, help="files to mutate")
     p.add_argument("--tests", nargs="+", default=TESTS, help="test files that may kill a mutant")
+    p.add_argument("names", nargs="*", help="only these mutants (mutmut's names, e.g. from an earlier run's "
+                   "list of survivors); default: all")
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="mutants tested at once")
     p.add_argument("--keep", help="work in this folder and keep it (default: a temporary one); run "
                    "again with the same folder after adding tests and mutmut re-tests only the "
@@ -89,8 +91,8 @@ def main() -> int:
         f.write(config(args.modules, tests))
     print(f"mutmut over {len(args.modules)} modules in {work} (an hour or more on 2 busy cores)", flush=True)
     start = time.monotonic()
-    run = subprocess.run(["nice", "-n", "10", str(mutmut), "run", "--max-children", str(args.jobs)],
-                         cwd=work, capture_output=True, text=True)
+    command = ["nice", "-n", "10", str(mutmut), "run", "--max-children", str(args.jobs), *args.names]
+    run = subprocess.run(command, cwd=work, capture_output=True, text=True)
     seconds = time.monotonic() - start
     if run.returncode != 0:
         sys.stderr.write(run.stdout[-3000:] + run.stderr[-3000:])
@@ -104,7 +106,7 @@ def main() -> int:
     print(f"{len(status)} mutants of {len(args.modules)} modules in {seconds:.0f} s "
           f"({args.jobs} at once, nice 10): " + ", ".join(f"{n} {s}" for s, n in sorted(counts.items())))
     for name, s in status.items():
-        if s in ("survived", "no tests", "suspicious"):
+        if s in ("survived", "no tests", "suspicious") and (not args.names or name in args.names):
             diff = subprocess.run([str(mutmut), "show", name], cwd=work, capture_output=True,
                                   text=True).stdout
             changed = [line for line in diff.splitlines()

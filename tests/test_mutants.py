@@ -4,6 +4,7 @@ clamps of the mapper, the choosers' lines, the continuous CartPole's spaces, DDP
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import gymnasium as gym
@@ -246,3 +247,21 @@ def test_step_and_episode_records_are_what_results_files_hold():
     ep = Episode(7, ret=-12.3456789123, steps=200, terminated=False, truncated=True)
     assert ep.as_dict() == {"seed": 7, "return": -12.345679, "steps": 200, "terminated": False,
                             "truncated": True}
+
+
+def test_the_arena_sums_each_episodes_return_and_bumps_its_version_on_every_change():
+    from app.game.arena import Arena
+
+    arena = Arena("cartpole", seed=0, render_mode=None)
+    assert arena.spec.name == "cartpole" and arena.env.render_mode is None
+    assert Arena("pendulum", render_mode="rgb_array").env.render_mode == "rgb_array"
+    versions, rewards = [arena.version], []
+    for _ in range(40):
+        reward, _ = arena.step(np.array([1.0], np.float32))  # falls, resets, falls again
+        rewards.append(reward)
+        versions.append(arena.version)
+    assert all(b > a for a, b in itertools.pairwise(versions))  # every step and reset
+    first = arena.episodes[0]
+    assert first.terminated and first.ret == pytest.approx(sum(rewards[: first.steps]))
+    second = arena.episodes[1]
+    assert second.ret == pytest.approx(sum(rewards[first.steps : first.steps + second.steps]))
