@@ -6,6 +6,7 @@ from __future__ import annotations
 import pygame
 
 from app.ui import panels, theme
+from app.ui.layout import layout
 from app.ui.panels import chip, px, text
 
 # Okabe-Ito after the hands' orange and purple: blue, sky blue, green, yellow, vermillion, grey
@@ -33,8 +34,6 @@ def lane_rects(right: pygame.Rect, n: int, pad: int) -> list[pygame.Rect]:
 def draw_league(surf: pygame.Surface, f, top_bar) -> list[pygame.Rect]:
     """The league layout of GameFrame `f` over the whole of `surf` (`top_bar` draws the top bar);
     returns the lanes' rectangles."""
-    from app.ui.game_view import layout
-
     w, h = surf.get_size()
     lay = layout((w, h), 1, len(f.gauges), 4 / 3)
     u = lay.unit

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import pygame
 
 from app.ui import theme
-from app.ui.game_view import Layout, unit
+from app.ui.layout import Layout, unit
 from app.ui.panels import chip, px, text
 
 HELP_KEYS = (
