@@ -39,6 +39,7 @@ def stop(p: subprocess.Popen) -> None:
             p.wait(timeout=30)
         except subprocess.TimeoutExpired:
             os.killpg(p.pid, signal.SIGKILL)
+            p.wait(timeout=30)
 
 
 def main() -> None:

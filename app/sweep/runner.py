@@ -55,7 +55,8 @@ def run_all(runs: list[Run], out: Path, address: str | None, cpus: int | None,
     os.environ.setdefault("RAY_AIR_NEW_OUTPUT", "0")
     by_folder = {r.folder: r for r in runs}
     try:
-        ray.init(address=address, num_cpus=None if address else cpus, log_to_driver=False,
+        # "local": a fresh Ray here, never a cluster some `ray start` left behind on this machine
+        ray.init(address=address or "local", num_cpus=None if address else cpus, log_to_driver=False,
                  include_dashboard=False, configure_logging=True, logging_level="ERROR")
     except (ConnectionError, RuntimeError, ValueError) as exc:
         where = f"the Ray cluster at {address}" if address else "a local Ray"
