@@ -17,6 +17,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from app.agents.trained import Policy
 from app.errors import UserError
 
 SUPPORTED = ("gesture-gym reads its own .pt + .json, Stable-Baselines3 zips of TD3, DDPG, SAC, PPO or A2C "
@@ -147,8 +148,6 @@ def check_fit(path: Path, spec, obs_dim: int, act_dim: int, trained_obs: int, tr
 
 def load_cleanrl(path: Path, env_name: str | None, obj: Any):
     """A CleanRL `ddpg_continuous_action.py` / `td3_continuous_action.py` save: (actor, qf1[, qf2])."""
-    from app.agents.policy import Policy
-
     actor_state = obj[0] if isinstance(obj, tuple | list) and obj else obj
     if not isinstance(actor_state, dict) or "fc_mu.weight" not in actor_state:
         raise UserError(f"{path} is not a policy this game reads: {SUPPORTED}")
@@ -174,20 +173,3 @@ def load_cleanrl(path: Path, env_name: str | None, obj: Any):
 
 def _fmt(v: np.ndarray) -> str:
     return " ".join(f"{x:g}" for x in np.ravel(v))
-
-
-def load_external(path: str | Path, env_name: str | None = None):
-    """An SB3 zip or a CleanRL save as a `Policy` for the env `env_name`; one-line refusals."""
-    path = Path(path)
-    data = read_bytes(path)
-    if data[:2] == b"PK" and path.suffix.lower() == ".zip":
-        from app.agents.sb3 import load_sb3
-
-        return load_sb3(path, data, env_name)
-    if data[:2] != b"PK" and path.suffix.lower() == ".zip":
-        raise UserError(f"{path} is not a zip: {SUPPORTED}")
-    obj = load_tensors(data, path, "the file")
-    if isinstance(obj, dict) and "net.0.weight" in obj and "action_offset" in obj:
-        raise UserError(f"policy manifest {path.with_suffix('.json')} is missing: keep the .json that "
-                        "`gesture-gym train` wrote beside the .pt")
-    return load_cleanrl(path, env_name, obj)

@@ -29,6 +29,7 @@ from app.agents.external import (
     manifest_for,
     numbered,
 )
+from app.agents.trained import Policy
 from app.errors import UserError
 
 _NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*(?:e[-+]?\d+)?|\.\d+(?:e[-+]?\d+)?|inf)", re.IGNORECASE)
@@ -145,8 +146,6 @@ def _family(meta: dict[str, Any], state: dict[str, torch.Tensor], path: Path) ->
 
 def load_sb3(path: Path, data: bytes, env_name: str | None):
     """The deterministic actor of an SB3 TD3/DDPG/SAC/PPO/A2C zip, playing `env_name`."""
-    from app.agents.policy import Policy
-
     try:
         zf = zipfile.ZipFile(io.BytesIO(data))
     except zipfile.BadZipFile:
