@@ -10,6 +10,7 @@ from typing import Any
 from ray import tune
 
 from app.sweep.grid import Run
+from app.sweep.handoff import SINKS, run_files
 from app.sweep.results import write_run
 from app.sweep.trial import NAME
 
@@ -22,11 +23,9 @@ class Collect(tune.Callback):
 
     def on_trial_result(self, iteration: int, trials: list, trial: Any, result: dict,
                         **info: Any) -> None:
-        from app.sweep.runner import _SINKS, run_files
-
         run = self.by_folder[trial.config["run"]["folder"]]
         folder = self.out / run.folder
-        sink = _SINKS[self.key]
+        sink = SINKS[self.key]
         if result.get("rc") != 0:
             sink(run, {"failed": True, "rc": result.get("rc"), "output": result.get("output")})
             return

@@ -3,8 +3,6 @@ run's folder the moment it finishes, so Ctrl-C and --resume keep every finished 
 
 from __future__ import annotations
 
-import base64
-import json
 import os
 import tempfile
 from collections.abc import Callable
@@ -13,13 +11,10 @@ from typing import Any
 
 from app.errors import UserError
 from app.sweep.grid import Run
-from app.sweep.trial import NAME
+from app.sweep.handoff import SINKS
 
 SWEEP_INSTALL = 'pip install -e ".[sweep]"'
 # The driver's callbacks, looked up by key: Tune pickles its callbacks, and these hold streams.
-_SINKS: dict[int, Callable[[Run, dict[str, Any]], None]] = {}
-
-
 def require_ray() -> Any:
     """The ray module, or a one-line UserError saying how to get it."""
     try:
@@ -29,19 +24,6 @@ def require_ray() -> Any:
         raise UserError(f"gesture-gym sweep runs on Ray Tune, an optional extra: {SWEEP_INSTALL}") \
             from None
     return ray
-
-
-def run_files(result: dict[str, Any], folder: Path) -> dict[str, bytes]:
-    """The run's files, its manifest's commands naming the run's folder instead of the scratch."""
-    files = {k: base64.b64decode(v) for k, v in result["files"].items()}
-    manifest = f"{NAME}.json"
-    if manifest in files:
-        m = json.loads(files[manifest])
-        scratch, here = result["scratch"], folder.as_posix()
-        m["command"] = m["command"].replace(scratch, here)
-        m["commands"] = [c.replace(scratch, here) for c in m.get("commands", [])]
-        files[manifest] = json.dumps(m, indent=1, sort_keys=True).encode()
-    return files
 
 
 def run_all(runs: list[Run], out: Path, address: str | None, cpus: int | None,
@@ -64,7 +46,7 @@ def run_all(runs: list[Run], out: Path, address: str | None, cpus: int | None,
                         "--address (ray status shows it)") from None
 
     key = id(on_done)
-    _SINKS[key] = on_done
+    SINKS[key] = on_done
     from app.sweep.collect import Collect
 
     space = {"run": tune.grid_search([{"folder": r.folder, "argv": list(r.argv)} for r in runs])}
@@ -81,7 +63,7 @@ def run_all(runs: list[Run], out: Path, address: str | None, cpus: int | None,
             complete = False
         finally:
             ray.shutdown()
-            _SINKS.pop(key, None)
+            SINKS.pop(key, None)
     return complete
 
 
