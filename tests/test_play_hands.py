@@ -16,7 +16,7 @@ from app.errors import UserError
 from app.game.options import HandOptions
 from app.play.driver import LiveOptions, run_live
 from app.replay import ReplayOptions, run_replay
-from app.vision.frames import camera_spec
+from app.vision.stream import camera_spec
 
 pytest.importorskip("Box2D", reason="LunarLander needs the box2d extra")
 

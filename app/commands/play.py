@@ -121,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
     policy, league = _agents(args)
     if league:
         match = replace(match, agents=len(league))
-    from app.vision.frames import camera_spec
+    from app.vision.stream import camera_spec
 
     camera = None if args.camera is None else camera_spec(args.camera)
     gestures = args.video is None if args.gestures is None else args.gestures

@@ -111,7 +111,8 @@ def paced(camera, fps: float, seconds: float | None, stall_after: float = 2.0) -
 
 
 def run(args: argparse.Namespace) -> int:
-    from app.vision.frames import CameraSource, CameraStalled, camera_spec
+    from app.vision.frames import CameraSource, CameraStalled
+    from app.vision.stream import camera_spec
 
     out = check_out(args.out)
     if args.seconds is not None and not args.seconds > 0:
