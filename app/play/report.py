@@ -10,6 +10,7 @@ from app.game import journal
 from app.game.league import Entrant, LeagueResult
 from app.game.match import AGENT, ROUND_SEED_STRIDE
 from app.game.scoreboard import Entry
+from app.play.round_record import turn_report
 from app.play.session import Session
 from app.ui import text
 
@@ -87,7 +88,7 @@ def report(s: Session, playing: bool) -> dict:
     `playing`: a turn is under way (its steps so far are reported, as not finished)."""
     turns = list(s.turns_played)
     if s.turn is not None and playing and s.turn.clock.k:
-        turns.append(s.turn_report(s.turn, finished=False))
+        turns.append(turn_report(s.turn, finished=False))
     out = s.match.outcome()
     return {
         "env": s.spec.name, "env_id": s.spec.env_id, "env_kwargs": s.spec.kwargs,

@@ -17,20 +17,20 @@ from app import envs
 from app.control.calibration import Calibration
 from app.control.geometry import palm_centre
 from app.control.two_axis import is_two_axis
-from app.errors import UserError
-from app.game.contest import Contest, contest_opponent, reset_agent, value_model, value_source
+from app.game.contest import Contest, contest_opponent, reset_agent
 from app.game.controllers import Decision, HandController, KeyController, config_for
-from app.game.ladder import Level, load_ladder
+from app.game.ladder import Level
 from app.game.match import AGENT, HUMANS, Match, MatchConfig, Turn, league_agent, needs_agent
 from app.game.opponents import Opponent, load_opponent
 from app.game.scoreboard import Scoreboard, clean_name
 from app.game.timeline import SimClock
-from app.game.trajectory import PlayerTrack, family_of, plot_data
+from app.game.trajectory import PlayerTrack
 from app.play import events
 from app.play.calibrating import Calibrating
 from app.play.events import Event
 from app.play.options import STALL_AFTER, GameOptions
 from app.play.players import Human, Metrics
+from app.play.round_record import RoundRecord, turn_report
 
 
 def env_switched(session: Session, space) -> bool:
@@ -38,7 +38,7 @@ def env_switched(session: Session, space) -> bool:
     return session.spec.name != session.opts.match.env and getattr(space, "shape", None) != (2,)
 
 
-class Session(Calibrating):
+class Session(Calibrating, RoundRecord):
     """One window's match: its players, the turn being played, the sim clock and what happened."""
 
     def __init__(self, opts: GameOptions, has_camera: bool, aspect: float = 16 / 9,
@@ -191,7 +191,7 @@ class Session(Calibrating):
     def end_turn(self, now: float, snapshot: Callable[[Any, int], Any]) -> None:
         """Record the finished turn; `snapshot(lane, i)` keeps how each lane looked at its end."""
         turn = self.turn
-        self.turns_played.append(self.turn_report(turn))
+        self.turns_played.append(turn_report(turn))
         for i, lane in enumerate(turn.lanes):
             self.snapshots[lane.plan.owner] = snapshot(lane, i)
         self.keep_tracks(turn)
@@ -205,57 +205,11 @@ class Session(Calibrating):
         if self.match.finished:
             self.emit(events.MATCH_OVER, now, winner=self.match.outcome().winner)
 
-    def keep_tracks(self, turn: Turn) -> None:
-        """Keep the turn's lanes as plot tracks; a round's plot data once all its turns are in."""
-        r = turn.plan.round
-        tracks = self.round_tracks.setdefault(r, [])
-        for lane in turn.lanes:
-            track = PlayerTrack(lane.plan.owner)
-            for rec, obs in zip(lane.records, lane.observations, strict=True):
-                track.add(rec.t, obs, rec.action, rec.episode)
-            tracks[:] = [t for t in tracks if t.player != track.player] + [track]
-        done = len([x for x in self.match.results if x.plan.round == r]) + 1
-        if done == len(self.match.plans_of_round(r)) and family_of(self.spec.name):
-            title = f"round {r}: what each player did ({self.spec.name})"
-            self.round_plots[r] = plot_data(self.spec.name, tracks, title)
-
-    @property
-    def ladder_top(self) -> int | None:
-        """The highest level of this env's ladder (None: it has none)."""
-        try:
-            return load_ladder(self.spec.name)[-1].level
-        except UserError:
-            return None
-
-    def value_map(self):
-        """(batched act, critic, the grid) of the agent's value map on Pendulum, else None; made
-        once per env and agent."""
-        path = value_source(self.spec.name, self.level, self.opts.policy)
-        if path is None:
-            return None
-        if getattr(self, "_value", (None,))[0] != path:
-            from app.agents.value_map import value_map
-
-            act, critic = value_model(path)
-            self._value = (path, act, critic, value_map(act, critic))
-        return self._value[1:]
-
     def undo_turn(self) -> None:
         """Forget the turn just finished (R on its banner plays it again)."""
         self.match.index -= 1
         self.match.results.pop()
         self.turns_played.pop()
-
-    def turn_report(self, turn: Turn, finished: bool = True) -> dict:
-        return {
-            "round": turn.plan.round, "turn": turn.plan.turn, "seed": turn.plan.seed,
-            "finished": finished,
-            "lanes": [{"owner": lane.plan.owner, "drivers": list(lane.plan.drivers),
-                       "combine": lane.plan.combine, "score": lane.score.as_dict(),
-                       "episode_seeds": [e.seed for e in lane.arena.episodes if e.steps],
-                       "steps": [r.as_dict() for r in lane.records],
-                       "driver_actions": lane.driver_actions} for lane in turn.lanes],
-        }
 
     # ---- input --------------------------------------------------------------------------------
 
