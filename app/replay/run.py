@@ -5,6 +5,7 @@ source -> tracker -> mapper -> session (arena at its physical rate, on the video
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 import tempfile
@@ -84,17 +85,20 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
         with HandTracker(model, num_hands=1) as tracker:
             # a worker thread pays off only when there is drawing and encoding to overlap
             pairs = tracked(source, tracker) if recorder else ((f, tracker.track(f)) for f in source)
-            for frame, hf in pairs:
-                hand = hf.hands[0].landmarks if hf.hands else None
-                decision = controller.decide(hf.t, hand)
-                turn.observe(hf.t, PLAYER, decision)
-                frames += 1
-                frames_with_hand += hand is not None
-                if recorder is not None:
-                    if arena.version != env_version:
-                        env_rgb, env_version = arena.render(), arena.version
-                    recorder.write(solo_frame(spec, frame.rgb, hf, decision, arena, env_rgb))
-                bar.update(1, ret=arena.episode.ret)
+            # closed before the tracker is: a worker still inside MediaPipe when Ctrl-C tears the
+            # tracker down aborts the process (SIGABRT) instead of exiting 130
+            with contextlib.closing(pairs):
+                for frame, hf in pairs:
+                    hand = hf.hands[0].landmarks if hf.hands else None
+                    decision = controller.decide(hf.t, hand)
+                    turn.observe(hf.t, PLAYER, decision)
+                    frames += 1
+                    frames_with_hand += hand is not None
+                    if recorder is not None:
+                        if arena.version != env_version:
+                            env_rgb, env_version = arena.render(), arena.version
+                        recorder.write(solo_frame(spec, frame.rgb, hf, decision, arena, env_rgb))
+                    bar.update(1, ret=arena.episode.ret)
         if frames == 0:
             raise UserError(f"{opts.video} has no frames that decode: check the file, or record a new clip")
         ok = True
