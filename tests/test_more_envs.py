@@ -36,8 +36,11 @@ def test_env_makes_steps_and_renders(name):
     obs, _ = env.reset(seed=0)
     assert env.observation_space.contains(obs)
     first = env.render()
-    for _ in range(20):
-        obs, reward, terminated, truncated, _ = env.step(env.action_space.sample())
+    env.action_space.seed(0)
+    for _ in range(20):  # a full push where the action is a force, so the scene surely moves
+        action = env.action_space.high if isinstance(env.action_space, gym.spaces.Box) \
+            else env.action_space.sample()
+        obs, reward, terminated, truncated, _ = env.step(action)
         assert np.isfinite(reward) and env.observation_space.contains(obs)
         if terminated or truncated:
             break
