@@ -9,7 +9,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from app.errors import UserError
+from app.errors import UserError, install_hint
 
 CARTPOLE_CONTINUOUS_ID = "GestureGym/CartPoleContinuous-v1"
 
@@ -37,7 +37,6 @@ HVAC_ID = "GestureGym/HVAC-v0"
 if HVAC_ID not in gym.registry:
     gym.register(id=HVAC_ID, entry_point="app.envs.hvac:HVACEnv")  # it truncates itself after its days
 
-BOX2D_INSTALL = "pip install -e \".[box2d]\""  # the optional extra with Box2D
 
 
 @dataclass(frozen=True)
@@ -189,5 +188,5 @@ def make(name: str, render_mode: str | None = None, **overrides: Any) -> gym.Env
         return gym.make(spec.env_id, render_mode=render_mode, **{**spec.kwargs, **overrides})
     except gym.error.DependencyNotInstalled as exc:
         if "box2d" in str(exc).lower():
-            raise UserError(f"{spec.name} needs Box2D, an optional extra: {BOX2D_INSTALL}") from None
+            raise UserError(f"{spec.name} needs Box2D, an optional extra: {install_hint('box2d')}") from None
         raise UserError(f"{spec.name} needs a package that is not installed: {exc}") from None

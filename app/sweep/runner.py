@@ -9,11 +9,11 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from app.errors import UserError
+from app.errors import UserError, install_hint
 from app.sweep.grid import Run
 from app.sweep.handoff import SINKS
 
-SWEEP_INSTALL = 'pip install -e ".[sweep]"'
+
 # The driver's callbacks, looked up by key: Tune pickles its callbacks, and these hold streams.
 def require_ray() -> Any:
     """The ray module, or a one-line UserError saying how to get it."""
@@ -21,7 +21,7 @@ def require_ray() -> Any:
         import ray
         from ray import tune  # noqa: F401
     except ImportError:
-        raise UserError(f"gesture-gym sweep runs on Ray Tune, an optional extra: {SWEEP_INSTALL}") \
+        raise UserError(f"gesture-gym sweep runs on Ray Tune, an optional extra: {install_hint('sweep')}") \
             from None
     return ray
 
