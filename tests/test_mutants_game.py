@@ -1,0 +1,298 @@
+"""Tests written for the mutation bench's survivors in app/game (match, scoring, outcome, plans): what
+results.json and the lesson report read from a score, the totals over rounds, who won and how."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from app.errors import UserError
+from app.game.match import AGENT, Match, MatchConfig, TurnResult
+from app.game.outcome import decide
+from app.game.plans import LanePlan, TurnPlan
+from app.game.scoring import (
+    PENDULUM_ANCHORS,
+    PENDULUM_BEST,
+    PENDULUM_NOTHING,
+    UPRIGHT_DEG,
+    Score,
+    is_upright,
+    kind_of,
+    pendulum_score,
+)
+
+UP, DOWN = np.array([1.0, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0])
+HVAC_INFO = {"discomfort_kh": 0.25, "energy_kwh": 0.5, "cost": 0.125}
+
+
+def pendulum(obs_seq, reward: float = -2.0, dt: float = 0.05, env: str = "pendulum") -> Score:
+    s = Score.for_env(env, dt)
+    for obs in obs_seq:
+        s.add(obs, reward, False)
+    return s
+
+
+# --- scoring: what a round's score says ----------------------------------------------------------
+
+def test_a_pendulum_score_as_results_json_and_the_report_read_it():
+    s = pendulum([UP] * 3 + [DOWN] * 2, reward=-1.234567891)
+    expected_score = round(pendulum_score(5 * -1.234567891, 5), 3)
+    assert s.as_dict() == {"return": round(5 * -1.234567891, 6), "steps": 5, "falls": 0,
+                           "upright_s": 0.15, "knockdowns": 1, "score": expected_score}
+    assert s.board_score == pytest.approx(s.normalised) and s.points == pytest.approx(s.ret)
+
+
+def test_a_cartpole_score_as_results_json_reads_it():
+    s = Score.for_env("cartpole", 0.02)
+    for k in range(12):
+        s.add(np.zeros(4), 1.0, terminated=k == 4)
+    assert s.as_dict() == {"return": 12.0, "steps": 12, "falls": 1, "upright_s": 0.14, "knockdowns": 0}
+    assert s.board_score == pytest.approx(0.14) and s.normalised is None
+
+
+def test_an_hvac_score_adds_discomfort_energy_and_cost_from_each_steps_info():
+    s = Score.for_env("hvac", 300.0)
+    for _ in range(4):
+        s.add(np.zeros(7), -0.375, False, HVAC_INFO)
+    s.add(np.zeros(7), -0.0, False, None)  # a step without info adds nothing but the step
+    assert s.as_dict() == {"return": -1.5, "steps": 5, "falls": 0, "upright_s": 1500.0, "knockdowns": 0,
+                           "discomfort_kh": 1.0, "energy_kwh": 2.0, "cost": 0.5}
+    assert s.board_score == -1.5 and s.points == -1.5
+    other = Score.for_env("pendulum", 0.05)
+    other.add(UP, -1.0, False, HVAC_INFO)  # another env's info is not HVAC's bill
+    assert (other.discomfort_kh, other.energy_kwh, other.cost) == (0.0, 0.0, 0.0)
+
+
+def test_other_envs_score_by_their_return_and_have_no_board_figure():
+    s = Score.for_env("cstr", 0.6)
+    assert s.kind == "other" == kind_of("mountaincar")
+    for _ in range(3):
+        s.add(np.zeros(3), 0.5, False)
+    assert s.points == 1.5 and s.board_score is None and s.normalised is None
+    assert s.as_dict() == {"return": 1.5, "steps": 3, "falls": 0, "upright_s": pytest.approx(1.8),
+                           "knockdowns": 0}
+
+
+def test_the_gentle_pendulum_is_scored_against_its_own_anchors():
+    assert Score.for_env("pendulum-gentle", 0.05).anchors == PENDULUM_ANCHORS["pendulum-gentle"]
+    assert Score.for_env("pendulum", 0.05).anchors == (PENDULUM_NOTHING, PENDULUM_BEST)
+    nothing, best = PENDULUM_ANCHORS["pendulum-gentle"]
+    s = pendulum([UP] * 200, reward=best / 200, env="pendulum-gentle")
+    assert s.normalised == pytest.approx(100.0)
+    assert pendulum_score(nothing, 200, nothing, best) == pytest.approx(0.0)
+
+
+def test_a_round_without_steps_scores_zero():
+    assert pendulum_score(-500.0, 0) == 0.0 and pendulum_score(-500.0, -1) == 0.0
+    assert Score.for_env("pendulum", 0.05).normalised == 0.0
+
+
+def test_upright_is_within_20_degrees_of_the_top():
+    def at(deg: float) -> np.ndarray:
+        return np.array([math.cos(math.radians(deg)), math.sin(math.radians(deg)), 0.0])
+
+    assert is_upright("pendulum", at(UPRIGHT_DEG - 0.01)) and is_upright("pendulum", at(-19.9))
+    assert not is_upright("pendulum", at(UPRIGHT_DEG + 0.01)) and not is_upright("pendulum", at(180))
+    assert is_upright("cartpole", np.zeros(4)) and is_upright("other", np.array([-1.0, 0, 0]))
+
+
+def test_swing_ups_and_knockdowns_count_each_crossing_of_the_line():
+    s = pendulum([DOWN, UP, UP, DOWN, UP, DOWN, DOWN])
+    assert (s.swing_ups, s.knockdowns, s.upright_steps) == (2, 2, 3)
+    first = pendulum([UP, DOWN])  # upright from the first step: a swing-up, then a knockdown
+    assert (first.swing_ups, first.knockdowns) == (1, 1)
+    c = Score.for_env("cartpole", 0.02)
+    for term in (False, True, False):
+        c.add(np.zeros(4), 1.0, term)
+    assert (c.swing_ups, c.knockdowns, c.upright_steps) == (0, 0, 2)
+
+
+def test_totals_add_every_rounds_tally():
+    a, b = Score.for_env("hvac", 300.0), Score.for_env("hvac", 300.0)
+    a.add(np.zeros(7), -1.0, False, HVAC_INFO)
+    for _ in range(2):
+        b.add(np.zeros(7), -2.0, False, HVAC_INFO)
+    t = Score.total([a, b])
+    assert (t.kind, t.dt, t.ret, t.steps, t.upright_steps) == ("hvac", 300.0, -5.0, 3, 3)
+    assert (t.discomfort_kh, t.energy_kwh, t.cost) == (0.75, 1.5, 0.375)
+    p = [pendulum([UP, DOWN, UP], env="pendulum-gentle"), pendulum([DOWN, UP, DOWN], env="pendulum-gentle")]
+    tp = Score.total(p)
+    assert tp.anchors == PENDULUM_ANCHORS["pendulum-gentle"] and tp.knockdowns == 2
+    assert tp.upright_steps == 3 and tp.ret == -12.0
+    c1, c2 = Score.for_env("cartpole", 0.02), Score.for_env("cartpole", 0.02)
+    for k in range(5):
+        c1.add(np.zeros(4), 1.0, k == 2)
+    c2.add(np.zeros(4), 1.0, True)
+    tc = Score.total([c1, c2])
+    assert (tc.falls, tc.best_streak) == (2, 3 + 1)  # the sum of each round's longest balance
+
+
+# --- who won --------------------------------------------------------------------------------------
+
+def scored(points: dict[str, float]) -> dict[str, Score]:
+    out = {}
+    for who, ret in points.items():
+        s = Score.for_env("pendulum", 0.05)
+        s.add(DOWN, ret, False)
+        out[who] = s
+    return out
+
+
+def result(r: int, points: dict[str, float]) -> TurnResult:
+    return TurnResult(TurnPlan(r, 1, 100 * (r - 1), tuple(LanePlan((p,)) for p in points)), scored(points))
+
+
+def match(mode: str, rounds: int, *turns: dict[str, float]) -> Match:
+    m = Match(MatchConfig("pendulum", mode, rounds=rounds))
+    for i, points in enumerate(turns):
+        m.results.append(result(i + 1, points))
+        m.index += 1
+    return m
+
+
+def test_more_rounds_won_beats_a_better_total():
+    m = match("versus", 3, {"p1": -10.0, AGENT: -20.0}, {"p1": -10.0, AGENT: -20.0},
+              {"p1": -500.0, AGENT: -20.0})
+    out = m.outcome()
+    assert (out.decided, out.winner, out.runner_up) == ("rounds", "p1", AGENT)
+    assert out.rounds_won == {"p1": 2, AGENT: 1} and out.rounds_played == 3
+    assert out.totals["p1"].ret == -520.0 and out.totals[AGENT].ret == -60.0
+
+
+def test_equal_rounds_are_decided_by_the_total_margin():
+    m = match("versus", 2, {"p1": -10.0, AGENT: -20.0}, {"p1": -40.0, AGENT: -25.0})
+    out = m.outcome()
+    assert (out.decided, out.winner, out.runner_up) == ("margin", AGENT, "p1")
+    assert out.rounds_won == {"p1": 1, AGENT: 1}
+    one = match("versus", 1, {"p1": -30.0, AGENT: -20.0}).outcome()
+    assert (one.decided, one.winner, one.runner_up) == ("margin", AGENT, "p1")
+
+
+def test_equal_rounds_and_totals_are_a_draw_and_a_tied_round_has_no_winner():
+    m = match("versus", 2, {"p1": -10.0, AGENT: -10.0}, {"p1": -10.0, AGENT: -10.0})
+    assert m.round_winner(1) is None
+    out = m.outcome()
+    assert (out.decided, out.winner, out.runner_up, out.rounds_won) == ("draw", None, None, {})
+    assert out.rounds_played == 2 and set(out.totals) == {"p1", AGENT}
+
+
+def test_nothing_played_and_a_player_alone():
+    assert decide([], lambda r: None, "versus").decided == "nothing"
+    alone = match("solo", 1, {"p1": -10.0}).outcome()
+    assert (alone.decided, alone.winner, set(alone.totals)) == ("alone", None, {"p1"})
+
+
+def test_a_turns_round_is_undecided_until_every_turn_is_played():
+    m = Match(MatchConfig("pendulum", "turns", rounds=1, players=2))
+    m.results.append(TurnResult(m.plans[0], scored({"p1": -5.0})))
+    m.results.append(TurnResult(m.plans[1], scored({"p2": -7.0})))
+    assert m.round_winner(1) is None  # two scores, but the agent has not played
+    m.results.append(TurnResult(m.plans[2], scored({AGENT: -9.0})))
+    assert m.round_winner(1) == "p1" and m.round_results(1).keys() == {"p1", "p2", AGENT}
+    assert m.round_winner(2) is None  # no such round
+
+
+def test_watch_and_assist_rounds_have_no_winner():
+    for mode in ("watch", "assist"):
+        m = match(mode, 1, {"p1": -5.0, AGENT: -9.0})
+        assert m.round_winner(1) is None
+    team = match("assist", 1, {"team": -5.0})
+    assert team.round_winner(1) is None and team.outcome().decided == "alone"
+
+
+def test_disturb_rounds_go_to_whoever_held_most():
+    def held(upright: int, of: int = 10, env: str = "pendulum") -> Score:
+        s = Score.for_env(env, 0.05)
+        for k in range(of):
+            s.add(UP if k < upright else DOWN, -1.0, False)
+        return s
+
+    m = Match(MatchConfig("pendulum", "disturb", rounds=3))
+    for r, up in ((1, 5), (2, 4), (3, 9)):
+        m.results.append(TurnResult(m.plans[r - 1], {AGENT: held(up)}))
+    assert [m.round_winner(r) for r in (1, 2, 3)] == [AGENT, "humans", AGENT]  # half the round holds
+    out = m.outcome()
+    assert (out.decided, out.winner, out.rounds_won) == ("disturb", AGENT, {AGENT: 2, "humans": 1})
+    m2 = Match(MatchConfig("pendulum", "disturb", rounds=2))
+    for r, up in ((1, 1), (2, 9)):
+        m2.results.append(TurnResult(m2.plans[r - 1], {AGENT: held(up)}))
+    assert m2.outcome().winner == AGENT  # one round each: the agent keeps it
+    m2.results[1] = TurnResult(m2.plans[1], {AGENT: held(2)})
+    assert m2.outcome().winner == "humans"
+    assert Match(MatchConfig("pendulum", "disturb")).round_winner(1) is None  # nothing played yet
+    c = Match(MatchConfig("cartpole", "disturb", rounds=1))
+    fell = Score.for_env("cartpole", 0.02)
+    fell.add(np.zeros(4), 1.0, True)
+    c.results.append(TurnResult(c.plans[0], {AGENT: fell}))
+    assert c.round_winner(1) == "humans"
+    c.results[0] = TurnResult(c.plans[0], {AGENT: held(0, env="cartpole")})
+    assert c.round_winner(1) == AGENT
+
+
+# --- the match's turns, lanes and gauges -----------------------------------------------------------
+
+def test_players_are_named_for_the_screen_and_a_given_name_wins():
+    m = Match(MatchConfig("pendulum", "versus"), names={"p1": "Ada"})
+    assert m.names == {"p1": "Ada", "p2": "Player 2", AGENT: "Agent", "team": "Team"}
+    assert Match(MatchConfig()).names["p1"] == "Player 1"
+
+
+def test_a_match_starts_each_turn_where_it_is_and_moves_on_when_it_finishes():
+    m = Match(MatchConfig("pendulum", "turns", rounds=2, round_seconds=0.2))
+    seen = []
+    while not m.finished:
+        t = m.start(lambda obs: np.zeros(1, np.float32), t0=4.0, render_mode=None)
+        assert t.plan is m.plan and t.clock.t0 == 4.0 and t.lanes[0].arena.render_mode is None
+        t.advance(4.0 + 0.2)
+        assert t.done and len(t.lanes[0].records) == 4
+        res = m.finish(t)
+        assert m.results[-1] is res and res.plan is t.plan
+        seen.append((res.plan.round, res.plan.turn, m.index))
+        t.close()
+    assert seen == [(1, 1, 1), (1, 2, 2), (2, 1, 3), (2, 2, 4)]
+    assert m.plan is m.plans[-1]  # a finished match keeps showing its last turn
+    last = m.start(lambda obs: np.zeros(1, np.float32))  # drawn by default, from time 0
+    assert last.lanes[0].arena.render_mode == "rgb_array" and last.clock.t0 == 0.0
+    last.close()
+    with pytest.raises(UserError, match="mode turns needs an agent: give --policy FILE"):
+        m.start(None)
+
+
+def test_a_league_gives_each_agent_its_own_policy():
+    from app.game.match import Turn
+    from app.game.plans import league_agent
+
+    cfg = MatchConfig("pendulum", "league", rounds=1, players=0, agents=2, round_seconds=0.1)
+    agents = {league_agent(1): lambda o: np.array([1.5], np.float32),
+              league_agent(2): lambda o: np.array([-0.5], np.float32)}
+    t = Turn(Match(cfg).plan, cfg, agents, render_mode=None)
+    t.advance(0.1)
+    assert [lane.records[-1].action for lane in t.lanes] == [[1.5], [-0.5]]
+    assert [lane.value_of(lane.plan.drivers[0]) for lane in t.lanes] == [0.75, -0.25]
+    t.close()
+
+
+def test_gauges_read_a_box_action_over_its_own_range():
+    import gymnasium as gym
+
+    from app.game.match import Limits
+
+    pend = Limits(gym.spaces.Box(-2.0, 2.0, (1,), np.float32))
+    assert [pend.value(np.array([a])) for a in (-2.0, -1.0, 0.0, 1.0, 2.0, 5.0)] == [-1, -0.5, 0, 0.5, 1, 1]
+    lop = Limits(gym.spaces.Box(0.0, 4.0, (1,), np.float32))  # not centred on 0
+    assert [lop.value(a) for a in (0.0, 1.0, 2.0, 4.0, -3.0)] == [-1.0, -0.5, 0.0, 1.0, -1.0]
+    assert lop.centre() == pytest.approx([2.0]) and lop.centre().dtype == np.float32
+    two = Limits(gym.spaces.Box(np.array([-1.0, 0.0], np.float32), np.array([1.0, 10.0], np.float32)))
+    assert two.values(np.array([0.5, 7.5])) == (0.5, 0.5)
+    assert two.values([3.0, -1.0]) == (1.0, -1.0)
+    assert two.value(np.array([0.5, 7.5])) == 0.5  # the first component
+    d = Limits(gym.spaces.Discrete(3))
+    assert d.values(2) == (1.0,) and d.centre() == 0 and d.clip(2, 0, 1.0) == 2
+
+
+def test_only_solo_plays_without_an_agent():
+    from app.game.plans import MODES, needs_agent
+
+    assert [m for m in MODES if not needs_agent(m)] == ["solo"]
