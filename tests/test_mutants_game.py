@@ -296,3 +296,53 @@ def test_only_solo_plays_without_an_agent():
     from app.game.plans import MODES, needs_agent
 
     assert [m for m in MODES if not needs_agent(m)] == ["solo"]
+
+
+def test_a_replays_solo_turn_starts_from_its_seed_and_runs_as_long_as_the_clip():
+    from app.game.arena import Arena
+    from app.game.match import solo_turn
+
+    t = solo_turn("pendulum", seed=7)
+    assert (t.plan.round, t.plan.seed, t.plan.players, t.config.mode) == (1, 7, ("p1",), "solo")
+    assert t.total_steps > 10**9 and t.lanes[0].arena.render_mode == "rgb_array"
+    assert np.array_equal(t.lanes[0].arena.obs, Arena("pendulum", seed=7, render_mode=None).obs)
+    assert not np.array_equal(t.lanes[0].arena.obs, Arena("pendulum", seed=0, render_mode=None).obs)
+    t.close()
+
+
+def test_a_turn_before_any_hand_drives_from_the_centre_as_lost():
+    from app.game.match import Turn
+
+    cfg = MatchConfig("pendulum", "versus", rounds=1, round_seconds=0.01)  # shorter than a step
+    t = Turn(Match(cfg).plan, cfg, lambda o: np.array([1.0], np.float32), render_mode=None)
+    assert t.total_steps == 1
+    d = t.decisions["p1"]
+    assert (d.value, d.state, d.hand) == (0.0, "lost", False) and list(d.action) == [0.0]
+    t.advance(1.0)
+    human = t.lanes[0].records
+    assert t.done and len(human) == 1
+    assert (human[0].state, human[0].hand, human[0].action) == ("lost", False, [0.0])
+    t.close()
+
+
+def test_a_frame_on_a_steps_own_time_takes_that_step_at_once():
+    from app.game.match import Turn
+
+    def push(v: float):
+        from app.game.controllers import Decision
+
+        return Decision(np.array([v], np.float32), v / 2, "tracking", True)
+
+    cfg = MatchConfig("pendulum", "solo", rounds=1, round_seconds=0.15)  # steps at 0, 0.05, 0.1
+    t = Turn(Match(cfg).plan, cfg, None, render_mode=None)
+    t.observe(0.05, "p1", push(1.0))  # steps 0 and 0.05 are due: both taken now, 0.05 with this frame
+    assert t.clock.k == 2 and [r.action for r in t.lanes[0].records] == [[0.0], [1.0]]
+    t.observe(0.1, "p1", push(-1.0))  # the last step: the turn ends on this frame
+    assert t.done and [r.action for r in t.lanes[0].records] == [[0.0], [1.0], [-1.0]]
+    t.close()
+
+
+def test_a_turns_result_as_results_json_keeps_it():
+    res = result(2, {"p1": -4.0})
+    assert res.as_dict() == {"round": 2, "turn": 1, "seed": 100,
+                             "scores": {"p1": scored({"p1": -4.0})["p1"].as_dict()}}
