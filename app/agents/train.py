@@ -248,7 +248,7 @@ class Trainer:
     def manifest(self) -> dict[str, Any]:
         """Everything about this run a policy manifest records (the caller adds the evaluation
         and the command)."""
-        return {
+        manifest = {
             "algorithm": "DDPG",
             "env": {"name": self.spec.name, "id": self.spec.env_id, "kwargs": dict(self.spec.kwargs)},
             "observation_dim": self.obs_dim,
@@ -267,6 +267,9 @@ class Trainer:
             },
             "versions": versions(),
         }
+        if "init" in self.meta:  # the policy it started from (--init)
+            manifest["training"]["init"] = self.meta["init"]
+        return manifest
 
     def policy(self, state: dict[str, torch.Tensor] | None = None) -> Policy:
         """The current deterministic policy (a copy: training on does not change it), or the

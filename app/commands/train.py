@@ -82,6 +82,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--snapshot-at", type=COUNT, nargs="+", default=[], metavar="EP",
                    help="also write the policy after these episodes (NAME-epEP.pt + .json, "
                         "evaluated like the final one): the rungs of an agent ladder")
+    p.add_argument("--init", type=Path, default=None, metavar="POLICY",
+                   help="start from this policy's actor (and its critic, if written beside it "
+                        "with --with-critic) instead of fresh networks: to polish a policy")
     p.add_argument("--with-critic", action="store_true",
                    help="write the critic beside each policy (NAME-critic.pt): for the value map")
     p.add_argument("--until-competent", action="store_true",
@@ -129,6 +132,8 @@ def command_line(args: argparse.Namespace, env: str, seed: int, episodes: int, o
             parts += ["--val-seed", str(args.val_seed)]
     if args.snapshot_at:
         parts += ["--snapshot-at", *(str(e) for e in args.snapshot_at)]
+    if getattr(args, "init", None) is not None:
+        parts += ["--init", args.init.as_posix()]
     if args.with_critic:
         parts.append("--with-critic")
     if args.eval_episodes != 100:
@@ -180,6 +185,12 @@ def run(args: argparse.Namespace) -> int:
     paths = {k: out / f"{name}{suffix}" for k, suffix in (
         ("policy", ".pt"), ("ckpt", ".ckpt"), ("log", "-log.csv"), ("curve", "-curve.png"))}
     given = _given_hyper(args)
+    init = getattr(args, "init", None)
+    if init is not None and args.resume:
+        raise UserError("--init starts a run from a policy; --resume continues one: drop --init")
+    if init is not None and not init.is_file():
+        raise UserError(f"--init {init} not found: give a policy .pt written by "
+                        "`gesture-gym train`")
     if not args.resume:
         batch = given.get("batch_size", DDPGConfig.batch_size)
         if given.get("buffer_size", DDPGConfig.buffer_size) < batch:
@@ -226,6 +237,10 @@ def _train(args: argparse.Namespace, spec: Any, seed: int, out: Path, name: str,
                       else DDPGConfig(**given, **episodes))
         except ValueError as exc:
             raise UserError(f"{exc}: fix the flag") from None
+        if getattr(args, "init", None) is not None:
+            from app.agents.warm_start import check_init
+
+            init_manifest = check_init(args.init, spec.name, config)
         if args.force:
             old = [*paths.values(), paths["policy"].with_suffix(".json")]
             aside = move_aside(out, name, old)
@@ -234,6 +249,13 @@ def _train(args: argparse.Namespace, spec: Any, seed: int, out: Path, name: str,
         trainer = Trainer(spec.name, config, seed, render_mode=render_mode)
         meta = trainer.meta
         meta["commands"] = []
+        if getattr(args, "init", None) is not None:
+            from app.agents.warm_start import warm_start
+
+            meta["init"] = warm_start(trainer, args.init, init_manifest)
+            if meta["init"]["critic"] is None:
+                sys.stderr.write(f"--init: {args.init} has no critic beside it (train it with "
+                                 "--with-critic); the critic starts fresh\n")
     total = trainer.config.episodes
     cmd = command_line(args, spec.name, seed, total, out)
     meta.setdefault("commands", []).append(cmd)

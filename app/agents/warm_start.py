@@ -1,0 +1,69 @@
+"""A run that starts from a trained policy (`gesture-gym train --init POLICY`): its actor, and its
+critic if `--with-critic` wrote one beside it, become the networks and targets the run begins with.
+
+The buffer, optimisers and schedule start fresh: this polishes a policy, it does not resume a run.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from app.agents.ddpg import DDPGConfig
+from app.errors import UserError
+
+
+def _hidden(manifest: dict[str, Any]) -> tuple[int, ...]:
+    return tuple(int(h) for h in manifest["network"]["hidden"])
+
+
+def check_init(path: Path, env_name: str, config: DDPGConfig) -> dict[str, Any]:
+    """The init policy's manifest, once it is known to fit this run (a one-line UserError if
+    not: missing, unreadable, another env, other layer sizes or another delay)."""
+    from app.agents.policy import load_policy
+
+    if path.suffix != ".pt":
+        raise UserError(f"--init {path}: give a policy .pt written by `gesture-gym train`")
+    manifest = load_policy(path).manifest
+    trained_on = manifest["env"]["name"]
+    if trained_on != env_name:
+        raise UserError(f"--init {path} was trained on {trained_on}, not {env_name}: "
+                        f"give a {env_name} policy or --env {trained_on}")
+    if _hidden(manifest) != config.hidden:
+        sizes = " ".join(str(h) for h in _hidden(manifest))
+        raise UserError(f"--init {path} has hidden layers {sizes}: add --hidden {sizes}")
+    delay = int(manifest.get("hyperparameters", {}).get("delay_steps", 0))
+    if delay != config.delay_steps:
+        raise UserError(f"--init {path} was trained with --delay-steps {delay}: "
+                        f"give --delay-steps {delay} or another policy")
+    return manifest
+
+
+def warm_start(trainer: Any, path: Path, manifest: dict[str, Any]) -> dict[str, Any]:
+    """Load the actor (and critic, if there is one) of policy `path` into `trainer`'s agent and
+    its targets; returns what the run's manifest records about it."""
+    from app.agents.snapshots import load_critic
+
+    data = path.read_bytes()
+    state = torch.load(path, map_location="cpu", weights_only=True)
+    agent = trainer.agent
+    try:
+        agent.actor.load_state_dict(state)
+    except (KeyError, ValueError) as exc:
+        raise UserError(f"--init {path} does not fit this run ({exc}): give a policy with the "
+                        "same env and layer sizes") from None
+    agent.actor_target.copy_from(agent.actor)
+    entry: dict[str, Any] = {"policy": path.as_posix(),
+                             "weights_sha256": hashlib.sha256(data).hexdigest(), "critic": None}
+    if isinstance(manifest.get("critic"), dict):
+        critic = load_critic(path, manifest)
+        if critic.sizes != agent.critic.sizes:
+            raise UserError(f"--init {path}: its critic has layers {list(critic.sizes)}, this run "
+                            f"{list(agent.critic.sizes)}: give a policy with the same layer sizes")
+        agent.critic.copy_from(critic)
+        agent.critic_target.copy_from(agent.critic)
+        entry["critic"] = manifest["critic"]["sha256"]
+    return entry

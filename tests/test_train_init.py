@@ -1,0 +1,84 @@
+"""`gesture-gym train --init POLICY`: a run starts from a trained policy's actor and critic."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from app.cli import main
+
+QUICK = ["--env", "pendulum", "--hidden", "16", "16", "--eval-episodes", "1"]
+STILL = ["--actor-lr", "1e-12", "--critic-lr", "1e-12"]  # Adam moves a weight at most ~lr a step
+
+
+def _weights(path: Path) -> dict[str, np.ndarray]:
+    return {k: v.numpy() for k, v in torch.load(path, weights_only=True).items()}
+
+
+@pytest.fixture(scope="module")
+def source(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("src")
+    assert main(["train", *QUICK, "--episodes", "2", "--seed", "5", "--with-critic",
+                 "--out", str(out)]) == 0
+    return out / "pendulum.pt"
+
+
+def test_init_starts_from_the_given_actor_and_critic(source: Path, tmp_path: Path) -> None:
+    warm, cold = tmp_path / "warm", tmp_path / "cold"
+    args = [*QUICK, *STILL, "--episodes", "1", "--seed", "0", "--with-critic"]
+    assert main(["train", *args, "--init", str(source), "--out", str(warm)]) == 0
+    assert main(["train", *args, "--out", str(cold)]) == 0
+    src, got, fresh = (_weights(p) for p in (source, warm / "pendulum.pt", cold / "pendulum.pt"))
+    for k in src:
+        np.testing.assert_allclose(got[k], src[k], atol=1e-6)
+    assert any(not np.allclose(fresh[k], src[k], atol=1e-3) for k in src)  # the seed's own init
+    src_critic = _weights(source.with_name("pendulum-critic.pt"))
+    got_critic = _weights(warm / "pendulum-critic.pt")
+    for k in src_critic:
+        np.testing.assert_allclose(got_critic[k], src_critic[k], atol=1e-6)
+    m = json.loads((warm / "pendulum.json").read_text())
+    init = m["training"]["init"]
+    assert init["policy"] == source.as_posix() and init["critic"] is not None
+    assert init["weights_sha256"] == json.loads(source.with_suffix(".json").read_text())[
+        "weights_sha256"]
+    assert f"--init {source.as_posix()}" in m["command"]
+    assert "init" not in json.loads((cold / "pendulum.json").read_text())["training"]
+
+
+def test_init_without_a_critic_warms_the_actor_only(tmp_path: Path, capsys) -> None:
+    src = tmp_path / "src"
+    assert main(["train", *QUICK, "--episodes", "1", "--out", str(src)]) == 0
+    out = tmp_path / "run"
+    assert main(["train", *QUICK, *STILL, "--episodes", "1", "--seed", "9",
+                 "--init", str(src / "pendulum.pt"), "--out", str(out)]) == 0
+    assert "the critic starts fresh" in capsys.readouterr().err
+    a, b = _weights(src / "pendulum.pt"), _weights(out / "pendulum.pt")
+    assert all(np.allclose(a[k], b[k], atol=1e-6) for k in a)
+    assert json.loads((out / "pendulum.json").read_text())["training"]["init"]["critic"] is None
+
+
+@pytest.mark.parametrize(("extra", "says"), [
+    (["--init", "nowhere.pt"], "not found"),
+    (["--init", "SOURCE", "--hidden", "32", "32"], "add --hidden 16 16"),
+    (["--init", "SOURCE", "--env", "cartpole"], "trained on pendulum"),
+    (["--init", "SOURCE", "--delay-steps", "1"], "--delay-steps 0"),
+    (["--init", "SOURCE", "--resume"], "drop --init"),
+    (["--init", "SOURCE.json"], "give a policy .pt"),
+])
+def test_a_bad_init_is_refused_in_one_line_before_anything_moves(
+        source: Path, tmp_path: Path, capsys, extra: list[str], says: str) -> None:
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "pendulum.pt").write_bytes(b"an earlier run")  # --force would move it aside
+    extra = [str(source.with_suffix(e[6:] or ".pt")) if e.startswith("SOURCE") else e
+             for e in extra]
+    argv = ["train", *QUICK, "--episodes", "1", "--force", "--out", str(out), *extra]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert says in err and len(err.splitlines()) == 1 and "Traceback" not in err, err
+    assert (out / "pendulum.pt").read_bytes() == b"an earlier run"
+    assert sorted(p.name for p in out.iterdir()) == ["pendulum.pt"]
