@@ -36,6 +36,7 @@ class DDPGConfig:
     lr_decay: float = 1.0  # learning rates fall linearly to this fraction of their start
     delay_steps: int = 0  # actions reach the env this many steps late (app.agents.delay)
     updates_per_step: int = 1  # gradient updates after each env step (the page: 1)
+    td3: bool = False  # TD3's twin critics, target smoothing, delayed actor (app.agents.td3)
 
     def __post_init__(self) -> None:
         self.hidden = tuple(int(h) for h in self.hidden)
@@ -141,17 +142,19 @@ class DDPG:
         q2 = self.critic_target.forward(x)
         return batch.reward + F32(self.config.gamma) * (1.0 - batch.terminal) * q2
 
-    def critic_gradient(self, batch: Batch, target: np.ndarray) -> float:
-        """Gradient of mean((Q(s, a) - target)^2) into `critic.grad`; returns the loss."""
+    def critic_gradient(self, batch: Batch, target: np.ndarray, critic: MLP | None = None) -> float:
+        """Gradient of mean((Q(s, a) - target)^2) into the critic's `grad` (`critic`, default
+        the critic); returns the loss."""
+        critic = critic or self.critic
         x, gq, _ = self._buffers(batch.obs.shape[0])
         o = self.obs_dim
         x[:, :o] = batch.obs
         x[:, o:] = batch.action
-        q = self.critic.forward(x)
+        q = critic.forward(x)
         np.subtract(q, target, out=gq)
         loss = float(np.dot(gq[:, 0], gq[:, 0])) / gq.shape[0]
         gq *= F32(2.0 / gq.shape[0])
-        self.critic.backward(x, gq, input_grad=False)
+        critic.backward(x, gq, input_grad=False)
         return loss
 
     def actor_gradient(self, obs: np.ndarray) -> None:
@@ -167,8 +170,12 @@ class DDPG:
         d_out = dx[:, o:] * self.scale * (1.0 - th * th)
         self.actor.backward(obs, d_out, input_grad=False)
 
-    def update(self, batch: Batch) -> float:
-        """One critic step, one actor step (against the updated critic), soft target updates."""
+    def set_learning_rates(self, actor_lr: float, critic_lr: float) -> None:
+        self.actor_opt.lr, self.critic_opt.lr = actor_lr, critic_lr
+
+    def update(self, batch: Batch, rng: np.random.Generator | None = None) -> float:
+        """One critic step, one actor step (against the updated critic), soft target updates
+        (`rng` is for TD3's noise; DDPG draws none)."""
         target = self.td_target(batch)
         loss = self.critic_gradient(batch, target)
         self.critic_opt.step()

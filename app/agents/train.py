@@ -23,7 +23,7 @@ import torch
 
 import app
 from app.agents.buffer import ReplayBuffer
-from app.agents.ddpg import DDPG, DDPGConfig, terminal_flag
+from app.agents.ddpg import DDPGConfig, terminal_flag
 from app.agents.mlp import F32, flush_denormals
 from app.agents.networks import Actor
 from app.agents.policy import Policy
@@ -104,8 +104,10 @@ class Trainer:
         self.low = space.low.astype(F32).reshape(-1)
         self.high = space.high.astype(F32).reshape(-1)
         try:
-            self.agent = DDPG(self.obs_dim, self.low, self.high, self.config,
-                              np.random.default_rng(init_seq))
+            from app.agents.td3 import make_agent
+
+            self.agent = make_agent(self.obs_dim, self.low, self.high, self.config,
+                                    np.random.default_rng(init_seq))
         except ValueError as exc:
             self.env.close()
             raise UserError(f"{self.spec.name}: {exc}") from None
@@ -176,7 +178,7 @@ class Trainer:
                 self.steps += 1
                 if self.steps >= starts:
                     for _ in range(cfg.updates_per_step):
-                        loss = agent.update(buf.sample(rng, cfg.batch_size))
+                        loss = agent.update(buf.sample(rng, cfg.batch_size), rng)
                     if not math.isfinite(loss):
                         break
                 ret += float(reward)
@@ -212,7 +214,7 @@ class Trainer:
 
         now = scheduled(self.config, self.episode)
         self.agent.noise_std = now.noise * self.agent.scale
-        self.agent.actor_opt.lr, self.agent.critic_opt.lr = now.actor_lr, now.critic_lr
+        self.agent.set_learning_rates(now.actor_lr, now.critic_lr)
 
     def agent_finite(self) -> bool:
         """Whether every weight of the actor and critic is finite."""
@@ -249,7 +251,7 @@ class Trainer:
         """Everything about this run a policy manifest records (the caller adds the evaluation
         and the command)."""
         manifest = {
-            "algorithm": "DDPG",
+            "algorithm": "TD3" if self.config.td3 else "DDPG",
             "env": {"name": self.spec.name, "id": self.spec.env_id, "kwargs": dict(self.spec.kwargs)},
             "observation_dim": self.obs_dim,
             "action_low": self.low.tolist(),

@@ -99,6 +99,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--truncation-as-terminal", action="store_true", default=None,
                    help="reproduce the source page's bug: treat a time limit as a terminal state "
                         "(drops the bootstrap at every truncation)")
+    p.add_argument("--td3", action="store_true", default=None,
+                   help="TD3 instead of DDPG: twin critics, target policy smoothing, delayed "
+                        "actor updates (CleanRL's settings)")
     p.set_defaults(run=run)
 
 
@@ -109,6 +112,8 @@ def _given_hyper(args: argparse.Namespace) -> dict[str, Any]:
         given["hidden"] = tuple(given["hidden"])
     if args.truncation_as_terminal:
         given["truncation_as_terminal"] = True
+    if getattr(args, "td3", None):
+        given["td3"] = True
     return given
 
 
@@ -124,6 +129,8 @@ def command_line(args: argparse.Namespace, env: str, seed: int, episodes: int, o
             parts += [flag, *(str(v) for v in value)] if field == "hidden" else [flag, str(value)]
     if args.truncation_as_terminal:
         parts.append("--truncation-as-terminal")
+    if getattr(args, "td3", None):
+        parts.append("--td3")
     if args.keep_best:
         parts += ["--keep-best", str(args.keep_best)]
         if args.val_episodes != 20:
