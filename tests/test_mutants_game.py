@@ -346,3 +346,98 @@ def test_a_turns_result_as_results_json_keeps_it():
     res = result(2, {"p1": -4.0})
     assert res.as_dict() == {"round": 2, "turn": 1, "seed": 100,
                              "scores": {"p1": scored({"p1": -4.0})["p1"].as_dict()}}
+
+
+# --- each step as results.json keeps it -----------------------------------------------------------
+
+def test_each_step_is_recorded_from_the_turns_start_with_its_reward_state_and_episode():
+    from app.game.arena import Arena
+    from app.game.controllers import Decision
+    from app.game.match import Turn
+
+    cfg = MatchConfig("cartpole", "solo", rounds=1, round_seconds=3.0)
+    t = Turn(Match(cfg).plan, cfg, None, t0=3.0, render_mode=None)
+    t.use("p1", Decision(np.array([1.0], np.float32), 1.0, "holding", False))
+    t.advance(3.0 + 3.0)
+    lane, ref = t.lanes[0], Arena("cartpole", seed=0, render_mode=None)
+    episodes = []
+    for k, rec in enumerate(lane.records):
+        assert lane.observations[k] == [float(v) for v in ref.obs]
+        episodes.append(len(ref.episodes) - 1)
+        ref.step(np.array([1.0], np.float32))
+        assert rec.t == round(k * 0.02, 6)
+    assert [r.episode for r in lane.records] == episodes and episodes[-1] >= 2  # a full push falls
+    assert {(r.state, r.hand) for r in lane.records} == {("holding", False)}
+    assert lane.score.falls == sum(e.terminated for e in ref.episodes) >= 2
+    assert lane.driver_actions == [] and list(lane.applied) == [1.0]
+    t.close()
+
+
+def test_times_and_rewards_are_kept_to_six_decimals():
+    from app.game.arena import Arena
+    from app.game.match import Turn
+
+    cfg = MatchConfig("mountaincar", "solo", rounds=1, round_seconds=0.2)  # dt = 1/30 s
+    t = Turn(Match(cfg).plan, cfg, None, render_mode=None)
+    t.advance(0.2)
+    recs = t.lanes[0].records
+    assert [r.t for r in recs] == [round(k / 30, 6) for k in range(len(recs))] and recs[1].t == 0.033333
+    cfg = MatchConfig("pendulum", "solo", rounds=1, round_seconds=0.2)
+    t = Turn(Match(cfg).plan, cfg, None, render_mode=None)
+    t.advance(0.2)
+    ref = Arena("pendulum", seed=0, render_mode=None)
+    rewards = [round(ref.step(np.zeros(1, np.float32))[0], 6) for _ in range(4)]
+    assert [r.reward for r in t.lanes[0].records] == rewards and rewards[0] != round(rewards[0], 5)
+
+
+def test_a_versus_turn_records_the_humans_state_and_the_agents_lane_as_agent():
+    from app.game.controllers import Decision
+    from app.game.match import Turn
+
+    cfg = MatchConfig("pendulum", "versus", rounds=1, round_seconds=0.1)
+    t = Turn(Match(cfg).plan, cfg, lambda o: np.array([0.5], np.float32), render_mode=None)
+    t.use("p1", Decision(np.array([-1.0], np.float32), -0.5, "tracking", True))
+    t.advance(0.1)
+    human, agent = t.lanes
+    assert [(r.state, r.hand, r.action) for r in human.records] == [("tracking", True, [-1.0])] * 2
+    assert [(r.state, r.hand, r.action) for r in agent.records] == [(AGENT, False, [0.5])] * 2
+    cfg = MatchConfig("pendulum", "disturb", rounds=1, round_seconds=0.1)
+    t = Turn(Match(cfg).plan, cfg, lambda o: np.array([0.5], np.float32), render_mode=None)
+    t.use("p1", Decision(np.array([-1.0], np.float32), -0.5, "tracking", True))
+    t.advance(0.1)
+    lane = t.lanes[0]
+    assert lane.driver_actions == [{AGENT: [0.5], "p1": [-1.0]}] * 2 and list(lane.applied) == [-0.5]
+    assert [(r.state, r.action) for r in lane.records] == [("tracking", [-0.5])] * 2
+
+
+def test_assist_blends_each_component_of_a_many_valued_action():
+    import gymnasium as gym
+
+    from app.game.match import Limits, _combine
+
+    box = Limits(gym.spaces.Box(-1.0, 1.0, (2,), np.float32))
+    human, agent = np.array([1.0, -1.0], np.float32), np.array([0.0, 0.5], np.float32)
+    blended = _combine("blend", [("p1", human), (AGENT, agent)], 0.25, box)
+    assert blended == pytest.approx([0.25, -0.25 + 0.375]) and blended.dtype == np.float32
+    two = _combine("blend", [("p1", human), ("p2", -human), (AGENT, agent)], 0.5, box)
+    assert two == pytest.approx([0.0, 0.25])
+    added = _combine("add", [(AGENT, agent), ("p1", human)], 0.5, box)
+    assert added == pytest.approx([1.0, -0.5]) and added.dtype == np.float32
+
+
+def test_the_settings_a_match_refuses():
+    for kwargs, message in (({"players": 3}, "1 or 2 players can play, not 3"),
+                            ({"mode": "versus", "players": 0}, "1 or 2 players can play, not 0"),
+                            ({"mode": "league", "agents": 7}, "a league in the window has 1 to 6 agents"),
+                            ({"mode": "league", "agents": 0}, "a league in the window has 1 to 6 agents"),
+                            ({"round_seconds": 0.0}, "a round must last more than 0 s, not 0.0"),
+                            ({"slowmo": 0.04}, "slow motion must be between 0.05 and 1"),
+                            ({"mode": "party"}, "unknown mode 'party': choose one of solo, watch, turns")):
+        with pytest.raises(UserError, match=message):
+            MatchConfig(**kwargs)
+    assert MatchConfig(slowmo=0.05).slowmo == 0.05 and MatchConfig(slowmo=1.0).slowmo == 1.0
+    assert MatchConfig(assist_share=-2.0).assist_share == 0.0
+    league = Match(MatchConfig("pendulum", "league", players=0, agents=3))
+    assert league.plan.players == ("agent:1", "agent:2", "agent:3")
+    two = Match(MatchConfig("pendulum", "league", players=1, agents=2))
+    assert two.plan.players == ("p1", "agent:1", "agent:2")
