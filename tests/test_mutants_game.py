@@ -428,7 +428,11 @@ def test_assist_blends_each_component_of_a_many_valued_action():
 def test_the_settings_a_match_refuses():
     for kwargs, message in (({"players": 3}, "1 or 2 players can play, not 3"),
                             ({"mode": "versus", "players": 0}, "1 or 2 players can play, not 0"),
-                            ({"mode": "league", "agents": 7}, "a league in the window has 1 to 6 agents"),
+                            ({"mode": "league", "agents": 7},
+                             "^a league in the window has 1 to 6 agents, not 7: rank more with "
+                             "`gesture-gym league DIR`$"),
+                            ({"mode": "league", "players": 3},
+                             "^1 or 2 players can play, not 3: use --players 1 or 2$"),
                             ({"mode": "league", "agents": 0}, "a league in the window has 1 to 6 agents"),
                             ({"round_seconds": 0.0}, "a round must last more than 0 s, not 0.0"),
                             ({"slowmo": 0.04}, "slow motion must be between 0.05 and 1"),
@@ -441,3 +445,18 @@ def test_the_settings_a_match_refuses():
     assert league.plan.players == ("agent:1", "agent:2", "agent:3")
     two = Match(MatchConfig("pendulum", "league", players=1, agents=2))
     assert two.plan.players == ("p1", "agent:1", "agent:2")
+
+
+def test_every_mode_but_turns_plays_one_turn_a_round_from_the_rounds_seed():
+    from app.game.plans import MODES, plan_turns
+
+    for mode in MODES:
+        plans = plan_turns(mode, 2, seed=5, players=1, agents=2)
+        if mode == "turns":
+            assert [(p.round, p.turn) for p in plans] == [(1, 1), (1, 2), (2, 1), (2, 2)]
+            continue
+        assert [(p.round, p.turn, p.seed) for p in plans] == [(1, 1, 5), (2, 1, 105)], mode
+    league = plan_turns("league", 1, players=0, agents=2)[0]
+    assert [(lane.drivers, lane.combine) for lane in league.lanes] == [(("agent:1",), "single"),
+                                                                       (("agent:2",), "single")]
+    assert plan_turns("solo", 1)[0].seed == 0
