@@ -80,3 +80,70 @@ def test_the_building_steady_state_holds_still_with_every_gain(occ):
     d_in, d_m = m.flows(t_in, t_m, t_out, q_hp, q_sol, occ).derivatives()
     assert abs(d_in) < 1e-12 and abs(d_m) < 1e-12
     assert t_m > t_out and t_in > t_m  # heated from inside: warmest inside, the mass between
+
+
+def test_a_cstr_start_is_near_the_stable_steady_state():
+    env = CSTREnv()
+    starts = np.array([[i["Ca"], i["T"]] for i in (env.reset(seed=s)[1] for s in range(200))])
+    assert starts[:, 0].min() >= 0.877 - 0.03 and starts[:, 0].max() <= 0.877 + 0.03
+    assert starts[:, 1].min() >= 324.5 - 3.0 and starts[:, 1].max() <= 324.5 + 3.0
+    assert np.ptp(starts[:, 0]) > 0.05 and np.ptp(starts[:, 1]) > 5.0  # spread over the whole range
+
+
+def test_given_setpoints_one_value_or_one_per_step_and_the_last_one_holds():
+    env = CSTREnv(episode_steps=5)
+    _, info = env.reset(seed=0, options={"setpoints": 340.0})
+    assert info["T_setpoint"] == 340.0 and list(env.setpoints) == [340.0] * 5
+    env.reset(seed=0, options={"setpoints": [330.0, 335.0, 340.0]})
+    seen = [env.step(np.zeros(1, np.float32))[4]["T_setpoint"] for _ in range(5)]
+    assert seen == [335.0, 340.0, 340.0, 340.0, 340.0]  # after the schedule its last value holds
+    env.reset(seed=0, options={"setpoints": 330.0})
+    assert env.snapshot().steps == 0 and env.setpoint == 330.0  # a reset starts the count again
+
+
+def test_each_step_reports_the_reactor_in_info_and_the_observation():
+    env = CSTREnv()
+    env.reset(seed=3, options={"state": (0.6, 340.0), "setpoints": 355.0})
+    obs, _, _, _, info = env.step(np.array([-0.5], np.float32))
+    assert set(info) == {"Ca", "T", "Tc", "T_setpoint"} and info["Tc"] == 275.0
+    assert info["T_setpoint"] == 355.0
+    assert obs == pytest.approx([info["Ca"], (info["T"] - 350.0) / 50.0, 0.1], rel=1e-6)
+    hot, _ = env.reset(options={"state": (0.1, 460.0), "setpoints": 350.0})
+    cold, _ = env.reset(options={"state": (0.9, 200.0), "setpoints": 350.0})
+    assert hot[1] == 2.0 and cold[1] == -2.0  # clipped to the observation box
+
+
+def test_full_cooling_is_250_k_and_below_it_is_clipped():
+    a, b = CSTREnv(), CSTREnv()
+    a.reset(seed=1)
+    b.reset(seed=1)
+    *_, ia = a.step(np.array([-5.0], np.float32))
+    *_, ib = b.step(np.array([-1.0], np.float32))
+    assert ia["Tc"] == ib["Tc"] == 250.0 and ia["T"] == ib["T"]
+
+
+def test_a_runaway_step_stops_at_the_first_substep_past_400_k():
+    from app.envs.cstr import rk4_step
+
+    env = CSTREnv()
+    env.reset(options={"state": (0.5, 399.0), "setpoints": 350.0})
+    ca0, t0 = env.ca, env.t
+    _, reward, terminated, _, info = env.step(np.array([1.0], np.float32))
+    first = rk4_step(ca0, t0, 350.0, env.step_minutes / env.substeps)
+    assert first[1] >= 400.0 and terminated and reward == 0.0
+    assert info["T"] == first[1]  # not integrated on past the runaway
+
+
+def test_human_mode_draws_on_reset_and_on_every_step():
+    import pygame
+
+    env = CSTREnv(render_mode="human")
+    env.reset(seed=2)
+    screen = pygame.display.get_surface()
+    assert screen is not None and screen.get_size() == (960, 540)
+    before = pygame.surfarray.array3d(screen).copy()
+    for _ in range(3):  # each one shown at the env's 20 fps
+        env.step(np.array([1.0], np.float32))
+    assert not np.array_equal(pygame.surfarray.array3d(pygame.display.get_surface()), before)
+    env.close()
+    assert not pygame.display.get_init()
