@@ -27,6 +27,7 @@ def test_the_defaults_are_the_readmes():
         "batch_size": 64, "gamma": 0.99, "tau": 0.005, "noise": 0.1, "episodes": 200,
         "warmup_steps": 0, "truncation_as_terminal": False, "noise_final": None, "lr_decay": 1.0,
         "delay_steps": 0, "updates_per_step": 1, "td3": False,
+        "critic_warmup": 0,
     }
     assert c.learning_starts == 64 and DDPGConfig(warmup_steps=500).learning_starts == 500
 

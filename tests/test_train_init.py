@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import torch
 
+from app.agents.policy import policies_dir
 from app.cli import main
 
 QUICK = ["--env", "pendulum", "--hidden", "16", "16", "--eval-episodes", "1"]
@@ -65,7 +66,7 @@ def test_init_without_a_critic_warms_the_actor_only(tmp_path: Path, capsys) -> N
     (["--init", "nowhere.pt"], "not found"),
     (["--init", "SOURCE", "--hidden", "32", "32"], "add --hidden 16 16"),
     (["--init", "SOURCE", "--env", "cartpole"], "trained on pendulum"),
-    (["--init", "SOURCE", "--delay-steps", "1"], "--delay-steps 0"),
+    (["--init", "FAIR", "--delay-steps", "2", "--hidden", "128", "128"], "give --delay-steps 1"),
     (["--init", "SOURCE", "--resume"], "drop --init"),
     (["--init", "SOURCE.json"], "give a policy .pt"),
 ])
@@ -74,11 +75,44 @@ def test_a_bad_init_is_refused_in_one_line_before_anything_moves(
     out = tmp_path / "run"
     out.mkdir()
     (out / "pendulum.pt").write_bytes(b"an earlier run")  # --force would move it aside
-    extra = [str(source.with_suffix(e[6:] or ".pt")) if e.startswith("SOURCE") else e
-             for e in extra]
+    fair = policies_dir() / "pendulum-fair.pt"  # trained under --delay-steps 1
+    extra = [str(source.with_suffix(e[6:] or ".pt")) if e.startswith("SOURCE") else
+             str(fair) if e == "FAIR" else e for e in extra]
     argv = ["train", *QUICK, "--episodes", "1", "--force", "--out", str(out), *extra]
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert says in err and len(err.splitlines()) == 1 and "Traceback" not in err, err
     assert (out / "pendulum.pt").read_bytes() == b"an earlier run"
     assert sorted(p.name for p in out.iterdir()) == ["pendulum.pt"]
+
+
+def test_an_undelayed_policy_starts_a_delayed_run_blind_to_the_actions_in_flight(
+        source: Path, tmp_path: Path) -> None:
+    out = tmp_path / "fair"
+    assert main(["train", *QUICK, *STILL, "--episodes", "1", "--delay-steps", "1", "--with-critic",
+                 "--init", str(source), "--out", str(out)]) == 0
+    src, got = _weights(source), _weights(out / "pendulum.pt")
+    assert got["net.0.weight"].shape == (16, 4)
+    np.testing.assert_allclose(got["net.0.weight"][:, :3], src["net.0.weight"], atol=1e-6)
+    np.testing.assert_allclose(got["net.0.weight"][:, 3], 0.0, atol=1e-6)
+    critic = _weights(out / "pendulum-critic.pt")["net.0.weight"]
+    src_critic = _weights(source.with_name("pendulum-critic.pt"))["net.0.weight"]
+    np.testing.assert_allclose(critic[:, [0, 1, 2, 4]], src_critic, atol=1e-6)  # obs, in flight, a
+    np.testing.assert_allclose(critic[:, 3], 0.0, atol=1e-6)
+    m = json.loads((out / "pendulum.json").read_text())
+    assert m["training"]["init"]["in_flight_inputs_zeroed"] == 1
+
+
+def test_critic_warmup_holds_the_actor_still_then_lets_it_learn() -> None:
+    from app.agents.ddpg import DDPG, DDPGConfig
+    from tests.test_td3 import _batch
+
+    low, high = np.array([-2.0], np.float32), np.array([2.0], np.float32)
+    agent = DDPG(3, low, high, DDPGConfig(hidden=(8, 8), critic_warmup=3), np.random.default_rng(0))
+    actor, critic = agent.actor.flat.copy(), agent.critic.flat.copy()
+    for _ in range(3):
+        agent.update(_batch())
+    assert np.array_equal(agent.actor.flat, actor) and np.array_equal(agent.actor_target.flat, actor)
+    assert not np.array_equal(agent.critic.flat, critic)
+    agent.update(_batch())
+    assert not np.array_equal(agent.actor.flat, actor)

@@ -37,6 +37,7 @@ class DDPGConfig:
     delay_steps: int = 0  # actions reach the env this many steps late (app.agents.delay)
     updates_per_step: int = 1  # gradient updates after each env step (the page: 1)
     td3: bool = False  # TD3's twin critics, target smoothing, delayed actor (app.agents.td3)
+    critic_warmup: int = 0  # the first updates move only the critic (for a run started by --init)
 
     def __post_init__(self) -> None:
         self.hidden = tuple(int(h) for h in self.hidden)
@@ -58,6 +59,7 @@ class DDPGConfig:
             "lr_decay": 0 < self.lr_decay <= 1,
             "delay_steps": 0 <= self.delay_steps <= 100,
             "updates_per_step": self.updates_per_step >= 1,
+            "critic_warmup": self.critic_warmup >= 0,
         }
         bad = [k for k, ok in checks.items() if not ok]
         if bad:
@@ -170,6 +172,11 @@ class DDPG:
         d_out = dx[:, o:] * self.scale * (1.0 - th * th)
         self.actor.backward(obs, d_out, input_grad=False)
 
+    @property
+    def actor_moves(self) -> bool:
+        """False for the first `critic_warmup` updates: the critic learns, the actor holds still."""
+        return self.updates >= self.config.critic_warmup
+
     def set_learning_rates(self, actor_lr: float, critic_lr: float) -> None:
         self.actor_opt.lr, self.critic_opt.lr = actor_lr, critic_lr
 
@@ -179,9 +186,10 @@ class DDPG:
         target = self.td_target(batch)
         loss = self.critic_gradient(batch, target)
         self.critic_opt.step()
-        self.actor_gradient(batch.obs)
-        self.actor_opt.step()
-        self.actor_target.soft_update(self.actor, self.config.tau)
+        if self.actor_moves:
+            self.actor_gradient(batch.obs)
+            self.actor_opt.step()
+            self.actor_target.soft_update(self.actor, self.config.tau)
         self.critic_target.soft_update(self.critic, self.config.tau)
         self.updates += 1
         return loss

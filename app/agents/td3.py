@@ -59,11 +59,12 @@ class TD3(DDPG):
         self.critic2_opt.step()
         self.updates += 1
         if self.updates % POLICY_DELAY == 0:
-            self.actor_gradient(batch.obs)
-            self.actor_opt.step()
-            for target_net, net in ((self.actor_target, self.actor),
-                                    (self.critic_target, self.critic),
-                                    (self.critic2_target, self.critic2)):
+            pairs = [(self.critic_target, self.critic), (self.critic2_target, self.critic2)]
+            if self.updates > self.config.critic_warmup:
+                self.actor_gradient(batch.obs)
+                self.actor_opt.step()
+                pairs.append((self.actor_target, self.actor))
+            for target_net, net in pairs:
                 target_net.soft_update(net, self.config.tau)
         return loss
 

@@ -2,6 +2,9 @@
 critic if `--with-critic` wrote one beside it, become the networks and targets the run begins with.
 
 The buffer, optimisers and schedule start fresh: this polishes a policy, it does not resume a run.
+An undelayed policy may start a run under `--delay-steps D`: the first-layer weights on the D
+actions in flight (appended to the observation) start at zero, so it begins as the undelayed policy
+acting on a state D steps old, and learns to use what is in flight.
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ from typing import Any
 import torch
 
 from app.agents.ddpg import DDPGConfig
+from app.agents.mlp import MLP
 from app.errors import UserError
 
 
@@ -36,10 +40,19 @@ def check_init(path: Path, env_name: str, config: DDPGConfig) -> dict[str, Any]:
         sizes = " ".join(str(h) for h in _hidden(manifest))
         raise UserError(f"--init {path} has hidden layers {sizes}: add --hidden {sizes}")
     delay = int(manifest.get("hyperparameters", {}).get("delay_steps", 0))
-    if delay != config.delay_steps:
+    if delay not in (0, config.delay_steps):
         raise UserError(f"--init {path} was trained with --delay-steps {delay}: "
-                        f"give --delay-steps {delay} or another policy")
+                        f"give --delay-steps {delay}, or an undelayed policy")
     return manifest
+
+
+def _widen(state: dict[str, torch.Tensor], at: int, extra: int) -> dict[str, torch.Tensor]:
+    """`state` with `extra` zero input columns inserted at column `at` of the first layer."""
+    w = state["net.0.weight"]
+    if extra == 0:
+        return state
+    zeros = torch.zeros(w.shape[0], extra, dtype=w.dtype)
+    return {**state, "net.0.weight": torch.cat([w[:, :at], zeros, w[:, at:]], dim=1)}
 
 
 def warm_start(trainer: Any, path: Path, manifest: dict[str, Any]) -> dict[str, Any]:
@@ -48,8 +61,10 @@ def warm_start(trainer: Any, path: Path, manifest: dict[str, Any]) -> dict[str, 
     from app.agents.snapshots import load_critic
 
     data = path.read_bytes()
-    state = torch.load(path, map_location="cpu", weights_only=True)
     agent = trainer.agent
+    src_obs = int(manifest["observation_dim"])
+    in_flight = agent.obs_dim - src_obs  # 0 unless an undelayed policy starts a delayed run
+    state = _widen(torch.load(path, map_location="cpu", weights_only=True), src_obs, in_flight)
     try:
         agent.actor.load_state_dict(state)
     except (KeyError, ValueError) as exc:
@@ -57,9 +72,14 @@ def warm_start(trainer: Any, path: Path, manifest: dict[str, Any]) -> dict[str, 
                         "same env and layer sizes") from None
     agent.actor_target.copy_from(agent.actor)
     entry: dict[str, Any] = {"policy": path.as_posix(),
-                             "weights_sha256": hashlib.sha256(data).hexdigest(), "critic": None}
+                             "weights_sha256": hashlib.sha256(data).hexdigest(), "critic": None,
+                             "in_flight_inputs_zeroed": in_flight}
     if isinstance(manifest.get("critic"), dict):
         critic = load_critic(path, manifest)
+        if in_flight:
+            wide = MLP((critic.sizes[0] + in_flight, *critic.sizes[1:]))
+            wide.load_state_dict(_widen(critic.state_dict(), src_obs, in_flight))
+            critic = wide
         if critic.sizes != agent.critic.sizes:
             raise UserError(f"--init {path}: its critic has layers {list(critic.sizes)}, this run "
                             f"{list(agent.critic.sizes)}: give a policy with the same layer sizes")

@@ -33,6 +33,9 @@ HYPER = (
      "train under a delay: actions reach the env this many steps late, the ones in flight "
      "are in the observation (default 0)"),
     ("--updates-per-step", "updates_per_step", integer(1, 1000), "gradient updates per env step (default 1)"),
+    ("--critic-warmup", "critic_warmup", integer(0, 1_000_000_000),
+     "the first N updates train only the critic while the actor holds still: lets a run started "
+     "by --init fit its critic to the new data first (default 0)"),
 )
 
 
