@@ -24,6 +24,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--pick", nargs="+", default=None, metavar="EP",
                    help="with --build: the snapshot episodes for levels 1.., 'final' for the "
                         "run's policy")
+    p.add_argument("--top", type=Path, metavar="POLICY", default=None,
+                   help="make this policy (a .pt written by `gesture-gym train`, with its critic "
+                        "if it has one) the env's top level, in place of the one there")
     p.add_argument("--out", type=Path, default=None, help="ladder folder (default policies/ladder)")
     p.set_defaults(run=run)
 
@@ -35,10 +38,54 @@ def _snapshot(run: Path, name: str, pick: str) -> Path:
     return path
 
 
-def build(args: argparse.Namespace, out: Path) -> None:
+def _install(src: Path, out: Path, env: str, level: int, source: str) -> dict:
+    """Copy policy `src` (with its critic) to `out/ENV-LEVEL.pt`; returns its manifest."""
     import torch
 
     from app.agents.policy import load_policy, save_policy
+
+    policy = load_policy(src)
+    manifest = {k: v for k, v in policy.manifest.items()
+                if k not in ("format", "format_version", "weights", "weights_sha256")}
+    dst = out / f"{env}-{level}.pt"
+    if "critic" in manifest:
+        critic_dst = dst.with_name(f"{dst.stem}-critic.pt")
+        shutil.copyfile(src.with_name(manifest["critic"]["weights"]), critic_dst)
+        manifest["critic"] = {**manifest["critic"], "weights": critic_dst.name}
+    manifest["ladder"] = {"level": level, "source": source}
+    state = torch.load(io.BytesIO(src.read_bytes()), map_location="cpu", weights_only=True)
+    save_policy(dst, state, manifest)
+    return manifest
+
+
+def replace_top(args: argparse.Namespace, out: Path) -> None:
+    """Make `args.top` the top level of the env's ladder in `out` (its row keeps its own command)."""
+    from app.agents.policy import load_policy
+    from app.atomic import write_json
+    from app.envs import get_spec
+    from app.game.ladder import ladder_row, load_ladder
+
+    if args.env is None:
+        raise UserError("--top needs --env")
+    env = get_spec(args.env).name
+    levels = load_ladder(env, out)
+    if not args.top.is_file() or args.top.suffix != ".pt":
+        raise UserError(f"--top {args.top}: give a policy .pt written by `gesture-gym train`")
+    trained = load_policy(args.top).manifest["env"]["name"]
+    if trained != env:
+        raise UserError(f"--top {args.top} was trained on {trained}, not {env}: give a {env} policy")
+    top = levels[-1].level
+    manifest = _install(args.top, out, env, top, args.top.as_posix())
+    meta = json.loads((out / f"{env}.json").read_text(encoding="utf-8"))
+    row = {**ladder_row(top, f"{env}-{top}.pt", manifest, env),
+           "command": manifest.get("command", "")}
+    meta["levels"] = [row if r["level"] == top else r for r in meta["levels"]]
+    meta["top_command"] = shlex.join(["gesture-gym", "ladder", "--env", env, "--top",
+                                      args.top.as_posix()])
+    write_json(out / f"{env}.json", meta)
+
+
+def build(args: argparse.Namespace, out: Path) -> None:
     from app.envs import get_spec
     from app.game.ladder import ladder_row
 
@@ -49,19 +96,9 @@ def build(args: argparse.Namespace, out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     rows = []
     for level, src in enumerate(picks, start=1):
-        policy = load_policy(src)
-        manifest = {k: v for k, v in policy.manifest.items()
-                    if k not in ("format", "format_version", "weights", "weights_sha256")}
-        dst = out / f"{env}-{level}.pt"
-        if "critic" in manifest:
-            critic_dst = dst.with_name(f"{dst.stem}-critic.pt")
-            shutil.copyfile(src.with_name(manifest["critic"]["weights"]), critic_dst)
-            manifest["critic"] = {**manifest["critic"], "weights": critic_dst.name}
-        manifest["ladder"] = {"level": level, "source": f"{args.build.as_posix()}/{src.name}"}
-        state = torch.load(io.BytesIO(src.read_bytes()), map_location="cpu", weights_only=True)
-        save_policy(dst, state, manifest)
-        rows.append(ladder_row(level, dst.name, manifest, env))
-    command = policy.manifest.get("command", "")
+        manifest = _install(src, out, env, level, f"{args.build.as_posix()}/{src.name}")
+        rows.append(ladder_row(level, f"{env}-{level}.pt", manifest, env))
+    command = manifest.get("command", "")
     from app.atomic import write_json
 
     write_json(out / f"{env}.json", {
@@ -78,13 +115,18 @@ def run(args: argparse.Namespace) -> int:
     out = args.out or ladder_dir()
     if args.build is not None:
         build(args, out)
+    if args.top is not None:
+        replace_top(args, out)
     names = [args.env] if args.env else sorted(
         p.stem for p in out.glob("*.json") if "-" not in p.stem)
     for name in names:
         levels = load_ladder(name, out)
         meta = json.loads((out / f"{levels[0].env}.json").read_text())
         print(f"{levels[0].env}: {meta['run_command']}")
+        own = {r["level"]: r["command"] for r in meta["levels"] if r.get("command")}
         for lv in levels:
             print(f"  level {lv.level}: episode {lv.episode:4d}, mean {lv.mean:8.1f} +/- "
                   f"{lv.std:6.1f}, score {lv.score:5.1f}  ({lv.policy.name})")
+            if lv.level in own:
+                print(f"    its own run: {own[lv.level]}")
     return 0
