@@ -2,6 +2,7 @@
 agent acts on what it saw 0, 50, 100, 150 and 200 ms ago, and the fair policy beside the shipped one.
 
     .venv/bin/python bench/delay.py [--episodes 100] [--other-episodes 20] [--envs pendulum cartpole]
+                                    [--seed 1000]
 
 A delay is rounded to whole env steps (Pendulum 50 ms a step, CartPole 20 ms, others their dt).
 Game envs (pendulum, cartpole) get --episodes, the others --other-episodes (they are slower).
@@ -30,7 +31,7 @@ GAME = ("pendulum", "cartpole")
 ALL = ("pendulum", "cartpole", "cstr", "mountaincar", "acrobot", "lunarlander", "bipedalwalker")
 
 
-def row(path: Path, episodes: int, delays=DELAYS) -> tuple[str, list[str]]:
+def row(path: Path, episodes: int, delays=DELAYS, seed: int = 1000) -> tuple[str, list[str]]:
     policy = load_policy(path)
     probe = policy.make_env()
     dt = step_period(probe)
@@ -43,7 +44,7 @@ def row(path: Path, episodes: int, delays=DELAYS) -> tuple[str, list[str]]:
             cells.append("")  # a delay-trained policy plays only at its own delay
             continue
         act_delay = 0 if trained else d  # its env already delays its actions by `trained`
-        r = evaluate_delayed(policy.act, policy.make_env, act_delay, episodes=episodes)
+        r = evaluate_delayed(policy.act, policy.make_env, act_delay, episodes=episodes, seed=seed)
         cells.append(f"{r.mean:.1f} +/- {r.std:.1f}")
     return f"{path.stem} ({dt * 1000:.0f} ms a step)", cells
 
@@ -53,6 +54,7 @@ def main() -> None:
     ap.add_argument("--episodes", type=int, default=100)
     ap.add_argument("--other-episodes", type=int, default=20)
     ap.add_argument("--envs", nargs="+", default=list(ALL))
+    ap.add_argument("--seed", type=int, default=1000, help="first seed (default 1000, the evaluation's)")
     args = ap.parse_args()
     print("| policy | episodes | " + " | ".join(f"{ms} ms" for ms in DELAYS) + " |")
     print("|---|---|" + "---|" * len(DELAYS))
@@ -64,7 +66,7 @@ def main() -> None:
         n = args.episodes if path.stem.split("-")[0] in GAME else args.other_episodes
         t0 = time.perf_counter()
         try:
-            name, cells = row(path, n)
+            name, cells = row(path, n, seed=args.seed)
         except (UserError, gym.error.DependencyNotInstalled) as exc:
             print(f"| {path.stem} | skipped: {str(exc).splitlines()[0]} |")
             continue
