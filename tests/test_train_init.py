@@ -69,6 +69,7 @@ def test_init_without_a_critic_warms_the_actor_only(tmp_path: Path, capsys) -> N
     (["--init", "FAIR", "--delay-steps", "2", "--hidden", "128", "128"], "give --delay-steps 1"),
     (["--init", "SOURCE", "--resume"], "drop --init"),
     (["--init", "SOURCE.json"], "give a policy .pt"),
+    (["--init", "NOCRITIC"], "critic file"),
 ])
 def test_a_bad_init_is_refused_in_one_line_before_anything_moves(
         source: Path, tmp_path: Path, capsys, extra: list[str], says: str) -> None:
@@ -76,6 +77,10 @@ def test_a_bad_init_is_refused_in_one_line_before_anything_moves(
     out.mkdir()
     (out / "pendulum.pt").write_bytes(b"an earlier run")  # --force would move it aside
     fair = policies_dir() / "pendulum-fair.pt"  # trained under --delay-steps 1
+    if "NOCRITIC" in extra:  # a copy of the source whose critic file went missing
+        for suffix in (".pt", ".json"):
+            (tmp_path / f"lone{suffix}").write_bytes(source.with_suffix(suffix).read_bytes())
+        extra = ["--init", str(tmp_path / "lone.pt")]
     extra = [str(source.with_suffix(e[6:] or ".pt")) if e.startswith("SOURCE") else
              str(fair) if e == "FAIR" else e for e in extra]
     argv = ["train", *QUICK, "--episodes", "1", "--force", "--out", str(out), *extra]

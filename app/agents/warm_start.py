@@ -43,6 +43,10 @@ def check_init(path: Path, env_name: str, config: DDPGConfig) -> dict[str, Any]:
     if delay not in (0, config.delay_steps):
         raise UserError(f"--init {path} was trained with --delay-steps {delay}: "
                         f"give --delay-steps {delay}, or an undelayed policy")
+    if isinstance(manifest.get("critic"), dict):
+        from app.agents.snapshots import load_critic
+
+        load_critic(path, manifest)  # present and matching its checksum, or a UserError now
     return manifest
 
 
