@@ -59,7 +59,7 @@ def test_the_actor_and_targets_move_every_second_update_the_critics_every_one() 
     assert all(not np.array_equal(getattr(agent, n).flat, before[n]) for n in nets)
 
 
-def test_train_td3_writes_a_td3_policy_and_resumes_exactly(tmp_path: Path) -> None:
+def test_train_td3_writes_a_td3_policy_and_resumes_exactly(tmp_path: Path, capsys) -> None:
     quick = ["--env", "pendulum", "--td3", "--hidden", "16", "16", "--eval-episodes", "1",
              "--checkpoint-every", "1"]
     whole, half = tmp_path / "whole", tmp_path / "half"
@@ -69,6 +69,9 @@ def test_train_td3_writes_a_td3_policy_and_resumes_exactly(tmp_path: Path) -> No
     m = json.loads((whole / "pendulum.json").read_text())
     assert m["algorithm"] == "TD3" and m["hyperparameters"]["td3"] is True
     assert "--td3" in m["command"]
+    capsys.readouterr()
+    assert main(["eval", "--policy", str(whole / "pendulum.pt"), "--episodes", "1"]) == 0
+    assert "TD3 on pendulum" in capsys.readouterr().out
     a, b = (torch.load(p / "pendulum.pt", weights_only=True) for p in (whole, half))
     for k in a:
         assert torch.equal(a[k], b[k]), k

@@ -60,13 +60,14 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     result = evaluate(policy.act, policy.make_env, args.episodes, args.seed)
     seconds = time.perf_counter() - t0
+    agent = policy.manifest.get("label", policy.manifest.get("algorithm", "DDPG"))
     if args.json:
-        out = {"policy": str(path), "agent": policy.manifest.get("label", "DDPG"),
+        out = {"policy": str(path), "agent": agent,
                "env": policy.manifest["env"], **result.to_dict(),
                "seconds": round(seconds, 3)}
         print(json.dumps(out, indent=1))
     else:
-        print(f"{path}: {policy.manifest.get('label', 'DDPG')} on {policy.env_name} ({policy.env_id})")
+        print(f"{path}: {agent} on {policy.env_name} ({policy.env_id})")
         print(result.line())
     return 0
 

@@ -207,7 +207,8 @@ def _train(args: argparse.Namespace, spec: Any, seed: int, out: Path, name: str,
 
             save_curve(paths["curve"], [s.ret for s in trainer.history],
                        [s.moving_avg for s in trainer.history],
-                       f"DDPG on {spec.name} (seed {seed}): learning curve")
+                       f"{'TD3' if trainer.config.td3 else 'DDPG'} on {spec.name} (seed {seed}): "
+                       "learning curve")
 
     interrupted = []
 
