@@ -147,3 +147,17 @@ def test_human_mode_draws_on_reset_and_on_every_step():
     assert not np.array_equal(pygame.surfarray.array3d(pygame.display.get_surface()), before)
     env.close()
     assert not pygame.display.get_init()
+
+
+def test_heat_pump_efficiencies_are_045_of_carnot_between_the_stated_temperatures():
+    # heating: between the air + 15 K (309.15 K at 21 degC) and outdoors - 5 K (273.15 K at 5 degC)
+    assert m.heating_cop(21.0, 5.0) == pytest.approx(0.45 * 309.15 / 36.0)
+    assert m.heating_cop(18.0, -2.0) == pytest.approx(0.45 * 306.15 / 40.0)
+    # cooling: between the air - 10 K (287.15 K at 24 degC) and outdoors + 10 K (323.15 K at 40 degC)
+    assert m.cooling_eer(24.0, 40.0) == pytest.approx(0.45 * 287.15 / 36.0)
+    assert m.cooling_eer(22.0, 45.0) == pytest.approx(0.45 * 285.15 / 43.0)
+    # clipped to [1, 5]: a huge lift, and none at all
+    assert m.heating_cop(20.0, -100.0) == 1.0 and m.cooling_eer(20.0, 200.0) == 1.0
+    assert m.heating_cop(20.0, 40.0) == 5.0 and m.cooling_eer(24.0, 4.0) == 5.0
+    assert m.heat_pump(-0.5, 24.0, 40.0) == pytest.approx((750.0, -750.0 * 0.45 * 287.15 / 36.0))
+    assert m.heat_pump(0.5, 21.0, 5.0) == pytest.approx((750.0, 750.0 * 0.45 * 309.15 / 36.0))
