@@ -161,3 +161,49 @@ def test_heat_pump_efficiencies_are_045_of_carnot_between_the_stated_temperature
     assert m.heating_cop(20.0, 40.0) == 5.0 and m.cooling_eer(24.0, 4.0) == 5.0
     assert m.heat_pump(-0.5, 24.0, 40.0) == pytest.approx((750.0, -750.0 * 0.45 * 287.15 / 36.0))
     assert m.heat_pump(0.5, 21.0, 5.0) == pytest.approx((750.0, 750.0 * 0.45 * 309.15 / 36.0))
+
+
+def test_the_reward_fades_quadratically_from_385_k_to_the_runaway():
+    from app.envs.cstr import tracking_reward
+
+    on_target = [tracking_reward(t, t) for t in (385.0, 392.5, 397.0, 400.0)]
+    assert on_target == pytest.approx([1.0, 0.75, 0.36, 0.0])
+    assert tracking_reward(410.0, 400.0) == 0.0  # past the runaway: nothing, never below
+
+
+def test_the_cstr_spaces_and_its_refusal_of_a_render_mode():
+    import gymnasium as gym
+
+    env = CSTREnv()
+    assert env.action_space == gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+    obs_space = env.observation_space
+    assert obs_space.dtype == np.float32 and obs_space.shape == (3,)
+    assert list(obs_space.low) == [0.0, -2.0, -1.0] and list(obs_space.high) == [1.0, 2.0, 1.0]
+    with pytest.raises(ValueError, match=r"^render_mode must be one of \['human', 'rgb_array'\]$"):
+        CSTREnv(render_mode="ascii")
+
+
+def test_a_seeds_school_day_is_the_same_in_every_version():
+    day = m.seeded_day(np.random.default_rng(0))
+    assert [round(float(x), 6) for x in day.t_out[[0, 6, 12, 15, 24]]] == [
+        8.771686, 9.871816, 12.887127, 13.659777, 9.317593]
+    assert round(day.clearness, 9) == 0.997628445
+
+
+def test_seeded_days_keep_their_stated_ranges_and_peak_at_three():
+    days = [m.seeded_day(np.random.default_rng(s)) for s in range(300)]
+    t = np.array([d.t_out for d in days])
+    clear = np.array([d.clearness for d in days])
+    assert clear.min() >= 0.15 and clear.max() <= 1.0 and clear.min() < 0.2 and clear.max() > 0.95
+    assert np.argmax(t.mean(axis=0)) == 15 and np.argmin(t.mean(axis=0)) == 3  # cos peak at 15:00
+    means = t.mean(axis=1)
+    assert -2.0 < means.min() < 1.5 and 16.5 < means.max() < 20.0  # a mean of 0-18 degC, and noise
+    swing = (t[:, 15] - t[:, 3]).mean() / 2
+    assert 4.0 < swing < 5.0  # 3-6 K, 4.5 on average
+
+
+def test_the_second_day_of_an_episode_reads_the_clock_modulo_24_hours():
+    day = m.Day(t_out=np.arange(25.0), clearness=1.0)
+    assert day.outdoor(24.5) == day.outdoor(0.5) == 0.5
+    assert day.solar(36.0) == day.solar(12.0) > 0.0 and day.solar(24 + 18.0) == 0.0
+    assert [m.price(24 + h) for h in (3, 8, 12, 18, 22.5)] == [0.12, 0.36, 0.24, 0.36, 0.12]
