@@ -25,6 +25,7 @@ from app.game.scoring import (
 
 UP, DOWN = np.array([1.0, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0])
 HVAC_INFO = {"discomfort_kh": 0.25, "energy_kwh": 0.5, "cost": 0.125}
+FINE_INFO = {"discomfort_kh": 0.123456789, "energy_kwh": 0.987654321, "cost": 0.0123456789}
 
 
 def pendulum(obs_seq, reward: float = -2.0, dt: float = 0.05, env: str = "pendulum") -> Score:
@@ -265,12 +266,18 @@ def test_a_league_gives_each_agent_its_own_policy():
     from app.game.plans import league_agent
 
     cfg = MatchConfig("pendulum", "league", rounds=1, players=0, agents=2, round_seconds=0.1)
-    agents = {league_agent(1): lambda o: np.array([1.5], np.float32),
-              league_agent(2): lambda o: np.array([-0.5], np.float32)}
+    seen: dict[str, list] = {league_agent(1): [], league_agent(2): []}
+
+    def agent(name: str, action: float):
+        return lambda obs: seen[name].append(np.array(obs)) or np.array([action], np.float32)
+
+    agents = {league_agent(1): agent(league_agent(1), 1.5), league_agent(2): agent(league_agent(2), -0.5)}
     t = Turn(Match(cfg).plan, cfg, agents, render_mode=None)
     t.advance(0.1)
     assert [lane.records[-1].action for lane in t.lanes] == [[1.5], [-0.5]]
     assert [lane.value_of(lane.plan.drivers[0]) for lane in t.lanes] == [0.75, -0.25]
+    for lane in t.lanes:  # each agent acted on its own lane's observations
+        assert [list(o) for o in seen[lane.plan.drivers[0]]] == lane.observations
     t.close()
 
 
@@ -460,3 +467,53 @@ def test_every_mode_but_turns_plays_one_turn_a_round_from_the_rounds_seed():
     assert [(lane.drivers, lane.combine) for lane in league.lanes] == [(("agent:1",), "single"),
                                                                        (("agent:2",), "single")]
     assert plan_turns("solo", 1)[0].seed == 0
+
+
+def test_results_json_keeps_six_decimals_of_every_figure():
+    s = Score.for_env("hvac", 1.0 / 30.0)
+    for _ in range(2):
+        s.add(np.zeros(7), -0.1234567891, False, FINE_INFO)
+    assert s.as_dict() == {"return": -0.246914, "steps": 2, "falls": 0, "upright_s": 0.066667,
+                           "knockdowns": 0, "discomfort_kh": 0.246914, "energy_kwh": 1.975309,
+                           "cost": 0.024691}
+    assert all(type(v) is float for k, v in s.as_dict().items() if k not in ("steps", "falls", "knockdowns"))
+
+
+def test_a_one_step_round_is_scored_at_the_episodes_rate():
+    assert pendulum_score(-1.0, 1) == pytest.approx(100.0 * (-200.0 + 1210.0) / (1210.0 - 150.0))
+
+
+def test_rounds_with_no_winner_leave_the_match_to_the_totals():
+    # three players; each round a tie at the top, so no one wins a round: the margin decides
+    m = match("versus", 2, {"p1": -10.0, "p2": -10.0, AGENT: -20.0}, {"p1": -10.0, "p2": -20.0, AGENT: -10.0})
+    assert [m.round_winner(r) for r in (1, 2)] == [None, None]
+    out = m.outcome()
+    assert (out.decided, out.winner, out.rounds_won) == ("margin", "p1", {})
+
+
+def test_rounds_come_before_points_even_for_a_player_who_won_none():
+    # p1 and p2 win a round each by a mile; the agent, never first, has the best total: a draw of rounds
+    m = match("versus", 2, {"p1": -10.0, "p2": -100.0, AGENT: -11.0}, {"p1": -100.0, "p2": -10.0, AGENT: -11.0})
+    out = m.outcome()
+    assert out.rounds_won == {"p1": 1, "p2": 1} and (out.decided, out.winner) == ("draw", None)
+
+
+def test_a_round_each_and_equal_totals_is_a_draw():
+    m = match("versus", 2, {"p1": -10.0, AGENT: -20.0}, {"p1": -20.0, AGENT: -10.0})
+    out = m.outcome()
+    assert out.rounds_won == {"p1": 1, AGENT: 1} and (out.decided, out.winner) == ("draw", None)
+
+
+def test_a_league_races_one_to_six_agents_and_a_two_way_env_has_no_agent():
+    from app.game.match import Turn
+    from app.game.plans import plan_turns
+
+    assert plan_turns("league", 1)[0].players == ("p1", "agent:1")
+    assert len(plan_turns("league", 1, players=0, agents=1)[0].lanes) == 1
+    assert len(plan_turns("league", 1, players=1, agents=6)[0].lanes) == 7
+    cfg = MatchConfig("cartpole-discrete", "versus", rounds=1)
+    with pytest.raises(UserError, match=r"^cartpole-discrete has no agent \(a two-way env\): use --mode solo, "
+                                        r"or --env cartpole$"):
+        Turn(Match(cfg).plan, cfg, lambda o: 0, render_mode=None)
+    solo = MatchConfig("cartpole-discrete", "solo", rounds=1)
+    Turn(Match(solo).plan, solo, None, render_mode=None).close()  # alone, a two-way env plays
