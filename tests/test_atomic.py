@@ -151,9 +151,11 @@ def test_a_full_disk_keeps_the_old_file_and_leaves_no_temporary(tmp_path):
 
 
 KILLED = textwrap.dedent("""
-    import sys, time
+    import signal, sys, time
     from pathlib import Path
     from app import atomic
+    # Ctrl-C as in a terminal, even under a runner started in the background (SIGINT inherited ignored)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     real_open = Path.open
 
     class Half:
