@@ -5,6 +5,7 @@ with every gain, the renderer's life cycle."""
 from __future__ import annotations
 
 import itertools
+import re
 import warnings
 
 import numpy as np
@@ -55,8 +56,8 @@ def test_render_without_a_mode_warns_and_a_closed_env_draws_again():
     with warnings.catch_warnings(record=True) as seen:
         warnings.simplefilter("always")
         assert CSTREnv().render() is None
-    assert any('render() without a render_mode: make the env with render_mode="rgb_array"' in str(w.message)
-               for w in seen)
+    said = 'WARN: render() without a render_mode: make the env with render_mode="rgb_array"'
+    assert any(re.search(re.escape(said) + r"(\x1b\[0m)?$", str(w.message)) for w in seen)
     env = CSTREnv(render_mode="rgb_array", trend_steps=50)
     env.reset(seed=1)
     for _ in range(3):
@@ -207,3 +208,9 @@ def test_the_second_day_of_an_episode_reads_the_clock_modulo_24_hours():
     assert day.outdoor(24.5) == day.outdoor(0.5) == 0.5
     assert day.solar(36.0) == day.solar(12.0) > 0.0 and day.solar(24 + 18.0) == 0.0
     assert [m.price(24 + h) for h in (3, 8, 12, 18, 22.5)] == [0.12, 0.36, 0.24, 0.36, 0.12]
+    assert m.occupied(24 + 8.0) and not m.occupied(24 + 16.5) and m.comfort_band(24 + 12) == m.COMFORT_OCCUPIED
+
+
+def test_the_price_windows_start_on_the_hour():
+    assert [m.price(h) for h in (0.0, 6.99, 7.0, 9.99, 10.0, 16.99, 17.0, 20.99, 21.0, 21.99, 22.0, 23.99)] == [
+        0.12, 0.12, 0.36, 0.36, 0.24, 0.24, 0.36, 0.36, 0.24, 0.24, 0.12, 0.12]
