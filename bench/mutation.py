@@ -1,8 +1,10 @@
 """Mutation testing (mutmut) over the modules whose bugs hurt most; prints every surviving mutant.
 
-    .venv/bin/pip install mutmut
-    .venv/bin/python bench/mutation.py                     # the default scope below, under nice
-    .venv/bin/python bench/mutation.py --modules app/atomic.py --tests tests/test_atomic.py
+    .venv/bin/pip install "mutmut==3.*"
+    .venv/bin/python bench/mutation.py                       # every group below, under nice, one job
+    .venv/bin/python bench/mutation.py --group game          # one group (core, game, envs, more) and its tests
+    .venv/bin/python bench/mutation.py --modules app/game/match.py   # some modules, their group's tests
+    .venv/bin/python bench/mutation.py --keep DIR NAME...    # re-test named mutants in a kept copy
 
 It runs in a copy of the tracked files in a temporary folder (with ../shared beside it where it
 exists), so the worktree gets no mutants/ folder and no config; prints the counts, the wall time and
@@ -12,7 +14,6 @@ each survivor's diff. Too slow for CI on 2 cores: see the README for its time an
 from __future__ import annotations
 
 import argparse
-import os
 import re
 import shutil
 import subprocess
@@ -22,21 +23,62 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-MODULES = [
-    "app/atomic.py",
-    "app/control/filters.py", "app/control/mapper.py", "app/control/calibration.py",
-    "app/control/discrete.py", "app/control/geometry.py",
-    "app/game/clock.py", "app/game/arena.py", "app/game/scoreboard.py",
-    "app/agents/ddpg.py",
-    "app/envs/cartpole_continuous.py",  # cstr.py (465 mutants, most in its physics) is left out for time
-]
-TESTS = [
+# The modules mutated, in groups, each with the fast tests that could kill its mutants (mutmut runs,
+# for each mutant, only those of the group's tests that reach the mutated function).
+CORE_TESTS = [
     "tests/test_atomic.py", "tests/test_filters.py", "tests/test_mapper.py", "tests/test_geometry.py",
     "tests/test_discrete3.py", "tests/test_clock.py", "tests/test_arena.py", "tests/test_scoreboard.py",
     "tests/test_envs.py", "tests/test_ddpg_update.py", "tests/test_match.py",
     "tests/test_game_support.py", "tests/test_sample_and_hold.py", "tests/test_ddpg_contract.py",
-    "tests/test_control_edges.py", "tests/test_mutants.py",
+    "tests/test_control_edges.py", "tests/test_mutants.py", "tests/test_mutants_messages.py",
+    "tests/test_mutants_ddpg.py",
 ]
+GAME_TESTS = [
+    "tests/test_match.py", "tests/test_sample_and_hold.py", "tests/test_mutants.py",
+    "tests/test_mutants_game.py", "tests/test_hvac.py", "tests/test_discrete3.py",
+]
+ENVS_TESTS = [
+    "tests/test_cstr.py", "tests/test_hvac.py", "tests/test_more_envs.py", "tests/test_envs.py",
+    "tests/test_mutants_envs.py",
+]
+MORE_TESTS = [
+    "tests/test_timeline.py", "tests/test_contest.py", "tests/test_ladder.py", "tests/test_league.py",
+    "tests/test_round_plots.py", "tests/test_discrete3.py", "tests/test_sample_and_hold.py",
+    "tests/test_match.py", "tests/test_delay.py", "tests/test_envs.py", "tests/test_mutants.py",
+    "tests/test_control_edges.py", "tests/test_more_envs.py", "tests/test_scoreboard_level.py",
+    "tests/test_two_axis.py", "tests/test_cstr.py", "tests/test_hvac.py", "tests/test_mutants_more.py",
+    "tests/test_mutants_envs.py",
+]
+GROUPS: dict[str, tuple[list[str], list[str]]] = {
+    "core": ([
+        "app/atomic.py",
+        "app/control/filters.py", "app/control/mapper.py", "app/control/calibration.py",
+        "app/control/discrete.py", "app/control/geometry.py",
+        "app/game/clock.py", "app/game/arena.py", "app/game/scoreboard.py",
+        "app/agents/ddpg.py",
+        "app/envs/cartpole_continuous.py",
+    ], CORE_TESTS),
+    "game": ([
+        "app/game/match.py", "app/game/scoring.py", "app/game/outcome.py", "app/game/plans.py",
+    ], GAME_TESTS),
+    "envs": (["app/envs/cstr.py", "app/envs/hvac_model.py"], ENVS_TESTS),
+    "more": ([  # the rest of app/game and app/envs but their pygame renderers
+        "app/game/timeline.py", "app/game/fair.py", "app/game/controllers.py", "app/game/opponents.py",
+        "app/game/contest.py", "app/game/ladder.py", "app/game/league.py", "app/game/journal.py",
+        "app/game/trajectory.py",
+        "app/envs/__init__.py", "app/envs/hvac.py", "app/envs/choosers.py", "app/envs/checked.py",
+        "app/envs/acrobot.py",
+    ], MORE_TESTS),
+}
+MODULES = [m for modules, _ in GROUPS.values() for m in modules]
+
+
+def tests_for(modules: list[str]) -> list[str]:
+    """The tests of every group that holds one of `modules` (all of them for a module in none)."""
+    groups = [tests for mods, tests in GROUPS.values() if set(mods) & set(modules)]
+    if not groups or any(m not in MODULES for m in modules):
+        groups = [tests for _, tests in GROUPS.values()]
+    return list(dict.fromkeys(t for tests in groups for t in tests))
 
 
 def copy_repo(dest: Path) -> None:
@@ -65,15 +107,29 @@ def config(modules: list[str], tests: list[str]) -> str:
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--modules", nargs="+", default=MODULES, help="files to mutate")
-    p.add_argument("--tests", nargs="+", default=TESTS, help="test files that may kill a mutant")
+    p.add_argument("--modules", nargs="+", help="files to mutate (default: every group's)")
+    p.add_argument("--group", choices=sorted(GROUPS), action="append",
+                   help="mutate this group's modules (may be given again): " + ", ".join(
+                       f"{g}: {len(m)} modules" for g, (m, _) in GROUPS.items()))
+    p.add_argument("--tests", nargs="+", help="test files that may kill a mutant (default: the tests "
+                   "of the modules' groups)")
     p.add_argument("names", nargs="*", help="only these mutants (mutmut's names, e.g. from an earlier run's "
                    "list of survivors); default: all")
-    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="mutants tested at once")
+    p.add_argument("--jobs", type=int, default=1, help="mutants tested at once (default 1: the machine "
+                   "is shared)")
     p.add_argument("--keep", help="work in this folder and keep it (default: a temporary one); run "
                    "again with the same folder after adding tests and mutmut re-tests only the "
                    "survivors the changed tests reach")
     args = p.parse_args()
+    if args.modules is None:
+        args.modules = [m for g in (args.group or GROUPS) for m in GROUPS[g][0]]
+    elif args.group:
+        p.error("give --modules or --group, not both")
+    missing = [m for m in args.modules if not (REPO / m).is_file()]
+    if missing:
+        p.error(f"no such module: {', '.join(missing)}")
+    if args.tests is None:
+        args.tests = tests_for(args.modules)
     mutmut = Path(sys.executable).with_name("mutmut")
     if not mutmut.exists():
         sys.stderr.write("mutation: mutmut is not installed: run `.venv/bin/pip install mutmut`\n")
