@@ -35,3 +35,25 @@ def test_critic_and_actor_gradients_match_autograd():
     agent.actor_gradient(batch.obs)
     np.testing.assert_allclose(agent.actor.grad, grads(actor), rtol=1e-4, atol=1e-7)
     np.testing.assert_allclose(agent.critic.grad, critic_ref, rtol=1e-4, atol=1e-7)  # untouched
+
+
+def test_bad_settings_are_named_together():
+    with pytest.raises(ValueError, match=r"^invalid DDPG setting\(s\): gamma, tau$"):
+        DDPGConfig(gamma=1.5, tau=0.0)
+    with pytest.raises(ValueError, match=r"^invalid DDPG setting\(s\): finite, actor_lr$"):
+        DDPGConfig(actor_lr=float("nan"))
+    with pytest.raises(ValueError, match=r"^invalid DDPG setting\(s\): buffer_size$"):
+        DDPGConfig(batch_size=8, buffer_size=7)
+    assert DDPGConfig(batch_size=1, buffer_size=1).buffer_size == 1  # one transition is enough for one
+
+
+def test_learning_rates_set_mid_run_are_the_ones_the_next_update_uses():
+    agent = DDPG(3, np.array([-2.0]), np.array([2.0]), DDPGConfig(hidden=(8,)), np.random.default_rng(1))
+    batches = [random_batch(np.random.default_rng(s), 16, 3, 1) for s in range(2)]
+    actor, critic = agent.actor.flat.copy(), agent.critic.flat.copy()
+    agent.set_learning_rates(0.0, 0.0)
+    agent.update(batches[0])
+    assert np.array_equal(agent.actor.flat, actor) and np.array_equal(agent.critic.flat, critic)
+    agent.set_learning_rates(1e-3, 0.0)  # the actor learns, the critic holds
+    agent.update(batches[1])
+    assert not np.array_equal(agent.actor.flat, actor) and np.array_equal(agent.critic.flat, critic)
