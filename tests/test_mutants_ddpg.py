@@ -44,6 +44,8 @@ def test_bad_settings_are_named_together():
         DDPGConfig(actor_lr=float("nan"))
     with pytest.raises(ValueError, match=r"^invalid DDPG setting\(s\): buffer_size$"):
         DDPGConfig(batch_size=8, buffer_size=7)
+    with pytest.raises(ValueError, match=r"^invalid DDPG setting\(s\): critic_warmup$"):
+        DDPGConfig(critic_warmup=-1)
     assert DDPGConfig(batch_size=1, buffer_size=1).buffer_size == 1  # one transition is enough for one
 
 
