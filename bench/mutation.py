@@ -102,7 +102,7 @@ def config(modules: list[str], tests: list[str]) -> str:
     return (f"\n[tool.mutmut]\nsource_paths = {toml_list(modules)}\n"
             f"pytest_add_cli_args_test_selection = {toml_list(tests)}\n"
             f'pytest_add_cli_args = ["-p", "no:cacheprovider", "-q"]\n'
-            f'also_copy = ["app", "tests"]\n')
+            f'also_copy = ["app", "tests", "policies", "assets"]\n')
 
 
 def main() -> int:

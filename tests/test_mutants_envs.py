@@ -214,3 +214,40 @@ def test_the_second_day_of_an_episode_reads_the_clock_modulo_24_hours():
 def test_the_price_windows_start_on_the_hour():
     assert [m.price(h) for h in (0.0, 6.99, 7.0, 9.99, 10.0, 16.99, 17.0, 20.99, 21.0, 21.99, 22.0, 23.99)] == [
         0.12, 0.12, 0.36, 0.36, 0.24, 0.24, 0.36, 0.36, 0.24, 0.24, 0.12, 0.12]
+
+
+# --- the HVAC env over the model ------------------------------------------------------------------
+
+def test_an_hvac_step_is_its_substeps_each_at_its_own_time():
+    from app.envs.hvac import HVACEnv
+
+    whole, halves = HVACEnv(step_minutes=5.0, substeps=2), HVACEnv(step_minutes=2.5, substeps=1)
+    for env in (whole, halves):
+        env.reset(seed=4, options={"state": (14.0, 13.5)})  # under the night band: discomfort
+    for _ in range(3):  # heat pump off: the same RK4 stages at the same times either way
+        _, r, _, _, info = whole.step(np.zeros(1, np.float32))
+        parts = [halves.step(np.zeros(1, np.float32))[4] for _ in range(2)]
+        assert (whole.t_in, whole.t_m) == pytest.approx((halves.t_in, halves.t_m), abs=1e-11)
+        assert info["discomfort_kh"] == pytest.approx(sum(p["discomfort_kh"] for p in parts), abs=1e-12)
+        assert info["discomfort_kh"] > 0.0 and r == pytest.approx(-info["discomfort_kh"])
+
+
+def test_the_hvac_picture_gets_the_days_length_and_trend_span_and_a_closed_env_draws_again():
+    from app.envs.hvac import HVACEnv
+
+    for days in (1, 2):
+        env = HVACEnv(days=days)
+        env.reset(seed=0)
+        snap = env.snapshot()
+        assert snap["hours"] == 24.0 * days and snap["trend_capacity"] == 288
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        assert HVACEnv().render() is None
+    said = 'WARN: render() without a render_mode: make the env with render_mode="rgb_array"'
+    assert any(re.search(re.escape(said) + r"(\x1b\[0m)?$", str(w.message)) for w in seen)
+    env = HVACEnv(render_mode="rgb_array")
+    env.reset(seed=1)
+    first = env.render()
+    env.close()
+    assert np.array_equal(env.render(), first)
+    env.close()

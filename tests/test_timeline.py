@@ -59,3 +59,14 @@ def test_a_rate_must_be_positive_and_finite(rate):
     with pytest.raises(ValueError, match="simulation rate must be a positive number"):
         c.set_rate(1.0, rate)
     assert c.rate == 1.0 and c.sim(2.0) == 2.0
+
+
+def test_the_agent_delay_takes_0_to_2000_ms_or_fair():
+    from app.game.fair import FAIR_MS, agent_delay_ms
+
+    assert [agent_delay_ms(v) for v in ("0", "0.5", "2000", " Fair ")] == [0.0, 0.5, 2000.0, FAIR_MS]
+    for bad in ("-0.5", "2000.5"):
+        with pytest.raises(ValueError, match=f"^--agent-delay must be 0-2000 ms, not {bad}$"):
+            agent_delay_ms(bad)
+    with pytest.raises(ValueError, match=r"^--agent-delay takes milliseconds or 'fair', not 'soon'$"):
+        agent_delay_ms("soon")
