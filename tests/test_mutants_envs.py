@@ -230,6 +230,38 @@ def test_an_hvac_step_is_its_substeps_each_at_its_own_time():
         assert (whole.t_in, whole.t_m) == pytest.approx((halves.t_in, halves.t_m), abs=1e-11)
         assert info["discomfort_kh"] == pytest.approx(sum(p["discomfort_kh"] for p in parts), abs=1e-12)
         assert info["discomfort_kh"] > 0.0 and r == pytest.approx(-info["discomfort_kh"])
+        # each substep adds its K below the band times its hours: (16 - T_in) * 150 s / 3600
+        assert parts[1]["discomfort_kh"] == pytest.approx((16.0 - parts[1]["T_in"]) * 150.0 / 3600.0, rel=1e-12)
+
+
+def test_the_hvac_rk4_converges_to_a_fine_integration():
+    from app.envs.hvac import HVACEnv
+
+    def run(substeps: int) -> np.ndarray:
+        env = HVACEnv(substeps=substeps)
+        env.reset(seed=6, options={"state": (14.0, 12.0)})
+        for k in range(36):  # three hours, heating and cooling by turns
+            env.step(np.array([0.6 if k % 7 else -0.4], np.float32))
+        return np.array([env.t_in, env.t_m])
+
+    assert np.abs(run(2) - run(32)).max() < 1e-5  # 1.4e-6 K: fourth order on a 150 s substep
+
+
+def test_hvac_human_mode_draws_on_reset_and_on_every_step():
+    import pygame
+
+    from app.envs.hvac import HVACEnv
+
+    env = HVACEnv(render_mode="human")
+    env.reset(seed=2)
+    screen = pygame.display.get_surface()
+    assert screen is not None
+    before = pygame.surfarray.array3d(screen).copy()
+    for _ in range(3):  # each one shown at the env's 10 fps
+        env.step(np.array([1.0], np.float32))
+    assert not np.array_equal(pygame.surfarray.array3d(pygame.display.get_surface()), before)
+    env.close()
+    assert not pygame.display.get_init()
 
 
 def test_the_hvac_picture_gets_the_days_length_and_trend_span_and_a_closed_env_draws_again():
