@@ -283,3 +283,22 @@ def test_the_hvac_picture_gets_the_days_length_and_trend_span_and_a_closed_env_d
     env.close()
     assert np.array_equal(env.render(), first)
     env.close()
+
+
+def test_the_hvac_settings_and_spaces():
+    import gymnasium as gym
+
+    from app.envs.hvac import HVACEnv
+
+    for kwargs in ({"days": 1, "step_minutes": 0.5, "substeps": 1}, {"days": 2, "step_minutes": 30.0}):
+        HVACEnv(**kwargs)
+    refusal = r"^days must be 1 or 2, step_minutes 0\.5-30, substeps at least 1$"
+    for kwargs in ({"days": 3}, {"days": 0}, {"step_minutes": 0.49}, {"step_minutes": 30.5}, {"substeps": 0}):
+        with pytest.raises(ValueError, match=refusal):
+            HVACEnv(**kwargs)
+    with pytest.raises(ValueError, match=r"^render_mode must be one of \['human', 'rgb_array'\]$"):
+        HVACEnv(render_mode="ascii")
+    env = HVACEnv()
+    assert env.action_space == gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+    assert list(env.observation_space.high) == [3.0, 3.0, 3.0, 1.0, 1.0, 1.0, 1.0]
+    assert list(env.observation_space.low) == [-3.0, -3.0, -3.0, -1.0, -1.0, 0.0, 0.0]
