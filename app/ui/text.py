@@ -59,17 +59,26 @@ def score_rows(s, headline: bool = True) -> list[tuple[str, str]]:
     return rows
 
 
+def _by(gap: float, digits: int, unit: str = "", one: str | None = None) -> str:
+    """'by 2.4 s'; a gap that shows as zero at this precision reads 'by less than 0.1 s'."""
+    shown = f"{gap:.{digits}f}"
+    if gap > 0 and float(shown) == 0:
+        return f"by less than {10.0 ** -digits:.{digits}f}{unit if one is None else one}"
+    return f"by {shown}{unit}"
+
+
 def margin(a, b) -> str:
     """How much better `a` did than `b`, in the unit a class reads ('by 312 points', 'by 2.4 s')."""
     if a.kind == "pendulum":
-        return f"by {abs(a.normalised - b.normalised):.0f} points ({a.ret:.0f} vs {b.ret:.0f})"
+        gap = _by(abs(a.normalised - b.normalised), 0, " points", " point")
+        return f"{gap} ({a.ret:.0f} vs {b.ret:.0f})"
     if a.kind == "cartpole":
-        gap = abs(a.upright_s - b.upright_s)
-        return f"by {gap:.1f} s of balance ({a.upright_s:.1f} vs {b.upright_s:.1f} s)"
+        gap = _by(abs(a.upright_s - b.upright_s), 1, " s of balance")
+        return f"{gap} ({a.upright_s:.1f} vs {b.upright_s:.1f} s)"
     if a.kind == "hvac":
-        return (f"by {abs(a.ret - b.ret):.2f} ({a.discomfort_kh:.2f} vs {b.discomfort_kh:.2f} K·h, "
+        return (f"{_by(abs(a.ret - b.ret), 2)} ({a.discomfort_kh:.2f} vs {b.discomfort_kh:.2f} K·h, "
                 f"{a.energy_kwh:.1f} vs {b.energy_kwh:.1f} kWh)")
-    return f"by {abs(a.ret - b.ret):.1f} ({a.ret:.1f} vs {b.ret:.1f})"
+    return f"{_by(abs(a.ret - b.ret), 1)} ({a.ret:.1f} vs {b.ret:.1f})"
 
 
 def score_summary(s) -> str:
