@@ -302,3 +302,18 @@ def test_the_hvac_settings_and_spaces():
     assert env.action_space == gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
     assert list(env.observation_space.high) == [3.0, 3.0, 3.0, 1.0, 1.0, 1.0, 1.0]
     assert list(env.observation_space.low) == [-3.0, -3.0, -3.0, -1.0, -1.0, 0.0, 0.0]
+
+
+def test_an_hvac_day_starts_seeded_with_the_heat_pump_idle():
+    from app.envs.hvac import HVACEnv
+
+    env = HVACEnv()
+    _, info = env.reset(seed=0)
+    assert (round(info["T_in"], 9), round(info["T_m"], 9)) == (18.923341355, 18.237799371)
+    for key in ("power_kw", "heat_kw", "energy_kwh", "cost", "discomfort_kh"):
+        assert info[key] == 0.0, key
+    first = env.snapshot()["history"]
+    assert first == [(0.0, info["T_in"], info["T_out"], 16.0, 28.0, 0.12, 0.0)]
+    starts = np.array([[i["T_in"], i["T_in"] - i["T_m"]] for i in (env.reset(seed=s)[1] for s in range(200))])
+    assert starts[:, 0].min() >= 15.0 and starts[:, 0].max() <= 19.0 and np.ptp(starts[:, 0]) > 3.5
+    assert starts[:, 1].min() >= 0.0 and starts[:, 1].max() <= 1.0 and np.ptp(starts[:, 1]) > 0.9
