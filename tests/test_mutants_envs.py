@@ -317,3 +317,19 @@ def test_an_hvac_day_starts_seeded_with_the_heat_pump_idle():
     starts = np.array([[i["T_in"], i["T_in"] - i["T_m"]] for i in (env.reset(seed=s)[1] for s in range(200))])
     assert starts[:, 0].min() >= 15.0 and starts[:, 0].max() <= 19.0 and np.ptp(starts[:, 0]) > 3.5
     assert starts[:, 1].min() >= 0.0 and starts[:, 1].max() <= 1.0 and np.ptp(starts[:, 1]) > 0.9
+
+
+def test_the_hvac_observation_on_the_second_day_is_as_the_manual_states():
+    import math
+
+    from app.envs.hvac import HVACEnv
+
+    env = HVACEnv(days=2)
+    env.reset(seed=3)
+    for _ in range(30 * 12):  # to 06:00 on the second day
+        obs, _, _, _, info = env.step(np.array([0.2], np.float32))
+    h = info["hour"]
+    assert h == pytest.approx(30.0)
+    expected = [(info["T_in"] - 22) / 10, (info["T_m"] - 22) / 10, (info["T_out"] - 10) / 20,
+                math.sin(2 * math.pi * h / 24), math.cos(2 * math.pi * h / 24), 0.0, 0.12 / 0.36]
+    assert obs == pytest.approx(expected, abs=1e-6)
