@@ -333,3 +333,11 @@ def test_the_hvac_observation_on_the_second_day_is_as_the_manual_states():
     expected = [(info["T_in"] - 22) / 10, (info["T_m"] - 22) / 10, (info["T_out"] - 10) / 20,
                 math.sin(2 * math.pi * h / 24), math.cos(2 * math.pi * h / 24), 0.0, 0.12 / 0.36]
     assert obs == pytest.approx(expected, abs=1e-6)
+
+
+def test_the_hvac_observation_is_clipped_to_its_box():
+    from app.envs.hvac import HVACEnv
+
+    hot, _ = HVACEnv().reset(seed=0, options={"state": (60.0, 60.0)})
+    cold, _ = HVACEnv().reset(seed=0, options={"state": (-20.0, -20.0)})
+    assert list(hot[:2]) == [3.0, 3.0] and list(cold[:2]) == [-3.0, -3.0]
