@@ -180,13 +180,14 @@ def test_rk4_converges_when_the_substep_halves():
     assert np.abs(fine - finest).max() < 1e-4
 
 
-def test_actions_are_clipped_to_the_coolant_range():
+@pytest.mark.parametrize(("beyond", "edge", "tc"), [(5.0, 1.0, 350.0), (-5.0, -1.0, 250.0)])
+def test_actions_are_clipped_to_the_coolant_range(beyond, edge, tc):
     a, b = CSTREnv(), CSTREnv()
     a.reset(seed=1)
     b.reset(seed=1)
-    *_, ia = a.step(np.array([5.0], np.float32))
-    *_, ib = b.step(np.array([1.0], np.float32))
-    assert ia["Tc"] == ib["Tc"] == 350.0 and ia["T"] == ib["T"]
+    *_, ia = a.step(np.array([beyond], np.float32))
+    *_, ib = b.step(np.array([edge], np.float32))
+    assert ia["Tc"] == ib["Tc"] == tc and ia["T"] == ib["T"]  # full heating 350 K, full cooling 250 K
 
 
 def test_render_draws_the_reactor():

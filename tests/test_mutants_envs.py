@@ -114,15 +114,6 @@ def test_each_step_reports_the_reactor_in_info_and_the_observation():
     assert hot[1] == 2.0 and cold[1] == -2.0  # clipped to the observation box
 
 
-def test_full_cooling_is_250_k_and_below_it_is_clipped():
-    a, b = CSTREnv(), CSTREnv()
-    a.reset(seed=1)
-    b.reset(seed=1)
-    *_, ia = a.step(np.array([-5.0], np.float32))
-    *_, ib = b.step(np.array([-1.0], np.float32))
-    assert ia["Tc"] == ib["Tc"] == 250.0 and ia["T"] == ib["T"]
-
-
 def test_a_runaway_step_stops_at_the_first_substep_past_400_k():
     from app.envs.cstr import rk4_step
 
@@ -135,19 +126,23 @@ def test_a_runaway_step_stops_at_the_first_substep_past_400_k():
     assert info["T"] == first[1]  # not integrated on past the runaway
 
 
-def test_human_mode_draws_on_reset_and_on_every_step():
+def _draws_in_human_mode(env, size: tuple[int, int] | None = None) -> None:
+    """`env` in human mode opens a window on reset, redraws it on every step, closes it on close."""
     import pygame
 
-    env = CSTREnv(render_mode="human")
     env.reset(seed=2)
     screen = pygame.display.get_surface()
-    assert screen is not None and screen.get_size() == (960, 540)
+    assert screen is not None and (size is None or screen.get_size() == size)
     before = pygame.surfarray.array3d(screen).copy()
-    for _ in range(3):  # each one shown at the env's 20 fps
+    for _ in range(3):  # each one shown at the env's own fps
         env.step(np.array([1.0], np.float32))
     assert not np.array_equal(pygame.surfarray.array3d(pygame.display.get_surface()), before)
     env.close()
     assert not pygame.display.get_init()
+
+
+def test_human_mode_draws_on_reset_and_on_every_step():
+    _draws_in_human_mode(CSTREnv(render_mode="human"), (960, 540))
 
 
 def test_heat_pump_efficiencies_are_045_of_carnot_between_the_stated_temperatures():
@@ -248,20 +243,9 @@ def test_the_hvac_rk4_converges_to_a_fine_integration():
 
 
 def test_hvac_human_mode_draws_on_reset_and_on_every_step():
-    import pygame
-
     from app.envs.hvac import HVACEnv
 
-    env = HVACEnv(render_mode="human")
-    env.reset(seed=2)
-    screen = pygame.display.get_surface()
-    assert screen is not None
-    before = pygame.surfarray.array3d(screen).copy()
-    for _ in range(3):  # each one shown at the env's 10 fps
-        env.step(np.array([1.0], np.float32))
-    assert not np.array_equal(pygame.surfarray.array3d(pygame.display.get_surface()), before)
-    env.close()
-    assert not pygame.display.get_init()
+    _draws_in_human_mode(HVACEnv(render_mode="human"))
 
 
 def test_the_hvac_picture_gets_the_days_length_and_trend_span_and_a_closed_env_draws_again():
