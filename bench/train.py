@@ -108,6 +108,7 @@ def run_ours(seed: int, episodes: int, warmup: int, every: int, eval_episodes: i
 def run_sb3(seed: int, episodes: int, every: int, eval_episodes: int, sb3_sigma: float) -> Run:
     from stable_baselines3 import DDPG
     from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.logger import Logger
     from stable_baselines3.common.noise import NormalActionNoise
 
     run = Run("sb3-ddpg" if sb3_sigma == 0.1 else f"sb3-ddpg-sigma{sb3_sigma:g}", seed)
@@ -133,6 +134,7 @@ def run_sb3(seed: int, episodes: int, every: int, eval_episodes: int, sb3_sigma:
                 check(run, clock, self.num_timesteps, act, eval_episodes, needed)
             return True
 
+    model.set_logger(Logger(None, []))  # SB3's default logger leaves an empty folder in the temp dir
     model.learn(total_timesteps=episodes * 200, callback=Check())
     run.train_s = clock.now()
     run.steps = int(model.num_timesteps)

@@ -208,3 +208,15 @@ def test_an_sb3_td3_plays_in_the_game(agents: dict[str, Path], tmp_path: Path) -
         expected = model.predict(obs, deterministic=True)[0]
         assert a == pytest.approx(float(expected[0]), abs=1e-4)
         obs = env.step(expected)[0]
+
+
+def test_a_students_sb3_run_leaves_nothing_in_the_temp_dir(tmp_path: Path,
+                                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    import tempfile
+
+    scratch = tmp_path / "tmp"
+    scratch.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(scratch))
+    monkeypatch.delenv("SB3_LOGDIR", raising=False)
+    zoo.sb3_zip("PPO", tmp_path / "ppo", 64, policy_kwargs={"net_arch": [8]}, n_steps=64)
+    assert [p.name for p in scratch.iterdir() if p.name.startswith("SB3-")] == []  # torch may cache there

@@ -24,6 +24,7 @@ def sb3_zip(algo: str, path: Path, steps: int = 300, seed: int = 0, env: gym.Env
             **kwargs) -> Path:
     """Train SB3's `algo` ('TD3', 'DDPG', 'SAC', 'PPO', 'A2C', 'DQN') for `steps` and save its zip."""
     import stable_baselines3 as sb3
+    from stable_baselines3.common.logger import Logger
 
     env = env if env is not None else pendulum()
     cls = getattr(sb3, algo)
@@ -33,6 +34,7 @@ def sb3_zip(algo: str, path: Path, steps: int = 300, seed: int = 0, env: gym.Env
         kwargs = {"n_steps": 128, "batch_size": 64, "n_epochs": 2, **kwargs}
     model = cls("MlpPolicy" if "policy" not in kwargs else kwargs.pop("policy"), env, seed=seed,
                 device="cpu", **kwargs)
+    model.set_logger(Logger(None, []))  # SB3's default logger leaves an empty folder in the temp dir
     model.learn(steps)
     model.save(path)
     return path.with_suffix(".zip")
