@@ -40,8 +40,12 @@ def test_critic_and_actor_gradients_match_autograd():
 def test_bad_settings_are_named_together():
     with pytest.raises(ValueError, match=r"^invalid DDPG setting\(s\): gamma, tau$"):
         DDPGConfig(gamma=1.5, tau=0.0)
-    with pytest.raises(ValueError, match=r"^invalid DDPG setting\(s\): finite, actor_lr$"):
+    with pytest.raises(ValueError, match=r"^invalid DDPG setting\(s\): actor_lr$"):
         DDPGConfig(actor_lr=float("nan"))
+    with pytest.raises(ValueError, match=r"^invalid DDPG setting\(s\): critic_lr, gamma, tau, noise$"):
+        DDPGConfig(critic_lr=float("inf"), gamma=float("nan"), tau=float("nan"), noise=float("inf"))
+    with pytest.raises(ValueError, match=r"^invalid DDPG setting\(s\): noise_final$"):
+        DDPGConfig(noise_final=float("inf"))
     with pytest.raises(ValueError, match=r"^invalid DDPG setting\(s\): buffer_size$"):
         DDPGConfig(batch_size=8, buffer_size=7)
     with pytest.raises(ValueError, match=r"^invalid DDPG setting\(s\): critic_warmup$"):

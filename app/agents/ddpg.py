@@ -41,21 +41,18 @@ class DDPGConfig:
 
     def __post_init__(self) -> None:
         self.hidden = tuple(int(h) for h in self.hidden)
-        finite = all(math.isfinite(v) for v in (self.actor_lr, self.critic_lr, self.gamma, self.tau,
-                                                  self.noise))
-        checks = {
-            "finite": finite,
+        checks = {  # a NaN fails every comparison; `< math.inf` refuses infinity where no bound does
             "hidden": bool(self.hidden) and min(self.hidden) >= 1,
             "buffer_size": self.buffer_size >= max(1, self.batch_size),
-            "actor_lr": self.actor_lr > 0,
-            "critic_lr": self.critic_lr > 0,
+            "actor_lr": 0 < self.actor_lr < math.inf,
+            "critic_lr": 0 < self.critic_lr < math.inf,
             "batch_size": self.batch_size >= 1,
             "gamma": 0 <= self.gamma <= 1,
             "tau": 0 < self.tau <= 1,
-            "noise": self.noise >= 0,
+            "noise": 0 <= self.noise < math.inf,
             "episodes": self.episodes >= 0,
             "warmup_steps": self.warmup_steps >= 0,
-            "noise_final": self.noise_final is None or self.noise_final >= 0,
+            "noise_final": self.noise_final is None or 0 <= self.noise_final < math.inf,
             "lr_decay": 0 < self.lr_decay <= 1,
             "delay_steps": 0 <= self.delay_steps <= 100,
             "updates_per_step": self.updates_per_step >= 1,
