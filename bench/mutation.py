@@ -31,7 +31,8 @@ CORE_TESTS = [
     "tests/test_envs.py", "tests/test_ddpg_update.py", "tests/test_match.py",
     "tests/test_game_support.py", "tests/test_sample_and_hold.py", "tests/test_ddpg_contract.py",
     "tests/test_control_edges.py", "tests/test_mutants.py", "tests/test_mutants_messages.py",
-    "tests/test_mutants_ddpg.py",
+    "tests/test_mutants_ddpg.py", "tests/test_mutants_core.py", "tests/test_scoreboard_level.py",
+    "tests/test_hardening_scoreboard.py",
 ]
 GAME_TESTS = [
     "tests/test_match.py", "tests/test_sample_and_hold.py", "tests/test_mutants.py",
