@@ -343,8 +343,9 @@ def test_records_of_a_day_oldest_first_by_kind_skipping_unreadable_ones(data: Pa
     assert journal.records() == [(today, {"kind": "match", "n": 4})]
 
 
-def test_records_and_ladders_are_read_as_utf8_whatever_the_locale(tmp_path: Path) -> None:
+def test_records_and_ladders_are_read_as_utf8_whatever_the_locale(data: Path) -> None:
     """A record or ladder holding non-ASCII text (a student's name) reads the same under a C locale."""
+    tmp_path = data
     day = tmp_path / "sessions" / "2026-03-09"
     day.mkdir(parents=True)
     (day / "090000-match.json").write_bytes('{"kind": "match", "player": "Zoë"}'.encode())
@@ -353,6 +354,8 @@ def test_records_and_ladders_are_read_as_utf8_whatever_the_locale(tmp_path: Path
     (ladder / "pendulum.json").write_bytes(json.dumps({"note": "Zoë", "levels": [
         {"level": 1, "policy": "p.pt", "episode": 3, "mean": -1.0, "std": 0.0, "score": 1.0}]},
         ensure_ascii=False).encode())
+    assert journal.records("2026-03-09")[0][1]["player"] == "Zoë"  # here, and in a C locale:
+    assert load_ladder("pendulum", ladder)[0].episode == 3
     code = ("from pathlib import Path; from app.game import journal; from app.game.ladder import load_ladder;"
             "print(journal.records('2026-03-09')[0][1]['player'].encode()); "
             f"print(load_ladder('pendulum', Path({str(ladder)!r}))[0].episode)")
@@ -374,12 +377,13 @@ def test_every_env_has_its_plot_family_or_none() -> None:
 
 def test_float32_rows_give_the_exact_physical_values() -> None:
     obs = np.array([[0.1, 0.123456789, -0.3]], np.float32)  # a CSTR observation as the env gives it
-    act = np.array([[0.7654321]], np.float32)
+    act = np.array([[0.31415927]], np.float32)
     s = physical("cstr", obs, act)
     T, sp = 350.0 + 50.0 * float(obs[0, 1]), 350.0 + 50.0 * float(obs[0, 2])
     tc = 300.0 + 50.0 * float(act[0, 0])
     assert s == {"T": [round(T, 5)], "setpoint": [round(sp, 5)], "Tc": [round(tc, 5)]}
-    assert s["T"] != [round(float(np.float32(350.0) + np.float32(50.0) * obs[0, 1]), 5)]  # not float32 sums
+    # float32 sums would be off in the fifth place: 356.17285 and 315.70798
+    assert (s["T"], s["Tc"]) == ([356.17284], [315.70796])
 
 
 def test_physical_rounds_to_five_places_and_pushes_right_at_ten_newtons() -> None:
@@ -425,9 +429,9 @@ def test_pendulum_plot_data_whole() -> None:
 
 
 def test_cartpole_and_cstr_plot_data_carry_no_speed_and_the_cstr_scale_is_open() -> None:
-    tr = _track("p1", [(0.0, [0.5, 0.0, 0.0, 0.0], [1], 0)])
-    disc = plot_data("cartpole-discrete", [tr])
-    assert disc["players"][0]["series"] == {"angle": [0.0], "position": [0.5], "force": [10.0]}
+    tr = _track("p1", [(0.0, [0.5, 0.0, 0.0, 0.0], [1], 0), (0.02, [0.5, 0.0, 0.0, 0.0], [0], 0)])
+    disc = plot_data("cartpole-discrete", [tr])  # push right, push left: +/-10 N
+    assert disc["players"][0]["series"] == {"angle": [0.0, 0.0], "position": [0.5, 0.5], "force": [10.0, -10.0]}
     cont = plot_data("cartpole", [_track("p1", [(0.0, [0.5, 0.0, 0.0, 0.0], [0.25], 0)])])
     assert cont["players"][0]["series"]["force"] == [2.5]
     cstr = plot_data("cstr", [_track("p1", [(0.0, [0.0, 0.2, 0.4], [0.0], 0)])])
