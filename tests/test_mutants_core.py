@@ -159,16 +159,18 @@ def test_a_folder_as_the_board_sends_the_scores_to_a_new_board_in_the_data_folde
     assert _names(Scoreboard(fallback)) == ["Ada"]
 
 
-def test_a_fallback_name_taken_gets_the_next_number(folders: dict[str, Path]) -> None:
+@pytest.mark.parametrize("taken", [1, 2])
+def test_a_fallback_name_taken_gets_the_next_number(folders: dict[str, Path], taken: int) -> None:
     folders["data"].mkdir(parents=True)  # the data folder already there
-    _unsaved(folders["data"]).write_text("another session's")
-    _unsaved(folders["data"], 2).write_text("and another's")
+    names = [_unsaved(folders["data"])] + [_unsaved(folders["data"], n) for n in range(2, taken + 1)]
+    for name in names:
+        name.write_text("another session's")
     folders["board"].mkdir()
     board = Scoreboard(folders["board"])
-    assert board.fallback == _unsaved(folders["data"], 3)
+    assert board.fallback == _unsaved(folders["data"], taken + 1)
     board.add(ENTRY)
     assert _names(board) == ["Ada"]
-    assert _unsaved(folders["data"]).read_text() == "another session's"
+    assert all(name.read_text() == "another session's" for name in names)
 
 
 def test_without_a_data_folder_the_fallback_is_in_the_temp_folder(folders: dict[str, Path],
@@ -263,7 +265,7 @@ def test_a_damaged_board_that_cannot_be_moved_aside_is_left_as_it_is(
     assert path.read_bytes().startswith(b"not a database")
 
 
-def test_a_damaged_board_loses_its_stale_journal_files(tmp_path: Path) -> None:
+def test_a_damaged_board_with_stale_journal_files_gives_a_whole_new_board(tmp_path: Path) -> None:
     path = tmp_path / "board.sqlite3"
     path.write_bytes(b"not a database " * 100)
     for extra in ("-wal", "-shm"):
