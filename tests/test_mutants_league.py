@@ -361,7 +361,7 @@ def test_records_and_ladders_are_read_as_utf8_whatever_the_locale(data: Path) ->
             f"print(load_ladder('pendulum', Path({str(ladder)!r}))[0].episode)")
     env = {**os.environ, "GESTURE_GYM_DATA": str(tmp_path), "LC_ALL": "C", "LANG": "C",
            "PYTHONUTF8": "0", "PYTHONCOERCECLOCALE": "0", "PYTHONIOENCODING": "ascii"}
-    run = subprocess.run([sys.executable, "-c", code], cwd=REPO if (REPO / "app").is_dir() else None,
+    run = subprocess.run([sys.executable, "-c", code], cwd=REPO,
                          env=env, capture_output=True, text=True, timeout=60)
     assert run.returncode == 0, run.stderr
     assert run.stdout.split() == ["b'Zo\\xc3\\xab'", "3"]

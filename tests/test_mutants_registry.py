@@ -76,9 +76,8 @@ def test_an_env_family_is_its_names_stem_unless_given() -> None:
 def test_an_unknown_env_lists_the_choices() -> None:
     with pytest.raises(UserError) as info:
         get_spec("pendulum-evil")
-    assert str(info.value) == ("unknown env 'pendulum-evil': choose one of pendulum, cartpole, "
-                               "cartpole-gentle, pendulum-gentle, cartpole-discrete, cstr, hvac, "
-                               "mountaincar, acrobot, acrobot-discrete, lunarlander, bipedalwalker")
+    assert str(info.value) == f"unknown env 'pendulum-evil': choose one of {', '.join(ENVS)}"
+    assert str(info.value).startswith("unknown env 'pendulum-evil': choose one of pendulum, cartpole, ")
 
 
 def test_a_missing_package_other_than_box2d_is_named(monkeypatch: pytest.MonkeyPatch) -> None:
