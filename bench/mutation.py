@@ -49,7 +49,7 @@ MORE_TESTS = [
     "tests/test_control_edges.py", "tests/test_more_envs.py", "tests/test_scoreboard_level.py",
     "tests/test_two_axis.py", "tests/test_cstr.py", "tests/test_hvac.py", "tests/test_mutants_more.py",
     "tests/test_mutants_envs.py", "tests/test_mutants_league.py", "tests/test_mutants_registry.py",
-    "tests/test_mutants_opponents.py", "tests/test_mutants_contest.py",
+    "tests/test_mutants_trajectory.py", "tests/test_mutants_opponents.py", "tests/test_mutants_contest.py",
 ]
 GROUPS: dict[str, tuple[list[str], list[str]]] = {
     "core": ([
