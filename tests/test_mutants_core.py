@@ -5,6 +5,7 @@ image, an episode cut by its time limit, CartPole drawn in human mode."""
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import sqlite3
@@ -18,6 +19,7 @@ import pygame
 import pytest
 
 from app import atomic
+from app.agents.ddpg import DDPGConfig
 from app.control import geometry
 from app.control.mapper import GestureMapper, MapperConfig, clip_action
 from app.envs.cartpole_continuous import ContinuousCartPoleEnv
@@ -411,3 +413,12 @@ def test_cartpole_draws_each_step_in_human_mode_only() -> None:
             env.close()
     finally:
         pygame.quit()
+
+
+# --- DDPG's settings: an infinite learning rate, noise or final noise is refused by its name
+
+@pytest.mark.parametrize("name", ["actor_lr", "critic_lr", "noise", "noise_final"])
+def test_an_infinite_ddpg_setting_is_refused_by_its_name(name: str) -> None:
+    with pytest.raises(ValueError, match=whole(f"invalid DDPG setting(s): {name}")):
+        DDPGConfig(**{name: math.inf})
+    assert getattr(DDPGConfig(**{name: 1e6}), name) == 1e6  # large is allowed
