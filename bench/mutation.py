@@ -47,7 +47,7 @@ MORE_TESTS = [
     "tests/test_round_plots.py", "tests/test_discrete3.py", "tests/test_sample_and_hold.py",
     "tests/test_match.py", "tests/test_delay.py", "tests/test_envs.py", "tests/test_mutants.py",
     "tests/test_control_edges.py", "tests/test_more_envs.py", "tests/test_scoreboard_level.py",
-    "tests/test_two_axis.py", "tests/test_cstr.py", "tests/test_hvac.py", "tests/test_mutants_more.py",
+    "tests/test_two_axis.py", "tests/test_cstr.py", "tests/test_hvac.py",
     "tests/test_mutants_envs.py", "tests/test_mutants_league.py", "tests/test_mutants_registry.py",
     "tests/test_mutants_trajectory.py", "tests/test_mutants_opponents.py", "tests/test_mutants_contest.py",
 ]
@@ -132,6 +132,9 @@ def main() -> int:
         p.error(f"no such module: {', '.join(missing)}")
     if args.tests is None:
         args.tests = tests_for(args.modules)
+    absent = [t for t in args.tests if not (REPO / t).is_file()]
+    if absent:
+        p.error(f"no such test file: {', '.join(absent)}")
     mutmut = Path(sys.executable).with_name("mutmut")
     if not mutmut.exists():
         sys.stderr.write("mutation: mutmut is not installed: run `.venv/bin/pip install mutmut`\n")
@@ -144,9 +147,8 @@ def main() -> int:
     for beside in (top / "shared", work / "shared"):  # ../shared of the copy and of mutmut's mutants/
         if shared.is_dir() and not beside.exists():
             beside.symlink_to(shared.resolve())
-    tests = [t for t in args.tests if (work / t).is_file()]
     with open(work / "pyproject.toml", "a") as f:
-        f.write(config(args.modules, tests))
+        f.write(config(args.modules, args.tests))
     print(f"mutmut over {len(args.modules)} modules in {work} (an hour or more on 2 busy cores)", flush=True)
     start = time.monotonic()
     command = ["nice", "-n", "10", str(mutmut), "run", "--max-children", str(args.jobs), *args.names]

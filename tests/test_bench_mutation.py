@@ -1,0 +1,35 @@
+"""The mutation bench's groups name files that exist, and it refuses a missing one before it starts."""
+
+from __future__ import annotations
+
+import importlib.util
+import subprocess
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+BENCH = REPO / "bench" / "mutation.py"
+
+
+def _bench():
+    spec = importlib.util.spec_from_file_location("mutation_bench", BENCH)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_every_group_names_modules_and_tests_that_exist() -> None:
+    bench = _bench()
+    assert set(bench.GROUPS) == {"core", "game", "envs", "more"}
+    named = [f for modules, tests in bench.GROUPS.values() for f in modules + tests]
+    assert [f for f in named if not (REPO / f).is_file()] == []
+    assert len(bench.MODULES) == len(set(bench.MODULES))  # a module in one group only
+
+
+def test_a_missing_test_file_is_refused_in_one_line_before_any_work() -> None:
+    run = subprocess.run([sys.executable, str(BENCH), "--modules", "app/atomic.py", "--tests",
+                          "tests/test_atomic.py", "tests/test_no_such_file.py"],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2
+    assert run.stderr.strip().splitlines()[-1].endswith("no such test file: tests/test_no_such_file.py")
+    assert "Traceback" not in run.stderr and run.stdout == ""
