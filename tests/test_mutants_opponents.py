@@ -241,6 +241,9 @@ def test_a_preset_or_a_gymnasium_id_falls_back_on_its_familys_shipped_policy():
         opp = load_opponent(name)
         assert (opp.name, opp.trained_env) == ("DDPG agent", "pendulum")
         np.testing.assert_array_equal(opp.act(OBS), load_policy(shipped_policy("pendulum")).act(OBS))
+    # a Gymnasium id names its preset: the pendulum preset is the policy's own training env
+    assert load_opponent("Pendulum-v1").note == "trained on pendulum"
+    assert policy_opponent("Pendulum-v1", shipped_policy("pendulum")).note == "trained on pendulum"
 
 
 def test_without_shipped_policies_a_classic_controller_or_a_one_line_refusal(tmp_path, monkeypatch):

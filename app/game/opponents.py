@@ -126,7 +126,7 @@ def policy_opponent(env_name: str, path: str | Path) -> Opponent:
         return Opponent(f"{manifest['label']} agent", policy.act, f"from {Path(path).name}", env_name)
     trained = _policy_env(manifest)
     note = f"trained on {trained}" if trained else "trained on an unknown env"
-    if trained != env_name:
+    if trained != envs.get_spec(env_name).name:  # `Pendulum-v1` is the pendulum preset
         note += f": off its training conditions on {env_name}"
     return Opponent("DDPG agent", policy.act, note, trained)
 
@@ -147,20 +147,17 @@ def load_opponent(env_name: str, policy: str | Path | None = None) -> Opponent:
                         f"solo, or the continuous env")
     if policy is not None:
         return policy_opponent(env_name, policy)
-    try:
-        from app.agents.policy import shipped_policy
-    except ImportError:
-        shipped_policy = None
-    if shipped_policy is not None:
-        for name in dict.fromkeys((env_name, family(env_name))):
-            if name not in envs.ENVS:
-                continue
-            try:
-                path = Path(shipped_policy(name))
-            except (UserError, OSError, KeyError, ValueError):
-                continue
-            if path.is_file():
-                return policy_opponent(env_name, path)
+    from app.agents.policy import shipped_policy
+
+    for name in dict.fromkeys((env_name, family(env_name))):
+        if name not in envs.ENVS:
+            continue
+        try:
+            path = Path(shipped_policy(name))
+        except (UserError, OSError, KeyError, ValueError):
+            continue
+        if path.is_file():
+            return policy_opponent(env_name, path)
     classic = classic_opponent(env_name)
     if classic is None:
         raise UserError(f"no agent can play {env_name}: train one with `gesture-gym train --env "
