@@ -22,8 +22,11 @@ def threads(pid: int) -> int:
 
 def interrupt(argv: list[str], running) -> subprocess.CompletedProcess:
     """Start `gesture-gym argv`, wait until running(pid) says it is at work, press Ctrl-C."""
+    # Ctrl-C as in a terminal, even under a runner started in the background (SIGINT inherited
+    # ignored, and Python then never installs its KeyboardInterrupt handler)
     p = subprocess.Popen([sys.executable, "-m", "app", *argv], cwd=REPO, stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
+                         stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         deadline = time.monotonic() + 90
         while p.poll() is None and not running(p.pid):
