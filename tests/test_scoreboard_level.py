@@ -19,6 +19,9 @@ def test_level_beaten_is_kept(tmp_path: Path) -> None:
     top = Scoreboard(tmp_path / "b.sqlite3").top("pendulum")
     assert [(e.name, e.level, e.beaten) for e in top] == [("Ana", 3, 3), ("Ben", 4, None), ("Cy", None, None)]
 
+    day = Scoreboard(tmp_path / "b.sqlite3").since(0.0)  # the day's entries keep it too
+    assert [(e.name, e.level, e.beaten) for e in day] == [("Ana", 3, 3), ("Ben", 4, None), ("Cy", None, None)]
+
 
 def test_a_board_from_before_the_ladder_gains_the_column(tmp_path: Path) -> None:
     path = tmp_path / "old.sqlite3"

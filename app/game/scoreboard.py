@@ -242,7 +242,7 @@ class Scoreboard:
     def since(self, since: float) -> list[Entry]:
         """The entries made since `since` (a time), oldest first."""
         rows = self._db.execute(
-            "SELECT name, env, mode, rounds, seed, slowmo, ret, score, upright_s, result, created"
+            "SELECT name, env, mode, rounds, seed, slowmo, ret, score, upright_s, result, created, level"
             " FROM scores WHERE created >= ? ORDER BY created, id", (since,)).fetchall()
         return [Entry(*row) for row in rows]
 
