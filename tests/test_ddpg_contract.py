@@ -27,7 +27,7 @@ def test_the_defaults_are_the_readmes():
         "batch_size": 64, "gamma": 0.99, "tau": 0.005, "noise": 0.1, "episodes": 200,
         "warmup_steps": 0, "truncation_as_terminal": False, "noise_final": None, "lr_decay": 1.0,
         "delay_steps": 0, "updates_per_step": 1, "td3": False,
-        "critic_warmup": 0,
+        "critic_warmup": 0, "n_step": 1,
     }
     assert c.learning_starts == 64 and DDPGConfig(warmup_steps=500).learning_starts == 500
 
@@ -38,6 +38,7 @@ EDGES = [  # (field, the last accepted value, the first refused one); the buffer
     ("tau", 1.0, 1.01), ("tau", 1e-9, 0.0), ("noise", 0.0, -0.1), ("episodes", 0, -1),
     ("warmup_steps", 0, -1), ("noise_final", 0.0, -0.1), ("lr_decay", 1.0, 1.5), ("lr_decay", 1e-9, 0.0),
     ("delay_steps", 0, -1), ("delay_steps", 100, 101), ("updates_per_step", 1, 0),
+    ("n_step", 1, 0), ("n_step", 1000, 1001),
 ]
 
 

@@ -17,7 +17,8 @@ class Batch(NamedTuple):
     action: np.ndarray
     reward: np.ndarray
     next_obs: np.ndarray
-    terminal: np.ndarray  # 1.0 where the next state has no future value (not a time limit)
+    terminal: np.ndarray  # 1.0 where the next state has no future value (not a time limit);
+    # an n-step transition of k rewards: 1 - gamma^(k-1), so gamma * (1 - terminal) = gamma^k
 
 
 class ReplayBuffer:
@@ -44,8 +45,10 @@ class ReplayBuffer:
 
     def add(
         self, obs: np.ndarray, action: np.ndarray, reward: float, next_obs: np.ndarray,
-        terminal: bool,
+        terminal: bool, bootstrap: float = 1.0,
     ) -> None:
+        """One transition; `bootstrap`: the next state's discount beyond one gamma (gamma^(k-1)
+        for an n-step transition of k rewards, app.agents.nstep)."""
         row = self.data[self.pos]
         if self._undo is not None and self.pos < self.size:
             self._undo.append((self.pos, row.copy()))
@@ -54,7 +57,7 @@ class ReplayBuffer:
         row[c[1]] = action
         row[c[2]] = reward
         row[c[3]] = next_obs
-        row[c[4]] = 1.0 if terminal else 0.0
+        row[c[4]] = 1.0 if terminal else 1.0 - bootstrap
         self.pos = (self.pos + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
 

@@ -38,6 +38,7 @@ class DDPGConfig:
     updates_per_step: int = 1  # gradient updates after each env step (the page: 1)
     td3: bool = False  # TD3's twin critics, target smoothing, delayed actor (app.agents.td3)
     critic_warmup: int = 0  # the first updates move only the critic (for a run started by --init)
+    n_step: int = 1  # rewards per stored transition, bootstrapped with gamma^n (app.agents.nstep)
 
     def __post_init__(self) -> None:
         self.hidden = tuple(int(h) for h in self.hidden)
@@ -57,6 +58,7 @@ class DDPGConfig:
             "delay_steps": 0 <= self.delay_steps <= 100,
             "updates_per_step": self.updates_per_step >= 1,
             "critic_warmup": self.critic_warmup >= 0,
+            "n_step": 1 <= self.n_step <= 1000,
         }
         bad = [k for k, ok in checks.items() if not ok]
         if bad:

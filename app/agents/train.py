@@ -26,6 +26,7 @@ from app.agents.buffer import ReplayBuffer
 from app.agents.ddpg import DDPGConfig, terminal_flag
 from app.agents.mlp import F32, flush_denormals
 from app.agents.networks import Actor
+from app.agents.nstep import NStepWriter
 from app.agents.policy import Policy
 from app.agents.threads import single_thread
 from app.atomic import write_bytes
@@ -112,6 +113,7 @@ class Trainer:
             self.env.close()
             raise UserError(f"{self.spec.name}: {exc}") from None
         self.buffer = ReplayBuffer(self.config.buffer_size, self.obs_dim, self.low.size)
+        self.writer = NStepWriter(self.buffer, self.config.n_step, self.config.gamma)
         self.steps = 0
         self.wall = 0.0
         self.history: list[EpisodeStats] = []
@@ -157,6 +159,8 @@ class Trainer:
         `on_step(trainer)` runs after every env step; its time is not counted as training.
         """
         env, agent, buf, rng, cfg = self.env, self.agent, self.buffer, self.rng, self.config
+        writer = self.writer
+        writer.clear()
         low, high = self.low, self.high
         starts = cfg.learning_starts
         self._apply_schedule()
@@ -173,10 +177,11 @@ class Trainer:
                 else:
                     action = agent.explore(obs, rng)
                 next_obs, reward, terminated, truncated, _ = env.step(action)
-                buf.add(obs, action, float(reward), next_obs,
-                        terminal_flag(terminated, truncated, cfg.truncation_as_terminal))
+                writer.add(obs, action, float(reward), next_obs,
+                           terminal_flag(terminated, truncated, cfg.truncation_as_terminal),
+                           terminated or truncated)
                 self.steps += 1
-                if self.steps >= starts:
+                if self.steps >= starts and len(buf):  # n-step: the first rows come n-1 steps late
                     for _ in range(cfg.updates_per_step):
                         loss = agent.update(buf.sample(rng, cfg.batch_size), rng)
                     if not math.isfinite(loss):

@@ -36,6 +36,9 @@ HYPER = (
     ("--critic-warmup", "critic_warmup", integer(0, 1_000_000_000),
      "the first N updates train only the critic while the actor holds still: lets a run started "
      "by --init fit its critic to the new data first (default 0)"),
+    ("--n-step", "n_step", integer(1, 1000),
+     "n-step returns: each stored transition sums N discounted rewards and bootstraps from the "
+     "state N steps on with gamma^N (fewer at an episode's end; default 1)"),
 )
 
 
