@@ -73,12 +73,12 @@ class _Record(gym.Wrapper):
         self.rows: list[np.ndarray] = []
         self._obs: np.ndarray | None = None
 
-    def reset(self, **kw):  # noqa: ANN003, ANN201
+    def reset(self, **kw):
         obs, info = self.env.reset(**kw)
         self._obs = np.asarray(obs, np.float32)
         return obs, info
 
-    def step(self, action):  # noqa: ANN001, ANN201
+    def step(self, action):
         obs, r, term, trunc, info = self.env.step(action)
         self.rows.append(np.concatenate([self._obs, action, [r], obs, [float(term)]]).astype(np.float32))
         self._obs = np.asarray(obs, np.float32)
