@@ -68,3 +68,12 @@ def truth_dir() -> Path:
 @pytest.fixture(scope="session")
 def model_bytes(model_path: Path) -> bytes:
     return model_path.read_bytes()
+
+
+@pytest.fixture(scope="session")
+def cleanrl(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A student's CleanRL DDPG save for Pendulum, from a short real run (tests/zoo.py)."""
+    import zoo  # tests/ is on sys.path: pytest's default import mode puts a conftest's folder there
+
+    path, _ = zoo.cleanrl_save(tmp_path_factory.mktemp("cleanrl") / "student.cleanrl_model", steps=40)
+    return path

@@ -5,8 +5,6 @@ critic draws Pendulum's value map. The reference is the shipped files' own JSON.
 from __future__ import annotations
 
 import json
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -121,15 +119,6 @@ def test_the_contests_agent_by_policy_and_delay():
     np.testing.assert_array_equal(fair.act(OBS), load_policy(FAIR).act(np.append(OBS, 0.0)))
     assert message(contest_opponent, "pendulum", Contest(), str(LATE)) == \
         "this policy was trained under 100 ms of delay: play it with --agent-delay 100"
-
-
-@pytest.fixture(scope="module")
-def cleanrl(tmp_path_factory) -> Path:
-    sys.path.insert(0, str(Path(__file__).parent))
-    import zoo
-
-    path, _ = zoo.cleanrl_save(tmp_path_factory.mktemp("cleanrl") / "student.cleanrl_model", steps=40)
-    return path
 
 
 def test_a_cleanrl_file_in_a_contest_plays_the_env_named(cleanrl):

@@ -6,7 +6,6 @@ the hand's and the keys' controllers."""
 from __future__ import annotations
 
 import math
-import sys
 from pathlib import Path
 
 import gymnasium as gym
@@ -216,15 +215,6 @@ def test_a_policy_for_another_env_is_refused_saying_which_to_play(tmp_path):
         assert refusal("pendulum", path).endswith("or play --env pendulum")
     two = policy_file(tmp_path, "two", PEND, 3, [-2.0, -2.0], [2.0, 2.0])
     assert "trained for another env than pendulum" in refusal("pendulum", two)
-
-
-@pytest.fixture(scope="module")
-def cleanrl(tmp_path_factory) -> Path:
-    sys.path.insert(0, str(Path(__file__).parent))
-    import zoo
-
-    path, _ = zoo.cleanrl_save(tmp_path_factory.mktemp("cleanrl") / "student.cleanrl_model", steps=40)
-    return path
 
 
 def test_an_sb3_or_cleanrl_file_plays_the_env_the_user_names(cleanrl):
