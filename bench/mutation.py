@@ -107,6 +107,13 @@ def config(modules: list[str], tests: list[str]) -> str:
             f'also_copy = ["app", "tests", "policies", "assets"]\n')
 
 
+def _count(text: str) -> int:
+    """An argparse type: a whole number of 1 or more."""
+    if not text.isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: give a whole number of 1 or more")
+    return int(text)
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--modules", nargs="+", help="files to mutate (default: every group's)")
@@ -117,7 +124,7 @@ def main() -> int:
                    "of the modules' groups)")
     p.add_argument("names", nargs="*", help="only these mutants (mutmut's names, e.g. from an earlier run's "
                    "list of survivors); default: all")
-    p.add_argument("--jobs", type=int, default=1, help="mutants tested at once (default 1: the machine "
+    p.add_argument("--jobs", type=_count, default=1, help="mutants tested at once (default 1: the machine "
                    "is shared)")
     p.add_argument("--keep", help="work in this folder and keep it (default: a temporary one); run "
                    "again with the same folder after adding tests and mutmut re-tests only the "
@@ -137,7 +144,7 @@ def main() -> int:
         p.error(f"no such test file: {', '.join(absent)}")
     mutmut = Path(sys.executable).with_name("mutmut")
     if not mutmut.exists():
-        sys.stderr.write("mutation: mutmut is not installed: run `.venv/bin/pip install mutmut`\n")
+        sys.stderr.write('mutation: mutmut is not installed: run `.venv/bin/pip install "mutmut==3.*"`\n')
         return 2
     top = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="gesture-gym-mutation-"))
     work = top / "repo"

@@ -33,3 +33,10 @@ def test_a_missing_test_file_is_refused_in_one_line_before_any_work() -> None:
     assert run.returncode == 2
     assert run.stderr.strip().splitlines()[-1].endswith("no such test file: tests/test_no_such_file.py")
     assert "Traceback" not in run.stderr and run.stdout == ""
+
+
+def test_a_jobs_count_below_one_is_refused_in_one_line() -> None:
+    run = subprocess.run([sys.executable, str(BENCH), "--modules", "app/atomic.py", "--jobs", "0"],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2
+    assert run.stderr.strip().splitlines()[-1].endswith("'0': give a whole number of 1 or more")
