@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from app.commands import train_polish
 from app.commands.checks import COUNT, SEED, integer, number
 from app.commands.run_folder import RunFolder, check_name, move_aside
 from app.commands.train_record import HYPER, command_line, write_log
@@ -78,6 +79,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--td3", action="store_true", default=None,
                    help="TD3 instead of DDPG: twin critics, target policy smoothing, delayed "
                         "actor updates (CleanRL's settings)")
+    train_polish.add_arguments(p)
     p.set_defaults(run=run)
 
 
@@ -120,6 +122,7 @@ def run(args: argparse.Namespace) -> int:
     if init is not None and not init.is_file():
         raise UserError(f"--init {init} not found: give a policy .pt written by "
                         "`gesture-gym train`")
+    args.polish_config = train_polish.polish_config(args, spec.env_id)
     if not args.resume:
         batch = given.get("batch_size", DDPGConfig.batch_size)
         if given.get("buffer_size", DDPGConfig.buffer_size) < batch:
@@ -171,7 +174,8 @@ def _train(args: argparse.Namespace, spec: Any, seed: int, out: Path, name: str,
 
             init_manifest = check_init(args.init, spec.name, config)
         if args.force:
-            old = [*paths.values(), paths["policy"].with_suffix(".json")]
+            old = [*paths.values(), paths["policy"].with_suffix(".json"),
+                   out / f"{name}-polish-log.csv"]
             aside = move_aside(out, name, old)
             if aside is not None:
                 sys.stderr.write(f"--force: moved the old {name} run to {aside}\n")
@@ -280,10 +284,17 @@ def _train(args: argparse.Namespace, spec: Any, seed: int, out: Path, name: str,
         selection = {"rule": f"best validation mean, checked every {args.keep_best} episodes and "
                              "at the end", "episode": best["episode"], "steps": best["steps"],
                      "validation": {k: best[k] for k in ("episodes", "seed", "mean", "min")}}
+    polish_record, polish_stopped = None, False
+    polish = getattr(args, "polish_config", None)
+    if polish is not None and trainer.history and not stopped:
+        actor_state, polish_record, polish_stopped = train_polish.polish(
+            trainer, actor_state, polish, seed, out / f"{name}-polish-log.csv")
     policy = trainer.policy(actor_state)
     result = evaluate(policy.act, policy.make_env, args.eval_episodes, args.eval_seed)
     manifest = trainer.manifest()
     manifest["selection"] = selection
+    if polish_record is not None:
+        manifest["polish"] = polish_record
     manifest["evaluation"] = result.to_dict()
     manifest["command"] = cmd if len(meta["commands"]) == 1 else " && ".join(meta["commands"])
     manifest["commands"] = list(meta["commands"])
@@ -305,6 +316,8 @@ def _train(args: argparse.Namespace, spec: Any, seed: int, out: Path, name: str,
     if "episode" in selection:
         print(f"kept the policy of episode {selection['episode']} (validation mean "
               f"{selection['validation']['mean']:.1f})")
+    if polish_record is not None:
+        print(train_polish.summary(polish_record))
     print(f"evaluation: {result.line()} ({eval_s:.1f} s)")
     print(f"wrote {paths['policy']} (+ .json), {paths['log']}, {paths['curve']}, {paths['ckpt']}")
     if competent is not None:
@@ -312,7 +325,7 @@ def _train(args: argparse.Namespace, spec: Any, seed: int, out: Path, name: str,
     if stopped and not trainer.done:
         print(f"continue with: gesture-gym train --out {shlex.quote(out.as_posix())} "
               f"--env {spec.name} --resume")
-    return 130 if interrupted else 0
+    return 130 if interrupted or polish_stopped else 0
 
 
 def competence_mode(args: argparse.Namespace, env_name: str):

@@ -68,6 +68,9 @@ def command_line(args: argparse.Namespace, env: str, seed: int, episodes: int, o
         parts += ["--init", args.init.as_posix()]
     if args.with_critic:
         parts.append("--with-critic")
+    from app.commands.train_polish import command_parts
+
+    parts += command_parts(args)
     if args.eval_episodes != 100:
         parts += ["--eval-episodes", str(args.eval_episodes)]
     if args.eval_seed != 1000:

@@ -1,0 +1,79 @@
+"""`gesture-gym train --polish N`: refused in one line where it cannot run, before any training;
+otherwise a polish log, a manifest entry and a command that remake the run."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from app.agents.policy import load_policy
+from app.cli import main
+
+QUICK = ["train", "--env", "pendulum", "--episodes", "2", "--seed", "0", "--hidden", "16",
+         "--batch-size", "16", "--eval-episodes", "2"]
+POLISH = ["--polish", "5", "--polish-pairs", "3", "--polish-starts", "8", "--polish-val-episodes",
+          "10", "--polish-sigma", "0.05", "--polish-lr", "0.01"]
+
+
+def _one_line(err: str) -> str:
+    lines = [ln for ln in err.strip().splitlines() if ln.strip()]
+    assert len(lines) == 1 and "Traceback" not in err, err
+    return lines[0]
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["--env", "cartpole", "--polish", "3"], "--polish needs a batched model"),
+    (["--env", "pendulum", "--polish-sigma", "0.1"], "--polish-sigma need --polish"),
+    (["--env", "pendulum", "--polish", "3", "--until-competent"], "do not go together"),
+    (["--env", "pendulum", "--polish", "-1"], "--polish"),
+    (["--env", "pendulum", "--polish", "3", "--polish-lr", "0"], "--polish-lr"),
+])
+def test_a_polish_that_cannot_run_is_refused_before_training(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], argv: list[str], needle: str) -> None:
+    out = tmp_path / "run"
+    assert main(["train", *argv, "--out", str(out)]) == 2
+    assert needle in _one_line(capsys.readouterr().err)
+    assert not out.exists()
+
+
+def test_a_polished_run_keeps_its_best_validation_and_says_how_it_was_made(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "run"
+    assert main([*QUICK, *POLISH, "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    manifest = json.loads((out / "pendulum.json").read_text())
+    entry = manifest["polish"]
+    assert entry["generations_run"] == 5 and entry["log"] == "pendulum-polish-log.csv"
+    assert entry["config"]["pairs"] == 3 and entry["config"]["sigma"] == 0.05
+    assert entry["config"]["val_seed"] == 100_000  # --val-seed's default
+    with open(out / "pendulum-polish-log.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert [int(r["generation"]) for r in rows] == [1, 2, 3, 4, 5]
+    assert [r["validation_mean"] != "" for r in rows] == [False] * 4 + [True]  # every 25, the end
+    assert float(rows[-1]["best_validation_mean"]) == pytest.approx(entry["validation_after"])
+    assert entry["validation_after"] >= entry["validation_before"]
+    assert f"validation mean {entry['validation_after']:.1f}" in printed
+    for flag in POLISH:
+        assert flag in manifest["command"].split()
+    policy = load_policy(out / "pendulum.pt")
+    assert policy.manifest["evaluation"]["episodes"] == 2
+    # the command remakes the run to the bit
+    again = tmp_path / "again"
+    argv = manifest["command"].split()[1:]
+    argv[argv.index("--out") + 1] = str(again)
+    assert main(argv) == 0
+    assert json.loads((again / "pendulum.json").read_text())["weights_sha256"] == \
+        manifest["weights_sha256"]
+
+
+def test_without_polish_a_run_has_no_polish_entry_and_force_clears_an_old_polish_log(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "run"
+    assert main([*QUICK, *POLISH, "--out", str(out)]) == 0
+    assert main([*QUICK, "--out", str(out), "--force"]) == 0
+    assert "polish" not in json.loads((out / "pendulum.json").read_text())
+    assert not (out / "pendulum-polish-log.csv").exists()  # moved aside with the old run
+    assert len(list(out.glob("pendulum.old-*/pendulum-polish-log.csv"))) == 1
