@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import csv
 import json
+import signal
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -12,6 +15,7 @@ import pytest
 from app.agents.policy import load_policy
 from app.cli import main
 
+ROOT = Path(__file__).resolve().parents[1]
 QUICK = ["train", "--env", "pendulum", "--episodes", "2", "--seed", "0", "--hidden", "16",
          "--batch-size", "16", "--eval-episodes", "2"]
 POLISH = ["--polish", "5", "--polish-pairs", "3", "--polish-starts", "8", "--polish-val-episodes",
@@ -46,6 +50,7 @@ def test_a_polished_run_keeps_its_best_validation_and_says_how_it_was_made(
     printed = capsys.readouterr().out
     manifest = json.loads((out / "pendulum.json").read_text())
     entry = manifest["polish"]
+    assert entry["wall_s"] > 0 and not entry["stopped"]
     assert entry["generations_run"] == 5 and entry["log"] == "pendulum-polish-log.csv"
     assert entry["config"]["pairs"] == 3 and entry["config"]["sigma"] == 0.05
     assert entry["config"]["val_seed"] == 100_000  # --val-seed's default
@@ -77,3 +82,27 @@ def test_without_polish_a_run_has_no_polish_entry_and_force_clears_an_old_polish
     assert "polish" not in json.loads((out / "pendulum.json").read_text())
     assert not (out / "pendulum-polish-log.csv").exists()  # moved aside with the old run
     assert len(list(out.glob("pendulum.old-*/pendulum-polish-log.csv"))) == 1
+
+
+def test_ctrl_c_in_a_polish_keeps_its_best_so_far_and_exits_130(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    # generations of about a second each (many starts), a progress line after every one
+    argv = [*QUICK, "--polish", "10", "--polish-pairs", "20", "--polish-starts", "2000",
+            "--polish-val-episodes", "10", "--out", str(out)]
+    p = subprocess.Popen([sys.executable, "-m", "app", *argv], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, cwd=ROOT,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        assert p.stderr is not None
+        for line in p.stderr:  # Ctrl-C once the polish is under way
+            if line.startswith("polish generation 1/10"):
+                p.send_signal(signal.SIGINT)
+                break
+        _, err = p.communicate(timeout=120)
+    finally:
+        p.kill()
+    assert p.returncode == 130, err
+    assert "Traceback" not in err
+    entry = json.loads((out / "pendulum.json").read_text())["polish"]
+    assert entry["stopped"] and 1 <= entry["generations_run"] < 10
+    load_policy(out / "pendulum.pt")

@@ -9,6 +9,7 @@ import io
 import signal
 import sys
 import threading
+import time
 from pathlib import Path
 from typing import Any
 
@@ -81,7 +82,8 @@ def summary(record: dict[str, Any]) -> str:
     c = record["config"]
     return (f"polished {record['generations_run']} generations: kept generation "
             f"{record['kept_generation']} (validation mean {record['validation_after']:.1f}, "
-            f"{record['validation_before']:.1f} before, {c['val_episodes']} episodes)")
+            f"{record['validation_before']:.1f} before, {c['val_episodes']} episodes; "
+            f"{record['wall_s']:.0f} s)")
 
 
 def write_polish_log(path: Path, rows: list[dict[str, object]]) -> None:
@@ -123,6 +125,7 @@ def polish(trainer: Any, actor_state: dict[str, Any], config: Any, seed: int, lo
     bar = Progress(config.generations, f"polish {trainer.spec.name}")
     rows = []
     every = max(1, config.generations // 10)
+    t0 = time.perf_counter()
     try:
         for stats in polisher.run():
             rows.append(stats.to_row())
@@ -137,5 +140,6 @@ def polish(trainer: Any, actor_state: dict[str, Any], config: Any, seed: int, lo
             signal.signal(signal.SIGINT, old)
         bar.close()
     write_polish_log(log, rows)
-    record = {**polisher.record(), "log": log.name, "stopped": bool(stopped)}
+    record = {**polisher.record(), "log": log.name, "stopped": bool(stopped),
+              "wall_s": round(time.perf_counter() - t0, 1)}
     return polisher.best_state(), record, bool(stopped)
