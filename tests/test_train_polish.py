@@ -106,3 +106,36 @@ def test_ctrl_c_in_a_polish_keeps_its_best_so_far_and_exits_130(tmp_path: Path) 
     entry = json.loads((out / "pendulum.json").read_text())["polish"]
     assert entry["stopped"] and 1 <= entry["generations_run"] < 10
     load_policy(out / "pendulum.pt")
+
+
+@pytest.mark.parametrize("extra", [[], ["--polish", "2"], ["--init", str(ROOT / "policies" / "pendulum.pt")]])
+def test_no_episodes_is_refused_unless_it_polishes_a_given_policy(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], extra: list[str]) -> None:
+    out = tmp_path / "run"
+    assert main(["train", "--env", "pendulum", "--episodes", "0", *extra, "--out", str(out)]) == 2
+    assert "--episodes 0 polishes a policy" in _one_line(capsys.readouterr().err)
+    assert not out.exists()
+
+
+def test_no_episodes_polishes_the_init_policy_itself(tmp_path: Path,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    from app.agents.pendulum_model import PendulumModel, flat_parameters, population, seeded_starts
+    from app.envs import make
+
+    shipped = ROOT / "policies" / "ladder" / "pendulum-2.pt"
+    out = tmp_path / "run"
+    assert main(["train", "--env", "pendulum", "--episodes", "0", "--init", str(shipped),
+                 "--eval-episodes", "2", "--polish", "6", "--polish-pairs", "6", "--polish-starts",
+                 "24", "--polish-sigma", "0.02", "--polish-lr", "0.01", "--polish-val-episodes",
+                 "10", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    manifest = json.loads((out / "pendulum.json").read_text())
+    assert manifest["training"]["episodes"] == 0 and manifest["training"]["init"]["policy"] == \
+        shipped.as_posix()
+    env = make("pendulum")
+    actor = load_policy(shipped).actor
+    start = PendulumModel.of_env(env).returns(population(actor, flat_parameters(actor)[None]),
+                                              seeded_starts(env, range(100_000, 100_010)))
+    assert manifest["polish"]["validation_before"] == pytest.approx(float(start.mean()), abs=1e-3)
+    assert manifest["polish"]["validation_after"] > manifest["polish"]["validation_before"]
+    assert not (out / "pendulum-curve.png").exists() and "curve" not in printed

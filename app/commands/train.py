@@ -25,7 +25,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "manifest), NAME-log.csv, NAME-curve.png and NAME.ckpt (for --resume) in --out.")
     p.add_argument("--env", default=None, help="env short name or Gymnasium id (default "
                    "pendulum; with --resume, the checkpoint's)")
-    p.add_argument("--episodes", type=COUNT, default=None, help="episodes in all (default 200)")
+    p.add_argument("--episodes", type=integer(0, 10_000_000), default=None,
+                   help="episodes in all (default 200; 0 with --init and --polish: polish only)")
     p.add_argument("--seed", type=SEED, default=None, help="random seed (default 0)")
     p.add_argument("--out", type=Path, default=None,
                    help="output folder (default runs/ENV-seedS)")
@@ -123,6 +124,9 @@ def run(args: argparse.Namespace) -> int:
         raise UserError(f"--init {init} not found: give a policy .pt written by "
                         "`gesture-gym train`")
     args.polish_config = train_polish.polish_config(args, spec.env_id)
+    if args.episodes == 0 and (init is None or args.polish_config is None or args.resume):
+        raise UserError("--episodes 0 polishes a policy without training: give --init POLICY "
+                        "and --polish GENERATIONS (or train at least one episode)")
     if not args.resume:
         batch = given.get("batch_size", DDPGConfig.batch_size)
         if given.get("buffer_size", DDPGConfig.buffer_size) < batch:
@@ -164,7 +168,7 @@ def _train(args: argparse.Namespace, spec: Any, seed: int, out: Path, name: str,
             raise UserError(f"{out} already holds a {name} run: add --resume to continue it or "
                             "--force to start over")
         try:
-            episodes = {"episodes": args.episodes} if args.episodes else {}
+            episodes = {"episodes": args.episodes} if args.episodes is not None else {}
             config = (competent.config(spec.name, {**given, **episodes}) if competent is not None
                       else DDPGConfig(**given, **episodes))
         except ValueError as exc:
@@ -286,7 +290,7 @@ def _train(args: argparse.Namespace, spec: Any, seed: int, out: Path, name: str,
                      "validation": {k: best[k] for k in ("episodes", "seed", "mean", "min")}}
     polish_record, polish_stopped = None, False
     polish = getattr(args, "polish_config", None)
-    if polish is not None and trainer.history and not stopped:
+    if polish is not None and (trainer.history or args.init is not None) and not stopped:
         actor_state, polish_record, polish_stopped = train_polish.polish(
             trainer, actor_state, polish, seed, out / f"{name}-polish-log.csv")
     policy = trainer.policy(actor_state)
@@ -319,7 +323,10 @@ def _train(args: argparse.Namespace, spec: Any, seed: int, out: Path, name: str,
     if polish_record is not None:
         print(train_polish.summary(polish_record))
     print(f"evaluation: {result.line()} ({eval_s:.1f} s)")
-    print(f"wrote {paths['policy']} (+ .json), {paths['log']}, {paths['curve']}, {paths['ckpt']}")
+    others = [str(paths[k]) for k in ("log", "curve", "ckpt") if paths[k].exists()]
+    if polish_record is not None:
+        others.insert(1, str(out / str(polish_record["log"])))
+    print(f"wrote {paths['policy']} (+ .json), {', '.join(others)}")
     if competent is not None:
         return competent.report(out, name, interrupted=bool(interrupted))
     if stopped and not trainer.done:
