@@ -1,5 +1,6 @@
 """What a delay does to each shipped policy: the 100-episode evaluation (seeds 1000-1099) when the
-agent acts on what it saw 0, 50, 100, 150 and 200 ms ago, and the fair policy beside the shipped one.
+agent acts on what it saw 0, 50, 100, 150 and 200 ms ago; beside the shipped Pendulum policy the
+master (the ladder's top) and the policies trained under a delay.
 
     .venv/bin/python bench/delay.py [--episodes 100] [--other-episodes 20] [--envs pendulum cartpole]
                                     [--seed 1000]
@@ -46,7 +47,8 @@ def row(path: Path, episodes: int, delays=DELAYS, seed: int = 1000) -> tuple[str
         act_delay = 0 if trained else d  # its env already delays its actions by `trained`
         r = evaluate_delayed(policy.act, policy.make_env, act_delay, episodes=episodes, seed=seed)
         cells.append(f"{r.mean:.1f} +/- {r.std:.1f}")
-    return f"{path.stem} ({dt * 1000:.0f} ms a step)", cells
+    label = f"{path.stem} (ladder level)" if path.parent.name == "ladder" else path.stem
+    return f"{label} ({dt * 1000:.0f} ms a step)", cells
 
 
 def main() -> None:
@@ -59,8 +61,9 @@ def main() -> None:
     print("| policy | episodes | " + " | ".join(f"{ms} ms" for ms in DELAYS) + " |")
     print("|---|---|" + "---|" * len(DELAYS))
     paths = [policies_dir() / f"{e}.pt" for e in args.envs]
-    if "pendulum" in args.envs:  # the policies trained under a delay, beside the shipped one
-        paths[1:1] = [p for p in (policies_dir() / "pendulum-fair.pt",
+    if "pendulum" in args.envs:  # the master and the policies trained under a delay
+        paths[1:1] = [p for p in (policies_dir() / "ladder" / "pendulum-5.pt",
+                                  policies_dir() / "pendulum-fair.pt",
                                   policies_dir() / "pendulum-delay100.pt") if p.is_file()]
     for path in paths:
         n = args.episodes if path.stem.split("-")[0] in GAME else args.other_episodes
