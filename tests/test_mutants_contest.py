@@ -127,21 +127,37 @@ def test_a_cleanrl_file_in_a_contest_plays_the_env_named(cleanrl):
     assert (opp.name, opp.trained_env) == ("CleanRL DDPG agent", "pendulum-gentle")
 
 
-def test_the_value_maps_policy_is_the_levels_the_given_one_or_the_master():
+def test_the_value_maps_policy_is_the_levels_the_agents_or_the_master():
     levels = load_ladder("pendulum")
     master = ladder.ladder_dir() / ladder_json("pendulum")["levels"][-1]["policy"]
-    assert value_source("pendulum", None) == master == levels[-1].policy
-    assert value_source("pendulum-gentle", None) == master
+    shipped = shipped_policy("pendulum")
+    assert master == levels[-1].policy != shipped
+    assert value_source("pendulum", None) == shipped  # the agent a game plays by default
+    assert value_source("pendulum-gentle", None) == shipped  # Pendulum's presets play it too
     assert value_source("pendulum", levels[1]) == levels[1].policy
     assert value_source("pendulum", levels[1], str(levels[2].policy)) == levels[1].policy
     assert value_source("pendulum", None, str(levels[2].policy)) == levels[2].policy
-    assert value_source("pendulum", None, str(shipped_policy("pendulum"))) == master  # it has no critic
+    assert value_source("pendulum", None, str(FAIR)) == master  # it has no critic
     assert value_source("cartpole", levels[1]) is None and value_source("cstr", None) is None
 
 
-def test_without_a_ladder_there_is_no_value_map(tmp_path, monkeypatch):
+def test_the_shipped_pendulum_critic_is_its_runs():
+    # the ladder's run is the shipped command remade with --with-critic, the same to the bit
+    shipped = load_policy(shipped_policy("pendulum"))
+    act, critic = value_model(shipped_policy("pendulum"))
+    assert shipped.manifest["critic"]["sha256"] == load_policy(levels_top()).manifest["critic"]["sha256"]
+    obs = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 2.0]], np.float32)
+    np.testing.assert_array_equal(act(obs), shipped.act(obs))
+
+
+def levels_top():
+    return load_ladder("pendulum")[-1].policy
+
+
+def test_without_a_ladder_an_agent_without_a_critic_has_no_value_map(tmp_path, monkeypatch):
     monkeypatch.setattr(ladder, "ladder_dir", lambda: tmp_path)
-    assert value_source("pendulum", None) is None
+    assert value_source("pendulum", None, str(FAIR)) is None
+    assert value_source("pendulum", None) == shipped_policy("pendulum")
 
 
 def test_the_value_model_is_that_policys_actor_and_critic():

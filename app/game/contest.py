@@ -13,7 +13,7 @@ from app import envs
 from app.agents.delay import DelayedActor, delay_steps, manifest_delay, neutral_action
 from app.errors import UserError
 from app.game.ladder import Level, load_ladder, pick_level
-from app.game.opponents import Opponent, load_opponent, policy_opponent
+from app.game.opponents import Opponent, default_policy, load_opponent, policy_opponent
 
 
 @dataclass(frozen=True)
@@ -105,13 +105,15 @@ def reset_agent(act: object) -> None:
 
 
 def value_source(env_name: str, level: Level | None, policy: str | None = None):
-    """The policy file whose critic draws Pendulum's value map: the level's, or `policy` if it
-    has a critic, else the top of the ladder (the master); None off Pendulum or with none."""
+    """The policy file whose critic draws Pendulum's value map: the level's, or the agent's
+    (`policy`, else the shipped one the game plays) if it has a critic, else the top of the
+    ladder (the master); None off Pendulum or with none."""
     from pathlib import Path
 
     if not env_name.startswith("pendulum"):
         return None
-    for path in ([level.policy] if level is not None else []) + ([Path(policy)] if policy else []):
+    agent = Path(policy) if policy else default_policy(env_name)
+    for path in ([level.policy] if level is not None else []) + ([agent] if agent else []):
         if path.with_name(f"{path.stem}-critic.pt").is_file():
             return path
     try:

@@ -136,6 +136,22 @@ def family(env_name: str) -> str:
     return envs.get_spec(env_name).family
 
 
+def default_policy(env_name: str) -> Path | None:
+    """The shipped policy a game without --policy plays: the env's, else its family's (None)."""
+    from app.agents.policy import shipped_policy
+
+    for name in dict.fromkeys((env_name, family(env_name))):
+        if name not in envs.ENVS:
+            continue
+        try:
+            path = Path(shipped_policy(name))
+        except (UserError, OSError, KeyError, ValueError):
+            continue
+        if path.is_file():
+            return path
+    return None
+
+
 def load_opponent(env_name: str, policy: str | Path | None = None) -> Opponent:
     """The agent for `env_name`: `policy` if given, else the shipped policy for the env (or for its
     family, off its training conditions), else a classic controller."""
@@ -147,17 +163,9 @@ def load_opponent(env_name: str, policy: str | Path | None = None) -> Opponent:
                         f"solo, or the continuous env")
     if policy is not None:
         return policy_opponent(env_name, policy)
-    from app.agents.policy import shipped_policy
-
-    for name in dict.fromkeys((env_name, family(env_name))):
-        if name not in envs.ENVS:
-            continue
-        try:
-            path = Path(shipped_policy(name))
-        except (UserError, OSError, KeyError, ValueError):
-            continue
-        if path.is_file():
-            return policy_opponent(env_name, path)
+    path = default_policy(env_name)
+    if path is not None:
+        return policy_opponent(env_name, path)
     classic = classic_opponent(env_name)
     if classic is None:
         raise UserError(f"no agent can play {env_name}: train one with `gesture-gym train --env "
