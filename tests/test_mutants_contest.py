@@ -142,16 +142,16 @@ def test_the_value_maps_policy_is_the_levels_the_agents_or_the_master():
 
 
 def test_the_shipped_pendulum_critic_is_its_runs():
-    # the ladder's run is the shipped command remade with --with-critic, the same to the bit
+    # the ladder's run is the shipped command remade with --with-critic, the same to the bit; the
+    # master is that run polished (the actor only), so the two critics are one
     shipped = load_policy(shipped_policy("pendulum"))
     act, critic = value_model(shipped_policy("pendulum"))
-    assert shipped.manifest["critic"]["sha256"] == load_policy(levels_top()).manifest["critic"]["sha256"]
-    obs = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 2.0]], np.float32)
+    top_act, top_critic = value_model(load_ladder("pendulum")[-1].policy)
+    obs = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 2.0], [-1.0, 0.0, -3.0]], np.float32)
     np.testing.assert_array_equal(act(obs), shipped.act(obs))
-
-
-def levels_top():
-    return load_ladder("pendulum")[-1].policy
+    assert not np.array_equal(top_act(obs), act(obs))
+    x = np.concatenate([obs, act(obs)], axis=1)
+    np.testing.assert_array_equal(critic(x), top_critic(x))
 
 
 def test_without_a_ladder_an_agent_without_a_critic_has_no_value_map(tmp_path, monkeypatch):
