@@ -139,3 +139,16 @@ def test_no_episodes_polishes_the_init_policy_itself(tmp_path: Path,
     assert manifest["polish"]["validation_before"] == pytest.approx(float(start.mean()), abs=1e-3)
     assert manifest["polish"]["validation_after"] > manifest["polish"]["validation_before"]
     assert not (out / "pendulum-curve.png").exists() and "curve" not in printed
+
+
+def test_the_flags_defaults_in_the_help_are_the_configs() -> None:
+    import re
+    from dataclasses import fields
+
+    from app.agents.polish import PolishConfig
+    from app.commands.train_polish import POLISH_FLAGS
+
+    defaults = {f.name: f.default for f in fields(PolishConfig)}
+    for _, field, _, help_ in POLISH_FLAGS:
+        shown = re.search(r"\(default ([0-9.]+)\)", help_).group(1)
+        assert float(shown) == defaults[field], field

@@ -36,8 +36,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="after training, polish the kept policy by evolution strategies on its "
                         "return for this many generations (Pendulum only; default 0: none)")
     for flag, _, typ, help_ in POLISH_FLAGS:
-        p.add_argument(flag, type=typ, default=None, dest=f"polish_{flag[9:].replace('-', '_')}",
-                       help=help_)
+        name = flag.removeprefix("--polish-")
+        p.add_argument(flag, type=typ, default=None, dest=f"polish_{name.replace('-', '_')}",
+                       metavar=name.removeprefix("val-").upper(), help=help_)
 
 
 def _given(args: argparse.Namespace) -> dict[str, Any]:
