@@ -47,7 +47,7 @@ def row(path: Path, episodes: int, delays=DELAYS, seed: int = 1000) -> tuple[str
         act_delay = 0 if trained else d  # its env already delays its actions by `trained`
         r = evaluate_delayed(policy.act, policy.make_env, act_delay, episodes=episodes, seed=seed)
         cells.append(f"{r.mean:.1f} +/- {r.std:.1f}")
-    label = f"{path.stem} (ladder level)" if path.parent.name == "ladder" else path.stem
+    label = f"{path.stem}, the ladder's top" if path.parent.name == "ladder" else path.stem
     return f"{label} ({dt * 1000:.0f} ms a step)", cells
 
 
