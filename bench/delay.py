@@ -24,6 +24,7 @@ sys.path.insert(0, str(REPO))
 
 from app.agents.delay import delay_steps, evaluate_delayed, manifest_delay  # noqa: E402
 from app.agents.policy import load_policy, policies_dir  # noqa: E402
+from app.envs import make  # noqa: E402
 from app.errors import UserError  # noqa: E402
 from app.game.arena import step_period  # noqa: E402
 
@@ -44,8 +45,10 @@ def row(path: Path, episodes: int, delays=DELAYS, seed: int = 1000) -> tuple[str
         if trained and d != trained:
             cells.append("")  # a delay-trained policy plays only at its own delay
             continue
-        act_delay = 0 if trained else d  # its env already delays its actions by `trained`
-        r = evaluate_delayed(policy.act, policy.make_env, act_delay, episodes=episodes, seed=seed)
+        # as the game plays every agent: on what it saw d steps ago (the first observation at
+        # once, having seen nothing older), a delay-trained one given its actions in flight too
+        r = evaluate_delayed(policy.act, lambda: make(policy.env_name, **policy.env_kwargs), d,
+                             augmented=bool(trained), episodes=episodes, seed=seed)
         cells.append(f"{r.mean:.1f} +/- {r.std:.1f}")
     label = f"{path.stem}, the ladder's top" if path.parent.name == "ladder" else path.stem
     return f"{label} ({dt * 1000:.0f} ms a step)", cells
