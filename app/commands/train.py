@@ -4,15 +4,14 @@ from __future__ import annotations
 
 import argparse
 import shlex
-import signal
 import sys
-import threading
 import time
 from pathlib import Path
 from typing import Any
 
 from app.commands import train_polish
 from app.commands.checks import COUNT, SEED, integer, number
+from app.commands.interrupts import first_ctrl_c_stops
 from app.commands.run_folder import RunFolder, check_name, move_aside
 from app.commands.train_record import HYPER, command_line, write_log
 from app.errors import UserError
@@ -218,16 +217,6 @@ def _train(args: argparse.Namespace, spec: Any, seed: int, out: Path, name: str,
                        f"{'TD3' if trainer.config.td3 else 'DDPG'} on {spec.name} (seed {seed}): "
                        "learning curve")
 
-    interrupted = []
-
-    def on_sigint(signum: int, frame: object) -> None:
-        interrupted.append(True)
-        trainer.request_stop()
-        signal.signal(signal.SIGINT, signal.default_int_handler)  # a second Ctrl-C is final
-
-    # off the main thread (a sweep's Ray worker) signals cannot be caught: Ray stops the run
-    main_thread = threading.current_thread() is threading.main_thread()
-    old_handler = signal.signal(signal.SIGINT, on_sigint) if main_thread else None
     tty_bar = Progress(total if competent is None else None, f"train {spec.name}")
     tty_bar.n = trainer.episode
     every = max(1, total // 10)
@@ -246,35 +235,34 @@ def _train(args: argparse.Namespace, spec: Any, seed: int, out: Path, name: str,
         record = CompetenceLog(spec.name)
     episodes_iter = (trainer.run(on_step=on_step) if competent is None
                      else competent.start(trainer).run(on_step=on_step))
-    try:
-        for stats in episodes_iter:
-            tty_bar.update(1, ret=round(stats.ret, 1), avg=round(stats.moving_avg, 1),
-                           sps=int(stats.steps_per_s))
+    with first_ctrl_c_stops(trainer.request_stop) as interrupted:
+        try:
+            for stats in episodes_iter:
+                tty_bar.update(1, ret=round(stats.ret, 1), avg=round(stats.moving_avg, 1),
+                               sps=int(stats.steps_per_s))
+                if view is not None:
+                    view.episode_done(stats.episode, stats.ret, stats.moving_avg, stats.steps_per_s,
+                                      stats.steps)
+                if record is not None:
+                    record.episode_done(trainer)
+                if competent is not None:
+                    competent.episode_done(stats, tty_bar)
+                elif not tty_bar.enabled and (stats.episode % every == 0 or stats.episode == total):
+                    sys.stderr.write(f"episode {stats.episode}/{total}: return {stats.ret:.1f}, "
+                                     f"average {stats.moving_avg:.1f}, {stats.steps_per_s:.0f} steps/s\n")
+                if args.keep_best and stats.episode % args.keep_best == 0:
+                    trainer.validate(args.val_episodes, args.val_seed)
+                if stats.episode in args.snapshot_at:
+                    write_snapshot(trainer, out, name, cmd, args)
+                if stats.episode % args.checkpoint_every == 0:
+                    save_all(final=False)
+        except TrainingDiverged as exc:
+            save_all(final=False)  # the trainer is back at its last finite episode
+            raise UserError(f"{exc} (kept in {paths['ckpt']})") from None
+        finally:
+            tty_bar.close()
             if view is not None:
-                view.episode_done(stats.episode, stats.ret, stats.moving_avg, stats.steps_per_s,
-                                  stats.steps)
-            if record is not None:
-                record.episode_done(trainer)
-            if competent is not None:
-                competent.episode_done(stats, tty_bar)
-            elif not tty_bar.enabled and (stats.episode % every == 0 or stats.episode == total):
-                sys.stderr.write(f"episode {stats.episode}/{total}: return {stats.ret:.1f}, "
-                                 f"average {stats.moving_avg:.1f}, {stats.steps_per_s:.0f} steps/s\n")
-            if args.keep_best and stats.episode % args.keep_best == 0:
-                trainer.validate(args.val_episodes, args.val_seed)
-            if stats.episode in args.snapshot_at:
-                write_snapshot(trainer, out, name, cmd, args)
-            if stats.episode % args.checkpoint_every == 0:
-                save_all(final=False)
-    except TrainingDiverged as exc:
-        save_all(final=False)  # the trainer is back at its last finite episode
-        raise UserError(f"{exc} (kept in {paths['ckpt']})") from None
-    finally:
-        if main_thread:
-            signal.signal(signal.SIGINT, old_handler)
-        tty_bar.close()
-        if view is not None:
-            view.close()
+                view.close()
 
     stopped = trainer.stopped
     t0 = time.perf_counter()

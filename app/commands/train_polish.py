@@ -6,14 +6,13 @@ from __future__ import annotations
 import argparse
 import csv
 import io
-import signal
 import sys
-import threading
 import time
 from pathlib import Path
 from typing import Any
 
 from app.commands.checks import integer, number
+from app.commands.interrupts import first_ctrl_c_stops
 from app.errors import UserError
 
 # (flag, PolishConfig field, type, help); the defaults are PolishConfig's
@@ -114,32 +113,22 @@ def polish(trainer: Any, actor_state: dict[str, Any], config: Any, seed: int, lo
     finally:
         env.close()
     polisher = Polisher(policy.actor, model, config, seed, val, trainer.config.delay_steps)
-    stopped: list[bool] = []
-
-    def on_sigint(signum: int, frame: object) -> None:
-        stopped.append(True)
-        polisher.request_stop()
-        signal.signal(signal.SIGINT, signal.default_int_handler)
-
-    main_thread = threading.current_thread() is threading.main_thread()
-    old = signal.signal(signal.SIGINT, on_sigint) if main_thread else None
     bar = Progress(config.generations, f"polish {trainer.spec.name}")
     rows = []
     every = max(1, config.generations // 10)
     t0 = time.perf_counter()
-    try:
-        for stats in polisher.run():
-            rows.append(stats.to_row())
-            bar.update(1, best=round(stats.best_validation, 1))
-            if not bar.enabled and (stats.generation % every == 0
-                                    or stats.generation == config.generations):
-                sys.stderr.write(f"polish generation {stats.generation}/{config.generations}: "
-                                 f"best validation {stats.best_validation:.1f} "
-                                 f"(generation {stats.best_generation})\n")
-    finally:
-        if main_thread:
-            signal.signal(signal.SIGINT, old)
-        bar.close()
+    with first_ctrl_c_stops(polisher.request_stop) as stopped:
+        try:
+            for stats in polisher.run():
+                rows.append(stats.to_row())
+                bar.update(1, best=round(stats.best_validation, 1))
+                if not bar.enabled and (stats.generation % every == 0
+                                        or stats.generation == config.generations):
+                    sys.stderr.write(f"polish generation {stats.generation}/{config.generations}: "
+                                     f"best validation {stats.best_validation:.1f} "
+                                     f"(generation {stats.best_generation})\n")
+        finally:
+            bar.close()
     write_polish_log(log, rows)
     record = {**polisher.record(), "log": log.name, "stopped": bool(stopped),
               "wall_s": round(time.perf_counter() - t0, 1)}

@@ -112,9 +112,13 @@ def value_source(env_name: str, level: Level | None, policy: str | None = None):
 
     if not env_name.startswith("pendulum"):
         return None
-    agent = Path(policy) if policy else default_policy(env_name)
-    for path in ([level.policy] if level is not None else []) + ([agent] if agent else []):
-        if path.with_name(f"{path.stem}-critic.pt").is_file():
+    def candidates():  # the agent's file looked up only when the level has no critic
+        if level is not None:
+            yield level.policy
+        yield Path(policy) if policy else default_policy(env_name)
+
+    for path in candidates():
+        if path is not None and path.with_name(f"{path.stem}-critic.pt").is_file():
             return path
     try:
         return load_ladder(env_name)[-1].policy
