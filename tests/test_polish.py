@@ -44,13 +44,8 @@ def test_the_batched_model_scores_each_start_as_gymnasium_does() -> None:
 
 def test_the_batched_model_reads_gravity_from_the_env() -> None:
     policy = load_policy(POLICIES / "pendulum.pt")
-    env = make("pendulum-gentle")
-
-    def act(obs: np.ndarray) -> np.ndarray:
-        return policy.act(obs)
-
-    want = evaluate(act, lambda: make("pendulum-gentle"), 5, 1000).returns
-    assert PendulumModel.of_env(env).g == 4.0
+    want = evaluate(policy.act, lambda: make("pendulum-gentle"), 5, 1000).returns
+    assert PendulumModel.of_env(make("pendulum-gentle")).g == 4.0
     np.testing.assert_allclose(_model_returns(policy, range(1000, 1005), g=4.0), want, atol=1e-3)
 
 
