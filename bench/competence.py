@@ -1,7 +1,7 @@
 """Time to competence with the in-class settings (#17): median and worst of 5 seeds per game env.
 
 Each run is `gesture-gym train --until-competent --budget B --env ENV --seed S`'s loop
-(app.agents.competence.CompetenceRun): validate every few episodes on the env's validation starts,
+(gesture_gym.agents.competence.CompetenceRun): validate every few episodes on the env's validation starts,
 stop at the env's target or when the budget runs out. A run that runs out counts as "> B s".
 Printed: one row per env (a Markdown table for the README), and each run's seconds and episodes.
 The time includes validation. `--clock cpu` (the default) counts this process's CPU seconds, which a
@@ -24,8 +24,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from app.agents.competence import CompetenceRun, class_config, class_settings, target_of
-from app.agents.train import Trainer
+from gesture_gym.agents.competence import CompetenceRun, class_config, class_settings, target_of
+from gesture_gym.agents.train import Trainer
 
 ENVS = ("pendulum", "cartpole", "cartpole-gentle", "pendulum-gentle", "cstr", "acrobot", "mountaincar")
 

@@ -16,10 +16,10 @@ import numpy as np
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 import pygame
 
-from app.agents.baselines.cstr_pi import PIController
-from app.atomic import atomic_path
-from app.envs.cstr import CSTREnv
-from app.envs.cstr_render import HEIGHT, WIDTH
+from gesture_gym.agents.baselines.cstr_pi import PIController
+from gesture_gym.atomic import atomic_path
+from gesture_gym.envs.cstr import CSTREnv
+from gesture_gym.envs.cstr_render import HEIGHT, WIDTH
 
 
 def main() -> None:

@@ -22,11 +22,11 @@ import gymnasium as gym
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from app.agents.delay import delay_steps, evaluate_delayed, manifest_delay  # noqa: E402
-from app.agents.policy import load_policy, policies_dir  # noqa: E402
-from app.envs import make  # noqa: E402
-from app.errors import UserError  # noqa: E402
-from app.game.arena import step_period  # noqa: E402
+from gesture_gym.agents.delay import delay_steps, evaluate_delayed, manifest_delay  # noqa: E402
+from gesture_gym.agents.policy import load_policy, policies_dir  # noqa: E402
+from gesture_gym.envs import make  # noqa: E402
+from gesture_gym.errors import UserError  # noqa: E402
+from gesture_gym.game.arena import step_period  # noqa: E402
 
 DELAYS = (0, 50, 100, 150, 200)
 GAME = ("pendulum", "cartpole")

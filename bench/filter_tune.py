@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from app.control.calibration import DEFAULT_CALIBRATIONS
-from app.control.filters import FILTER_DEFAULTS, OneEuroFilter
+from gesture_gym.control.calibration import DEFAULT_CALIBRATIONS
+from gesture_gym.control.filters import FILTER_DEFAULTS, OneEuroFilter
 
 TRACES = Path(__file__).resolve().parents[1].parent / "shared" / "media" / "traces"
 FPS = {"one_hand_steady.mp4": 29.776, "one_hand_roll.mp4": 30.008, "one_hand_sweep.mp4": 23.997}

@@ -33,7 +33,7 @@ sys.path.insert(0, str(REPO))
 MEDIA = REPO.parent / "shared" / "media"
 SHARED_MODEL = REPO.parent / "shared" / "models" / "hand_landmarker.task"
 
-from app.vision.frames import Frame, VideoSource  # noqa: E402
+from gesture_gym.vision.frames import Frame, VideoSource  # noqa: E402
 
 
 class Paced(VideoSource):
@@ -53,9 +53,9 @@ def pct(xs, q: float) -> float:
 
 
 def run(env: str, clip: Path, seconds: float, model: str | None) -> dict:
-    from app.game.match import MatchConfig
-    from app.play.driver import LiveOptions, run_live
-    from app.play.options import GameOptions
+    from gesture_gym.game.match import MatchConfig
+    from gesture_gym.play.driver import LiveOptions, run_live
+    from gesture_gym.play.options import GameOptions
 
     ticks: list[tuple[float, float, int, float]] = []  # (loop t, wall t, steps, sim t)
 

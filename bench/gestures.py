@@ -16,10 +16,10 @@ import sys
 from collections import Counter
 from pathlib import Path
 
-from app.control.geometry import palm_centre
-from app.control.gestures import GestureHold, classify, gesture_hand
-from app.vision.frames import open_source
-from app.vision.tracker import HandTracker
+from gesture_gym.control.geometry import palm_centre
+from gesture_gym.control.gestures import GestureHold, classify, gesture_hand
+from gesture_gym.vision.frames import open_source
+from gesture_gym.vision.tracker import HandTracker
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"
 MEDIA = SHARED / "media"

@@ -16,8 +16,8 @@ import numpy as np
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 
-from app.agents.baselines.hvac import PIThermostat, Thermostat, evaluate, run_day, summary
-from app.agents.policy import load_policy, shipped_policy
+from gesture_gym.agents.baselines.hvac import PIThermostat, Thermostat, evaluate, run_day, summary
+from gesture_gym.agents.policy import load_policy, shipped_policy
 
 
 class _Agent:
@@ -37,8 +37,8 @@ def picture(path: str, seed: int = 1004, steps: int = 160) -> None:
     """A frame of the shipped policy's day at step `steps`, saved atomically as a PNG."""
     import pygame
 
-    from app import envs
-    from app.atomic import atomic_path
+    from gesture_gym import envs
+    from gesture_gym.atomic import atomic_path
 
     agent = _Agent()
     env = envs.make("hvac", render_mode="rgb_array")

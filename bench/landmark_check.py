@@ -1,7 +1,7 @@
-"""Real MediaPipe landmarks on ../shared/media through app/control: openness, roll, the mapper.
+"""Real MediaPipe landmarks on ../shared/media through gesture_gym/control: openness, roll, the mapper.
 
 Prints openness percentiles for the open/close clip and the still images (to check the fist/open
-calibration in app/control/geometry.py); how roll() on the mirrored landmarks compares with the
+calibration in gesture_gym/control/geometry.py); how roll() on the mirrored landmarks compares with the
 trace's roll (degrees, unmirrored, clockwise positive) with and without the aspect correction; and
 the default GestureMapper's output on the sweep (position) and roll (roll) clips.
 Run: .venv/bin/python bench/landmark_check.py  (about 20 s on 2 cores)
@@ -19,8 +19,8 @@ import mediapipe as mp
 import numpy as np
 from mediapipe.tasks.python import BaseOptions, vision
 
-from app.control import geometry
-from app.control.mapper import GestureMapper, MapperConfig
+from gesture_gym.control import geometry
+from gesture_gym.control.mapper import GestureMapper, MapperConfig
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"
 MEDIA = SHARED / "media"

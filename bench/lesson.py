@@ -30,7 +30,7 @@ CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--no-first-run
 def gg(*args: str) -> str:
     """Run `gesture-gym ARGS` (this checkout), fail loudly, return its stdout."""
     env = {**os.environ, "SDL_VIDEODRIVER": "dummy", "SDL_AUDIODRIVER": "dummy"}
-    done = subprocess.run([sys.executable, "-m", "app", *args], cwd=ROOT, env=env, capture_output=True,
+    done = subprocess.run([sys.executable, "-m", "gesture_gym", *args], cwd=ROOT, env=env, capture_output=True,
                           text=True)
     if done.returncode != 0:
         raise SystemExit(f"gesture-gym {' '.join(args)} failed ({done.returncode}): {done.stderr.strip()}")

@@ -5,8 +5,8 @@
     .venv/bin/python bench/more_envs.py pictures [--out docs/envs]
 
 baselines: random (uniform) and do-nothing actions on the evaluation seeds `gesture-gym train` uses.
-cstr-vs-pi: the DDPG policy and the tuned PI (app/agents/baselines/cstr_pi.py) on the same seeded setpoint
-schedules; --write stores the result in the policy's manifest under "baseline" (atomically).
+cstr-vs-pi: the DDPG policy and the tuned PI (gesture_gym/agents/baselines/cstr_pi.py) on the same seeded
+setpoint schedules; --write stores the result in the policy's manifest under "baseline" (atomically).
 pictures: one frame of each env with its shipped policy playing (or random actions), as PNG.
 """
 
@@ -33,9 +33,9 @@ PICTURE_STEP = {"acrobot": 500, "mountaincar": 60, "cstr": 300, "lunarlander": 1
 
 
 def baselines(episodes: int, seed: int) -> None:
-    from app import envs
-    from app.agents.evaluate import evaluate
-    from app.errors import UserError
+    from gesture_gym import envs
+    from gesture_gym.agents.evaluate import evaluate
+    from gesture_gym.errors import UserError
 
     for name in ENVS:
         try:
@@ -55,11 +55,11 @@ def baselines(episodes: int, seed: int) -> None:
 
 
 def cstr_vs_pi(policy_path: Path, episodes: int, seed: int, write: bool) -> dict:
-    from app.agents.baselines.cstr_pi import PIController, episode_return
-    from app.agents.evaluate import evaluate
-    from app.agents.policy import load_policy, manifest_path
-    from app.atomic import write_json
-    from app.envs.cstr import CSTREnv
+    from gesture_gym.agents.baselines.cstr_pi import PIController, episode_return
+    from gesture_gym.agents.evaluate import evaluate
+    from gesture_gym.agents.policy import load_policy, manifest_path
+    from gesture_gym.atomic import write_json
+    from gesture_gym.envs.cstr import CSTREnv
 
     policy = load_policy(policy_path)
     seeds = range(seed, seed + episodes)
@@ -85,7 +85,8 @@ def cstr_vs_pi(policy_path: Path, episodes: int, seed: int, write: bool) -> dict
         out[name] = {"mean": round(float(r.mean()), 3), "std": round(float(r.std()), 3),
                      "min": round(float(r.min()), 3), "max": round(float(r.max()), 3),
                      "runaways": int(sum(ran for _, ran in res))}
-    out["pi"]["controller"] = "PI kp 12 K/K, ki 8 K/(K·min), anti-windup (app/agents/baselines/cstr_pi.py)"
+    out["pi"]["controller"] = ("PI kp 12 K/K, ki 8 K/(K·min), anti-windup "
+                               "(gesture_gym/agents/baselines/cstr_pi.py)")
     print(json.dumps(out, indent=1))
     if write:
         mpath = manifest_path(policy.path)
@@ -99,9 +100,9 @@ def cstr_vs_pi(policy_path: Path, episodes: int, seed: int, write: bool) -> dict
 def pictures(out: Path) -> None:
     import cv2
 
-    from app import envs
-    from app.agents.policy import load_policy, shipped_policy
-    from app.errors import UserError
+    from gesture_gym import envs
+    from gesture_gym.agents.policy import load_policy, shipped_policy
+    from gesture_gym.errors import UserError
 
     out.mkdir(parents=True, exist_ok=True)
     for name in ENVS:
@@ -140,7 +141,7 @@ def main() -> int:
     pic = sub.add_parser("pictures")
     pic.add_argument("--out", type=Path, default=Path("docs/envs"))
     args = p.parse_args()
-    from app.agents.threads import single_thread
+    from gesture_gym.agents.threads import single_thread
 
     single_thread()
     if args.what == "baselines":

@@ -3,7 +3,7 @@
     .venv/bin/pip install "mutmut==3.*"
     .venv/bin/python bench/mutation.py                       # every group below, under nice, one job
     .venv/bin/python bench/mutation.py --group game          # one group (core, game, envs, more) and its tests
-    .venv/bin/python bench/mutation.py --modules app/game/match.py   # some modules, their group's tests
+    .venv/bin/python bench/mutation.py --modules gesture_gym/game/match.py   # some modules, their group's tests
     .venv/bin/python bench/mutation.py --keep DIR NAME...    # re-test named mutants in a kept copy
 
 It runs in a copy of the tracked files in a temporary folder (with ../shared beside it where it
@@ -53,23 +53,27 @@ MORE_TESTS = [
 ]
 GROUPS: dict[str, tuple[list[str], list[str]]] = {
     "core": ([
-        "app/atomic.py",
-        "app/control/filters.py", "app/control/mapper.py", "app/control/calibration.py",
-        "app/control/discrete.py", "app/control/geometry.py",
-        "app/game/clock.py", "app/game/arena.py", "app/game/scoreboard.py",
-        "app/agents/ddpg.py",
-        "app/envs/cartpole_continuous.py",
+        "gesture_gym/atomic.py",
+        "gesture_gym/control/filters.py", "gesture_gym/control/mapper.py", "gesture_gym/control/calibration.py",
+        "gesture_gym/control/discrete.py", "gesture_gym/control/geometry.py",
+        "gesture_gym/game/clock.py", "gesture_gym/game/arena.py", "gesture_gym/game/scoreboard.py",
+        "gesture_gym/agents/ddpg.py",
+        "gesture_gym/envs/cartpole_continuous.py",
     ], CORE_TESTS),
     "game": ([
-        "app/game/match.py", "app/game/scoring.py", "app/game/outcome.py", "app/game/plans.py",
+        "gesture_gym/game/match.py", "gesture_gym/game/scoring.py", "gesture_gym/game/outcome.py",
+        "gesture_gym/game/plans.py",
     ], GAME_TESTS),
-    "envs": (["app/envs/cstr.py", "app/envs/hvac_model.py"], ENVS_TESTS),
-    "more": ([  # the rest of app/game and app/envs but their pygame renderers
-        "app/game/timeline.py", "app/game/fair.py", "app/game/controllers.py", "app/game/opponents.py",
-        "app/game/contest.py", "app/game/ladder.py", "app/game/league.py", "app/game/journal.py",
-        "app/game/trajectory.py",
-        "app/envs/__init__.py", "app/envs/hvac.py", "app/envs/choosers.py", "app/envs/checked.py",
-        "app/envs/acrobot.py",
+    "envs": (["gesture_gym/envs/cstr.py", "gesture_gym/envs/hvac_model.py"], ENVS_TESTS),
+    "more": ([  # the rest of gesture_gym/game and gesture_gym/envs but their pygame renderers
+        "gesture_gym/game/timeline.py", "gesture_gym/game/fair.py", "gesture_gym/game/controllers.py",
+        "gesture_gym/game/opponents.py",
+        "gesture_gym/game/contest.py", "gesture_gym/game/ladder.py", "gesture_gym/game/league.py",
+        "gesture_gym/game/journal.py",
+        "gesture_gym/game/trajectory.py",
+        "gesture_gym/envs/__init__.py", "gesture_gym/envs/hvac.py", "gesture_gym/envs/choosers.py",
+        "gesture_gym/envs/checked.py",
+        "gesture_gym/envs/acrobot.py",
     ], MORE_TESTS),
 }
 MODULES = [m for modules, _ in GROUPS.values() for m in modules]
@@ -92,9 +96,9 @@ def copy_repo(dest: Path) -> None:
         if src.is_file():
             (dest / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(src, dest / name)
-    for folder in ("policies", "assets"):  # the install maps them into the package (app/resources.py)
+    for folder in ("policies", "assets"):  # the install maps them into the package (gesture_gym/resources.py)
         if (dest / folder).is_dir():
-            shutil.copytree(dest / folder, dest / "app" / folder, dirs_exist_ok=True)
+            shutil.copytree(dest / folder, dest / "gesture_gym" / folder, dirs_exist_ok=True)
 
 
 def config(modules: list[str], tests: list[str]) -> str:
@@ -104,7 +108,7 @@ def config(modules: list[str], tests: list[str]) -> str:
     return (f"\n[tool.mutmut]\nsource_paths = {toml_list(modules)}\n"
             f"pytest_add_cli_args_test_selection = {toml_list(tests)}\n"
             f'pytest_add_cli_args = ["-p", "no:cacheprovider", "-q"]\n'
-            f'also_copy = ["app", "tests", "policies", "assets"]\n')
+            f'also_copy = ["gesture_gym", "tests", "policies", "assets"]\n')
 
 
 def _count(text: str) -> int:

@@ -37,12 +37,12 @@ def pct(xs: list[float], q: float) -> float:
 
 def stages(clip: Path, model: bytes, env_name: str) -> dict[str, list[float]]:
     """Time each stage of one pass over `clip`, the way run_replay strings them together."""
-    from app.envs import get_spec
-    from app.game.arena import Arena
-    from app.game.controllers import HandController
-    from app.replay.recorder import VideoRecorder, solo_frame
-    from app.vision.frames import VideoSource
-    from app.vision.tracker import HandTracker
+    from gesture_gym.envs import get_spec
+    from gesture_gym.game.arena import Arena
+    from gesture_gym.game.controllers import HandController
+    from gesture_gym.replay.recorder import VideoRecorder, solo_frame
+    from gesture_gym.vision.frames import VideoSource
+    from gesture_gym.vision.tracker import HandTracker
 
     spec = get_spec(env_name)
     arena = Arena(env_name, seed=0)
@@ -85,7 +85,7 @@ def stages(clip: Path, model: bytes, env_name: str) -> dict[str, list[float]]:
 
 def end_to_end(clip: Path, env_name: str, video: bool) -> float:
     """Frames per second of a whole `run_replay` on `clip`."""
-    from app.replay.run import ReplayOptions, run_replay
+    from gesture_gym.replay.run import ReplayOptions, run_replay
 
     with tempfile.TemporaryDirectory() as tmp:
         t = time.perf_counter()
@@ -100,7 +100,7 @@ def main() -> None:
     ap.add_argument("--clips", nargs="*", default=CLIPS)
     ap.add_argument("--env", default="pendulum")
     args = ap.parse_args()
-    from app.vision.model import load_model
+    from gesture_gym.vision.model import load_model
 
     model = load_model(str(SHARED_MODEL) if SHARED_MODEL.is_file() else None)
     print(f"env {args.env}; cpu count {os.cpu_count()}; one hand, VIDEO mode; ms median / p95")

@@ -21,12 +21,12 @@ sys.path.insert(0, str(REPO))
 
 import numpy as np  # noqa: E402
 
-from app.agents.mlp import MLP  # noqa: E402
-from app.agents.value_map import value_map  # noqa: E402
-from app.envs import make  # noqa: E402
-from app.game.opponents import pendulum_controller  # noqa: E402
-from app.game.trajectory import PlayerTrack, plot_data  # noqa: E402
-from app.ui.round_plots import phase_surface, trajectory_surface  # noqa: E402
+from gesture_gym.agents.mlp import MLP  # noqa: E402
+from gesture_gym.agents.value_map import value_map  # noqa: E402
+from gesture_gym.envs import make  # noqa: E402
+from gesture_gym.game.opponents import pendulum_controller  # noqa: E402
+from gesture_gym.game.trajectory import PlayerTrack, plot_data  # noqa: E402
+from gesture_gym.ui.round_plots import phase_surface, trajectory_surface  # noqa: E402
 
 
 def ms(fn, repeat: int) -> float:

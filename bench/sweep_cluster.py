@@ -19,7 +19,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from app.cli import main as cli
+from gesture_gym.cli import main as cli
 
 RAY = str(Path(sys.executable).with_name("ray"))
 PORT = 6391

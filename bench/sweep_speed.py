@@ -17,9 +17,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from app.cli import main as cli
-from app.sweep.grid import expand, parse_axes
-from app.sweep.trial import run_train
+from gesture_gym.cli import main as cli
+from gesture_gym.sweep.grid import expand, parse_axes
+from gesture_gym.sweep.trial import run_train
 
 
 def main() -> None:

@@ -17,9 +17,9 @@ from pathlib import Path
 import mediapipe as mp
 from mediapipe.tasks.python import BaseOptions, vision
 
-from app.vision.frames import VideoSource
-from app.vision.quiet import quiet_native
-from app.vision.tracker import HandTracker
+from gesture_gym.vision.frames import VideoSource
+from gesture_gym.vision.quiet import quiet_native
+from gesture_gym.vision.tracker import HandTracker
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"
 

@@ -27,10 +27,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import numpy as np
 import torch
 
-from app.agents.ddpg import DDPGConfig
-from app.agents.evaluate import evaluate
-from app.agents.train import Trainer
-from app.envs import make
+from gesture_gym.agents.ddpg import DDPGConfig
+from gesture_gym.agents.evaluate import evaluate
+from gesture_gym.agents.train import Trainer
+from gesture_gym.envs import make
 
 COMPETENT = -200.0
 GOOD, WORST = -165.0, -400.0
@@ -157,7 +157,7 @@ def median(values: list[float | None]) -> float | None:
 
 
 def act_latency(trainer_seed: int = 0) -> tuple[float, float]:
-    from app.agents.policy import load_policy, shipped_policy
+    from gesture_gym.agents.policy import load_policy, shipped_policy
 
     try:
         policy = load_policy(shipped_policy("pendulum"))
@@ -178,10 +178,10 @@ def act_latency(trainer_seed: int = 0) -> tuple[float, float]:
 
 def update_costs(n: int = 2000) -> dict[str, float]:
     """Microseconds per update at the page's sizes: ours and torch autograd variants."""
-    from app.agents.buffer import ReplayBuffer
-    from app.agents.ddpg import DDPG
-    from app.agents.mlp import flush_denormals
-    from app.agents.threads import single_thread
+    from gesture_gym.agents.buffer import ReplayBuffer
+    from gesture_gym.agents.ddpg import DDPG
+    from gesture_gym.agents.mlp import flush_denormals
+    from gesture_gym.agents.threads import single_thread
 
     single_thread()
     rng = np.random.default_rng(0)

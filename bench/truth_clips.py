@@ -18,11 +18,11 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from app.control.mapper import GestureMapper, MapperConfig, dead_zone
-from app.resources import assets_dir
-from app.vision.frames import VideoSource
-from app.vision.model import find_model
-from app.vision.tracker import HandTracker
+from gesture_gym.control.mapper import GestureMapper, MapperConfig, dead_zone
+from gesture_gym.resources import assets_dir
+from gesture_gym.vision.frames import VideoSource
+from gesture_gym.vision.model import find_model
+from gesture_gym.vision.tracker import HandTracker
 
 SPANS = {"roll": 45.0, "position": 0.25}
 

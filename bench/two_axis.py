@@ -20,12 +20,12 @@ from pathlib import Path
 
 import numpy as np
 
-from app.control import geometry
-from app.control.calibration import DEFAULT_CALIBRATIONS
-from app.control.mapper import MapperConfig
-from app.control.two_axis import TWO_AXIS, TwoAxisConfig, TwoAxisMapper
-from app.vision.frames import open_source
-from app.vision.tracker import HandTracker
+from gesture_gym.control import geometry
+from gesture_gym.control.calibration import DEFAULT_CALIBRATIONS
+from gesture_gym.control.mapper import MapperConfig
+from gesture_gym.control.two_axis import TWO_AXIS, TwoAxisConfig, TwoAxisMapper
+from gesture_gym.vision.frames import open_source
+from gesture_gym.vision.tracker import HandTracker
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"
 MEDIA = SHARED / "media"

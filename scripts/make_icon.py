@@ -13,7 +13,7 @@ os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 import pygame
 
-from app.ui.theme import AGENT, BG, HUMAN, TEXT
+from gesture_gym.ui.theme import AGENT, BG, HUMAN, TEXT
 
 SIZE = 64
 

@@ -28,11 +28,11 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from app.control import geometry
-from app.resources import assets_dir, demo_clip
-from app.vision.frames import VideoSource
-from app.vision.model import find_model
-from app.vision.tracker import HandTracker
+from gesture_gym.control import geometry
+from gesture_gym.resources import assets_dir, demo_clip
+from gesture_gym.vision.frames import VideoSource
+from gesture_gym.vision.model import find_model
+from gesture_gym.vision.tracker import HandTracker
 
 CANVAS = (640, 480)  # width, height
 SCALE = 0.5

@@ -8,12 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.agents import policy as policy_mod
-from app.agents.ddpg import DDPGConfig
-from app.agents.evaluate import evaluate
-from app.agents.policy import load_policy, save_policy, shipped_policy
-from app.agents.train import Trainer
-from app.errors import UserError
+from gesture_gym.agents import policy as policy_mod
+from gesture_gym.agents.ddpg import DDPGConfig
+from gesture_gym.agents.evaluate import evaluate
+from gesture_gym.agents.policy import load_policy, save_policy, shipped_policy
+from gesture_gym.agents.train import Trainer
+from gesture_gym.errors import UserError
 
 
 @pytest.fixture(scope="module")

@@ -1,6 +1,6 @@
 import numpy as np
 
-from app.game.arena import Arena
+from gesture_gym.game.arena import Arena
 
 
 def test_pendulum_steps_at_its_dt_and_seeds_each_episode():
@@ -32,7 +32,7 @@ def test_render_gives_an_image():
 def test_panels_still_draw_after_an_env_closes_pygame():
     import pygame
 
-    from app.ui import theme
+    from gesture_gym.ui import theme
 
     pygame.init()
     theme.font(30).render("before", True, theme.TEXT)

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from app import atomic
+from gesture_gym import atomic
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -116,7 +116,7 @@ def test_a_failed_first_write_leaves_nothing(tmp_path, monkeypatch):
 FULL_DISK = textwrap.dedent("""
     import errno, os, sys
     from pathlib import Path
-    from app import atomic
+    from gesture_gym import atomic
     target = Path("/mnt/kept.bin")
     old = sys.stdin.buffer.read()
     target.write_bytes(old)
@@ -153,7 +153,7 @@ def test_a_full_disk_keeps_the_old_file_and_leaves_no_temporary(tmp_path):
 KILLED = textwrap.dedent("""
     import signal, sys, time
     from pathlib import Path
-    from app import atomic
+    from gesture_gym import atomic
     # Ctrl-C as in a terminal, even under a runner started in the background (SIGINT inherited ignored)
     signal.signal(signal.SIGINT, signal.default_int_handler)
     real_open = Path.open

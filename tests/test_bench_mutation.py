@@ -27,7 +27,7 @@ def test_every_group_names_modules_and_tests_that_exist() -> None:
 
 
 def test_a_missing_test_file_is_refused_in_one_line_before_any_work() -> None:
-    run = subprocess.run([sys.executable, str(BENCH), "--modules", "app/atomic.py", "--tests",
+    run = subprocess.run([sys.executable, str(BENCH), "--modules", "gesture_gym/atomic.py", "--tests",
                           "tests/test_atomic.py", "tests/test_no_such_file.py"],
                          capture_output=True, text=True, timeout=60)
     assert run.returncode == 2
@@ -36,7 +36,7 @@ def test_a_missing_test_file_is_refused_in_one_line_before_any_work() -> None:
 
 
 def test_a_jobs_count_below_one_is_refused_in_one_line() -> None:
-    run = subprocess.run([sys.executable, str(BENCH), "--modules", "app/atomic.py", "--jobs", "0"],
+    run = subprocess.run([sys.executable, str(BENCH), "--modules", "gesture_gym/atomic.py", "--jobs", "0"],
                          capture_output=True, text=True, timeout=60)
     assert run.returncode == 2
     assert run.stderr.strip().splitlines()[-1].endswith("'0': give a whole number of 1 or more")

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import pytest
 
-from app.cli import main
-from app.errors import UserError
-from app.resources import assets_dir
-from app.vision import model as m
+from gesture_gym.cli import main
+from gesture_gym.errors import UserError
+from gesture_gym.resources import assets_dir
+from gesture_gym.vision import model as m
 
 
 @pytest.fixture

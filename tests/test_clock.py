@@ -1,6 +1,6 @@
 import pytest
 
-from app.game.clock import StepClock
+from gesture_gym.game.clock import StepClock
 
 
 def test_steps_fall_due_at_multiples_of_dt():

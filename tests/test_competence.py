@@ -8,14 +8,14 @@ import json
 
 import pytest
 
-from app.agents.competence import CompetenceRun, class_config, class_settings, target_of
-from app.agents.ddpg import DDPGConfig
-from app.agents.kept import list_agents, new_name, resolve
-from app.agents.policy import load_policy, policies_dir
-from app.agents.train import Trainer
-from app.cli import main
-from app.envs import ENVS, Competence
-from app.errors import UserError
+from gesture_gym.agents.competence import CompetenceRun, class_config, class_settings, target_of
+from gesture_gym.agents.ddpg import DDPGConfig
+from gesture_gym.agents.kept import list_agents, new_name, resolve
+from gesture_gym.agents.policy import load_policy, policies_dir
+from gesture_gym.agents.train import Trainer
+from gesture_gym.cli import main
+from gesture_gym.envs import ENVS, Competence
+from gesture_gym.errors import UserError
 
 GAME_ENVS = ("pendulum", "cartpole", "cartpole-gentle", "pendulum-gentle", "cstr", "acrobot", "mountaincar")
 
@@ -173,7 +173,7 @@ def test_resolve_prefers_a_real_path(data_dir, tmp_path):
 def test_class_training_on_a_thread_trains_on_after_the_budget_and_keeps_the_agent(data_dir):
     import time as _time
 
-    from app.agents.class_run import ClassTraining
+    from gesture_gym.agents.class_run import ClassTraining
 
     never = Competence(1.0, episodes=1, check_every=1)  # Pendulum's return is never positive
     ct = ClassTraining("pendulum", budget=0.5, render=False, target=never, hidden=(16, 16),

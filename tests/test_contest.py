@@ -7,12 +7,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.cli import main
-from app.errors import UserError
-from app.game import ladder
-from app.game.contest import Contest, contest_opponent, delayed, reset_agent
-from app.game.fair import FAIR_MS, agent_delay_ms, fair_steps
-from app.game.opponents import Opponent
+from gesture_gym.cli import main
+from gesture_gym.errors import UserError
+from gesture_gym.game import ladder
+from gesture_gym.game.contest import Contest, contest_opponent, delayed, reset_agent
+from gesture_gym.game.fair import FAIR_MS, agent_delay_ms, fair_steps
+from gesture_gym.game.opponents import Opponent
 
 
 @pytest.fixture(scope="module")
@@ -27,7 +27,7 @@ def folder(tmp_path_factory) -> Path:
 
 def test_agent_level_picks_that_levels_policy(folder: Path, monkeypatch) -> None:
     monkeypatch.setattr(ladder, "ladder_dir", lambda: folder / "ladder")
-    from app.agents.policy import load_policy
+    from gesture_gym.agents.policy import load_policy
 
     opp, lv = contest_opponent("pendulum", Contest(level=1))
     assert lv.level == 1 and opp.name == "agent level 1" and "level 1 of 2" in opp.note

@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from app.control.calibration import MIN_SPANS, Calibrator
-from app.control.discrete import Hysteresis
-from app.control.geometry import mirror, openness, synthetic_hand
+from gesture_gym.control.calibration import MIN_SPANS, Calibrator
+from gesture_gym.control.discrete import Hysteresis
+from gesture_gym.control.geometry import mirror, openness, synthetic_hand
 
 
 def calibrate(values, min_span: float = 1e-6) -> tuple[float, float]:
@@ -76,7 +76,7 @@ def test_openness_runs_from_0_for_a_fist_to_1_for_an_open_hand_and_no_further():
     assert openness(synthetic_hand(open_=0.0)) == 0.0
     assert openness(synthetic_hand(open_=1.0)) == 1.0
     assert 0.3 < openness(synthetic_hand(open_=0.5)) < 0.7
-    from app.control.geometry import FINGERTIPS, palm_centre
+    from gesture_gym.control.geometry import FINGERTIPS, palm_centre
 
     stretched, curled = synthetic_hand(open_=1.0), synthetic_hand(open_=0.0)
     centre = np.array(palm_centre(stretched))

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from app import envs
-from app.agents.baselines.cstr_pi import PIController, episode_return
-from app.envs.cstr import (
+from gesture_gym import envs
+from gesture_gym.agents.baselines.cstr_pi import PIController, episode_return
+from gesture_gym.envs.cstr import (
     CSTREnv,
     derivatives,
     setpoint_schedule,
@@ -215,6 +215,6 @@ def test_pi_controller_beats_holding_the_coolant_constant():
 
 
 def test_the_arena_paces_it_at_render_fps():
-    from app.game.arena import step_period
+    from gesture_gym.game.arena import step_period
 
     assert step_period(envs.make("cstr")) == pytest.approx(1.0 / 20.0)

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 import torch
 
-from app.agents.ddpg import DDPG, DDPGConfig
-from app.agents.networks import Actor
+from gesture_gym.agents.ddpg import DDPG, DDPGConfig
+from gesture_gym.agents.networks import Actor
 
 LOW, HIGH = np.array([-2.0, 1.0]), np.array([2.0, 5.0])  # scale (2, 2), offset (0, 3)
 
@@ -86,7 +86,7 @@ def test_exploration_is_unbiased_gaussian_noise_of_noise_times_max_action():
 def test_a_checkpointed_agent_learns_on_exactly_as_the_original():
     a, b = agent(1, gamma=0.9), agent(7, gamma=0.9)
     rng = np.random.default_rng(3)
-    from app.agents.buffer import Batch
+    from gesture_gym.agents.buffer import Batch
 
     def batch():
         f = np.float32

@@ -8,9 +8,9 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from app.agents.buffer import Batch, ReplayBuffer
-from app.agents.ddpg import DDPG, DDPGConfig, terminal_flag
-from app.agents.mlp import MLP, Adam
+from gesture_gym.agents.buffer import Batch, ReplayBuffer
+from gesture_gym.agents.ddpg import DDPG, DDPGConfig, terminal_flag
+from gesture_gym.agents.mlp import MLP, Adam
 
 
 def torch_mlp(net: MLP) -> nn.Sequential:

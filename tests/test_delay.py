@@ -6,8 +6,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from app.agents.delay import DelayedAction, DelayedActor, delay_steps, evaluate_delayed
-from app.envs import make
+from gesture_gym.agents.delay import DelayedAction, DelayedActor, delay_steps, evaluate_delayed
+from gesture_gym.envs import make
 
 
 class Recorder(gym.Wrapper):
@@ -77,7 +77,7 @@ def test_delay_in_steps_rounds_half_up() -> None:
 
 
 def test_a_delay_hurts_a_controller() -> None:
-    from app.game.opponents import pendulum_controller
+    from gesture_gym.game.opponents import pendulum_controller
 
     act = pendulum_controller()
     prompt = evaluate_delayed(act, lambda: make("pendulum"), 0, episodes=5).mean

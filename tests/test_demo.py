@@ -9,8 +9,8 @@ import cv2
 import pygame
 import pytest
 
-from app.cli import main
-from app.vision import model as m
+from gesture_gym.cli import main
+from gesture_gym.vision import model as m
 
 
 def test_demo_writes_results_video_and_summary_offline(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,

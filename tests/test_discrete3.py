@@ -6,9 +6,9 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from app import envs
-from app.control.discrete import Hysteresis, ThreeWay, chooser
-from app.game.controllers import HandController, KeyController
+from gesture_gym import envs
+from gesture_gym.control.discrete import Hysteresis, ThreeWay, chooser
+from gesture_gym.game.controllers import HandController, KeyController
 
 
 def test_a_ramp_switches_at_on_going_out_and_at_off_coming_back():

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from app import envs
-from app.errors import UserError
+from gesture_gym import envs
+from gesture_gym.errors import UserError
 
 
 def test_continuous_cartpole_passes_the_checker():

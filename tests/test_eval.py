@@ -7,11 +7,11 @@ from pathlib import Path
 
 import pytest
 
-from app.agents.ddpg import DDPGConfig
-from app.agents.evaluate import EvalResult, evaluate
-from app.agents.policy import load_policy, save_policy
-from app.agents.train import Trainer
-from app.cli import main
+from gesture_gym.agents.ddpg import DDPGConfig
+from gesture_gym.agents.evaluate import EvalResult, evaluate
+from gesture_gym.agents.policy import load_policy, save_policy
+from gesture_gym.agents.train import Trainer
+from gesture_gym.cli import main
 
 
 @pytest.fixture(scope="module")

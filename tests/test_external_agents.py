@@ -15,10 +15,10 @@ import pytest
 import torch
 from torch import nn
 
-from app.agents.evaluate import evaluate
-from app.agents.policy import load_policy
-from app.cli import main
-from app.errors import UserError
+from gesture_gym.agents.evaluate import evaluate
+from gesture_gym.agents.policy import load_policy
+from gesture_gym.cli import main
+from gesture_gym.errors import UserError
 from tests import zoo
 
 OBS = np.random.default_rng(0).uniform([-1, -1, -8], [1, 1, 8], (500, 3)).astype(np.float32)
@@ -86,7 +86,7 @@ def test_cleanrl_actions_equal_its_actor(agents: dict[str, Path], name: str) -> 
 
 
 def test_cleanrl_on_cartpole_and_bound_mismatch(tmp_path: Path) -> None:
-    import app.envs as envs
+    import gesture_gym.envs as envs
 
     path, actor = zoo.cleanrl_save(tmp_path / "cp.cleanrl_model", envs.make("cartpole"), steps=120)
     obs = np.random.default_rng(1).normal(size=(50, 4)).astype(np.float32)

@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.control.calibration import DEFAULT_CALIBRATIONS
-from app.control.filters import FILTER_DEFAULTS, OneEuroFilter
+from gesture_gym.control.calibration import DEFAULT_CALIBRATIONS
+from gesture_gym.control.filters import FILTER_DEFAULTS, OneEuroFilter
 
 FPS = 30.0
 
@@ -169,7 +169,7 @@ def test_a_still_filter_step_rises_as_its_cutoff_says() -> None:
 @pytest.mark.parametrize("mapping", ["roll", "position"])
 def test_the_mappers_default_filter_is_the_readmes(mapping: str) -> None:
     # README: One Euro --min-cutoff 1.0, --beta 2.0 for roll, 3.0 for position.
-    from app.control.mapper import GestureMapper, MapperConfig
+    from gesture_gym.control.mapper import GestureMapper, MapperConfig
 
     beta = {"roll": 2.0, "position": 3.0}[mapping]
     xs, ts = wobbly_signal(seed=2)
@@ -185,7 +185,7 @@ def test_the_mappers_default_filter_is_the_readmes(mapping: str) -> None:
 
 def _hand_with(mapping: str, feature: float) -> np.ndarray:
     """A synthetic hand whose roll (radians) or palm-centre x is `feature`."""
-    from app.control.geometry import palm_centre, synthetic_hand
+    from gesture_gym.control.geometry import palm_centre, synthetic_hand
 
     if mapping == "roll":
         return synthetic_hand(wrist=(0.5, 0.75), roll_rad=feature, scale=0.15)

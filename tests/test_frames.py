@@ -12,10 +12,10 @@ import cv2
 import numpy as np
 import pytest
 
-from app.cli import main
-from app.errors import UserError
-from app.vision import frames
-from app.vision.frames import (
+from gesture_gym.cli import main
+from gesture_gym.errors import UserError
+from gesture_gym.vision import frames
+from gesture_gym.vision.frames import (
     CameraSource,
     CameraStalled,
     Frame,

@@ -7,12 +7,12 @@ from dataclasses import fields
 
 import pygame
 
-from app.game.match import MatchConfig
-from app.game.options import HandOptions
-from app.game.scoreboard import Scoreboard
-from app.play.game import GameApp as Game
-from app.play.options import GameOptions
-from app.vision.tracker import HandFrame
+from gesture_gym.game.match import MatchConfig
+from gesture_gym.game.options import HandOptions
+from gesture_gym.game.scoreboard import Scoreboard
+from gesture_gym.play.game import GameApp as Game
+from gesture_gym.play.options import GameOptions
+from gesture_gym.vision.tracker import HandFrame
 
 
 def screen(size: tuple[int, int] = (1280, 720)) -> pygame.Surface:

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from app.control import geometry
-from app.control.geometry import mirror, synthetic_hand
+from gesture_gym.control import geometry
+from gesture_gym.control.geometry import mirror, synthetic_hand
 
 
 @pytest.mark.parametrize("degrees", [0, 45, -45, 90, -90, 135, -170])

@@ -1,4 +1,4 @@
-"""Static gestures and the hold timer (app/control/gestures.py): synthetic hands, then real frames
+"""Static gestures and the hold timer (gesture_gym/control/gestures.py): synthetic hands, then real frames
 (the shared stills and clips, tracked by MediaPipe), and no command from a steering hand.
 
 The clips are tracked as the other tests track them (two hands, unmirrored: one cached pass): a
@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 from tracks import clip_path, track_clip
 
-from app.control.geometry import mirror, palm_centre, synthetic_hand
-from app.control.gestures import COMMANDS, GestureHold, HoldState, classify, gesture_hand
-from app.vision.frames import open_source
+from gesture_gym.control.geometry import mirror, palm_centre, synthetic_hand
+from gesture_gym.control.gestures import COMMANDS, GestureHold, HoldState, classify, gesture_hand
+from gesture_gym.vision.frames import open_source
 
 FPS = 30.0
 
@@ -143,7 +143,7 @@ def test_steering_hands_send_no_command_during_a_round(media, model_path, clip: 
 
 
 def test_hands_free_rule_second_hand_only_while_playing() -> None:
-    from app.control.gestures import HandsFree
+    from gesture_gym.control.gestures import HandsFree
 
     steer = synthetic_hand(wrist=(0.3, 0.7), open_=1.0)
     other = synthetic_hand(wrist=(0.75, 0.7), open_=0.0)

@@ -1,12 +1,12 @@
-"""The hold ring and the two-value gauge (app/ui/hands_free.py), drawn by pygame on a surface."""
+"""The hold ring and the two-value gauge (gesture_gym/ui/hands_free.py), drawn by pygame on a surface."""
 
 from __future__ import annotations
 
 import pygame
 import pytest
 
-from app.ui import theme
-from app.ui.hands_free import RingView, draw_gauges, draw_ring, gauge_rows
+from gesture_gym.ui import theme
+from gesture_gym.ui.hands_free import RingView, draw_gauges, draw_ring, gauge_rows
 
 
 @pytest.fixture

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from app.control.mapper import clip_action
+from gesture_gym.control.mapper import clip_action
 
 
 @pytest.mark.parametrize("rate", [-1.0, math.nan])

@@ -10,10 +10,10 @@ from pathlib import Path
 
 import pytest
 
-from app.agents.ddpg import DDPGConfig
-from app.agents.policy import load_policy, save_policy
-from app.agents.train import Trainer
-from app.errors import UserError
+from gesture_gym.agents.ddpg import DDPGConfig
+from gesture_gym.agents.policy import load_policy, save_policy
+from gesture_gym.agents.train import Trainer
+from gesture_gym.errors import UserError
 
 EVIL = "from pathlib import Path\nPath(__file__).with_name('IMPORTED').write_text('ran')\n"
 
@@ -38,10 +38,10 @@ def _tampered(src: Path, folder: Path, **env: object) -> Path:
 
 def test_an_env_id_naming_a_module_is_refused_and_never_imported(policy_file: Path,
                                                                   tmp_path: Path) -> None:
-    """`python -m app eval` from a folder holding evilmod.py: refused, one line, exit 2, not run."""
+    """`python -m gesture_gym eval` from a folder holding evilmod.py: refused, one line, exit 2, not run."""
     (tmp_path / "evilmod.py").write_text(EVIL)
     path = _tampered(policy_file, tmp_path, id="evilmod:Pendulum-v1")
-    r = subprocess.run([sys.executable, "-m", "app", "eval", "--policy", path.name, "--episodes", "1"],
+    r = subprocess.run([sys.executable, "-m", "gesture_gym", "eval", "--policy", path.name, "--episodes", "1"],
                        cwd=tmp_path, text=True, capture_output=True, timeout=120)
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and "does not offer" in r.stderr

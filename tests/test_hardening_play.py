@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from app.cli import main
+from gesture_gym.cli import main
 
 
 def _one_line(err: str) -> str:
@@ -58,7 +58,7 @@ def test_output_paths_are_checked_before_the_match(flag: str, where: str, tmp_pa
 
 
 def _play(tmp_path: Path, *argv: str) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", "app", "play", "--headless", *argv], cwd=tmp_path,
+    return subprocess.Popen([sys.executable, "-m", "gesture_gym", "play", "--headless", *argv], cwd=tmp_path,
                             text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             env={**os.environ, "SDL_VIDEODRIVER": "dummy"})
 
@@ -87,7 +87,7 @@ def test_a_folder_as_the_scoreboard_is_left_alone(tmp_path: Path) -> None:
     board = tmp_path / "board"
     board.mkdir()
     (board / "homework.txt").write_text("mine")
-    r = subprocess.run([sys.executable, "-m", "app", "play", "--headless", "--seconds", "2",
+    r = subprocess.run([sys.executable, "-m", "gesture_gym", "play", "--headless", "--seconds", "2",
                         "--scoreboard", str(board)], cwd=tmp_path, text=True, capture_output=True,
                        timeout=120, env={**os.environ, "SDL_VIDEODRIVER": "dummy",
                                          "GESTURE_GYM_DATA": str(tmp_path / "data")})

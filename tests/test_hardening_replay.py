@@ -15,11 +15,11 @@ from pathlib import Path
 import cv2
 import pytest
 
-from app.cli import main
+from gesture_gym.cli import main
 
 
 def _cli(*argv: str, cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "app", *argv], cwd=cwd, text=True,
+    return subprocess.run([sys.executable, "-m", "gesture_gym", *argv], cwd=cwd, text=True,
                           capture_output=True, timeout=300)
 
 
@@ -103,7 +103,7 @@ def test_a_full_disk_leaves_no_replay_video_under_its_name(short_clip: Path, tmp
     disk = tmp_path / "disk"
     disk.mkdir()
     script = (f"mount -t tmpfs -o size=256k tmpfs {disk} && cd {tmp_path} && "
-              f"{sys.executable} -m app replay {short_clip} --out disk/out; echo rc=$?; ls -A disk/out")
+              f"{sys.executable} -m gesture_gym replay {short_clip} --out disk/out; echo rc=$?; ls -A disk/out")
     r = subprocess.run(["unshare", "-m", "sh", "-c", script], text=True, capture_output=True,
                        timeout=300, env={**os.environ})
     if "rc=" not in r.stdout:
@@ -116,7 +116,7 @@ def test_a_full_disk_leaves_no_replay_video_under_its_name(short_clip: Path, tmp
 
 def test_sigterm_stops_a_replay_as_ctrl_c_does(demo_clip: Path, tmp_path: Path) -> None:
     """Class 9: pygame is up (drawing the video); SIGTERM still stops it, leaving no output."""
-    proc = subprocess.Popen([sys.executable, "-m", "app", "replay", str(demo_clip), "--out", "out"],
+    proc = subprocess.Popen([sys.executable, "-m", "gesture_gym", "replay", str(demo_clip), "--out", "out"],
                             cwd=tmp_path, text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     try:
         deadline = time.monotonic() + 60

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from app.game.scoreboard import Entry, Scoreboard
+from gesture_gym.game.scoreboard import Entry, Scoreboard
 
 ENTRY = Entry("Ada", "pendulum", "versus", 3, 0, 1.0, -300.0, 80.0, 12.0, "won")
 
@@ -76,7 +76,7 @@ def test_a_read_only_board_or_folder_is_not_moved_and_the_scores_kept(tmp_path: 
         Path(f"{path}{extra}").unlink(missing_ok=True)
     (path if what == "file" else folder).chmod(0o444 if what == "file" else 0o555)
     script = textwrap.dedent(f"""
-        from app.game.scoreboard import Entry, Scoreboard
+        from gesture_gym.game.scoreboard import Entry, Scoreboard
         board = Scoreboard({str(path)!r})
         board.add_many([Entry("Bo", "pendulum", "versus", 3, 0, 1.0, -1.0, 1.0, 1.0, "won")])
         print(board.fallback)

@@ -19,8 +19,8 @@ from pathlib import Path
 import pytest
 import torch
 
-from app.agents.train import Trainer
-from app.cli import main
+from gesture_gym.agents.train import Trainer
+from gesture_gym.cli import main
 
 QUICK = ["--hidden", "16", "--batch-size", "16", "--eval-episodes", "1"]  # seconds, not minutes
 SETPRIV = ["setpriv", "--inh-caps=-dac_override,-dac_read_search",
@@ -28,7 +28,7 @@ SETPRIV = ["setpriv", "--inh-caps=-dac_override,-dac_read_search",
 
 
 def _cli(*argv: str, cwd: Path, prefix: tuple[str, ...] = ()) -> subprocess.CompletedProcess:
-    return subprocess.run([*prefix, sys.executable, "-m", "app", *argv], cwd=cwd, text=True,
+    return subprocess.run([*prefix, sys.executable, "-m", "gesture_gym", *argv], cwd=cwd, text=True,
                           capture_output=True, timeout=300, env={**os.environ, "PYTHONUNBUFFERED": "1"})
 
 
@@ -118,7 +118,7 @@ def test_a_full_disk_ends_in_one_line_and_leaves_nothing_half_written(tmp_path: 
     disk = tmp_path / "disk"
     disk.mkdir()
     script = (f"mount -t tmpfs -o size=64k tmpfs {disk} && cd {tmp_path} && "
-              f"{sys.executable} -m app train --episodes 1 --eval-episodes 1 --out disk/run; "
+              f"{sys.executable} -m gesture_gym train --episodes 1 --eval-episodes 1 --out disk/run; "
               f"echo rc=$?; ls -A disk/run 2>/dev/null")
     r = subprocess.run(["unshare", "-m", "sh", "-c", script], text=True, capture_output=True,
                        timeout=300)
@@ -170,7 +170,7 @@ def _no_stray_trainings():
 
 
 def _train_proc(out: str, cwd: Path, *extra: str) -> subprocess.Popen:
-    proc = subprocess.Popen([sys.executable, "-m", "app", "train", "--out", out, *extra],
+    proc = subprocess.Popen([sys.executable, "-m", "gesture_gym", "train", "--out", out, *extra],
                             cwd=cwd, text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             env={**os.environ, "PYTHONUNBUFFERED": "1", "SDL_VIDEODRIVER": "dummy"})
     _PROCS.append(proc)
@@ -287,7 +287,7 @@ def test_a_picture_cut_short_by_a_full_disk_is_not_kept(tmp_path: Path) -> None:
     _need_root_tool("unshare")
     disk = tmp_path / "disk"
     disk.mkdir()
-    code = ("import numpy as np; from app.ui.train_view import save_curve; "
+    code = ("import numpy as np; from gesture_gym.ui.train_view import save_curve; "
             "r = list(np.random.default_rng(0).normal(-500, 300, 400)); "
             "save_curve('disk/curve.png', r, r, 'noise to fill the picture')")
     script = (f"mount -t tmpfs -o size=16k tmpfs {disk} && cd {tmp_path} && "

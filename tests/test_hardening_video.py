@@ -10,7 +10,7 @@ import cv2
 import numpy as np
 import pytest
 
-from app.vision.frames import VideoSource
+from gesture_gym.vision.frames import VideoSource
 
 
 def _clip(path: Path, fourcc: str, frames: int = 60) -> bytes:

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from app import envs
-from app.agents.baselines.hvac import PIThermostat, Thermostat, _state, run_day, set_points
-from app.envs import hvac_model as m
-from app.envs.hvac import W_COMFORT, HVACEnv
+from gesture_gym import envs
+from gesture_gym.agents.baselines.hvac import PIThermostat, Thermostat, _state, run_day, set_points
+from gesture_gym.envs import hvac_model as m
+from gesture_gym.envs.hvac import W_COMFORT, HVACEnv
 
 
 def flat_day(t_out: float, clearness: float = 0.0) -> m.Day:
@@ -157,7 +157,7 @@ def test_baselines_keep_a_day_mostly_comfortable() -> None:
 
 def test_render_colours_the_room_by_its_air() -> None:
     os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
-    from app.envs.hvac_render import HEIGHT, ROOM, WIDTH, air_colour
+    from gesture_gym.envs.hvac_render import HEIGHT, ROOM, WIDTH, air_colour
 
     env = envs.make("hvac", render_mode="rgb_array")
     frames = []
@@ -171,8 +171,8 @@ def test_render_colours_the_room_by_its_air() -> None:
 
 
 def test_shipped_policy_beats_both_baselines_on_the_same_days() -> None:
-    from app.agents.baselines.hvac import evaluate, summary
-    from app.agents.policy import load_policy, shipped_policy
+    from gesture_gym.agents.baselines.hvac import evaluate, summary
+    from gesture_gym.agents.policy import load_policy, shipped_policy
 
     policy = load_policy(shipped_policy("hvac"))
     assert policy.env_name == "hvac"
@@ -195,9 +195,9 @@ def test_two_days_run_to_their_own_end() -> None:
 
 
 def test_the_game_scores_comfort_energy_and_cost(tmp_path) -> None:
-    from app.game.match import MatchConfig, Turn, plan_turns
-    from app.game.scoring import kind_of
-    from app.ui import text
+    from gesture_gym.game.match import MatchConfig, Turn, plan_turns
+    from gesture_gym.game.scoring import kind_of
+    from gesture_gym.ui import text
 
     assert kind_of("hvac") == "hvac" and MatchConfig(env="hvac").seconds == pytest.approx(28.8)
     config = MatchConfig(env="hvac", mode="watch", rounds=1, seed=1000)
@@ -217,8 +217,8 @@ def test_the_game_scores_comfort_energy_and_cost(tmp_path) -> None:
 
 
 def test_results_table_and_board_read_in_kwh_and_kh() -> None:
-    from app.game.scoring import Score
-    from app.ui import text
+    from gesture_gym.game.scoring import Score
+    from gesture_gym.ui import text
 
     s = Score("hvac", 0.1, ret=-1.5, discomfort_kh=0.5, energy_kwh=4.0, cost=1.0)
     fig = text.FIGURES["hvac"]
@@ -230,7 +230,7 @@ def test_results_table_and_board_read_in_kwh_and_kh() -> None:
 def test_a_recorded_hand_replays_on_hvac(tmp_path, demo_clip, model_path) -> None:
     import json
 
-    from app.replay.run import ReplayOptions, run_replay
+    from gesture_gym.replay.run import ReplayOptions, run_replay
 
     results = run_replay(ReplayOptions(str(demo_clip), env="hvac", out=str(tmp_path), model=str(model_path),
                                        write_video=False, progress=False))

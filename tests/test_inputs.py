@@ -11,7 +11,7 @@ import cv2
 import numpy as np
 import pytest
 
-from app.cli import main
+from gesture_gym.cli import main
 
 FRAMES = 30
 FPS = 30.0

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 import tomllib
 
-from app.errors import install_hint
+from gesture_gym.errors import install_hint
 
 EXTRAS = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text())["project"][
     "optional-dependencies"]

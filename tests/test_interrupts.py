@@ -24,7 +24,7 @@ def interrupt(argv: list[str], running) -> subprocess.CompletedProcess:
     """Start `gesture-gym argv`, wait until running(pid) says it is at work, press Ctrl-C."""
     # Ctrl-C as in a terminal, even under a runner started in the background (SIGINT inherited
     # ignored, and Python then never installs its KeyboardInterrupt handler)
-    p = subprocess.Popen([sys.executable, "-m", "app", *argv], cwd=REPO, stdout=subprocess.PIPE,
+    p = subprocess.Popen([sys.executable, "-m", "gesture_gym", *argv], cwd=REPO, stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True,
                          preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:

@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from app.cli import main
-from app.errors import UserError
-from app.game.ladder import cycle_level, game_score, ladder_dir, load_ladder, next_level, pick_level
+from gesture_gym.cli import main
+from gesture_gym.errors import UserError
+from gesture_gym.game.ladder import cycle_level, game_score, ladder_dir, load_ladder, next_level, pick_level
 
 
 @pytest.fixture(scope="module")
@@ -26,8 +26,8 @@ def built(tmp_path_factory) -> Path:
 
 
 def test_build_copies_each_snapshot_with_its_figures(built: Path) -> None:
-    from app.agents.policy import load_policy
-    from app.agents.snapshots import load_critic
+    from gesture_gym.agents.policy import load_policy
+    from gesture_gym.agents.snapshots import load_critic
 
     levels = load_ladder("pendulum", built)
     assert [lv.level for lv in levels] == [1, 2, 3]

@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 import torch
 
-from app.agents.policy import policies_dir
-from app.cli import main
-from app.game.ladder import load_ladder
+from gesture_gym.agents.policy import policies_dir
+from gesture_gym.cli import main
+from gesture_gym.game.ladder import load_ladder
 
 QUICK = ["--env", "pendulum", "--hidden", "16", "16", "--eval-episodes", "2", "--with-critic"]
 

@@ -8,13 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.agents.evaluate import evaluate
-from app.agents.policy import load_policy
-from app.cli import main
-from app.game import journal
-from app.game.league import Race, agent_files, load_entrants, standings
-from app.game.scoreboard import Scoreboard
-from app.paths import data_dir
+from gesture_gym.agents.evaluate import evaluate
+from gesture_gym.agents.policy import load_policy
+from gesture_gym.cli import main
+from gesture_gym.game import journal
+from gesture_gym.game.league import Race, agent_files, load_entrants, standings
+from gesture_gym.game.scoreboard import Scoreboard
+from gesture_gym.paths import data_dir
 from tests import zoo
 
 

@@ -10,11 +10,11 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from app.control.calibration import MIN_SPANS, Calibration, Calibrator
-from app.control.discrete import Hysteresis
-from app.control.geometry import palm_centre, synthetic_hand
-from app.control.mapper import GestureMapper, MapperConfig, clip_action, dead_zone
-from app.errors import UserError
+from gesture_gym.control.calibration import MIN_SPANS, Calibration, Calibrator
+from gesture_gym.control.discrete import Hysteresis
+from gesture_gym.control.geometry import palm_centre, synthetic_hand
+from gesture_gym.control.mapper import GestureMapper, MapperConfig, clip_action, dead_zone
+from gesture_gym.errors import UserError
 
 FPS = 30.0
 POS = Calibration(neutral=0.5, span=0.25)

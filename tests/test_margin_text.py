@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from app.game.scoring import Score
-from app.ui.text import margin
+from gesture_gym.game.scoring import Score
+from gesture_gym.ui.text import margin
 
 
 def _score(kind: str, **figures: float) -> Score:

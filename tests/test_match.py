@@ -8,13 +8,13 @@ import math
 import numpy as np
 import pytest
 
-from app.errors import UserError
-from app.game.arena import Arena
-from app.game.controllers import Decision
-from app.game.match import AGENT, ROUND_SEED_STRIDE, Match, MatchConfig, Turn, plan_turns
-from app.game.opponents import cartpole_controller, classic_opponent, load_opponent, pendulum_controller
-from app.game.scoring import PENDULUM_BEST, PENDULUM_NOTHING, Score, pendulum_score
-from app.ui.text import outcome_headline, outcome_lines
+from gesture_gym.errors import UserError
+from gesture_gym.game.arena import Arena
+from gesture_gym.game.controllers import Decision
+from gesture_gym.game.match import AGENT, ROUND_SEED_STRIDE, Match, MatchConfig, Turn, plan_turns
+from gesture_gym.game.opponents import cartpole_controller, classic_opponent, load_opponent, pendulum_controller
+from gesture_gym.game.scoring import PENDULUM_BEST, PENDULUM_NOTHING, Score, pendulum_score
+from gesture_gym.ui.text import outcome_headline, outcome_lines
 
 
 def push(value: float, scale: float = 2.0) -> Decision:
@@ -219,7 +219,7 @@ def test_disturb_outcome_says_whether_the_agent_held():
 
 
 def test_classic_opponents_balance_and_swing_up():
-    from app.envs import make
+    from gesture_gym.envs import make
 
     assert load_opponent("pendulum").name == "DDPG agent"  # the shipped policy; test_shipped.py: the fallback
     for name in ("cartpole", "cartpole-gentle"):
@@ -247,7 +247,7 @@ def test_config_checks_its_settings():
 def test_gauge_value_of_discrete_choices_spreads_them_over_the_range():
     import gymnasium as gym
 
-    from app.game.match import Limits
+    from gesture_gym.game.match import Limits
 
     two, three = Limits(gym.spaces.Discrete(2)), Limits(gym.spaces.Discrete(3))
     assert [two.value(a) for a in (0, 1)] == [-1.0, 1.0]

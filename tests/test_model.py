@@ -17,11 +17,11 @@ from pathlib import Path
 import pytest
 from bundles import zip_bytes
 
-from app.cli import main
-from app.errors import UserError
-from app.vision import model as m
-from app.vision.frames import ImageSource
-from app.vision.tracker import HandTracker
+from gesture_gym.cli import main
+from gesture_gym.errors import UserError
+from gesture_gym.vision import model as m
+from gesture_gym.vision.frames import ImageSource
+from gesture_gym.vision.tracker import HandTracker
 
 
 @pytest.fixture(scope="session")

@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from app import envs
-from app.control.discrete import ThreeWay
-from app.errors import UserError
-from app.game.options import HandOptions
-from app.replay.run import ReplayOptions, run_replay
+from gesture_gym import envs
+from gesture_gym.control.discrete import ThreeWay
+from gesture_gym.errors import UserError
+from gesture_gym.game.options import HandOptions
+from gesture_gym.replay.run import ReplayOptions, run_replay
 
 BOX2D = ("lunarlander", "bipedalwalker")
 NEW = ("acrobot", "acrobot-discrete", "mountaincar", *BOX2D)
@@ -82,7 +82,7 @@ def test_acrobot_wrapper_is_acrobot_v1_through_the_three_way_chooser():
 
 
 def test_acrobot_steps_at_its_physical_rate():
-    from app.game.arena import step_period
+    from gesture_gym.game.arena import step_period
 
     assert step_period(envs.make("acrobot")) == pytest.approx(0.2)
     assert step_period(envs.make("acrobot-discrete")) == pytest.approx(0.2)
@@ -167,8 +167,8 @@ POLICIES = {  # env -> (10-episode mean it must beat, what random actions score 
 
 @pytest.mark.parametrize("env", sorted(POLICIES))
 def test_shipped_policy_beats_its_threshold(env):
-    from app.agents.evaluate import evaluate
-    from app.agents.policy import load_policy, shipped_policy
+    from gesture_gym.agents.evaluate import evaluate
+    from gesture_gym.agents.policy import load_policy, shipped_policy
 
     need_box2d(env)
     policy = load_policy(shipped_policy(env))
@@ -185,9 +185,9 @@ def test_gauge_names_the_acrobot_torque():
 
 
 def test_shipped_cstr_policy_beats_the_tuned_pi_on_the_same_schedules():
-    from app.agents.baselines import cstr_pi
-    from app.agents.evaluate import evaluate
-    from app.agents.policy import load_policy, shipped_policy
+    from gesture_gym.agents.baselines import cstr_pi
+    from gesture_gym.agents.evaluate import evaluate
+    from gesture_gym.agents.policy import load_policy, shipped_policy
 
     policy = load_policy(shipped_policy("cstr"))
     ddpg = evaluate(policy.act, policy.make_env, episodes=10, seed=2000)

@@ -11,14 +11,14 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from app import envs
-from app.agents.ddpg import DDPG, DDPGConfig, terminal_flag
-from app.control import geometry
-from app.control.calibration import Calibration, Calibrator
-from app.control.discrete import Hysteresis, ThreeWay
-from app.control.filters import OneEuroFilter
-from app.control.mapper import GestureMapper, MapperConfig, clip_action
-from app.errors import UserError
+from gesture_gym import envs
+from gesture_gym.agents.ddpg import DDPG, DDPGConfig, terminal_flag
+from gesture_gym.control import geometry
+from gesture_gym.control.calibration import Calibration, Calibrator
+from gesture_gym.control.discrete import Hysteresis, ThreeWay
+from gesture_gym.control.filters import OneEuroFilter
+from gesture_gym.control.mapper import GestureMapper, MapperConfig, clip_action
+from gesture_gym.errors import UserError
 
 
 def hand(x: float = 0.5, roll_deg: float = 0.0) -> np.ndarray:
@@ -227,7 +227,7 @@ class _Still(gym.Env):
 
 
 def test_the_step_period_is_dt_or_tau_else_the_render_rate():
-    from app.game.arena import step_period
+    from gesture_gym.game.arena import step_period
 
     assert step_period(envs.make("pendulum")) == 0.05 and step_period(envs.make("cartpole")) == 0.02
     cart = envs.make("cartpole")
@@ -239,7 +239,7 @@ def test_the_step_period_is_dt_or_tau_else_the_render_rate():
 
 
 def test_step_and_episode_records_are_what_results_files_hold():
-    from app.game.arena import Episode, StepRecord
+    from gesture_gym.game.arena import Episode, StepRecord
 
     rec = StepRecord(0.05, True, [1.5], -0.25, "tracking", 0)
     assert rec.as_dict() == {"t": 0.05, "hand": True, "action": [1.5], "reward": -0.25,
@@ -250,7 +250,7 @@ def test_step_and_episode_records_are_what_results_files_hold():
 
 
 def test_the_arena_sums_each_episodes_return_and_bumps_its_version_on_every_change():
-    from app.game.arena import Arena
+    from gesture_gym.game.arena import Arena
 
     arena = Arena("cartpole", seed=0, render_mode=None)
     assert arena.spec.name == "cartpole" and arena.env.render_mode is None

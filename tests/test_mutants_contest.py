@@ -1,4 +1,4 @@
-"""Tests written for the mutation bench's survivors in app/game/contest.py: the shipped ladder's levels
+"""Tests written for the mutation bench's survivors in gesture_gym/game/contest.py: the shipped ladder's levels
 as the screen names them, a delay in ms and the fair policies trained under one, and the policy whose
 critic draws Pendulum's value map. The reference is the shipped files' own JSON."""
 
@@ -9,12 +9,12 @@ import json
 import numpy as np
 import pytest
 
-from app.agents.delay import DelayedActor
-from app.agents.policy import load_policy, policies_dir, shipped_policy
-from app.agents.snapshots import load_critic, q_values
-from app.errors import UserError
-from app.game import ladder
-from app.game.contest import (
+from gesture_gym.agents.delay import DelayedActor
+from gesture_gym.agents.policy import load_policy, policies_dir, shipped_policy
+from gesture_gym.agents.snapshots import load_critic, q_values
+from gesture_gym.errors import UserError
+from gesture_gym.game import ladder
+from gesture_gym.game.contest import (
     Contest,
     contest_opponent,
     delayed,
@@ -24,8 +24,8 @@ from app.game.contest import (
     value_model,
     value_source,
 )
-from app.game.ladder import load_ladder
-from app.game.opponents import Opponent
+from gesture_gym.game.ladder import load_ladder
+from gesture_gym.game.opponents import Opponent
 
 OBS = np.array([0.3, 0.95, 0.1], np.float32)
 FAIR = policies_dir() / "pendulum-fair.pt"  # trained under 1 step (50 ms) of delay

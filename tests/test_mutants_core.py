@@ -18,14 +18,14 @@ import numpy as np
 import pygame
 import pytest
 
-from app import atomic
-from app.agents.ddpg import DDPGConfig
-from app.control import geometry
-from app.control.mapper import GestureMapper, MapperConfig, clip_action
-from app.envs.cartpole_continuous import ContinuousCartPoleEnv
-from app.errors import UserError
-from app.game.arena import Arena, close_env
-from app.game.scoreboard import LEAGUE_COLUMNS, Entry, Scoreboard
+from gesture_gym import atomic
+from gesture_gym.agents.ddpg import DDPGConfig
+from gesture_gym.control import geometry
+from gesture_gym.control.mapper import GestureMapper, MapperConfig, clip_action
+from gesture_gym.envs.cartpole_continuous import ContinuousCartPoleEnv
+from gesture_gym.errors import UserError
+from gesture_gym.game.arena import Arena, close_env
+from gesture_gym.game.scoreboard import LEAGUE_COLUMNS, Entry, Scoreboard
 
 LOST = ("could not be written completely: the disk may be full or the folder not writable; free some "
         "space and run it again (nothing was left under that name)")

@@ -9,7 +9,7 @@ import pytest
 import torch
 import torch.nn.functional as F
 
-from app.agents.ddpg import DDPG, DDPGConfig
+from gesture_gym.agents.ddpg import DDPG, DDPGConfig
 from tests.test_ddpg_update import random_batch, torch_mlp
 
 

@@ -1,4 +1,4 @@
-"""Tests written for the mutation bench's survivors in app/envs (the CSTR and the HVAC building model):
+"""Tests written for the mutation bench's survivors in gesture_gym/envs (the CSTR and the HVAC building model):
 a seed's round is the same round in every version, the coolant's action scale, the steady state
 with every gain, the renderer's life cycle."""
 
@@ -11,8 +11,8 @@ import warnings
 import numpy as np
 import pytest
 
-from app.envs import hvac_model as m
-from app.envs.cstr import CSTREnv, setpoint_schedule, tc_to_action
+from gesture_gym.envs import hvac_model as m
+from gesture_gym.envs.cstr import CSTREnv, setpoint_schedule, tc_to_action
 
 
 def plateaus(sp: np.ndarray, hold: int = 20) -> list[float]:
@@ -115,7 +115,7 @@ def test_each_step_reports_the_reactor_in_info_and_the_observation():
 
 
 def test_a_runaway_step_stops_at_the_first_substep_past_400_k():
-    from app.envs.cstr import rk4_step
+    from gesture_gym.envs.cstr import rk4_step
 
     env = CSTREnv()
     env.reset(options={"state": (0.5, 399.0), "setpoints": 350.0})
@@ -160,7 +160,7 @@ def test_heat_pump_efficiencies_are_045_of_carnot_between_the_stated_temperature
 
 
 def test_the_reward_fades_quadratically_from_385_k_to_the_runaway():
-    from app.envs.cstr import tracking_reward
+    from gesture_gym.envs.cstr import tracking_reward
 
     on_target = [tracking_reward(t, t) for t in (385.0, 392.5, 397.0, 400.0)]
     assert on_target == pytest.approx([1.0, 0.75, 0.36, 0.0])
@@ -214,7 +214,7 @@ def test_the_price_windows_start_on_the_hour():
 # --- the HVAC env over the model ------------------------------------------------------------------
 
 def test_an_hvac_step_is_its_substeps_each_at_its_own_time():
-    from app.envs.hvac import HVACEnv
+    from gesture_gym.envs.hvac import HVACEnv
 
     whole, halves = HVACEnv(step_minutes=5.0, substeps=2), HVACEnv(step_minutes=2.5, substeps=1)
     for env in (whole, halves):
@@ -230,7 +230,7 @@ def test_an_hvac_step_is_its_substeps_each_at_its_own_time():
 
 
 def test_the_hvac_rk4_converges_to_a_fine_integration():
-    from app.envs.hvac import HVACEnv
+    from gesture_gym.envs.hvac import HVACEnv
 
     def run(substeps: int) -> np.ndarray:
         env = HVACEnv(substeps=substeps)
@@ -243,13 +243,13 @@ def test_the_hvac_rk4_converges_to_a_fine_integration():
 
 
 def test_hvac_human_mode_draws_on_reset_and_on_every_step():
-    from app.envs.hvac import HVACEnv
+    from gesture_gym.envs.hvac import HVACEnv
 
     _draws_in_human_mode(HVACEnv(render_mode="human"))
 
 
 def test_the_hvac_picture_gets_the_days_length_and_trend_span_and_a_closed_env_draws_again():
-    from app.envs.hvac import HVACEnv
+    from gesture_gym.envs.hvac import HVACEnv
 
     for days in (1, 2):
         env = HVACEnv(days=days)
@@ -272,7 +272,7 @@ def test_the_hvac_picture_gets_the_days_length_and_trend_span_and_a_closed_env_d
 def test_the_hvac_settings_and_spaces():
     import gymnasium as gym
 
-    from app.envs.hvac import HVACEnv
+    from gesture_gym.envs.hvac import HVACEnv
 
     for kwargs in ({"days": 1, "step_minutes": 0.5, "substeps": 1}, {"days": 2, "step_minutes": 30.0}):
         HVACEnv(**kwargs)
@@ -289,7 +289,7 @@ def test_the_hvac_settings_and_spaces():
 
 
 def test_an_hvac_day_starts_seeded_with_the_heat_pump_idle():
-    from app.envs.hvac import HVACEnv
+    from gesture_gym.envs.hvac import HVACEnv
 
     env = HVACEnv()
     _, info = env.reset(seed=0)
@@ -306,7 +306,7 @@ def test_an_hvac_day_starts_seeded_with_the_heat_pump_idle():
 def test_the_hvac_observation_on_the_second_day_is_as_the_manual_states():
     import math
 
-    from app.envs.hvac import HVACEnv
+    from gesture_gym.envs.hvac import HVACEnv
 
     env = HVACEnv(days=2)
     env.reset(seed=3)
@@ -320,7 +320,7 @@ def test_the_hvac_observation_on_the_second_day_is_as_the_manual_states():
 
 
 def test_the_hvac_observation_is_clipped_to_its_box():
-    from app.envs.hvac import HVACEnv
+    from gesture_gym.envs.hvac import HVACEnv
 
     hot, _ = HVACEnv().reset(seed=0, options={"state": (60.0, 60.0)})
     cold, _ = HVACEnv().reset(seed=0, options={"state": (-20.0, -20.0)})

@@ -1,4 +1,4 @@
-"""Tests written for the mutation bench's survivors in app/game (match, scoring, outcome, plans): what
+"""Tests written for the mutation bench's survivors in gesture_gym/game (match, scoring, outcome, plans): what
 results.json and the lesson report read from a score, the totals over rounds, who won and how."""
 
 from __future__ import annotations
@@ -8,11 +8,11 @@ import math
 import numpy as np
 import pytest
 
-from app.errors import UserError
-from app.game.match import AGENT, Match, MatchConfig, TurnResult
-from app.game.outcome import decide
-from app.game.plans import LanePlan, TurnPlan
-from app.game.scoring import (
+from gesture_gym.errors import UserError
+from gesture_gym.game.match import AGENT, Match, MatchConfig, TurnResult
+from gesture_gym.game.outcome import decide
+from gesture_gym.game.plans import LanePlan, TurnPlan
+from gesture_gym.game.scoring import (
     PENDULUM_ANCHORS,
     PENDULUM_BEST,
     PENDULUM_NOTHING,
@@ -262,8 +262,8 @@ def test_a_match_starts_each_turn_where_it_is_and_moves_on_when_it_finishes():
 
 
 def test_a_league_gives_each_agent_its_own_policy():
-    from app.game.match import Turn
-    from app.game.plans import league_agent
+    from gesture_gym.game.match import Turn
+    from gesture_gym.game.plans import league_agent
 
     cfg = MatchConfig("pendulum", "league", rounds=1, players=0, agents=2, round_seconds=0.1)
     seen: dict[str, list] = {league_agent(1): [], league_agent(2): []}
@@ -284,7 +284,7 @@ def test_a_league_gives_each_agent_its_own_policy():
 def test_gauges_read_a_box_action_over_its_own_range():
     import gymnasium as gym
 
-    from app.game.match import Limits
+    from gesture_gym.game.match import Limits
 
     pend = Limits(gym.spaces.Box(-2.0, 2.0, (1,), np.float32))
     assert [pend.value(np.array([a])) for a in (-2.0, -1.0, 0.0, 1.0, 2.0, 5.0)] == [-1, -0.5, 0, 0.5, 1, 1]
@@ -300,14 +300,14 @@ def test_gauges_read_a_box_action_over_its_own_range():
 
 
 def test_only_solo_plays_without_an_agent():
-    from app.game.plans import MODES, needs_agent
+    from gesture_gym.game.plans import MODES, needs_agent
 
     assert [m for m in MODES if not needs_agent(m)] == ["solo"]
 
 
 def test_a_replays_solo_turn_starts_from_its_seed_and_runs_as_long_as_the_clip():
-    from app.game.arena import Arena
-    from app.game.match import solo_turn
+    from gesture_gym.game.arena import Arena
+    from gesture_gym.game.match import solo_turn
 
     t = solo_turn("pendulum", seed=7)
     assert (t.plan.round, t.plan.seed, t.plan.players, t.config.mode) == (1, 7, ("p1",), "solo")
@@ -318,7 +318,7 @@ def test_a_replays_solo_turn_starts_from_its_seed_and_runs_as_long_as_the_clip()
 
 
 def test_a_turn_before_any_hand_drives_from_the_centre_as_lost():
-    from app.game.match import Turn
+    from gesture_gym.game.match import Turn
 
     cfg = MatchConfig("pendulum", "versus", rounds=1, round_seconds=0.01)  # shorter than a step
     t = Turn(Match(cfg).plan, cfg, lambda o: np.array([1.0], np.float32), render_mode=None)
@@ -333,10 +333,10 @@ def test_a_turn_before_any_hand_drives_from_the_centre_as_lost():
 
 
 def test_a_frame_on_a_steps_own_time_takes_that_step_at_once():
-    from app.game.match import Turn
+    from gesture_gym.game.match import Turn
 
     def push(v: float):
-        from app.game.controllers import Decision
+        from gesture_gym.game.controllers import Decision
 
         return Decision(np.array([v], np.float32), v / 2, "tracking", True)
 
@@ -358,9 +358,9 @@ def test_a_turns_result_as_results_json_keeps_it():
 # --- each step as results.json keeps it -----------------------------------------------------------
 
 def test_each_step_is_recorded_from_the_turns_start_with_its_reward_state_and_episode():
-    from app.game.arena import Arena
-    from app.game.controllers import Decision
-    from app.game.match import Turn
+    from gesture_gym.game.arena import Arena
+    from gesture_gym.game.controllers import Decision
+    from gesture_gym.game.match import Turn
 
     cfg = MatchConfig("cartpole", "solo", rounds=1, round_seconds=3.0)
     t = Turn(Match(cfg).plan, cfg, None, t0=3.0, render_mode=None)
@@ -381,8 +381,8 @@ def test_each_step_is_recorded_from_the_turns_start_with_its_reward_state_and_ep
 
 
 def test_times_and_rewards_are_kept_to_six_decimals():
-    from app.game.arena import Arena
-    from app.game.match import Turn
+    from gesture_gym.game.arena import Arena
+    from gesture_gym.game.match import Turn
 
     cfg = MatchConfig("mountaincar", "solo", rounds=1, round_seconds=0.2)  # dt = 1/30 s
     t = Turn(Match(cfg).plan, cfg, None, render_mode=None)
@@ -398,8 +398,8 @@ def test_times_and_rewards_are_kept_to_six_decimals():
 
 
 def test_a_versus_turn_records_the_humans_state_and_the_agents_lane_as_agent():
-    from app.game.controllers import Decision
-    from app.game.match import Turn
+    from gesture_gym.game.controllers import Decision
+    from gesture_gym.game.match import Turn
 
     cfg = MatchConfig("pendulum", "versus", rounds=1, round_seconds=0.1)
     t = Turn(Match(cfg).plan, cfg, lambda o: np.array([0.5], np.float32), render_mode=None)
@@ -420,7 +420,7 @@ def test_a_versus_turn_records_the_humans_state_and_the_agents_lane_as_agent():
 def test_assist_blends_each_component_of_a_many_valued_action():
     import gymnasium as gym
 
-    from app.game.match import Limits, _combine
+    from gesture_gym.game.match import Limits, _combine
 
     box = Limits(gym.spaces.Box(-1.0, 1.0, (2,), np.float32))
     human, agent = np.array([1.0, -1.0], np.float32), np.array([0.0, 0.5], np.float32)
@@ -455,7 +455,7 @@ def test_the_settings_a_match_refuses():
 
 
 def test_every_mode_but_turns_plays_one_turn_a_round_from_the_rounds_seed():
-    from app.game.plans import MODES, plan_turns
+    from gesture_gym.game.plans import MODES, plan_turns
 
     for mode in MODES:
         plans = plan_turns(mode, 2, seed=5, players=1, agents=2)
@@ -505,8 +505,8 @@ def test_a_round_each_and_equal_totals_is_a_draw():
 
 
 def test_a_league_races_one_to_six_agents_and_a_two_way_env_has_no_agent():
-    from app.game.match import Turn
-    from app.game.plans import plan_turns
+    from gesture_gym.game.match import Turn
+    from gesture_gym.game.plans import plan_turns
 
     assert plan_turns("league", 1)[0].players == ("p1", "agent:1")
     assert len(plan_turns("league", 1, players=0, agents=1)[0].lanes) == 1

@@ -1,4 +1,4 @@
-"""Tests written for the mutation bench's survivors in app/game's league, ladder and journal: what
+"""Tests written for the mutation bench's survivors in gesture_gym/game's league, ladder and journal: what
 league.json, a ladder's ENV.json and the day's session records hold, checked against values computed
 by hand, the shipped ladders and envs stepped alone (the plot data's are in test_mutants_trajectory.py)."""
 
@@ -17,11 +17,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app import envs
-from app.errors import UserError
-from app.game import journal
-from app.game.ladder import game_score, ladder_dir, ladder_row, load_ladder
-from app.game.league import (
+from gesture_gym import envs
+from gesture_gym.errors import UserError
+from gesture_gym.game import journal
+from gesture_gym.game.ladder import game_score, ladder_dir, ladder_row, load_ladder
+from gesture_gym.game.league import (
     Entrant,
     LeagueResult,
     Race,
@@ -351,7 +351,8 @@ def test_records_and_ladders_are_read_as_utf8_whatever_the_locale(data: Path) ->
         ensure_ascii=False).encode())
     assert journal.records("2026-03-09")[0][1]["player"] == "Zoë"  # here, and in a C locale:
     assert load_ladder("pendulum", ladder)[0].episode == 3
-    code = ("from pathlib import Path; from app.game import journal; from app.game.ladder import load_ladder;"
+    code = ("from pathlib import Path; from gesture_gym.game import journal; "
+            "from gesture_gym.game.ladder import load_ladder;"
             "print(journal.records('2026-03-09')[0][1]['player'].encode()); "
             f"print(load_ladder('pendulum', Path({str(ladder)!r}))[0].episode)")
     env = {**os.environ, "GESTURE_GYM_DATA": str(tmp_path), "LC_ALL": "C", "LANG": "C",

@@ -9,13 +9,13 @@ import re
 import numpy as np
 import pytest
 
-from app.agents.ddpg import DDPG, DDPGConfig
-from app.control.calibration import Calibrator
-from app.control.filters import OneEuroFilter
-from app.control.mapper import GestureMapper, MapperConfig
-from app.envs.cartpole_continuous import ContinuousCartPoleEnv
-from app.errors import UserError
-from app.game.clock import StepClock
+from gesture_gym.agents.ddpg import DDPG, DDPGConfig
+from gesture_gym.control.calibration import Calibrator
+from gesture_gym.control.filters import OneEuroFilter
+from gesture_gym.control.mapper import GestureMapper, MapperConfig
+from gesture_gym.envs.cartpole_continuous import ContinuousCartPoleEnv
+from gesture_gym.errors import UserError
+from gesture_gym.game.clock import StepClock
 
 
 def whole(message: str) -> str:

@@ -1,4 +1,4 @@
-"""Tests written for the mutation bench's survivors in app/game/opponents.py and controllers.py: the
+"""Tests written for the mutation bench's survivors in gesture_gym/game/opponents.py and controllers.py: the
 classic controllers against hand-computed torques and the LQR gain of the env's own linearisation, what
 the screen says about a policy and where it was trained, which policies are refused, the fallbacks;
 the hand's and the keys' controllers."""
@@ -13,17 +13,17 @@ import numpy as np
 import pytest
 import torch
 
-from app import envs
-from app.agents import policy as policy_mod
-from app.agents.networks import Actor
-from app.agents.policy import load_policy, save_policy, shipped_policy
-from app.control.calibration import Calibration
-from app.control.geometry import synthetic_hand
-from app.control.mapper import MapperConfig
-from app.control.two_axis import TwoAxisConfig
-from app.errors import UserError
-from app.game.controllers import HandController, KeyController, action_as_list, config_for
-from app.game.opponents import (
+from gesture_gym import envs
+from gesture_gym.agents import policy as policy_mod
+from gesture_gym.agents.networks import Actor
+from gesture_gym.agents.policy import load_policy, save_policy, shipped_policy
+from gesture_gym.control.calibration import Calibration
+from gesture_gym.control.geometry import synthetic_hand
+from gesture_gym.control.mapper import MapperConfig
+from gesture_gym.control.two_axis import TwoAxisConfig
+from gesture_gym.errors import UserError
+from gesture_gym.game.controllers import HandController, KeyController, action_as_list, config_for
+from gesture_gym.game.opponents import (
     _policy_env,
     cartpole_controller,
     cartpole_gain,

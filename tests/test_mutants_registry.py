@@ -1,4 +1,4 @@
-"""Tests written for the mutation bench's survivors in app/envs (the registry, Competence, EnvSpec,
+"""Tests written for the mutation bench's survivors in gesture_gym/envs (the registry, Competence, EnvSpec,
 the choosers, the checked env of a policy file, continuous Acrobot): values by hand, refusals word
 for word, and Gymnasium's own Acrobot-v1 as the reference of the wrapped one."""
 
@@ -10,11 +10,11 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from app import envs
-from app.envs import ACROBOT_CONTINUOUS_ID, ENVS, Competence, EnvSpec, checked, get_spec
-from app.envs.checked import _parameters, _type_ok, checked_env
-from app.envs.choosers import Hysteresis, ThreeWay
-from app.errors import UserError
+from gesture_gym import envs
+from gesture_gym.envs import ACROBOT_CONTINUOUS_ID, ENVS, Competence, EnvSpec, checked, get_spec
+from gesture_gym.envs.checked import _parameters, _type_ok, checked_env
+from gesture_gym.envs.choosers import Hysteresis, ThreeWay
+from gesture_gym.errors import UserError
 
 # --- Competence: when a class's agent may be challenged -------------------------------------------
 

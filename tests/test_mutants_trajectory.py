@@ -1,4 +1,4 @@
-"""Tests written for the mutation bench's survivors in app/game/trajectory.py: a round's plot data,
+"""Tests written for the mutation bench's survivors in gesture_gym/game/trajectory.py: a round's plot data,
 its CSV and a turn's tracks, checked against values computed by hand."""
 
 from __future__ import annotations
@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app import envs
-from app.game.trajectory import (
+from gesture_gym import envs
+from gesture_gym.game.trajectory import (
     PlayerTrack,
     family_of,
     physical,

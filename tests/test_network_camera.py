@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 from mjpeg import MjpegServer, read_stamp
 
-from app.errors import UserError
-from app.vision.frames import CameraSource, CameraStalled, is_stream_url, open_source, redact
+from gesture_gym.errors import UserError
+from gesture_gym.vision.frames import CameraSource, CameraStalled, is_stream_url, open_source, redact
 
 
 @pytest.fixture
@@ -72,8 +72,8 @@ def test_stream_that_does_not_open_is_one_line() -> None:
 
 
 def test_record_takes_a_stream_url(server: MjpegServer, tmp_path: Path, capsys) -> None:
-    from app.cli import main
-    from app.vision.frames import VideoSource
+    from gesture_gym.cli import main
+    from gesture_gym.vision.frames import VideoSource
 
     out = tmp_path / "phone.mp4"
     assert main(["record", "--camera", server.url, "--out", str(out), "--seconds", "1.5",

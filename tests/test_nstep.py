@@ -11,11 +11,11 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from app.agents.buffer import ReplayBuffer
-from app.agents.ddpg import DDPG, DDPGConfig
-from app.agents.nstep import NStepWriter
-from app.agents.train import Trainer
-from app.cli import main
+from gesture_gym.agents.buffer import ReplayBuffer
+from gesture_gym.agents.ddpg import DDPG, DDPGConfig
+from gesture_gym.agents.nstep import NStepWriter
+from gesture_gym.agents.train import Trainer
+from gesture_gym.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 REWARDS = [1.0, 2.0, 4.0, 8.0]  # gamma 0.5, n 3

@@ -1,4 +1,4 @@
-"""The wheel and the sdist carry policies/ and assets/ (as app.policies and app.assets)."""
+"""The wheel and the sdist carry policies/ and assets/ (as gesture_gym.policies and gesture_gym.assets)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from app.resources import assets_dir, policies_dir
+from gesture_gym.resources import assets_dir, policies_dir
 
 REPO = Path(__file__).resolve().parents[1]
 SKIP = shutil.ignore_patterns(".venv", ".git", "out", "runs", "build", "dist", "*.egg-info",
@@ -45,13 +45,13 @@ def built(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
 def test_the_wheel_carries_every_policy_and_asset(built: tuple[Path, Path]) -> None:
     with zipfile.ZipFile(built[0]) as zf:
         names = set(zf.namelist())
-    for package, folder in (("app/policies", policies_dir()), ("app/assets", assets_dir())):
+    for package, folder in (("gesture_gym/policies", policies_dir()), ("gesture_gym/assets", assets_dir())):
         want = {f"{package}/{name}" for name in shipped(folder)}
         assert want <= names, sorted(want - names)
     for name in ("hand_landmarker.task", "demo_open_close.mp4", "truth/roll_sweep.mp4",
                  "truth/truth.json", "sounds/win.wav", "icon.png", "NOTICE", "README.md"):
-        assert f"app/assets/{name}" in names
-    assert {"app/policies/pendulum.pt", "app/policies/pendulum.json"} <= names
+        assert f"gesture_gym/assets/{name}" in names
+    assert {"gesture_gym/policies/pendulum.pt", "gesture_gym/policies/pendulum.json"} <= names
     assert not any(n.startswith(("assets/", "policies/", "tests/", "scripts/")) for n in names)
 
 
@@ -59,5 +59,5 @@ def test_the_sdist_carries_them_where_the_repository_has_them(built: tuple[Path,
     with tarfile.open(built[1]) as tf:
         names = {n.split("/", 1)[1] for n in tf.getnames() if "/" in n}
     assert {"setup.py", "pyproject.toml", "assets/hand_landmarker.task", "assets/NOTICE",
-            "policies/pendulum.pt", "app/resources.py"} <= names
+            "policies/pendulum.pt", "gesture_gym/resources.py"} <= names
     assert {f"assets/{n}" for n in shipped(assets_dir())} <= names

@@ -1,6 +1,6 @@
 from pathlib import Path
 
-from app import paths
+from gesture_gym import paths
 
 
 def test_override_then_xdg_then_home(monkeypatch, tmp_path):

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from app.cli import main
+from gesture_gym.cli import main
 
 CLIP = "one_hand_open_close.mp4"
 GOLDEN = Path(__file__).parent / "golden"

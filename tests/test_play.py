@@ -13,12 +13,12 @@ import pytest
 from test_game_support import drive, key, make_game, screen, ticks
 from tracks import track_clip
 
-from app.cli import main
-from app.game.match import AGENT
-from app.replay.run import ReplayOptions, run_replay
-from app.ui import theme
-from app.ui.text import outcome_headline
-from app.vision.tracker import HandFrame
+from gesture_gym.cli import main
+from gesture_gym.game.match import AGENT
+from gesture_gym.replay.run import ReplayOptions, run_replay
+from gesture_gym.ui import theme
+from gesture_gym.ui.text import outcome_headline
+from gesture_gym.vision.tracker import HandFrame
 
 ROLL = "one_hand_roll.mp4"  # 5.3 s, a hand rolling: Pendulum's knob
 
@@ -258,7 +258,7 @@ def test_c_without_a_camera_says_so(tmp_path):
 
 
 def test_a_discrete_env_has_no_agent(tmp_path):
-    from app.errors import UserError
+    from gesture_gym.errors import UserError
 
     with pytest.raises(UserError, match="no agent"):
         make_game(tmp_path, camera=False, mode="versus", env="cartpole-discrete")
@@ -293,7 +293,7 @@ def test_gauges_show_human_and_agent_on_one_scale(tmp_path, roll):
 @pytest.fixture
 def class_env(tmp_path, monkeypatch):
     """Pendulum with a chosen competence target, and a data folder of the test's own."""
-    from app import envs
+    from gesture_gym import envs
 
     monkeypatch.setenv("GESTURE_GYM_DATA", str(tmp_path / "data"))
 
@@ -314,8 +314,8 @@ def _train_until(game, surf, t, done, limit=120.0):
 
 
 def test_train_until_competent_then_challenge_from_the_window(tmp_path, class_env):
-    from app.agents.kept import list_agents
-    from app.envs import Competence
+    from gesture_gym.agents.kept import list_agents
+    from gesture_gym.envs import Competence
 
     class_env(Competence(-5000.0, episodes=1, check_every=1))  # met at the first check
     game = make_game(tmp_path, camera=False, render=True, mode="solo", rounds=1)
@@ -339,8 +339,8 @@ def test_train_until_competent_then_challenge_from_the_window(tmp_path, class_en
 
 
 def test_out_of_budget_says_so_and_offers_train_on_or_the_shipped_agent(tmp_path, class_env):
-    from app.agents.kept import list_agents
-    from app.envs import Competence
+    from gesture_gym.agents.kept import list_agents
+    from gesture_gym.envs import Competence
 
     class_env(Competence(1.0, episodes=1, check_every=1))  # Pendulum's return is never positive
     game = make_game(tmp_path, camera=False, render=True, mode="solo", rounds=1, train_budget=2.0)

@@ -11,11 +11,11 @@ import pygame
 import pytest
 from test_game_support import make_game, screen
 
-from app.agents.snapshots import q_values
-from app.cli import main
-from app.game.ladder import load_ladder
-from app.play.inputs import Command
-from app.play.pictures import save_round
+from gesture_gym.agents.snapshots import q_values
+from gesture_gym.cli import main
+from gesture_gym.game.ladder import load_ladder
+from gesture_gym.play.inputs import Command
+from gesture_gym.play.pictures import save_round
 
 
 def run(app, t0: float, t1: float, fps: float = 20.0) -> float:
@@ -51,7 +51,7 @@ def test_a_round_leaves_plot_data_matching_its_steps_and_pictures(tmp_path):
         assert player["t"] == [st["t"] for st in steps]
         assert player["series"]["torque"] == pytest.approx([st["action"][0] for st in steps], abs=1e-5)
     # the angle is the observation each action was chosen on: step 0 is the round's start
-    from app.envs import make
+    from gesture_gym.envs import make
 
     obs0, _ = make("pendulum").reset(seed=turn["seed"])
     assert data["players"][1]["obs"][0] == pytest.approx(obs0.tolist(), abs=1e-6)
@@ -111,9 +111,9 @@ def test_a_delayed_agent_starts_each_turn_afresh(tmp_path):
 
 
 def test_the_fair_policy_plays_at_its_own_delay(tmp_path):
-    from app.errors import UserError
-    from app.game.fair import FAIR_MS
-    from app.resources import policies_dir
+    from gesture_gym.errors import UserError
+    from gesture_gym.game.fair import FAIR_MS
+    from gesture_gym.resources import policies_dir
 
     fair = str(policies_dir() / "pendulum-fair.pt")
     app = make_game(tmp_path, camera=False, mode="versus", rounds=1, round_seconds=1.0, policy=fair,

@@ -11,7 +11,7 @@ import sys
 def _play(args, cwd, timeout=120):
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     env.pop("SDL_VIDEODRIVER", None)
-    return subprocess.run([sys.executable, "-m", "app", "play", *args], cwd=cwd, env=env,
+    return subprocess.run([sys.executable, "-m", "gesture_gym", "play", *args], cwd=cwd, env=env,
                           capture_output=True, text=True, timeout=timeout)
 
 
@@ -43,7 +43,7 @@ def test_play_takes_the_mapper_flags_and_calibrates_from_the_clip(media, model_p
 
     from test_game_support import options
 
-    from app.play.driver import LiveOptions, run_live
+    from gesture_gym.play.driver import LiveOptions, run_live
 
     game = options(mode="solo", rounds=1, round_seconds=4.0, countdown=0.0, calibrate=1.0)
     report = run_live(LiveOptions(game=game, video=str(media / "one_hand_roll.mp4"), headless=True,
@@ -51,8 +51,8 @@ def test_play_takes_the_mapper_flags_and_calibrates_from_the_clip(media, model_p
     said = [what for _, what in report["log"]]
     assert "calibrating" in said and "calibrated" in said  # one second of the clip's hand frames
     assert any(w.startswith("say: calibrated P1: upright at") for w in said)
-    from app.cli import build_parser
-    from app.commands.mapper_args import mapper_config
+    from gesture_gym.cli import build_parser
+    from gesture_gym.commands.mapper_args import mapper_config
 
     args = build_parser().parse_args(["play", "--span", "30", "--dead-zone", "0.1", "--calibrate", "2"])
     cfg = mapper_config(args, "roll")

@@ -11,12 +11,12 @@ from mjpeg import MjpegServer
 from test_game_support import options
 from tracks import clip_path
 
-from app.cli import main
-from app.errors import UserError
-from app.game.options import HandOptions
-from app.play.driver import LiveOptions, run_live
-from app.replay import ReplayOptions, run_replay
-from app.vision.stream import camera_spec
+from gesture_gym.cli import main
+from gesture_gym.errors import UserError
+from gesture_gym.game.options import HandOptions
+from gesture_gym.play.driver import LiveOptions, run_live
+from gesture_gym.replay import ReplayOptions, run_replay
+from gesture_gym.vision.stream import camera_spec
 
 pytest.importorskip("Box2D", reason="LunarLander needs the box2d extra")
 
@@ -146,7 +146,7 @@ def test_a_phone_stream_drives_a_round_and_survives_a_restart(media, model_path,
 
 
 def test_tab_from_the_lander_to_a_one_value_env_falls_back_to_its_mapping() -> None:
-    from app.play.session import Session
+    from gesture_gym.play.session import Session
 
     s = Session(options(env="lunarlander", mapping="roll+height", mode="solo"), has_camera=True, render=False)
     assert s.humans[0].hand.mapping == "roll+height"
@@ -159,7 +159,7 @@ def test_tab_from_the_lander_to_a_one_value_env_falls_back_to_its_mapping() -> N
 def test_a_fist_cancels_calibration_help_and_pause(tmp_path) -> None:
     from test_game_support import make_game
 
-    from app.play.inputs import Command
+    from gesture_gym.play.inputs import Command
 
     game = make_game(tmp_path, gestures=True, mode="solo")
     game.start(0.0)

@@ -9,13 +9,13 @@ import numpy as np
 import pygame
 import pytest
 
-from app.cli import main
-from app.errors import UserError
-from app.game.match import MatchConfig, Turn, league_agent, plan_turns
-from app.game.opponents import pendulum_controller
-from app.game.scoreboard import Scoreboard
-from app.ui.game_view import GameFrame, LaneView
-from app.ui.league_view import draw_league, grid
+from gesture_gym.cli import main
+from gesture_gym.errors import UserError
+from gesture_gym.game.match import MatchConfig, Turn, league_agent, plan_turns
+from gesture_gym.game.opponents import pendulum_controller
+from gesture_gym.game.scoreboard import Scoreboard
+from gesture_gym.ui.game_view import GameFrame, LaneView
+from gesture_gym.ui.league_view import draw_league, grid
 from tests import zoo
 
 
@@ -64,7 +64,7 @@ def test_seven_lanes_are_readable_at_1280x720() -> None:
     frame = GameFrame("league", "Pendulum", "info", "Round 1/1", "3.0 s left", "race", [], None, (), [],
                       "tracking", "", False, [], lanes, standings=[(str(i), f"a{i}", (200, 0, 0), "1")
                                                                     for i in range(7)])
-    from app.ui.game_view import top_bar
+    from gesture_gym.ui.game_view import top_bar
 
     rects = draw_league(surf, frame, top_bar)
     assert all(r.w >= 220 and r.h >= 250 for r in rects)  # a 4 x 2 grid, each lane big enough to read

@@ -13,13 +13,13 @@ import pytest
 from test_game_support import key, make_game, screen, ticks
 from tracks import clip_path, track_clip
 
-from app.cli import main
-from app.game.match import AGENT
-from app.play.driver import _toggle_fullscreen
-from app.ui import theme
-from app.ui.game_view import layout
-from app.vision.frames import VideoSource
-from app.vision.tracker import HandFrame
+from gesture_gym.cli import main
+from gesture_gym.game.match import AGENT
+from gesture_gym.play.driver import _toggle_fullscreen
+from gesture_gym.ui import theme
+from gesture_gym.ui.game_view import layout
+from gesture_gym.vision.frames import VideoSource
+from gesture_gym.vision.tracker import HandFrame
 
 
 def count(surf: pygame.Surface, rgb: tuple[int, int, int], rect: pygame.Rect) -> int:

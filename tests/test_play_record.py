@@ -7,10 +7,10 @@ import cv2
 import pytest
 from tracks import clip_path
 
-from app.cli import main
-from app.commands.record import check_out, write_clip
-from app.errors import UserError
-from app.vision.frames import VideoSource
+from gesture_gym.cli import main
+from gesture_gym.commands.record import check_out, write_clip
+from gesture_gym.errors import UserError
+from gesture_gym.vision.frames import VideoSource
 
 
 def test_a_missing_camera_is_one_line_and_leaves_no_file(tmp_path, capsys):

@@ -5,10 +5,10 @@ from __future__ import annotations
 import pytest
 from test_game_support import make_game
 
-from app.play import events
-from app.play.inputs import Command, Text
-from app.play.scenes import SCENES, Scene, register
-from app.vision.tracker import HandFrame
+from gesture_gym.play import events
+from gesture_gym.play.inputs import Command, Text
+from gesture_gym.play.scenes import SCENES, Scene, register
+from gesture_gym.vision.tracker import HandFrame
 
 
 def run(app, t0: float, t1: float, fps: float = 20.0) -> float:

@@ -6,16 +6,16 @@ import numpy as np
 import pygame
 from test_game_support import key, options, screen, ticks
 
-from app.game.match import AGENT
-from app.game.scoreboard import Scoreboard
-from app.game.scoring import Score
-from app.play import events
-from app.play.driver import LiveOptions, run_live
-from app.play.events import Event
-from app.play.game import GameApp
-from app.play.sounds import cue
-from app.resources import demo_clip
-from app.ui.sound import Sounds
+from gesture_gym.game.match import AGENT
+from gesture_gym.game.scoreboard import Scoreboard
+from gesture_gym.game.scoring import Score
+from gesture_gym.play import events
+from gesture_gym.play.driver import LiveOptions, run_live
+from gesture_gym.play.events import Event
+from gesture_gym.play.game import GameApp
+from gesture_gym.play.sounds import cue
+from gesture_gym.resources import demo_clip
+from gesture_gym.ui.sound import Sounds
 
 
 def game_with_sound(tmp_path, **opts) -> GameApp:

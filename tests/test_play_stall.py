@@ -13,8 +13,8 @@ import pytest
 from test_game_support import options
 from tracks import clip_path
 
-from app.play.driver import LiveOptions, run_live
-from app.vision.frames import CameraStalled, Frame, VideoSource
+from gesture_gym.play.driver import LiveOptions, run_live
+from gesture_gym.vision.frames import CameraStalled, Frame, VideoSource
 
 
 class StallingCamera:

@@ -10,18 +10,18 @@ import numpy as np
 import pytest
 import torch
 
-from app.agents.delay import DelayedAction
-from app.agents.evaluate import evaluate
-from app.agents.pendulum_model import (
+from gesture_gym.agents.delay import DelayedAction
+from gesture_gym.agents.evaluate import evaluate
+from gesture_gym.agents.pendulum_model import (
     PendulumModel,
     flat_parameters,
     load_flat,
     population,
     seeded_starts,
 )
-from app.agents.policy import load_policy
-from app.agents.polish import AdamAscent, PolishConfig, Polisher, ascent, centered_ranks
-from app.envs import make
+from gesture_gym.agents.policy import load_policy
+from gesture_gym.agents.polish import AdamAscent, PolishConfig, Polisher, ascent, centered_ranks
+from gesture_gym.envs import make
 
 POLICIES = Path(__file__).resolve().parents[1] / "policies"
 

@@ -14,9 +14,9 @@ import numpy as np
 import pygame
 import pytest
 
-from app.errors import UserError
-from app.game.options import HandOptions
-from app.replay.run import ReplayOptions, run_replay
+from gesture_gym.errors import UserError
+from gesture_gym.game.options import HandOptions
+from gesture_gym.replay.run import ReplayOptions, run_replay
 
 
 @pytest.fixture(scope="module")
@@ -146,8 +146,8 @@ def colour_count(img: np.ndarray, rgb: tuple[int, int, int], region) -> int:
 
 
 def test_replay_video_is_the_annotated_picture(replay, manifest, media):
-    from app.ui import theme
-    from app.ui.panels import fit
+    from gesture_gym.ui import theme
+    from gesture_gym.ui.panels import fit
 
     clip = "one_hand_appear_disappear.mp4"  # a hand, gone, back, gone: every badge
     r, out = replay(clip, "pendulum", video=True)
@@ -218,8 +218,8 @@ def test_cli_errors_have_no_traceback(media, model_path, tmp_path):
         ["replay", str(media / "one_hand_roll.mp4"), "--model", str(blocker)],
     ]
     for argv in runs:
-        p = subprocess.run([sys.executable, "-m", "app", *argv, "--out", str(tmp_path / "o")]
-                           if "--out" not in argv else [sys.executable, "-m", "app", *argv],
+        p = subprocess.run([sys.executable, "-m", "gesture_gym", *argv, "--out", str(tmp_path / "o")]
+                           if "--out" not in argv else [sys.executable, "-m", "gesture_gym", *argv],
                            capture_output=True, text=True, timeout=120)
         assert p.returncode == 2, argv  # README: bad input is exit status 2
         assert "Traceback" not in p.stderr, p.stderr
@@ -247,8 +247,8 @@ def test_calibrate_from_the_first_seconds_of_hand_frames(media, model_path, tmp_
 
 
 def test_mapper_flags_reach_the_mapper():
-    from app.cli import build_parser
-    from app.commands.mapper_args import mapper_config
+    from gesture_gym.cli import build_parser
+    from gesture_gym.commands.mapper_args import mapper_config
 
     args = build_parser().parse_args(["replay", "x.mp4", "--env", "cartpole", "--neutral", "0.4",
                                       "--span", "0.2", "--dead-zone", "0.1", "--gain", "2"])
@@ -258,6 +258,6 @@ def test_mapper_flags_reach_the_mapper():
     assert (cfg.dead_zone, cfg.gain) == (0.1, 2.0)
     args = build_parser().parse_args(["replay", "x.mp4", "--span", "30"])
     assert mapper_config(args, "roll").calibration.span == pytest.approx(math.radians(30))
-    from app.cli import main
+    from gesture_gym.cli import main
 
     assert main(["replay", "x.mp4", "--span", "-1"]) == 2  # refused as the flags are read (#10)

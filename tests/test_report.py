@@ -11,12 +11,12 @@ import numpy as np
 import pygame
 import pytest
 
-from app.cli import main
-from app.game import journal
-from app.game.league import Entrant, run_league
-from app.game.opponents import pendulum_controller
-from app.game.scoreboard import Entry, Scoreboard
-from app.report.lesson import gather
+from gesture_gym.cli import main
+from gesture_gym.game import journal
+from gesture_gym.game.league import Entrant, run_league
+from gesture_gym.game.opponents import pendulum_controller
+from gesture_gym.game.scoreboard import Entry, Scoreboard
+from gesture_gym.report.lesson import gather
 
 
 @pytest.fixture(scope="module")

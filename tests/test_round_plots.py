@@ -11,9 +11,9 @@ import numpy as np
 import pygame
 import pytest
 
-from app.envs import make
-from app.game.trajectory import PlayerTrack, family_of, physical, plot_data, write_plot_data
-from app.ui.round_plots import phase_surface, save_png, trajectory_surface
+from gesture_gym.envs import make
+from gesture_gym.game.trajectory import PlayerTrack, family_of, physical, plot_data, write_plot_data
+from gesture_gym.ui.round_plots import phase_surface, save_png, trajectory_surface
 
 
 def play(env_name: str, player: str, steps: int, seed: int = 3) -> PlayerTrack:
@@ -84,8 +84,8 @@ def test_trajectory_png_has_its_size_and_shows_both_players(env_name: str, tmp_p
 
 
 def test_phase_portrait_over_a_value_map(tmp_path: Path) -> None:
-    from app.agents.mlp import MLP
-    from app.agents.value_map import value_and_torque, value_map
+    from gesture_gym.agents.mlp import MLP
+    from gesture_gym.agents.value_map import value_and_torque, value_map
 
     critic = MLP([4, 8, 1], np.random.default_rng(0))
 
@@ -102,7 +102,7 @@ def test_phase_portrait_over_a_value_map(tmp_path: Path) -> None:
 
 
 def test_value_overlay_marks_each_lane() -> None:
-    from app.ui.value_overlay import ValueDot, ValueOverlayView, draw_value_overlay
+    from gesture_gym.ui.value_overlay import ValueDot, ValueOverlayView, draw_value_overlay
 
     theta, speed = np.linspace(-np.pi, np.pi, 9), np.linspace(-8, 8, 5)
     view = ValueOverlayView(theta, speed, np.outer(-np.abs(speed), np.abs(theta)), (

@@ -7,11 +7,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.game.arena import Arena
-from app.game.clock import StepClock
-from app.game.controllers import Decision
-from app.game.match import AGENT, ROUND_SEED_STRIDE, Match, MatchConfig, Turn, plan_turns
-from app.game.opponents import pendulum_controller
+from gesture_gym.game.arena import Arena
+from gesture_gym.game.clock import StepClock
+from gesture_gym.game.controllers import Decision
+from gesture_gym.game.match import AGENT, ROUND_SEED_STRIDE, Match, MatchConfig, Turn, plan_turns
+from gesture_gym.game.opponents import pendulum_controller
 
 
 def hold(value: float) -> Decision:
@@ -127,7 +127,7 @@ def test_every_mode_gives_all_its_lanes_the_rounds_seed():
 @pytest.mark.parametrize(("deg", "up"), [(0.0, True), (19.5, True), (-19.5, True), (20.5, False),
                                          (-20.5, False), (90.0, False), (180.0, False)])
 def test_the_pendulum_counts_as_upright_within_20_degrees_of_the_top(deg, up):
-    from app.game.scoring import Score
+    from gesture_gym.game.scoring import Score
 
     theta = np.radians(deg)
     s = Score("pendulum", 0.05)

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from app.game.scoreboard import FILE_NAME, Entry, Scoreboard, clean_name
+from gesture_gym.game.scoreboard import FILE_NAME, Entry, Scoreboard, clean_name
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -70,7 +70,7 @@ def test_a_damaged_file_is_moved_aside_and_a_new_board_started(tmp_path):
 
 WRITER = textwrap.dedent("""
     import sys
-    from app.game.scoreboard import Entry, Scoreboard
+    from gesture_gym.game.scoreboard import Entry, Scoreboard
     board = Scoreboard(sys.argv[1])
     for i in range(1, 41):
         board.add(Entry(f"row{i}", "pendulum", "solo", 1, i, 1.0, float(-i), None, 1.0, "-"))
@@ -116,7 +116,7 @@ def test_the_scoreboard_survives_a_writer_killed_mid_write(tmp_path):
 
 APP_WRITER = textwrap.dedent("""
     import sys, time
-    from app.game.scoreboard import Entry, Scoreboard
+    from gesture_gym.game.scoreboard import Entry, Scoreboard
     board = Scoreboard(sys.argv[1])
     for i in range(1, 41):
         board.add(Entry(f"row{i}", "pendulum", "solo", 1, i, 1.0, float(-i), None, 1.0, "-"))

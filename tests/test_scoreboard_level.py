@@ -5,7 +5,7 @@ from __future__ import annotations
 import sqlite3
 from pathlib import Path
 
-from app.game.scoreboard import Entry, Scoreboard
+from gesture_gym.game.scoreboard import Entry, Scoreboard
 
 
 def entry(name: str, score: float, result: str, level: int | None) -> Entry:

@@ -11,11 +11,11 @@ import json
 import numpy as np
 import pytest
 
-from app.agents import policy as policy_mod
-from app.agents.evaluate import evaluate
-from app.agents.policy import load_policy, shipped_policy
-from app.cli import main
-from app.game.opponents import load_opponent
+from gesture_gym.agents import policy as policy_mod
+from gesture_gym.agents.evaluate import evaluate
+from gesture_gym.agents.policy import load_policy, shipped_policy
+from gesture_gym.cli import main
+from gesture_gym.game.opponents import load_opponent
 
 BOX2D = ("lunarlander", "bipedalwalker")
 SHIPPED = ("pendulum", "cartpole", "cstr", "mountaincar", "acrobot", *BOX2D)
@@ -52,7 +52,7 @@ def test_the_game_plays_the_shipped_policy_trained_on_that_env(env):
     ("pendulum-gentle", "pendulum", lambda r: abs(r.mean - -111.7) < 0.1),  # README: -111.7
 ])
 def test_the_shipped_policies_play_the_gentle_presets_off_their_training_conditions(preset, family, check):
-    from app import envs
+    from gesture_gym import envs
 
     opponent = load_opponent(preset)
     assert opponent.name == "DDPG agent" and opponent.trained_env == family

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from tracks import clip_path, track_clip
 
-from app.control import geometry
+from gesture_gym.control import geometry
 
 DEMO = "one_hand_open_close.mp4"
 DEMO_SHA256 = "c89a583ca1674c8cb877e266f944bddf426e6143ae0045f7d62c70b43739642e"

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.ui.sound import NAMES, Sounds, sounds_dir
+from gesture_gym.ui.sound import NAMES, Sounds, sounds_dir
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -57,7 +57,7 @@ def test_sounds_play_and_mute_on_the_dummy_driver() -> None:
 @pytest.mark.parametrize("driver", ["nosuchdriver", "alsa"])
 def test_no_audio_device_is_silent_and_harmless(driver: str, tmp_path: Path) -> None:
     """A driver that is not there (or ALSA with no sound card) gives silence, no error, no noise."""
-    code = ("from app.ui.sound import Sounds; s = Sounds(); "
+    code = ("from gesture_gym.ui.sound import Sounds; s = Sounds(); "
             "print(s.available, s.play('go'), s.toggle_mute(), s.play('go'), bool(s.reason))")
     env = {"SDL_AUDIODRIVER": driver, "PATH": "/usr/bin:/bin", "HOME": str(tmp_path)}
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,

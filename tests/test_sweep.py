@@ -10,10 +10,10 @@ import sys
 
 import pytest
 
-from app.cli import main
-from app.errors import UserError
-from app.sweep.grid import Run, expand, parse_axes
-from app.sweep.results import RunResult, curves_csv, table
+from gesture_gym.cli import main
+from gesture_gym.errors import UserError
+from gesture_gym.sweep.grid import Run, expand, parse_axes
+from gesture_gym.sweep.results import RunResult, curves_csv, table
 
 
 def test_grid_axes_any_train_setting_and_the_bug():
@@ -96,7 +96,7 @@ def test_a_real_sweep_matches_train_resumes_and_ships_best(tmp_path, capsys):
     rows = list(csv.DictReader(io.StringIO((out / "curves.csv").read_text())))
     assert {r["setting"] for r in rows} == {"noise=0.1", "noise=0.3"} and len(rows) == 4
     assert (out / "curves.png").stat().st_size > 1000
-    from app.game.opponents import policy_opponent
+    from gesture_gym.game.opponents import policy_opponent
 
     assert policy_opponent("pendulum", out / "best.pt").trained_env == "pendulum"
     # --resume: a run whose folder is not marked done runs again, with the same result

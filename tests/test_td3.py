@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 import torch
 
-from app.agents.buffer import Batch
-from app.agents.ddpg import DDPGConfig
-from app.agents.td3 import NOISE_CLIP, TD3
-from app.cli import main
+from gesture_gym.agents.buffer import Batch
+from gesture_gym.agents.ddpg import DDPGConfig
+from gesture_gym.agents.td3 import NOISE_CLIP, TD3
+from gesture_gym.cli import main
 
 LOW, HIGH = np.array([-2.0], np.float32), np.array([2.0], np.float32)
 

@@ -1,4 +1,4 @@
-"""The game's simulated clock (app/game/timeline.py): slow motion, pauses, and late frames that never
+"""The game's simulated clock (gesture_gym/game/timeline.py): slow motion, pauses, and late frames that never
 land before a step already taken."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from app.game.timeline import SimClock
+from gesture_gym.game.timeline import SimClock
 
 
 def test_runs_at_its_rate_from_its_start():
@@ -62,7 +62,7 @@ def test_a_rate_must_be_positive_and_finite(rate):
 
 
 def test_the_agent_delay_takes_0_to_2000_ms_or_fair():
-    from app.game.fair import FAIR_MS, agent_delay_ms
+    from gesture_gym.game.fair import FAIR_MS, agent_delay_ms
 
     assert [agent_delay_ms(v) for v in ("0", "0.5", "2000", " Fair ")] == [0.0, 0.5, 2000.0, FAIR_MS]
     for bad in ("-0.5", "2000.5"):

@@ -10,9 +10,9 @@ import pytest
 from bundles import zip_bytes
 from tracks import trace, track_clip
 
-from app.errors import UserError
-from app.vision.frames import Frame, ImageSource
-from app.vision.tracker import HandFrame, HandTracker
+from gesture_gym.errors import UserError
+from gesture_gym.vision.frames import Frame, ImageSource
+from gesture_gym.vision.tracker import HandFrame, HandTracker
 
 VIDEOS = ["one_hand_sweep.mp4", "one_hand_roll.mp4", "one_hand_appear_disappear.mp4",
           "two_hands.mp4", "one_hand_open_close.mp4", "one_hand_steady.mp4", "no_hand_qrcode.mp4"]

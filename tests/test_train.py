@@ -13,11 +13,11 @@ import numpy as np
 import pygame
 import pytest
 
-from app.agents.ddpg import DDPGConfig
-from app.agents.evaluate import evaluate
-from app.agents.train import Trainer
-from app.cli import main
-from app.errors import UserError
+from gesture_gym.agents.ddpg import DDPGConfig
+from gesture_gym.agents.evaluate import evaluate
+from gesture_gym.agents.train import Trainer
+from gesture_gym.cli import main
+from gesture_gym.errors import UserError
 
 TINY = {"hidden": (32, 32), "buffer_size": 5000}
 
@@ -167,7 +167,7 @@ def test_keep_best_ships_the_validated_weights(tmp_path: Path) -> None:
     assert main(["train", "--env", "pendulum", "--episodes", "3", "--out", str(tmp_path),
                  "--hidden", "16", "--keep-best", "1", "--val-episodes", "3",
                  "--eval-episodes", "2"]) == 0
-    from app.agents.policy import load_policy
+    from gesture_gym.agents.policy import load_policy
 
     policy = load_policy(tmp_path / "pendulum.pt")
     sel = policy.manifest["selection"]

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import torch
 
-from app.agents.policy import policies_dir
-from app.cli import main
+from gesture_gym.agents.policy import policies_dir
+from gesture_gym.cli import main
 
 QUICK = ["--env", "pendulum", "--hidden", "16", "16", "--eval-episodes", "1"]
 STILL = ["--actor-lr", "1e-12", "--critic-lr", "1e-12"]  # Adam moves a weight at most ~lr a step
@@ -109,7 +109,7 @@ def test_an_undelayed_policy_starts_a_delayed_run_blind_to_the_actions_in_flight
 
 
 def test_critic_warmup_holds_the_actor_still_then_lets_it_learn() -> None:
-    from app.agents.ddpg import DDPG, DDPGConfig
+    from gesture_gym.agents.ddpg import DDPG, DDPGConfig
     from tests.test_td3 import _batch
 
     low, high = np.array([-2.0], np.float32), np.array([2.0], np.float32)

@@ -8,13 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.agents.ddpg import DDPGConfig
-from app.agents.policy import load_policy
-from app.agents.schedule import progress, scheduled
-from app.agents.snapshots import load_critic, q_values
-from app.agents.train import Trainer
-from app.cli import main
-from app.errors import UserError
+from gesture_gym.agents.ddpg import DDPGConfig
+from gesture_gym.agents.policy import load_policy
+from gesture_gym.agents.schedule import progress, scheduled
+from gesture_gym.agents.snapshots import load_critic, q_values
+from gesture_gym.agents.train import Trainer
+from gesture_gym.cli import main
+from gesture_gym.errors import UserError
 
 TINY = {"hidden": (16, 16), "buffer_size": 2000}
 

@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from app.agents.policy import load_policy
-from app.cli import main
+from gesture_gym.agents.policy import load_policy
+from gesture_gym.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 QUICK = ["train", "--env", "pendulum", "--episodes", "2", "--seed", "0", "--hidden", "16",
@@ -89,7 +89,7 @@ def test_ctrl_c_in_a_polish_keeps_its_best_so_far_and_exits_130(tmp_path: Path) 
     # generations of about a second each (many starts), a progress line after every one
     argv = [*QUICK, "--polish", "10", "--polish-pairs", "20", "--polish-starts", "2000",
             "--polish-val-episodes", "10", "--out", str(out)]
-    p = subprocess.Popen([sys.executable, "-m", "app", *argv], stdout=subprocess.PIPE,
+    p = subprocess.Popen([sys.executable, "-m", "gesture_gym", *argv], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True, cwd=ROOT,
                          preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
@@ -119,8 +119,8 @@ def test_no_episodes_is_refused_unless_it_polishes_a_given_policy(
 
 def test_no_episodes_polishes_the_init_policy_itself(tmp_path: Path,
                                                      capsys: pytest.CaptureFixture[str]) -> None:
-    from app.agents.pendulum_model import PendulumModel, flat_parameters, population, seeded_starts
-    from app.envs import make
+    from gesture_gym.agents.pendulum_model import PendulumModel, flat_parameters, population, seeded_starts
+    from gesture_gym.envs import make
 
     shipped = ROOT / "policies" / "ladder" / "pendulum-2.pt"
     out = tmp_path / "run"
@@ -145,8 +145,8 @@ def test_the_flags_defaults_in_the_help_are_the_configs() -> None:
     import re
     from dataclasses import fields
 
-    from app.agents.polish import PolishConfig
-    from app.commands.train_polish import POLISH_FLAGS
+    from gesture_gym.agents.polish import PolishConfig
+    from gesture_gym.commands.train_polish import POLISH_FLAGS
 
     defaults = {f.name: f.default for f in fields(PolishConfig)}
     for _, field, _, help_ in POLISH_FLAGS:

@@ -1,10 +1,10 @@
-"""app/progress.py: drawn on a terminal only, with the key=value postfix."""
+"""gesture_gym/progress.py: drawn on a terminal only, with the key=value postfix."""
 
 from __future__ import annotations
 
 import io
 
-from app.progress import Progress
+from gesture_gym.progress import Progress
 
 
 class FakeTTY(io.StringIO):

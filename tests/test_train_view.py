@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 import pygame
 
-from app.agents.ddpg import DDPGConfig
-from app.agents.train import Trainer
-from app.cli import main
-from app.ui.train_view import AVG, TrainView, curve_surface, save_curve
+from gesture_gym.agents.ddpg import DDPGConfig
+from gesture_gym.agents.train import Trainer
+from gesture_gym.cli import main
+from gesture_gym.ui.train_view import AVG, TrainView, curve_surface, save_curve
 
 
 def test_curve_picture_draws_the_moving_average(tmp_path: Path) -> None:

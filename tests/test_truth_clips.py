@@ -17,10 +17,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.control.mapper import GestureMapper, MapperConfig, dead_zone
-from app.replay import ReplayOptions, run_replay
-from app.vision.frames import VideoSource
-from app.vision.tracker import HandTracker
+from gesture_gym.control.mapper import GestureMapper, MapperConfig, dead_zone
+from gesture_gym.replay import ReplayOptions, run_replay
+from gesture_gym.vision.frames import VideoSource
+from gesture_gym.vision.tracker import HandTracker
 
 REPO = Path(__file__).resolve().parents[1]
 ROLL_TOLERANCE_DEG = 6.0

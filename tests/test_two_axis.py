@@ -1,4 +1,4 @@
-"""Two values from one hand (app/control/two_axis.py): synthetic hands, then real tracked clips."""
+"""Two values from one hand (gesture_gym/control/two_axis.py): synthetic hands, then real tracked clips."""
 
 from __future__ import annotations
 
@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 from tracks import clip_path, trace, track_clip
 
-from app.control.geometry import mirror, palm_centre, synthetic_hand
-from app.control.mapper import MapperConfig
-from app.control.two_axis import TWO_AXIS, TwoAxisConfig, TwoAxisMapper
-from app.errors import UserError
-from app.vision.frames import open_source
+from gesture_gym.control.geometry import mirror, palm_centre, synthetic_hand
+from gesture_gym.control.mapper import MapperConfig
+from gesture_gym.control.two_axis import TWO_AXIS, TwoAxisConfig, TwoAxisMapper
+from gesture_gym.errors import UserError
+from gesture_gym.vision.frames import open_source
 
 FPS = 30.0
 LANDER_LOW, LANDER_HIGH = np.array([-1.0, -1.0]), np.array([1.0, 1.0])
@@ -159,13 +159,13 @@ def test_real_open_close_opens_and_closes_the_lift(media, model_path) -> None:
 
 
 def _args(*flags: str):
-    from app.cli import build_parser
+    from gesture_gym.cli import build_parser
 
     return build_parser().parse_args(["replay", "x.mp4", *flags])
 
 
 def test_flags_take_one_value_for_both_axes_or_one_each() -> None:
-    from app.commands.mapper_args import mapper_config
+    from gesture_gym.commands.mapper_args import mapper_config
 
     cfg = mapper_config(_args("--span", "30,0.2", "--dead-zone", "0.1", "--gain", "2,1.5"), "roll+height")
     assert isinstance(cfg, TwoAxisConfig) and cfg.mapping == "roll+height"
@@ -183,8 +183,8 @@ def test_flags_take_one_value_for_both_axes_or_one_each() -> None:
 
 def test_the_hand_controller_flies_the_lander_with_two_values() -> None:
     gym = pytest.importorskip("gymnasium")
-    from app.envs import get_spec
-    from app.game.controllers import HandController
+    from gesture_gym.envs import get_spec
+    from gesture_gym.game.controllers import HandController
 
     spec = get_spec("lunarlander")
     space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)  # LunarLanderContinuous' action space

@@ -9,9 +9,9 @@ import pytest
 from test_game_support import key, make_game, screen
 from tracks import clip_path, track_clip
 
-from app.ui import screens
-from app.ui.game_view import layout
-from app.vision.frames import VideoSource
+from gesture_gym.ui import screens
+from gesture_gym.ui.game_view import layout
+from gesture_gym.vision.frames import VideoSource
 
 SIZES = [(1280, 720), (1920, 1080)]
 
@@ -67,7 +67,7 @@ def test_three_lanes_for_two_players_and_the_camera_split(tmp_path, size, media,
     screen()
     (still,) = track_clip("still_two_hands.jpg", num_hands=2, mirror=True)
     game = make_game(tmp_path, render=True, mode="versus", players=2, env="cartpole")
-    from app.vision.frames import ImageSource
+    from gesture_gym.vision.frames import ImageSource
 
     with ImageSource(clip_path("still_two_hands.jpg")) as src:
         (picture,) = [f.rgb for f in src]

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import pytest
 
-from app.vision.frames import open_source
-from app.vision.tracker import HandFrame, HandTracker
+from gesture_gym.vision.frames import open_source
+from gesture_gym.vision.tracker import HandFrame, HandTracker
 
 REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared"

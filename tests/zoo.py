@@ -11,7 +11,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-import app.envs  # noqa: F401  (registers our env ids)
+import gesture_gym.envs  # noqa: F401  (registers our env ids)
 
 torch.set_num_threads(1)  # small networks: a second thread only contends (10x slower on a busy machine)
 

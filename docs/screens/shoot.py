@@ -60,13 +60,13 @@ def shoot(name: str, board: Path) -> None:
     if no_camera or name == "stalled":
         code = _in_process(name, base, no_camera)
     else:
-        code = subprocess.call([sys.executable, "-m", "app", *base], cwd=REPO)
+        code = subprocess.call([sys.executable, "-m", "gesture_gym", *base], cwd=REPO)
     print(f"{name}: {'ok' if code == 0 else f'exit {code}'} -> {out.relative_to(REPO)}")
 
 
 def _earlier_players(path: Path) -> None:
     """A class's earlier rows on the board, so the new one shows among them."""
-    from app.game.scoreboard import Entry, Scoreboard
+    from gesture_gym.game.scoreboard import Entry, Scoreboard
 
     board = Scoreboard(path)
     board.add_many([Entry(who, "pendulum", "versus", 1, 0, 1.0, ret, score, 0.0, "lost")
@@ -79,9 +79,9 @@ def _in_process(name: str, argv: list[str], no_camera: bool) -> int:
     """The two shots a plain command line cannot give: no camera at all, and a camera that stops."""
     code = f"""
 import sys, time
-from app.play import driver
-from app.vision.frames import VideoSource
-from app.errors import UserError
+from gesture_gym.play import driver
+from gesture_gym.vision.frames import VideoSource
+from gesture_gym.errors import UserError
 if {no_camera!r}:
     def _none(opts):
         return None, "camera 0 did not open: no camera found"
@@ -94,7 +94,7 @@ else:
                     time.sleep(2.5)  # the camera goes quiet
                 yield frame
     driver._open_source = lambda opts: (Stalling({str(CLIP)!r}, mirror=True), "")
-from app.cli import main
+from gesture_gym.cli import main
 sys.exit(main({argv!r}))
 """
     return subprocess.call([sys.executable, "-c", code], cwd=REPO)

@@ -1,0 +1,193 @@
+"""Training until competent (#17): validate every few episodes on seeds apart from the evaluation's
+and stop when the env's target (its EnvSpec's `competence`) is met or the time budget runs out.
+
+`class_config(env)` holds the in-class settings: what each env needs to learn within a lesson.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from typing import Any
+
+from gesture_gym.agents.ddpg import DDPGConfig
+from gesture_gym.agents.evaluate import EvalResult, evaluate
+from gesture_gym.agents.train import EpisodeStats, Trainer
+from gesture_gym.envs import Competence, get_spec, make
+from gesture_gym.errors import UserError
+
+DEFAULT_BUDGET = 60.0  # seconds: a lesson-sized wait
+MAX_EPISODES = 100_000  # an in-class run ends on its target or its budget, not on a count
+
+# In-class settings by env family (measured with bench/competence.py; README "Train until
+# competent"): the rest are DDPGConfig's defaults, the source page's.
+CLASS_SETTINGS: dict[str, dict[str, Any]] = {
+    "pendulum": {"warmup_steps": 2000},
+    # bench/competence.py: 5 of 5 seeds competent, median 22 s, worst 30 s of CPU
+    "cartpole": {"warmup_steps": 1000, "hidden": (64, 64), "noise": 0.3, "updates_per_step": 2},
+    "cstr": {},
+    "acrobot": {},
+    "mountaincar": {"noise": 3.0},
+}
+
+
+def target_of(env_name: str) -> Competence:
+    """The env's competence target, or a UserError naming the envs that have one."""
+    spec = get_spec(env_name)
+    if spec.competence is None:
+        from gesture_gym.envs import ENVS
+
+        have = ", ".join(n for n, s in ENVS.items() if s.competence is not None)
+        raise UserError(f"{spec.name} has no competence target: train it with --episodes, or "
+                        f"choose one of {have}")
+    return spec.competence
+
+
+def class_settings(env_name: str) -> dict[str, Any]:
+    """The in-class DDPG settings of an env (its family's: cartpole-gentle uses cartpole's)."""
+    name = get_spec(env_name).name
+    return dict(CLASS_SETTINGS.get(name, CLASS_SETTINGS.get(name.split("-")[0], {})))
+
+
+def class_config(env_name: str, **overrides: Any) -> DDPGConfig:
+    """The in-class DDPGConfig of an env, with `overrides` (e.g. flags a user gave) on top."""
+    return DDPGConfig(**{"episodes": MAX_EPISODES, **class_settings(env_name), **overrides})
+
+
+@dataclass(frozen=True)
+class Check:
+    """One validation: after `episode` episodes and `seconds` of the run."""
+
+    episode: int
+    steps: int
+    seconds: float
+    score: float
+    met: bool
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"episode": self.episode, "steps": self.steps, "seconds": round(self.seconds, 3),
+                "score": round(self.score, 4), "met": self.met}
+
+
+@dataclass
+class Outcome:
+    """How an in-class run ended: 'competent', 'budget' (ran out first) or 'stopped'."""
+
+    reason: str = "running"
+    episodes: int = 0
+    steps: int = 0
+    seconds: float = 0.0  # wall time of the run so far (training + validation), all sessions
+    checks: list[Check] = field(default_factory=list)
+
+    @property
+    def competent(self) -> bool:
+        return self.reason == "competent"
+
+    def line(self, target: Competence) -> str:
+        """What the screen and the terminal say when the run ends."""
+        if self.competent:
+            return f"competent after {self.episodes} episodes in {self.seconds:.0f} s"
+        best = max((c.score for c in self.checks), default=float("nan"))
+        shown = f"{best:.0%}" if target.rule == "share" else f"{best:.1f}"
+        if self.reason == "budget":
+            return (f"not competent within {self.seconds:.0f} s ({self.episodes} episodes; best "
+                    f"validation {shown}, target {target.describe()})")
+        return f"stopped after {self.episodes} episodes in {self.seconds:.0f} s"
+
+    def to_dict(self, target: Competence, budget: float) -> dict[str, Any]:
+        return {"target": target.describe(), "rule": target.rule, "threshold": target.target,
+                "share": target.share, "validation_episodes": target.episodes,
+                "validation_seed": target.seed, "check_every": target.check_every,
+                "budget_seconds": budget, "result": self.reason, "episodes": self.episodes,
+                "steps": self.steps, "seconds": round(self.seconds, 3),
+                "checks": [c.to_dict() for c in self.checks]}
+
+
+def validate(trainer: Trainer, target: Competence) -> EvalResult:
+    """The current deterministic policy on the target's validation starts (numpy forward pass)."""
+    return evaluate(trainer.agent.act, lambda: make(trainer.spec.name), target.episodes, target.seed)
+
+
+class CompetenceRun:
+    """Drives a Trainer until its env's target is met or `budget` seconds pass; `run()` yields each
+    finished episode. Call `run()` again with more budget (`extend`) to train on."""
+
+    def __init__(self, trainer: Trainer, budget: float = DEFAULT_BUDGET,
+                 target: Competence | None = None,
+                 clock: Callable[[], float] = time.perf_counter) -> None:
+        if not budget > 0:
+            raise UserError(f"the time budget must be positive, not {budget}: try --budget 60")
+        self.trainer = trainer
+        self.target = target if target is not None else target_of(trainer.spec.name)
+        self.budget = float(budget)
+        self.clock = clock
+        self.outcome = Outcome()
+        self._spent = 0.0  # seconds of earlier sessions
+        self._t0: float | None = None
+
+    @property
+    def elapsed(self) -> float:
+        """Seconds of the run so far, all sessions."""
+        now = 0.0 if self._t0 is None else self.clock() - self._t0
+        return self._spent + now
+
+    @property
+    def time_left(self) -> float:
+        return max(0.0, self.budget - self.elapsed)
+
+    def extend(self, seconds: float) -> None:
+        """Give a run that ran out `seconds` more from now (the window's T again)."""
+        self.budget = self.elapsed + float(seconds)
+        self.outcome.reason = "running"
+
+    def _on_step(self, inner: Callable[[Trainer], None] | None) -> Callable[[Trainer], None]:
+        def on_step(t: Trainer) -> None:
+            if inner is not None:
+                inner(t)
+            if self.elapsed >= self.budget:
+                t.request_stop()
+        return on_step
+
+    def check(self) -> Check:
+        """Validate now and record it."""
+        t = self.trainer
+        result = validate(t, self.target)
+        c = Check(t.episode, t.steps, self.elapsed, self.target.score(result.returns),
+                  self.target.met(result.returns))
+        self.outcome.checks.append(c)
+        return c
+
+    def run(self, on_step: Callable[[Trainer], None] | None = None) -> Iterator[EpisodeStats]:
+        """Train, yielding each finished episode, until competent, out of budget or stopped."""
+        t = self.trainer
+        t.clear_stop()
+        self._t0 = self.clock()
+        reason = "stopped"
+        try:
+            while True:
+                if self.elapsed >= self.budget:
+                    reason = "budget"
+                    break
+                stats = t.train_episode(self._on_step(on_step))
+                if stats is None:  # stopped mid-episode: by the budget or by the caller
+                    reason = "budget" if self.elapsed >= self.budget else "stopped"
+                    break
+                self._note(stats)
+                met = stats.episode % self.target.check_every == 0 and self.check().met
+                yield stats
+                if met:
+                    reason = "competent"
+                    break
+                if t.stopped:  # by the budget at an episode's last step, or by the caller
+                    reason = "budget" if self.elapsed >= self.budget else "stopped"
+                    break
+        finally:
+            self._spent = self.elapsed
+            self._t0 = None
+            self.outcome.reason = reason
+            self.outcome.seconds = self._spent
+
+    def _note(self, stats: EpisodeStats) -> None:
+        self.outcome.episodes = stats.episode
+        self.outcome.steps = stats.steps

@@ -1,0 +1,85 @@
+"""Agents trained in class, kept in the per-user data folder under a readable name (env, date,
+time) so tomorrow's class can face yesterday's agent: `gesture-gym eval --list`, `--policy NAME`."""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from gesture_gym.paths import data_dir
+
+FOLDER = "agents"
+
+
+def agents_dir() -> Path:
+    """Where agents trained in class are kept: `<data folder>/agents`."""
+    return data_dir() / FOLDER
+
+
+def new_name(env_name: str, folder: Path | None = None, when: float | None = None) -> str:
+    """A readable, unused file stem: 'cartpole-2026-12-15-0245' (then '-2', '-3' if taken)."""
+    folder = folder if folder is not None else agents_dir()
+    stem = f"{env_name}-{time.strftime('%Y-%m-%d-%H%M', time.localtime(when))}"
+    name, n = stem, 1
+    while any((folder / f"{name}{suffix}").exists() for suffix in (".pt", ".json", ".ckpt")):
+        n += 1
+        name = f"{stem}-{n}"
+    return name
+
+
+def resolve(path: str | Path) -> Path:
+    """`path` itself if it exists or names a folder; else a kept agent called that (with or
+    without .pt)."""
+    p = Path(path)
+    if p.exists() or len(p.parts) > 1:
+        return p
+    kept = agents_dir() / (p.name if p.suffix in (".pt", ".json") else f"{p.name}.pt")
+    return kept.with_suffix(".pt") if kept.with_suffix(".json").is_file() else p
+
+
+@dataclass(frozen=True)
+class KeptAgent:
+    """One kept agent, as `eval --list` shows it."""
+
+    name: str
+    path: Path
+    env: str
+    created: str
+    episodes: int
+    seconds: float
+    competence: str  # "competent", "budget" (ran out first), or "" for a plain run
+    evaluation: float | None
+
+    def line(self) -> str:
+        status = {"competent": "competent", "budget": "NOT competent (budget ran out)"}.get(
+            self.competence, "")
+        ev = f"eval {self.evaluation:.1f}" if self.evaluation is not None else "not evaluated"
+        return (f"{self.name:<34} {self.env:<16} {self.episodes:>5} ep {self.seconds:>6.1f} s  "
+                f"{ev:<14} {status}").rstrip()
+
+
+def _kept(path: Path, m: dict[str, Any]) -> KeptAgent:
+    training = m.get("training", {})
+    comp = m.get("competence") or {}
+    ev = (m.get("evaluation") or {}).get("mean")
+    return KeptAgent(path.stem, path.with_suffix(".pt"), str(m["env"]["name"]),
+                     str(m.get("created", "")), int(training.get("episodes", 0)),
+                     float(comp.get("seconds", training.get("wall_seconds", 0.0))),
+                     str(comp.get("result", "")), None if ev is None else float(ev))
+
+
+def list_agents(folder: Path | None = None) -> list[KeptAgent]:
+    """The kept agents in `folder` (default agents_dir()), oldest first; unreadable files skipped."""
+    folder = folder if folder is not None else agents_dir()
+    out = []
+    for path in sorted(folder.glob("*.json")) if folder.is_dir() else []:
+        try:
+            m = json.loads(path.read_text(encoding="utf-8"))
+            if m.get("format") == "gesture-gym-policy" and path.with_suffix(".pt").is_file():
+                out.append(_kept(path, m))
+        except (OSError, ValueError, KeyError, TypeError, AttributeError):
+            continue
+    return sorted(out, key=lambda a: (a.created, a.name))

@@ -1,0 +1,184 @@
+"""A Stable-Baselines3 zip as a policy: `policy.pth` (tensors only) and the plain-JSON parts of `data`.
+
+SB3's `data` embeds cloudpickles (":serialized:") of the spaces, schedules and policy class: they are
+never decoded. The architecture comes from the state dict's shapes, the activation from the JSON text,
+and the spaces from the env the user names, checked against the shapes and bounds the JSON spells out.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import re
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from gesture_gym.agents.external import (
+    ACTIVATIONS,
+    MAX_BYTES,
+    SUPPORTED,
+    MLPActor,
+    check_fit,
+    env_spaces,
+    linear_chain,
+    load_tensors,
+    manifest_for,
+    numbered,
+)
+from gesture_gym.agents.trained import Policy
+from gesture_gym.errors import UserError
+
+_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*(?:e[-+]?\d+)?|\.\d+(?:e[-+]?\d+)?|inf)", re.IGNORECASE)
+_CLASS = re.compile(r"<class '([\w.]+)'>")
+# (kind, policy_class module): default activation, whether the actor squashes with tanh
+FAMILIES = {
+    "td3": ("stable_baselines3.td3.policies", "ReLU", True),
+    "sac": ("stable_baselines3.sac.policies", "ReLU", True),
+    "actor-critic": ("stable_baselines3.common.policies", "Tanh", False),
+}
+
+
+def _member(zf: zipfile.ZipFile, name: str, path: Path) -> bytes:
+    try:
+        info = zf.getinfo(name)
+    except KeyError:
+        raise UserError(f"{path} is a zip without {name!r}, so not a Stable-Baselines3 save: "
+                        f"{SUPPORTED}") from None
+    if info.file_size > MAX_BYTES:
+        raise UserError(f"{path}: {name} unpacks to {info.file_size >> 20} MB, far too big: {SUPPORTED}")
+    try:
+        return zf.read(info)
+    except (zipfile.BadZipFile, OSError, EOFError, ValueError) as exc:
+        raise UserError(f"{path} is a damaged zip ({exc.__class__.__name__}): save the model again") from None
+
+
+def _class_name(entry: Any) -> str:
+    """'Box' from {":type:": "<class 'gymnasium.spaces.box.Box'>"}, read as text."""
+    match = _CLASS.search(str(entry.get(":type:", ""))) if isinstance(entry, dict) else None
+    return match.group(1).rsplit(".", 1)[-1] if match else ""
+
+
+def _numbers(text: Any, size: int) -> np.ndarray | None:
+    """The numbers numpy printed in `text` ('[-2.]', '-2.0'), broadcast to `size`; None if unreadable."""
+    if not isinstance(text, str) or "..." in text:
+        return None
+    values = [float(v) for v in _NUMBER.findall(text)]
+    if len(values) == 1:
+        values = values * size
+    return np.asarray(values, np.float64) if len(values) == size else None
+
+
+def _space(meta: dict[str, Any], key: str, path: Path) -> dict[str, Any]:
+    entry = meta.get(key)
+    if not isinstance(entry, dict):
+        raise UserError(f"{path}: the zip's data has no {key}, so not a Stable-Baselines3 save: {SUPPORTED}")
+    return entry
+
+
+def _check_spaces(meta: dict[str, Any], path: Path, spec, obs_dim: int, low: np.ndarray,
+                  high: np.ndarray) -> None:
+    """Refuse a zip whose JSON-spelled spaces are not the named env's."""
+    obs, act = _space(meta, "observation_space", path), _space(meta, "action_space", path)
+    kind = _class_name(act)
+    if kind != "Box":
+        raise UserError(f"{path} is an SB3 agent with {kind or 'unknown'} actions (e.g. DQN): this game "
+                        f"plays continuous forces; {SUPPORTED}")
+    obs_shape = obs.get("_shape")
+    if _class_name(obs) != "Box" or not isinstance(obs_shape, list) or len(obs_shape) != 1:
+        raise UserError(f"{path} is an SB3 agent for {_class_name(obs) or 'unknown'} observations of shape "
+                        f"{obs_shape} (an image or a dict policy): {SUPPORTED}")
+    act_shape = act.get("_shape")
+    trained_act = int(act_shape[0]) if isinstance(act_shape, list) and len(act_shape) == 1 else -1
+    check_fit(path, spec, obs_dim, low.shape[0], int(obs_shape[0]), trained_act)
+    a_low, a_high = _numbers(act.get("low"), low.shape[0]), _numbers(act.get("high"), low.shape[0])
+    if a_low is not None and a_high is not None and not (
+            np.allclose(a_low, low, atol=1e-5) and np.allclose(a_high, high, atol=1e-5)):
+        raise UserError(f"{path} was trained with actions in [{act.get('low')}, {act.get('high')}] but "
+                        f"{spec.name} takes [{low}, {high}]: name the env it was trained on with --env")
+
+
+def _activation(meta: dict[str, Any], default: str, path: Path) -> str:
+    kwargs = meta.get("policy_kwargs")
+    if not isinstance(kwargs, dict):
+        return default
+    extractor = _CLASS.search(str(kwargs.get("features_extractor_class", "")))
+    if extractor and not extractor.group(1).endswith(".FlattenExtractor"):
+        raise UserError(f"{path} uses the feature extractor {extractor.group(1)}: {SUPPORTED}")
+    if "activation_fn" not in kwargs:
+        return default
+    match = _CLASS.search(str(kwargs["activation_fn"]))
+    name = match.group(1) if match else str(kwargs["activation_fn"])
+    short = name.rsplit(".", 1)[-1]
+    if not name.startswith("torch.nn.") or short not in ACTIVATIONS:
+        raise UserError(f"{path} uses the activation {name}, which this game does not rebuild: "
+                        f"use one of {', '.join(ACTIVATIONS)}")
+    return short
+
+
+def _family(meta: dict[str, Any], state: dict[str, torch.Tensor], path: Path) -> tuple[str, str, list[str]]:
+    """(family, algorithm label, Linear layer prefixes of the deterministic actor)."""
+    keys = set(state)
+    if any(k.startswith("q_net.") for k in keys):
+        raise UserError(f"{path} is an SB3 DQN (discrete actions): {SUPPORTED}")
+    if any("features_extractor." in k for k in keys):
+        raise UserError(f"{path} is an SB3 image (CNN) or custom-extractor policy: {SUPPORTED}")
+    module = str(meta.get("policy_class", {}).get("__module__", "")) \
+        if isinstance(meta.get("policy_class"), dict) else ""
+    if meta.get("use_sde"):
+        raise UserError(f"{path} uses gSDE exploration (use_sde=True), which this game does not rebuild: "
+                        f"{SUPPORTED}")
+    if "actor.mu.0.weight" in keys and module == FAMILIES["td3"][0]:
+        kwargs = meta.get("policy_kwargs") if isinstance(meta.get("policy_kwargs"), dict) else {}
+        ddpg = meta.get("policy_delay") == 1 and kwargs.get("n_critics") == 1
+        return "td3", "DDPG" if ddpg else "TD3", numbered(state, "actor.mu.")
+    if "actor.mu.weight" in keys and "actor.log_std.weight" in keys and module == FAMILIES["sac"][0]:
+        return "sac", "SAC", [*numbered(state, "actor.latent_pi."), "actor.mu."]
+    if "action_net.weight" in keys and module == FAMILIES["actor-critic"][0]:
+        algo = "PPO" if "clip_range" in meta else "A2C"
+        return "actor-critic", algo, [*numbered(state, "mlp_extractor.policy_net."), "action_net."]
+    raise UserError(f"{path} is a zip of an agent this game does not know ({module or 'no policy class'}):"
+                    f" {SUPPORTED}")
+
+
+def load_sb3(path: Path, data: bytes, env_name: str | None):
+    """The deterministic actor of an SB3 TD3/DDPG/SAC/PPO/A2C zip, playing `env_name`."""
+    try:
+        zf = zipfile.ZipFile(io.BytesIO(data))
+    except zipfile.BadZipFile:
+        raise UserError(f"{path} is not a readable zip (truncated or corrupt): save the model again") from None
+    with zf:
+        try:
+            meta = json.loads(_member(zf, "data", path).decode("utf-8"))
+        except (UnicodeDecodeError, json.JSONDecodeError):
+            raise UserError(f"{path}: the zip's data is not JSON, so not a Stable-Baselines3 save: "
+                            f"{SUPPORTED}") from None
+        if not isinstance(meta, dict):
+            raise UserError(f"{path}: the zip's data is not a JSON object: {SUPPORTED}")
+        state = load_tensors(_member(zf, "policy.pth", path), path, "policy.pth")
+        version = zf.read("_stable_baselines3_version").decode("utf-8", "replace").strip()[:40] \
+            if "_stable_baselines3_version" in zf.namelist() else "unknown"
+    if not isinstance(state, dict) or not all(isinstance(v, torch.Tensor) for v in state.values()):
+        raise UserError(f"{path}: policy.pth is not a state dict of tensors: {SUPPORTED}")
+    family, algo, prefixes = _family(meta, state, path)
+    _, activation_default, squash = FAMILIES[family]
+    activation = _activation(meta, activation_default, path)
+    spec, obs_dim, low, high = env_spaces(env_name, path, f"Stable-Baselines3 {algo} zip")
+    _check_spaces(meta, path, spec, obs_dim, low, high)
+    try:
+        layers = linear_chain(state, prefixes)
+    except (KeyError, ValueError) as exc:
+        raise UserError(f"{path}: the {algo} actor in policy.pth is incomplete ({exc}): save the model "
+                        "again") from None
+    check_fit(path, spec, obs_dim, low.shape[0], layers[0][0].shape[1], layers[-1][0].shape[0],
+              " (by its weights)")
+    actor = MLPActor(layers, activation, squash, low, high)
+    steps = meta.get("num_timesteps")
+    source = {"kind": "sb3", "algo": algo, "file": path.name, "sb3_version": version,
+              "num_timesteps": steps if isinstance(steps, int) else None}
+    torch.set_num_threads(1)
+    return Policy(actor, manifest_for(spec, obs_dim, low, high, actor, source, f"SB3 {algo}", activation),
+                  path)

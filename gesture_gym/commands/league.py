@@ -1,0 +1,78 @@
+"""`gesture-gym league`: rank agent files (ours, SB3, CleanRL) on the same seeded starts, headless."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from gesture_gym.commands.checks import COUNT, SEED
+from gesture_gym.envs import ENVS
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "league", help="rank agent files (ours, SB3 zips, CleanRL saves) on the same starts, headless",
+        description="Every agent plays episodes from reset(seed=SEED+i) in lockstep; on each episode "
+                    "each pair is a match (1 point for the higher return, 1/2 each for a tie). "
+                    "Standings go to the scoreboard and the day's session (`gesture-gym report`).")
+    p.add_argument("agents", nargs="+", metavar="FILE_OR_DIR",
+                   help="agent files, or folders of them (.pt with its .json, .zip, .cleanrl_model, .pth)")
+    p.add_argument("--env", default="pendulum", help=f"one of {', '.join(ENVS)} (default pendulum)")
+    p.add_argument("--episodes", type=COUNT, default=20, help="episodes per agent (default 20)")
+    p.add_argument("--seed", type=SEED, default=1000, help="first seed (default 1000)")
+    p.add_argument("--name", dest="names", action="append", default=[], metavar="NAME",
+                   help="names for the files in order (default: each file's name)")
+    p.add_argument("--json", action="store_true", help="print the results as JSON")
+    p.add_argument("--out", type=Path, default=None, metavar="JSON", help="also write the results here")
+    p.add_argument("--scoreboard", default=None, metavar="FILE",
+                   help="the scoreboard database (default: scoreboard.sqlite3 in the data folder)")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from gesture_gym.atomic import write_json
+    from gesture_gym.envs import get_spec
+    from gesture_gym.errors import UserError
+    from gesture_gym.game import journal
+    from gesture_gym.game.league import agent_files, load_entrants, run_league
+    from gesture_gym.game.scoreboard import Scoreboard
+
+    if args.episodes < 1:
+        raise UserError("--episodes must be at least 1")
+    env = get_spec(args.env).name
+    if args.out is not None and not args.out.parent.is_dir():
+        raise UserError(f"--out {args.out}: the folder {args.out.parent} does not exist")
+    entrants, refused = load_entrants(agent_files(args.agents), env, args.names)
+    for f, reason in refused:
+        sys.stderr.write(f"gesture-gym league: skipped {f}: {reason}\n")
+    result = run_league(entrants, env, args.episodes, args.seed, refused)
+    out = result.to_dict()
+    board = Scoreboard(args.scoreboard)
+    try:
+        board.add_league([{**s, "league": result.created, "env": env, "episodes": args.episodes,
+                           "seed": args.seed, "agent": s["label"]} for s in out["standings"]])
+    finally:
+        board.close()
+    out["session_file"] = str(journal.record("league", out, result.created))
+    if args.out is not None:
+        write_json(args.out, out)
+    if args.json:
+        print(json.dumps(out, indent=1))
+    else:
+        print(table(out))
+    return 0
+
+
+def table(out: dict) -> str:
+    """The standings as text, one agent a line."""
+    lines = [f"league on {out['env']}: {len(out['standings'])} agents, {out['episodes']} episodes "
+             f"(seeds {out['seeds'][0]}-{out['seeds'][1]}), {out['seconds']:.1f} s",
+             f"{'#':>3} {'agent':<24} {'kind':<12} {'points':>7} {'wins':>5} {'mean':>9} {'std':>7}"]
+    for s in out["standings"]:
+        lines.append(f"{s['rank']:>3} {s['name'][:24]:<24} {s['label'][:12]:<12} {s['points']:>7.1f} "
+                     f"{s['wins']:>5} {s['mean']:>9.1f} {s['std']:>7.1f}")
+    if out["refused"]:
+        lines.append(f"skipped {len(out['refused'])} file(s) that could not play (see above)")
+    return "\n".join(lines)

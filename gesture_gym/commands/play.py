@@ -1,0 +1,202 @@
+"""`gesture-gym play`: the game window. A hand (webcam or clip), the keys or the mouse against the agent."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+from gesture_gym.commands.checks import SECONDS, SEED, camera, check_output_file, integer, number
+from gesture_gym.commands.mapper_args import add_mapper_args, hand_options
+from gesture_gym.envs import ENVS
+from gesture_gym.game.match import MODE_HELP, MODES
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    modes = "; ".join(f"{m}: {h}" for m, h in MODE_HELP.items())
+    p = sub.add_parser(
+        "play", help="the game window: your hand (or keys/mouse) against the agent",
+        description="Open the game window. With no camera the arrow keys and the mouse steer. "
+        f"Modes: {modes}. Keys: arrows steer, Space pause, R restart round, C recalibrate, Tab switch "
+        "env, S slow motion, H help, F3 debug, F11 fullscreen, Esc quit.",
+    )
+    p.add_argument("--env", default="pendulum", help=f"one of {', '.join(ENVS)} (default pendulum)")
+    p.add_argument("--mode", choices=MODES, default="versus", help="default versus")
+    p.add_argument("--players", type=int, choices=(0, 1, 2), default=1,
+                   help="2: two hands, the left and right halves of the picture; 0: a league of "
+                        "agents alone (default 1)")
+    p.add_argument("--rounds", type=integer(1, 100), default=3, help="rounds in a match (default 3)")
+    p.add_argument("--round-seconds", type=SECONDS, default=None,
+                   help="simulated seconds a round lasts (default: Pendulum 10, CartPole 15)")
+    p.add_argument("--slowmo", type=number(0, 10, lo_open=True), default=1.0,
+                   help="the simulation runs at this fraction of real time, for everyone (default 1)")
+    p.add_argument("--assist-share", type=number(0, 1), default=0.5,
+                   help="assist mode: your share of the blended action, 0..1 (default 0.5)")
+    p.add_argument("--max-rate", type=number(0, None, lo_open=True), default=None,
+                   help="one rate limit for human and agent, in action ranges a second (default none)")
+    p.add_argument("--policy", action="append", default=[], metavar="FILE",
+                   help="the agent: our .pt, an SB3 .zip or a CleanRL save (default: the shipped one for "
+                        "the env); --mode league: repeat it, or give a folder (up to six agents)")
+    p.add_argument("--agent-level", type=int, default=None, metavar="N",
+                   help="play the agent ladder's level N (1-5: a beginner's agent to the master; "
+                        "L in the window changes it; default: the shipped agent)")
+    p.add_argument("--agent-delay", default="0", metavar="MS",
+                   help="the agent acts on what it saw MS ms ago, like a hand through a camera; "
+                        "'fair': this machine's capture-to-action latency + the camera's (default 0)")
+    src = p.add_mutually_exclusive_group()
+    src.add_argument("--camera", type=camera, default=None, metavar="N|URL",
+                     help="camera index, or a phone's stream: an MJPEG URL (http://PHONE-IP:8080/video) or "
+                     "rtsp://... (default: camera 0 if it opens, else the keys and mouse)")
+    src.add_argument("--video", default=None, metavar="FILE",
+                     help="a recorded clip instead of a camera; `demo` plays the shipped demo clip")
+    p.add_argument("--seed", type=SEED, default=0, help="seed of the first round (default 0)")
+    p.add_argument("--name", dest="names", action="append", default=[], metavar="NAME",
+                   help="player names (repeat for player 2; default 'Player 1', 'Player 2')")
+    p.add_argument("--no-mirror", dest="mirror", action="store_false",
+                   help="do not mirror the picture (default: mirrored selfie view)")
+    p.add_argument("--model", default=None, help="hand_landmarker.task to use")
+    p.add_argument("--fullscreen", action="store_true", help="start in desktop fullscreen (F11)")
+    p.add_argument("--mute", action="store_true", help="start with the sounds off (M turns them on)")
+    p.add_argument("--size", default="1280x720", help="window size WxH (default 1280x720)")
+    p.add_argument("--countdown", type=number(0, 60), default=3.0,
+                   help="seconds of countdown before each round (default 3; 0 on a video's clock)")
+    p.add_argument("--train-budget", type=SECONDS, default=60.0, metavar="SECONDS",
+                   help="T trains a fresh agent until its env's competence target is met, for at "
+                        "most this long (default 60; T again trains on)")
+    p.add_argument("--headless", action="store_true",
+                   help="no window (SDL dummy driver); with --video it runs on the video's clock")
+    p.add_argument("--clock", choices=("auto", "wall", "video"), default="auto",
+                   help="auto: the video's clock for --headless --video, else the wall clock")
+    p.add_argument("--seconds", type=SECONDS, default=None, help="quit after this many seconds")
+    p.add_argument("--screenshot", default=None, metavar="PNG", help="save the last frame on quit")
+    p.add_argument("--results", default=None, metavar="JSON",
+                   help="write what happened (per-step actions and rewards, scores, outcome)")
+    p.add_argument("--scoreboard", default=None, metavar="FILE",
+                   help="the scoreboard database (default: scoreboard.sqlite3 in the data folder)")
+    p.add_argument("--gestures", action=argparse.BooleanOptionalAction, default=None,
+                   help="hands-free commands: hold an open palm (start / pause), thumbs up (next / OK), a "
+                   "fist (cancel), pointing up (calibrate) for 1 s; during a round only a second hand "
+                   "(default: on with a camera, off with --video)")
+    p.add_argument("--press", action="append", default=[], metavar="KEY@S",
+                   help="scripted keys for demos: h@2 taps H at 2 s, right@1-3 holds Right, type:Ada@9")
+    add_mapper_args(p)
+    p.set_defaults(run=run)
+
+
+def _size(text: str) -> tuple[int, int]:
+    from gesture_gym.errors import UserError
+
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise UserError(f"--size {text!r}: write WIDTHxHEIGHT, e.g. 1920x1080") from None
+    if w < 320 or h < 240:
+        raise UserError(f"--size {text!r} is too small: use at least 320x240")
+    return w, h
+
+
+def run(args: argparse.Namespace) -> int:
+    from gesture_gym.errors import UserError
+    from gesture_gym.game.fair import agent_delay_ms
+    from gesture_gym.game.match import MatchConfig
+    from gesture_gym.play.driver import LiveOptions, has_display, run_live
+    from gesture_gym.play.options import GameOptions
+
+    check_output_file(args.results, "--results")  # before the match, not after it
+    check_output_file(args.screenshot, "--screenshot")
+    try:
+        delay = agent_delay_ms(args.agent_delay)
+    except ValueError as exc:
+        raise UserError(str(exc)) from None
+    if args.agent_level is not None:
+        from gesture_gym.game.ladder import pick_level
+
+        pick_level(args.env, args.agent_level)  # a wrong level is refused before a window opens
+
+    match = MatchConfig(env=args.env, mode=args.mode, rounds=args.rounds, seed=args.seed, players=args.players,
+                        round_seconds=args.round_seconds, slowmo=args.slowmo, assist_share=args.assist_share,
+                        max_rate=args.max_rate)
+    hand = hand_options(args, args.env)
+    policy, league = _agents(args)
+    if league:
+        match = replace(match, agents=len(league))
+    from gesture_gym.vision.stream import camera_spec
+
+    camera = None if args.camera is None else camera_spec(args.camera)
+    gestures = args.video is None if args.gestures is None else args.gestures
+    game = GameOptions(match=match, hand=hand, policy=policy, league=league, countdown=args.countdown,
+                       names=tuple(args.names), train_budget=args.train_budget,
+                       agent_level=args.agent_level, agent_delay_ms=delay, results=args.results,
+                       gestures=gestures)
+    opts = LiveOptions(
+        game=game, camera=camera, video=_video(args.video), mirror=args.mirror, model=args.model,
+        fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,
+        seconds=args.seconds, screenshot=args.screenshot, results=args.results,
+        scoreboard=args.scoreboard, press=tuple(args.press), mute=args.mute,
+    )
+    if not args.headless and not has_display():
+        opts = _no_display(opts, args)
+    report = run_live(opts)
+    if opts.headless and (headline := report.get("outcome", {}).get("headline")):
+        sys.stdout.write(f"{headline}\n")
+    if report.get("turns"):
+        from gesture_gym.commands.report import keep_match
+
+        where = keep_match(report, opts.scoreboard, opts.results)
+        sys.stderr.write(f"gesture-gym play: today's lesson report: {where}\n")
+    return 0
+
+
+def _video(spec: str | None) -> str | None:
+    """`--video demo` is the shipped demo clip (unless a file of that name is here)."""
+    if spec == "demo" and not Path(spec).exists():
+        from gesture_gym.resources import demo_clip
+
+        return str(demo_clip())
+    return spec
+
+
+def _agents(args: argparse.Namespace) -> tuple[str | None, tuple[str, ...]]:
+    """(the one --policy, or None; the league's files): several files only in league mode."""
+    from gesture_gym.errors import UserError
+    from gesture_gym.game.league import agent_files
+    from gesture_gym.game.match import LEAGUE_MAX
+
+    if args.mode != "league":
+        if len(args.policy) > 1:
+            raise UserError("several --policy files race only in --mode league: give one, or add "
+                            "--mode league")
+        return (args.policy[0] if args.policy else None), ()
+    if not args.policy:
+        raise UserError("--mode league needs its agents: --policy FILE (repeat) or --policy FOLDER")
+    files = agent_files(args.policy)
+    if len(files) > LEAGUE_MAX:
+        raise UserError(f"{len(files)} agents: the window races at most {LEAGUE_MAX}; rank them all with "
+                        f"`gesture-gym league {' '.join(args.policy)} --env {args.env}`")
+    return None, tuple(str(f) for f in files)
+
+
+def _no_display(opts, args: argparse.Namespace):
+    """No screen to open a window on: play headless and keep the last frame and the results.
+
+    With no camera either (and no clip asked for), the shipped demo clip plays, on its own clock;
+    with a camera, one round on the wall clock.
+    """
+    from gesture_gym.vision.frames import probe_camera
+
+    out = Path("out/play")
+    out.mkdir(parents=True, exist_ok=True)
+    screenshot, results = args.screenshot or str(out / "screen.png"), args.results or str(out / "results.json")
+    if opts.video is None and opts.camera is None and probe_camera(0) is None:
+        sys.stderr.write(f"gesture-gym play: no display and no camera, so the demo clip plays headless "
+                         f"(`--video demo`): the last frame goes to {screenshot} and the results to "
+                         f"{results} (on a desktop the window opens)\n")
+        return replace(opts, video=_video("demo"), headless=True, seconds=args.seconds,
+                       screenshot=screenshot, results=results)
+    seconds = args.seconds or (args.countdown if args.countdown is not None else 3) + (
+        args.round_seconds or 15) + 2
+    sys.stderr.write(f"gesture-gym play: no display, so {seconds:.0f} s run headless: the last frame goes "
+                     f"to {screenshot} and the results to {results} (on a desktop the window opens)\n")
+    return replace(opts, headless=True, seconds=seconds, screenshot=screenshot, results=results,
+                   game=replace(opts.game, results=results))

@@ -1,0 +1,135 @@
+"""Who the agent is in a contest: a ladder level, and how late it sees (`--agent-delay`).
+
+A delayed agent keeps a memory of what it saw; `reset()` it when a turn starts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import gymnasium as gym
+
+from gesture_gym import envs
+from gesture_gym.agents.delay import DelayedActor, delay_steps, manifest_delay, neutral_action
+from gesture_gym.errors import UserError
+from gesture_gym.game.ladder import Level, load_ladder, pick_level
+from gesture_gym.game.opponents import Opponent, default_policy, load_opponent, policy_opponent
+
+
+@dataclass(frozen=True)
+class Contest:
+    """The agent's settings: ladder level (None: the shipped agent) and delay in milliseconds."""
+
+    level: int | None = None
+    delay_ms: float = 0.0
+
+
+def level_opponent(env_name: str, level: int) -> tuple[Opponent, Level]:
+    """Ladder level `level`'s policy playing `env_name`, named for the screen."""
+    lv = pick_level(env_name, level)
+    top = load_ladder(env_name)[-1].level
+    opp = policy_opponent(env_name, lv.policy)
+    note = f"level {lv.level} of {top}: score {lv.score:.0f}/100, after {lv.episode} training episodes"
+    if opp.trained_env != env_name:
+        note += f" (trained on {opp.trained_env})"
+    return replace(opp, name=f"agent level {lv.level}", note=note), lv
+
+
+def delayed(opponent: Opponent, env_name: str, ms: float, augmented_steps: int = 0) -> Opponent:
+    """`opponent` acting on what it saw `ms` ago (rounded to env steps); a policy trained under a
+    delay of `augmented_steps` is fed its actions in flight."""
+    probe = envs.make(env_name)
+    from gesture_gym.game.arena import step_period
+
+    dt, space = step_period(probe), probe.action_space
+    probe.close()
+    if not isinstance(space, gym.spaces.Box):
+        raise UserError(f"--agent-delay needs a continuous env, not {env_name}")
+    steps = delay_steps(ms, dt)
+    if augmented_steps and steps != augmented_steps:
+        raise UserError(f"this policy was trained under {augmented_steps * dt * 1000:.0f} ms of "
+                        f"delay: play it with --agent-delay {augmented_steps * dt * 1000:.0f}")
+    if steps == 0 and not augmented_steps:
+        return opponent
+    actor = DelayedActor(opponent.act, steps, neutral_action(space), bool(augmented_steps))
+    note = f"{opponent.note}; sees {steps * dt * 1000:.0f} ms late" if opponent.note else \
+        f"sees {steps * dt * 1000:.0f} ms late"
+    return replace(opponent, act=actor, note=note)
+
+
+def fair_opponent(env_name: str, path: str) -> Opponent:
+    """A policy trained under a delay (its observation carries the actions in flight)."""
+    from gesture_gym.agents.policy import load_policy
+
+    policy = load_policy(path)
+    if envs.get_spec(env_name).env_id != policy.env_id:
+        raise UserError(f"{path} was trained on {policy.env_name}: play it with --env "
+                        f"{policy.env_name}")
+    d = manifest_delay(policy.manifest)
+    return Opponent("fair agent", policy.act, f"trained under a delay of {d} env steps",
+                    policy.env_name)
+
+
+def contest_opponent(env_name: str, contest: Contest, policy: str | None = None
+                     ) -> tuple[Opponent, Level | None]:
+    """The agent for a contest: the level's (or `policy`, or the shipped one), delayed as asked."""
+    level, trained_delay = None, 0
+    if contest.level is not None:
+        if policy is not None:
+            raise UserError("give --policy or --agent-level, not both")
+        opp, level = level_opponent(env_name, contest.level)
+    elif policy is not None and policy_delay(policy, env_name):
+        trained_delay = policy_delay(policy, env_name)
+        opp = fair_opponent(env_name, policy)
+    else:
+        opp = load_opponent(env_name, policy)
+    if contest.delay_ms or trained_delay:
+        opp = delayed(opp, env_name, contest.delay_ms, trained_delay)
+    return opp, level
+
+
+def policy_delay(path: str, env_name: str | None = None) -> int:
+    """The delay in env steps the policy in `path` was trained under (0: none; an SB3 or CleanRL
+    file, read for `env_name`, has none)."""
+    from gesture_gym.agents.policy import load_policy
+
+    return manifest_delay(load_policy(path, env_name).manifest)
+
+
+def reset_agent(act: object) -> None:
+    """Forget what a delayed agent saw (at a turn's start); nothing for other agents."""
+    reset = getattr(act, "reset", None)
+    if callable(reset):
+        reset()
+
+
+
+def value_source(env_name: str, level: Level | None, policy: str | None = None):
+    """The policy file whose critic draws Pendulum's value map: the level's, or the agent's
+    (`policy`, else the shipped one the game plays) if it has a critic, else the top of the
+    ladder (the master); None off Pendulum or with none."""
+    from pathlib import Path
+
+    if not env_name.startswith("pendulum"):
+        return None
+    def candidates():  # the agent's file looked up only when the level has no critic
+        if level is not None:
+            yield level.policy
+        yield Path(policy) if policy else default_policy(env_name)
+
+    for path in candidates():
+        if path is not None and path.with_name(f"{path.stem}-critic.pt").is_file():
+            return path
+    try:
+        return load_ladder(env_name)[-1].policy
+    except UserError:
+        return None
+
+
+def value_model(path):
+    """(batched act, critic) of the policy in `path`, for gesture_gym.agents.value_map."""
+    from gesture_gym.agents.policy import load_policy
+    from gesture_gym.agents.snapshots import load_critic
+
+    policy = load_policy(path)
+    return policy.act, load_critic(path, policy.manifest)

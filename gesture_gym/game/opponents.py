@@ -1,0 +1,173 @@
+"""Who the human plays against: the shipped DDPG policy for the env, else a classic controller.
+
+The game says which it is, and when a policy plays an env it was not trained on (a gentler preset).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from gesture_gym import envs
+from gesture_gym.errors import UserError
+
+
+@dataclass
+class Opponent:
+    """An agent: `act(obs) -> action` in the env's action space (deterministic)."""
+
+    name: str  # what the screen calls it
+    act: Callable[[np.ndarray], Any]
+    note: str = ""  # e.g. "trained on cartpole: off its training conditions"
+    trained_env: str | None = None
+
+
+def pendulum_controller(g: float = 9.81, max_torque: float = 2.0) -> Callable[[np.ndarray], np.ndarray]:
+    """Energy pumping far from the top, PD near it (Pendulum-v1: m = l = 1, theta 0 = up)."""
+    top = 1.5 * g  # the energy 0.5 w^2 + 1.5 g cos(theta) of resting at the top
+
+    def act(obs: np.ndarray) -> np.ndarray:
+        c, s, w = (float(v) for v in obs[:3])
+        theta = math.atan2(s, c)
+        if c > 0.85:
+            u = -10.0 * theta - 2.0 * w
+        else:
+            energy = 0.5 * w * w + 1.5 * g * c
+            u = 2.0 * (top - energy) * (1.0 if w >= 0 else -1.0)
+        return np.array([np.clip(u, -max_torque, max_torque)], dtype=np.float32)
+
+    return act
+
+
+def cartpole_gain(gravity: float = 9.8, length: float = 0.5, force_mag: float = 10.0,
+                  tau: float = 0.02, q: tuple[float, ...] = (1.0, 1.0, 10.0, 1.0), r: float = 0.05,
+                  ) -> np.ndarray:
+    """The discrete LQR gain of CartPole-v1's equations linearised at upright (Euler, step tau)."""
+    mc, mp = 1.0, 0.1
+    m = mc + mp
+    denom = length * (4.0 / 3.0 - mp / m)
+    a = np.zeros((4, 4))
+    a[0, 1] = a[2, 3] = 1.0
+    a[3, 2] = gravity / denom
+    a[1, 2] = -mp * length / m * a[3, 2]
+    b = np.zeros((4, 1))
+    b[3, 0] = -force_mag / m / denom
+    b[1, 0] = force_mag / m - mp * length / m * b[3, 0]
+    a, b = np.eye(4) + tau * a, tau * b
+    qm, p = np.diag(q), np.diag(q)
+    for _ in range(5000):  # Riccati iteration to its fixed point
+        k = np.linalg.solve(r + b.T @ p @ b, b.T @ p @ a)
+        p_next = qm + a.T @ p @ (a - b @ k)
+        if np.allclose(p_next, p, rtol=1e-10, atol=1e-10):
+            break
+        p = p_next
+    return k.ravel()
+
+
+def cartpole_controller(**physics: float) -> Callable[[np.ndarray], np.ndarray]:
+    """LQR balance of the continuous CartPole with its physics (gravity, length, force_mag)."""
+    k = cartpole_gain(**{n: float(v) for n, v in physics.items() if n in ("gravity", "length",
+                                                                          "force_mag")})
+
+    def act(obs: np.ndarray) -> np.ndarray:
+        u = -float(np.dot(k, np.asarray(obs[:4], dtype=np.float64)))
+        return np.array([np.clip(u, -1.0, 1.0)], dtype=np.float32)
+
+    return act
+
+
+def classic_opponent(env_name: str) -> Opponent | None:
+    """The hand-written controller for the env's family, or None when there is none."""
+    spec = envs.get_spec(env_name)
+    if spec.env_id == "Pendulum-v1":
+        act = pendulum_controller(g=float(spec.kwargs.get("g", 10.0)))
+    elif spec.env_id == envs.CARTPOLE_CONTINUOUS_ID:
+        act = cartpole_controller(**spec.kwargs)
+    else:
+        return None
+    return Opponent("classic controller", act, "no trained policy found: a hand-written one")
+
+
+def _policy_env(manifest: dict[str, Any]) -> str | None:
+    """The short env name a policy manifest names (by name, or by id and kwargs)."""
+    env = manifest.get("env")
+    if not isinstance(env, dict):
+        return None
+    if env.get("name") in envs.ENVS and envs.ENVS[env["name"]].kwargs == (env.get("kwargs") or {}):
+        return str(env["name"])
+    for spec in envs.ENVS.values():
+        if spec.env_id == env.get("id") and spec.kwargs == (env.get("kwargs") or {}):
+            return spec.name
+    return None
+
+
+def policy_opponent(env_name: str, path: str | Path) -> Opponent:
+    """The DDPG policy in `path` playing `env_name` (UserError if it cannot be loaded)."""
+    from gesture_gym.agents.policy import load_policy
+
+    policy = load_policy(path, env_name)
+    probe = envs.make(env_name)
+    obs_shape, space = probe.observation_space.shape, probe.action_space
+    probe.close()
+    low = np.asarray(getattr(policy, "low", space.low))
+    high = np.asarray(getattr(policy, "high", space.high))
+    if getattr(policy, "obs_dim", obs_shape[0]) != obs_shape[0] or low.shape != space.low.shape \
+            or not (np.allclose(low, space.low) and np.allclose(high, space.high)):
+        raise UserError(f"{path} was trained for another env than {env_name}: give a policy for "
+                        f"{env_name}, or play --env {getattr(policy, 'env_name', 'its env')}")
+    manifest = getattr(policy, "manifest", {}) or {}
+    if "source" in manifest:  # an SB3 or CleanRL file: its env is the one the user named
+        return Opponent(f"{manifest['label']} agent", policy.act, f"from {Path(path).name}", env_name)
+    trained = _policy_env(manifest)
+    note = f"trained on {trained}" if trained else "trained on an unknown env"
+    if trained != envs.get_spec(env_name).name:  # `Pendulum-v1` is the pendulum preset
+        note += f": off its training conditions on {env_name}"
+    return Opponent("DDPG agent", policy.act, note, trained)
+
+
+def family(env_name: str) -> str:
+    """The env whose shipped policy a preset falls back on: 'cartpole-gentle' -> 'cartpole'."""
+    return envs.get_spec(env_name).family
+
+
+def default_policy(env_name: str) -> Path | None:
+    """The shipped policy a game without --policy plays: the env's, else its family's (None)."""
+    from gesture_gym.agents.policy import shipped_policy
+
+    for name in dict.fromkeys((env_name, family(env_name))):
+        if name not in envs.ENVS:
+            continue
+        try:
+            path = Path(shipped_policy(name))
+        except (UserError, OSError, KeyError, ValueError):
+            continue
+        if path.is_file():
+            return path
+    return None
+
+
+def load_opponent(env_name: str, policy: str | Path | None = None) -> Opponent:
+    """The agent for `env_name`: `policy` if given, else the shipped policy for the env (or for its
+    family, off its training conditions), else a classic controller."""
+    probe = envs.make(env_name)
+    continuous = isinstance(probe.action_space, gym.spaces.Box)
+    probe.close()
+    if not continuous:
+        raise UserError(f"no agent can play {env_name} (a choice of moves, not a force): use --mode "
+                        f"solo, or the continuous env")
+    if policy is not None:
+        return policy_opponent(env_name, policy)
+    path = default_policy(env_name)
+    if path is not None:
+        return policy_opponent(env_name, path)
+    classic = classic_opponent(env_name)
+    if classic is None:
+        raise UserError(f"no agent can play {env_name}: train one with `gesture-gym train --env "
+                        f"{env_name}`, or use --mode solo")
+    return classic

@@ -1,0 +1,70 @@
+"""Calibrating the players' hands in the game (C, --calibrate): each hand controller measures its
+player's neutral and range, as replay's --calibrate does; the session says what was measured."""
+
+from __future__ import annotations
+
+import math
+
+from gesture_gym.control.calibration import Calibration
+from gesture_gym.control.two_axis import TWO_AXIS
+from gesture_gym.play.options import CALIBRATE_SECONDS, CALIBRATE_TIMEOUT
+
+
+def _calibrated(feature: str, cal: Calibration) -> str:
+    """What a calibration measured, as a person reads it."""
+    if feature == "roll":
+        return f"upright at {math.degrees(cal.neutral):+.0f} deg, full at +/-{math.degrees(cal.span):.0f} deg"
+    name = "centre" if feature in ("position", "height") else "half-open"
+    return f"{name} at {cal.neutral:.2f}, full at +/-{cal.span:.2f}"
+
+
+class Calibrating:
+    """The session's calibration (a base of Session: it uses its humans and its log)."""
+
+    humans: list
+    calib_start = calib_timeout = 0.0
+
+    @property
+    def calibrating(self) -> bool:
+        return any(h.calibrating for h in self.humans)
+
+    def start_calibration(self, now: float, seconds: float = CALIBRATE_SECONDS) -> None:
+        """Each player's hand controller measures their neutral and range (as replay's --calibrate)."""
+        for h in self.humans:
+            h.hand.start_calibration(seconds)
+            h.calibrating = True
+        self.calib_start = now
+        self.calib_timeout = CALIBRATE_TIMEOUT - CALIBRATE_SECONDS + seconds  # the hand may come late
+        self.note(now, "calibrating")
+
+    def cancel_calibration(self) -> None:
+        for h in self.humans:
+            h.calibrating = False
+            h.hand.calibrator = None
+
+    def calibration_due(self, now: float) -> bool:
+        return (all(not h.calibrating or h.hand.calibrator is None for h in self.humans)
+                or now - self.calib_start > self.calib_timeout)
+
+    def calibration_progress(self) -> float:
+        cal = [h.hand.calibrator for h in self.humans if h.calibrating and h.hand.calibrator is not None]
+        return min(c.progress for c in cal) if cal else 1.0
+
+    def finish_calibration(self, now: float) -> list[str]:
+        """Apply each player's measured neutral and span; returns what to tell them."""
+        msgs = []
+        for h in self.humans:
+            if not h.calibrating:
+                continue
+            h.calibrating = False
+            result = h.hand.finish_calibration() if h.hand.calibrator is not None else h.hand.calibrated
+            if result is None:
+                msgs.append(f"{h.id.upper()}: no hand seen, kept the old setting")
+                continue
+            if isinstance(result, tuple):  # a two-axis mapping: each axis its own
+                parts = zip(TWO_AXIS[h.hand.mapping], result, strict=True)
+                msgs.append(f"{h.id.upper()}: " + "; ".join(_calibrated(f, c) for f, c in parts))
+            else:
+                msgs.append(f"{h.id.upper()}: {_calibrated(h.hand.mapping, result)}")
+        self.note(now, "calibrated")
+        return msgs

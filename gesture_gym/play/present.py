@@ -1,0 +1,308 @@
+"""Session -> the view dataclasses the panels draw (GameFrame, LaneView, GaugeView, ResultsView, ...).
+
+A new thing on screen is a field on a view dataclass (gesture_gym/ui) and a line here that fills it.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from gesture_gym import envs
+from gesture_gym.game.controllers import Decision
+from gesture_gym.game.match import AGENT, HUMANS, MODE_HELP
+from gesture_gym.game.scoring import kind_of
+from gesture_gym.play.pictures import RoundPictures
+from gesture_gym.play.present_results import COLOURS, ResultsPresenting
+from gesture_gym.play.session import Session
+from gesture_gym.ui import text, theme
+from gesture_gym.ui.game_view import TEAM, GameFrame, GaugeView, LaneView
+from gesture_gym.ui.plots import learning_curve
+
+DONE, READY = (90, 95, 110), (90, 95, 110)
+RETURN_RANGES = {"pendulum": (-1600.0, 0.0), "cartpole": (0.0, 500.0)}  # the learning curve's scale
+
+
+class Presenter(ResultsPresenting):
+    """Builds what the screen shows from the session and the scene being played."""
+
+    def __init__(self, session: Session, camera_note: str = text.NO_CAMERA_NOTE) -> None:
+        self.s = session
+        self.camera_note = camera_note
+        self.scene: Any = None  # the base scene (the app keeps it current)
+        self._env_cache: dict[int, tuple[int, Any]] = {}
+        self.pictures = RoundPictures()  # the last round's plots, drawn once
+
+    @property
+    def phase(self) -> str:
+        return getattr(self.scene, "name", "countdown")
+
+    @property
+    def trainer(self):
+        return getattr(self.scene, "run", None)
+
+    def forget_images(self) -> None:
+        self._env_cache.clear()
+
+    def _env_image(self, key: int, arena) -> Any:
+        cached = self._env_cache.get(key)
+        if cached is None or cached[0] != arena.version:
+            if self.s.render_mode is None:
+                return None
+            cached = (arena.version, arena.render())
+            self._env_cache[key] = cached
+        return cached[1]
+
+    def lane_view(self, lane, live: bool = True, key: int = 0) -> LaneView:
+        s = self.s
+        owner = lane.plan.owner
+        colour = COLOURS.get(owner, theme.TEXT)
+        if lane.plan.combine == "add":
+            title = "AGENT + " + ("YOUR PUSH" if s.config.players == 1 else "PUSHES")
+        elif lane.plan.combine == "blend":
+            title = f"{s.name_of('p1')} + AGENT"
+        else:
+            title = s.name_of(owner)
+        if owner == AGENT and s.level is not None:
+            title += f"  LEVEL {s.level.level}"
+        score = lane.score
+        big, label = text.headline(score)
+        image = self._env_image(key, lane.arena) if live else self._env_cache.get(key, (0, None))[1]
+        badge, badge_colour = ("PLAYING", (25, 27, 34)) if live else ("DONE", DONE)
+        if live and self.phase == "countdown":
+            badge, badge_colour = ("READY", READY)
+        elif live and self.phase == "playing" and not s.sim.running:
+            badge, badge_colour = ("PAUSED", theme.BAD)
+        if live and score.kind == "cartpole" and lane.arena.episode.steps == 0 and score.falls:
+            badge, badge_colour = ("FELL", theme.BAD)
+        rows = text.score_rows(score, headline=False)
+        view = LaneView(title, colour, image, big, label, rows, badge, badge_colour)
+        if s.config.mode == "league":
+            agent = s.league.get(owner)
+            view.note = f"{label}  |  {agent.name.removesuffix(' agent') if agent else 'your hand'}"
+            if live and self.phase == "playing" and s.turn is not None:
+                view.badge, view.badge_colour = f"#{self._ranks().get(owner, '-')}", (25, 27, 34)
+        return view
+
+    def _ranks(self) -> dict[str, int]:
+        """League: each lane's place by its score so far (1 = best)."""
+        lanes = sorted(self.s.turn.lanes, key=lambda la: la.score.points, reverse=True)
+        return {la.plan.owner: i + 1 for i, la in enumerate(lanes)}
+
+    def standings(self) -> list[tuple[str, str, tuple[int, int, int], str]]:
+        """League: (rank, name, colour, headline) for every lane of the turn, best first."""
+        s = self.s
+        if s.config.mode != "league" or s.turn is None:
+            return []
+        ranks = self._ranks()
+        rows = [(str(ranks[la.plan.owner]), s.match.names.get(la.plan.owner, la.plan.owner),
+                 COLOURS.get(la.plan.owner, theme.TEXT), text.headline(la.score)[0]) for la in s.turn.lanes]
+        return sorted(rows, key=lambda r: int(r[0]))
+
+    def frame(self) -> GameFrame:
+        """The game screen's content now."""
+        s = self.s
+        turn, cfg = s.turn, s.config
+        lanes: list[LaneView] = []
+        if turn is not None:
+            live = {lane.plan.owner: (i, lane) for i, lane in enumerate(turn.lanes)}
+            order = list(live)
+            if cfg.mode == "turns":
+                order = [*HUMANS[: cfg.players], AGENT]
+            for owner in order:
+                if owner in live:
+                    i, lane = live[owner]
+                    lanes.append(self.lane_view(lane, key=i))
+                elif owner in s.snapshots:
+                    lanes.append(s.snapshots[owner])
+                else:
+                    lanes.append(LaneView(s.name_of(owner), COLOURS[owner], None, "-",
+                                          "waits for its turn", [], "NEXT", DONE,
+                                          note="plays next, from the same start"))
+        elif self.trainer is not None:
+            lanes += self._training_lanes(self.trainer)
+        return GameFrame(
+            mode=cfg.mode, env_title=env_title(s.spec.name), info=self.info(),
+            round_text=self.round_text(), time_text=self.time_text(), turn_text=self.turn_text(),
+            inputs=[(h.id.upper(), h.source, theme.GOOD if h.source == "HAND" else theme.WARN)
+                    for h in s.humans],
+            camera=s.camera, hands=s.hands if s.has_camera else (),
+            hand_colours=[COLOURS["p1"], COLOURS["p2"]] if cfg.players == 2 else [theme.SKELETON],
+            hand_state=s.hand_state if s.has_camera and s.humans else "tracking",
+            camera_note=self.camera_note, split=cfg.players == 2, gauges=self.gauges(), lanes=lanes,
+            tips=self.tips(), standings=self.standings(),
+        )
+
+    def _training_lanes(self, t) -> list[LaneView]:
+        rets = t.returns
+        best = f"{max(rets):.0f}" if rets else "-"
+        avg = f"{np.mean(rets[-10:]):.0f}" if rets else "-"
+        checks = t.run.checks
+        val = "-" if not checks else (f"{checks[-1].score:.0%}" if t.target.rule == "share"
+                                      else f"{checks[-1].score:.0f}")
+        status, colour = ("OUT OF TIME", theme.WARN) if t.out_of_budget else ("TRAINING", theme.GOOD)
+        learning = LaneView("AGENT LEARNING", theme.AGENT, t.picture(), f"{t.episodes_done}",
+                            "episodes", [("Last", f"{t.last_return:.0f}"), ("Best", best),
+                                         ("Validation", val)],
+                            status, colour, note=t.line() if t.out_of_budget else "starting...")
+        low, high = RETURN_RANGES.get(kind_of(self.s.spec.name), (None, None))
+        curve = learning_curve(rets, (640, 480), t.episodes, low, high, target=t.target_line)
+        return [learning, LaneView("LEARNING CURVE", theme.WARN, curve, avg,
+                                   f"target: {t.target.describe()}", [])]
+
+    def tips(self) -> list[str]:
+        """How to play, in a line or three, for this env, mode and input."""
+        s = self.s
+        mapping = s.opts.hand.mapping or s.spec.default_mapping
+        family = s.spec.family
+        lines = []
+        if self.trainer is not None and self.trainer.out_of_budget:
+            return [self.trainer.line(), "T: train on for another "
+                    f"{self.trainer.budget:.0f} s   Enter: play the shipped agent instead"]
+        if self.trainer is not None:
+            return [f"The agent trains until {self.trainer.target.describe()}, then you play it",
+                    "R: stop training and play the shipped agent"]
+        if s.config.mode == "watch":
+            return ["Watch the agent play", "T: train a fresh one, then play it"]
+        if s.config.mode == "disturb":
+            lines.append("Push the agent's pendulum over!" if family == "pendulum" else
+                         "Push the agent's pole over!")
+        elif family in text.GOALS:
+            lines.append(text.GOALS[family])
+        if s.has_camera:
+            lines.append(text.HAND_TIPS.get(mapping, text.HAND_TIPS["position"]))
+            if s.config.players == 2:
+                lines.append("P1 left half, P2 right half")
+        if s.config.players == 2:
+            lines.append("Keys: P1 A / D, P2 arrows")
+        else:
+            lines.append("No hand? Arrows or mouse steer" if s.has_camera else "Arrows (or A / D) steer")
+        return lines
+
+    def gauges(self) -> list[GaugeView]:
+        s = self.s
+        out = []
+        turn = s.turn
+        limits = turn.lanes[0].limits if turn is not None else None
+        for h in s.humans:
+            d = h.decision or Decision(0, 0.0, "lost", False)
+            value = limits.value(d.action) if limits is not None and h.decision is not None else 0.0
+            out.append(self._gauge(f"{s.name_of(h.id, short=True)}  {h.source}", COLOURS[h.id], value,
+                                   d.action if h.decision is not None else None, limits))
+        if s.opponent is not None and turn is not None and s.config.mode != "league":
+            lane = next((la for la in turn.lanes if AGENT in la.plan.drivers), None)
+            a = lane.last.get(AGENT) if lane is not None else None
+            label = "AGENT" if lane is not None else "AGENT (waits)"
+            out.append(self._gauge(label, theme.AGENT, 0.0 if a is None else lane.limits.value(a), a,
+                                   lane.limits if lane is not None else None))
+            if lane is not None and lane.plan.combine in ("add", "blend"):
+                applied = lane.applied
+                out.append(self._gauge("APPLIED (sum)" if lane.plan.combine == "add" else "APPLIED (blend)",
+                                       TEAM, lane.limits.value(applied), applied, lane.limits))
+        return out
+
+    def _gauge(self, label: str, colour, value: float, action, limits) -> GaugeView:
+        """A gauge of `action` (None: nothing yet); an env with named action parts shows each."""
+        spec = self.s.spec
+        readout = "" if action is None else spec.describe(action)
+        if not spec.axis_labels:
+            return GaugeView(label, colour, value, readout)
+        values = (0.0,) * len(spec.axis_labels) if action is None or limits is None else limits.values(action)
+        return GaugeView(label, colour, value, readout, values, spec.axis_labels)
+
+    def info(self) -> str:
+        s = self.s
+        rate = s.sim.rate
+        parts = [f"slow motion {rate:g}x, for everyone" if rate < 1 else "real time"]
+        if s.spec.name in text.PRESET_NOTES:
+            parts.append(text.PRESET_NOTES[s.spec.name])
+        if self.trainer is not None:
+            parts.append(f"a fresh DDPG agent learns until {self.trainer.target.describe()} "
+                         f"(at most {self.trainer.budget:.0f} s), then you play it")
+        elif s.opponent is not None:
+            o = s.opponent
+            parts.append(f"agent: {o.name}" + (f" ({o.note})" if o.note else ""))
+        elif s.league:
+            parts.append(f"{len(s.league)} agents from files")
+        if s.config.mode == "assist":
+            parts.append(f"your share {s.assist_share:.0%} (Up / Down)")
+        elif len(parts) < 3:
+            parts.append(MODE_HELP[s.config.mode])
+        return "   |   ".join(parts)
+
+    def round_text(self) -> str:
+        plan, cfg = self.s.match.plan, self.s.config
+        out = f"Round {plan.round}/{cfg.rounds}"
+        per_round = len(self.s.match.plans_of_round(plan.round))
+        if per_round > 1:
+            out += f"  turn {plan.turn}/{per_round}"
+        return out
+
+    def time_text(self) -> str:
+        if self.trainer is not None:
+            return "out of time" if self.trainer.out_of_budget else f"{self.trainer.time_left:.0f} s left"
+        if self.s.turn is None:
+            return ""
+        return f"{self.s.turn.time_left:4.1f} s left"
+
+    def turn_text(self) -> str:
+        s = self.s
+        plan, mode = s.match.plan, s.config.mode
+        if self.phase == "training":
+            return "not competent in time" if self.trainer.out_of_budget else "the agent is learning"
+        if mode == "turns":
+            p = plan.players[0]
+            return "AGENT'S TURN" if p == AGENT else (
+                "YOUR TURN" if s.config.players == 1 else f"{s.match.names[p].upper()}'S TURN")
+        return {"solo": "your go" if s.config.players == 1 else "both players at once",
+                "watch": "watch the agent", "versus": "everyone at once, same start",
+                "disturb": "knock the agent over!", "assist": "you and the agent together",
+                "league": "everyone races from the same start"}[mode]
+
+    def value_view(self):
+        """The V overlay's view: the value map and, for each lane now, V(s) and the torque."""
+        import math
+
+        from gesture_gym.agents.value_map import value_and_torque
+        from gesture_gym.ui.value_overlay import ValueDot, ValueOverlayView
+
+        s = self.s
+        model = s.value_map()
+        if model is None or s.turn is None:
+            return None
+        act, critic, vmap = model
+        dots = []
+        for lane in s.turn.lanes:
+            obs = np.asarray(lane.arena.obs, np.float64)
+            theta, speed = math.atan2(obs[1], obs[0]), float(obs[2])
+            v, u = value_and_torque(act, critic, [theta], [speed])
+            dots.append(ValueDot(lane.plan.owner, s.name_of(lane.plan.owner, short=True), theta, speed,
+                                 float(v[0]), float(u[0])))
+        return ValueOverlayView(vmap.theta, vmap.speed, vmap.value, tuple(dots))
+
+    def debug_lines(self) -> list[str]:
+        s = self.s
+        m = s.metrics
+        lat = sorted(m.latency_ms)
+        p50 = lat[len(lat) // 2] if lat else float("nan")
+        p95 = lat[min(len(lat) - 1, int(0.95 * len(lat)))] if lat else float("nan")
+        dt = s.turn.dt if s.turn is not None else float("nan")
+        return [
+            f"draw {m.rate(m.draws):5.1f} fps",
+            f"tracking {m.rate(m.frames):5.1f} fps",
+            f"capture->action p50 {p50:5.1f} ms  p95 {p95:5.1f} ms",
+            f"env {m.rate(m.steps):5.1f} steps/s (target {s.sim.rate / dt:.1f})",
+            f"phase {self.phase}  sim {s.sim.sim(s.now):.2f} s",
+        ]
+
+
+def env_title(name: str) -> str:
+    """The env's name as the top bar shows it: 'Pendulum  g 9.81', 'CartPole  (gentle)'."""
+    spec = envs.get_spec(name)
+    pretty = {"Pendulum-v1": "Pendulum", envs.CARTPOLE_CONTINUOUS_ID: "CartPole"}.get(spec.env_id, name)
+    if spec.env_id == "Pendulum-v1":
+        pretty += f"  g {spec.kwargs.get('g', 10.0):g}"
+    if name.endswith("-gentle"):
+        pretty += "  (gentle)"
+    return pretty

@@ -1,0 +1,118 @@
+"""The presenter's end-of-turn and end-of-match views: the round banner, the results table (with
+the ladder's lines) and the scoreboard."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+from gesture_gym.game.match import AGENT, HUMANS, is_agent
+from gesture_gym.game.scoring import Score, kind_of
+from gesture_gym.play.report import board_modes
+from gesture_gym.ui import screens, text, theme
+from gesture_gym.ui.game_view import PLAYER2, TEAM
+from gesture_gym.ui.league_view import LEAGUE_COLOURS
+
+COLOURS = {"p1": theme.HUMAN, "p2": PLAYER2, AGENT: theme.AGENT, "team": TEAM}
+COLOURS.update({f"{AGENT}:{i + 1}": c for i, c in enumerate(LEAGUE_COLOURS)})
+
+
+class ResultsPresenting:
+    """A base of Presenter: `s` is the session."""
+
+    s: Any
+
+    def round_banner(self) -> tuple[str, str, tuple[int, int, int]]:
+        """The banner after a turn: its title, the line under it, its colour."""
+        s = self.s
+        res = s.match.results[-1]
+        r = res.plan.round
+        done = len([x for x in s.match.results if x.plan.round == r]) == len(s.match.plans_of_round(r))
+        if not done:
+            nxt = s.match.plan.players[0]
+            return (f"Turn over: {text.headline_text(res.scores)}",
+                    f"next: {s.name_of(nxt)} from the same start", theme.WARN)
+        w = s.match.round_winner(r)
+        if w is None:
+            title = f"Round {r} over"
+        elif w == "humans":
+            title = f"Round {r}: you knocked it over!"
+        else:
+            title = f"Round {r}: {s.name_of(w).title()} wins" if w != "p1" or s.config.players > 1 \
+                else f"Round {r}: you win!"
+        scores = s.match.round_results(r)
+        sub = "   ".join(f"{s.name_of(o, short=True).title()} {text.headline(sc)[0]}"
+                         for o, sc in scores.items())
+        return title, sub, COLOURS.get(w, theme.WARN) if w else theme.WARN
+
+    def results_view(self, naming: list[str], typed: str) -> screens.ResultsView:
+        s = self.s
+        out = s.match.outcome()
+        fig = text.FIGURES[kind_of(s.spec.name)]
+        columns = ["", *fig.columns, "Rounds won"]
+        totals: dict[str, list[Score]] = {}
+        for res in s.match.results:
+            for owner, sc in res.scores.items():
+                totals.setdefault(owner, []).append(sc)
+        rows = []
+        for owner, scores in totals.items():
+            cells = fig.cells(scores)
+            name = s.match.names[owner] if is_agent(owner) else s.name_of(owner, short=True).title()
+            rows.append(screens.ResultRow(name, COLOURS.get(owner, theme.TEXT),
+                                          [*cells, str(out.rounds_won.get(owner, 0))],
+                                          sum(x.points for x in scores)))
+        if s.config.mode == "league":  # the standings: best first
+            rows.sort(key=lambda row: (-int(row.cells[-1]), -row.points))
+        prompt = f"Name for {s.match.names[naming[0]]} (type, then Enter):" if naming else ""
+        said = text.outcome_lines(out, s.match.names)
+        lines = said[:1] if out.decided == "rounds" else []
+        lines.append(f"figures per round; every player started from the same states (seed {s.config.seed})")
+        lines.extend(self.ladder_lines(out.winner))
+        headline = text.outcome_headline(out, s.match.names, s.config.players)
+        view = screens.ResultsView(headline, COLOURS.get(out.winner, theme.WARN), columns, rows,
+                                   lines, prompt, typed)
+        if naming:
+            view.footer = "Enter: save the name   Backspace: correct   Esc: quit"
+        elif s.round_plots:
+            view.footer = "Enter: the scoreboard   P: the round's pictures   R: play again   Esc: quit"
+        return view
+
+    def ladder_lines(self, winner: str | None) -> list[str]:
+        """Beat it to climb: what the results say about the agent ladder."""
+        from gesture_gym.game.ladder import next_level
+
+        s = self.s
+        if s.level is None:
+            return [] if s.ladder_top is None else ["L: play the agent ladder from level 1"]
+        nxt = next_level(s.level.level, s.ladder_top or s.level.level, winner in HUMANS)
+        if nxt is not None:
+            return [f"You beat agent level {s.level.level}! L: climb to level {nxt}"]
+        if winner in HUMANS:
+            return [f"You beat the top level ({s.level.level}): the master"]
+        return [f"agent {s.level.label}: beat it to climb (R: again)"]
+
+    def board_view(self) -> screens.BoardView:
+        s = self.s
+        fig = text.FIGURES[kind_of(s.spec.name)]
+        modes = board_modes(s.config.mode)
+        top = s.scoreboard.top(s.spec.name, modes=modes) if s.scoreboard is not None else []
+        rows = []
+        for i, e in enumerate(top):
+            score = "-" if e.score is None else fig.board(e.score)
+            rows.append([f"{i + 1}. {e.name}", f"{e.ret:.0f}", score,
+                         e.mode, f"{e.slowmo:g}x", "-" if e.beaten is None else f"level {e.beaten}",
+                         time.strftime("%d %b", time.localtime(e.created))])
+        which = {"disturb": "disturbers (lowest agent return first)", "assist": "teams with the agent"}
+        title = f"SCOREBOARD  {s.spec.name}  " + which.get(s.config.mode, "best hands")
+        note = s.scoreboard.note if s.scoreboard is not None else "no scoreboard"
+        agent = [res.scores[AGENT] for res in s.match.results if AGENT in res.scores]
+        if agent and not note and s.config.mode != "disturb":
+            a, n = Score.total(agent), len(agent)
+            note = f"for comparison, the agent this match: {fig.agent(a, n)}"
+        if s.level is not None and (nxt := self.ladder_lines(s.match.outcome().winner)):
+            note = f"{nxt[0]}   |   {note}" if note else nxt[0]
+        view = screens.BoardView(title, ["", "Return", fig.board_column, "Mode", "Speed", "Beat", "Date"],
+                                 rows, s.board_highlight, note=note)
+        if s.round_plots:
+            view.footer = "Enter or R: play again   P: the last round's pictures   Tab: switch env   Esc: quit"
+        return view

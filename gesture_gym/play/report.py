@@ -1,0 +1,105 @@
+"""What a played match leaves behind: scoreboard entries and the report (`--results`)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from gesture_gym.game import journal
+from gesture_gym.game.league import Entrant, LeagueResult
+from gesture_gym.game.match import AGENT, ROUND_SEED_STRIDE
+from gesture_gym.game.scoreboard import Entry
+from gesture_gym.play.round_record import turn_report
+from gesture_gym.play.session import Session
+from gesture_gym.ui import text
+
+
+def board_modes(mode: str) -> tuple[str, ...]:
+    """Modes whose scores compare on one board: a human alone (solo, turns, versus), or the same mode."""
+    return ("solo", "turns", "versus") if mode in ("solo", "turns", "versus") else (mode,)
+
+
+def entries(s: Session) -> list[Entry]:
+    """The scoreboard rows of this match: one per human, their return per round."""
+    out = s.match.outcome()
+    mode = s.config.mode
+    rows = []
+    for hid in dict.fromkeys(p for res in s.match.results for p in res.plan.humans):
+        owned = [res.scores[hid] for res in s.match.results if hid in res.scores]
+        if mode == "disturb":
+            owned = [res.scores[AGENT] for res in s.match.results]
+        elif mode == "assist":
+            owned = [res.scores["team"] for res in s.match.results]
+        if not owned:
+            continue
+        n = len(owned)
+        result = "-"
+        if out.winner is not None:
+            won = out.winner == hid or (out.winner == "humans" and mode == "disturb")
+            result = "won" if won else "lost"
+        elif len(out.rounds_won) or mode in ("turns", "versus"):
+            result = "draw"
+        board = [sc.board_score for sc in owned if sc.board_score is not None]
+        rows.append(Entry(s.match.names[hid], s.spec.name, mode, n, s.config.seed,
+                          s.config.slowmo, sum(sc.ret for sc in owned) / n,
+                          sum(board) / n if board else None, sum(sc.upright_s for sc in owned) / n,
+                          result, level=None if s.level is None else s.level.level))
+    return rows
+
+
+def save_results(s: Session, now: float) -> None:
+    """Store this match's entries on the scoreboard (once)."""
+    if s.results_saved or not s.match.results:
+        return
+    s.results_saved = True
+    rows = entries(s)
+    if s.scoreboard is not None and rows:
+        s.scoreboard.add_many(rows)
+        top = s.scoreboard.top(s.spec.name, modes=board_modes(s.config.mode))
+        s.board_highlight = {i for i, e in enumerate(top)
+                             if any(e.name == r.name and abs(e.ret - r.ret) < 1e-9 for r in rows)}
+    if s.config.mode == "league" and s.scoreboard is not None:
+        league = league_result(s)
+        s.scoreboard.add_league([{**row, "league": league.created, "env": s.spec.name,
+                                  "episodes": league.episodes, "seed": s.config.seed, "agent": row["label"]}
+                                 for row in league.to_dict()["standings"]])
+        s.league_file = str(journal.record("league", league.to_dict(), league.created))
+    s.note(now, f"saved {len(rows)} scores")
+
+
+def league_result(s: Session) -> LeagueResult:
+    """A window league's rounds as a league: every lane's return per round, standings by points."""
+    owners = [lane.owner for lane in s.match.plans[0].lanes]
+    entrants = []
+    for o in owners:
+        agent = s.league.get(o)
+        label = agent.name.removesuffix(" agent") if agent is not None else "hand"
+        path = Path(s.opts.league[int(o.split(":")[1]) - 1]) if agent is not None else None
+        entrants.append(Entrant(s.match.names.get(o, o), path, label, agent.act if agent else None))
+    returns = np.array([[res.scores[o].ret for o in owners] for res in s.match.results])
+    return LeagueResult(s.spec.name, len(returns), s.config.seed, entrants, returns, [], 0.0,
+                        seed_stride=ROUND_SEED_STRIDE)
+
+
+def report(s: Session, playing: bool) -> dict:
+    """What happened: settings, each turn's lanes with their per-step records, and the outcome.
+
+    `playing`: a turn is under way (its steps so far are reported, as not finished)."""
+    turns = list(s.turns_played)
+    if s.turn is not None and playing and s.turn.clock.k:
+        turns.append(turn_report(s.turn, finished=False))
+    out = s.match.outcome()
+    return {
+        "env": s.spec.name, "env_id": s.spec.env_id, "env_kwargs": s.spec.kwargs,
+        "mode": s.config.mode, "rounds": s.config.rounds, "players": s.config.players,
+        "seed": s.config.seed, "slowmo": s.config.slowmo,
+        "agent": None if s.opponent is None else {"name": s.opponent.name, "note": s.opponent.note},
+        "league": [{"lane": d, "name": s.match.names.get(d, d), "agent": o.name, "note": o.note,
+                    "file": s.opts.league[i]} for i, (d, o) in enumerate(s.league.items())] or None,
+        "league_file": s.league_file,
+        "turns": turns,
+        "outcome": {"headline": text.outcome_headline(out, s.match.names, s.config.players),
+                    "winner": out.winner, "rounds_won": out.rounds_won},
+        "log": [list(e) for e in s.log],
+    }

@@ -1,0 +1,148 @@
+"""Overlays stacked over the base scene, each saying whether it holds the sim clock (and a countdown)."""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+from gesture_gym.play.scenes.base import Overlay, register
+from gesture_gym.ui import screens, theme
+from gesture_gym.ui.round_plots import draw_pictures
+from gesture_gym.ui.value_overlay import draw_value_overlay
+
+
+class Banner(Overlay):
+    """A banner over the lanes while a turn is being played (none over the other screens)."""
+
+    title: ClassVar[str] = ""
+    sub: ClassVar[str] = ""
+    colour: ClassVar[tuple[int, int, int]] = theme.WARN
+
+    def shows(self, app) -> bool:
+        return app.phase == "playing"
+
+    def draw(self, app, surf, lay, now: float) -> None:
+        if self.shows(app):
+            screens.banner(surf, lay, self.title, self.sub, self.colour)
+
+
+@register
+class Paused(Banner):
+    """Space while playing: the round waits."""
+
+    name = "paused"
+    layer = 1
+    holds_clock = True
+    title, sub = "PAUSED", "Space to go on"
+
+    def shows(self, app) -> bool:  # a stalled camera's banner says more
+        return super().shows(app) and not app.has("stalled")
+
+
+@register
+class Stalled(Banner):
+    """The camera sends no pictures: the round (or its countdown) waits until they come back."""
+
+    name = "stalled"
+    layer = 1
+    holds_clock = holds_countdown = True
+    title, sub, colour = "CAMERA STOPPED", "round paused: it goes on when pictures come back", theme.BAD
+
+
+@register
+class Calibrating(Overlay):
+    """C: each player's neutral and range measured from the next seconds of hand frames."""
+
+    name = "calibrating"
+    layer = 2
+
+    def __init__(self, session) -> None:
+        self.session = session
+
+    @property
+    def holds_clock(self) -> bool:  # a new match forgets its calibrators: then this holds nothing
+        return self.session.calibrating
+
+    def update(self, app, now: float) -> None:
+        s = self.session
+        if s.calibrating and s.calibration_due(now):
+            app.say("calibrated " + "; ".join(s.finish_calibration(now)), now, 4.0)
+        if not s.calibrating:
+            app.pop(self)
+
+    def draw(self, app, surf, lay, now: float) -> None:
+        s = app.session
+        if not s.calibrating:
+            return
+        mapping = s.humans[0].hand.mapping if s.humans[0].hand else "roll"
+        how = "roll your hand fully left and right" if mapping == "roll" else \
+            "move your hand fully left and right"
+        screens.progress(surf, lay, "CALIBRATING", how, s.calibration_progress())
+
+
+@register
+class Help(Overlay):
+    """H: the keys; the round (and a countdown) wait while it shows."""
+
+    name = "help"
+    layer = 4
+    holds_clock = holds_countdown = True
+
+    def draw(self, app, surf, lay, now: float) -> None:
+        hands_free = "   Hands-free, held 1 s: open palm = Space, thumbs up = Enter, fist = cancel, " \
+            "pointing up = C" if app.hands_free is not None else ""
+        screens.help_screen(surf, "the round is paused while this shows" + hands_free)
+
+
+@register
+class Debug(Overlay):
+    """F3: draw and tracking rates, capture-to-action latency, the env's step rate."""
+
+    name = "debug"
+    layer = 5
+
+    def draw(self, app, surf, lay, now: float) -> None:
+        screens.debug(surf, app.presenter.debug_lines())
+
+
+@register
+class Toast(Overlay):
+    """A passing message at the bottom of the screen, until `end`."""
+
+    name = "toast"
+    layer = 6
+
+    def __init__(self, message: str = "", end: float = 0.0) -> None:
+        self.message, self.end = message, end
+
+    def update(self, app, now: float) -> None:
+        if now >= self.end:
+            app.pop(self)
+
+    def draw(self, app, surf, lay, now: float) -> None:
+        screens.toast(surf, self.message)
+
+
+@register
+class Value(Overlay):
+    """V: the agent's value map with each lane's pendulum now, and what the agent would do there."""
+
+    name = "value"
+    layer = 2
+
+    def draw(self, app, surf, lay, now: float) -> None:
+        view = app.presenter.value_view()
+        if view is not None:
+            draw_value_overlay(surf, lay.camera, view, max(14, round(24 * lay.unit)))
+
+
+@register
+class Pictures(Overlay):
+    """P on the results: the last round's plots, full size (P or Enter closes)."""
+
+    name = "pictures"
+    layer = 4
+
+    def draw(self, app, surf, lay, now: float) -> None:
+        pics = app.presenter.pictures.of(app.session)
+        surf.fill(theme.BG)
+        draw_pictures(surf, surf.get_rect().inflate(-40, -40), pics, "P: back")

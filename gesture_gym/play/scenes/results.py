@@ -1,0 +1,89 @@
+"""The end of a match: Results (with the players' names typed in) and the Scoreboard."""
+
+from __future__ import annotations
+
+import pygame
+
+from gesture_gym.game.scoreboard import clean_name
+from gesture_gym.play.inputs import Command, Text
+from gesture_gym.play.report import save_results
+from gesture_gym.play.scenes.base import Scene, register
+from gesture_gym.ui import screens
+from gesture_gym.ui.round_plots import draw_pictures
+
+
+@register
+class Results(Scene):
+    """Who won; each human who played types a name (Enter), then the scores are saved."""
+
+    name = "results"
+    layer = 3
+
+    def __init__(self) -> None:
+        self.naming: list[str] = []
+        self.typed = ""
+
+    def enter(self, app, now: float) -> None:
+        s = app.session
+        played = {p for res in s.match.results for p in res.plan.humans}
+        self.naming = [h.id for h in s.humans if h.id in played and s.config.mode != "watch"]
+
+    @property
+    def wants_text(self) -> bool:
+        return bool(self.naming)
+
+    def command(self, app, cmd, now: float) -> bool:
+        if cmd is Command.PICTURES or (cmd is Command.CONFIRM and app.has("pictures")):
+            if app.presenter.pictures.of(app.session):
+                app.toggle("pictures", now)
+            return True
+        if self.naming:  # letters type the name, so they are no commands here
+            if isinstance(cmd, Text):
+                self.typed = (self.typed + cmd.text)[:24]
+            elif cmd is Command.ERASE:
+                self.typed = self.typed[:-1]
+            elif cmd is Command.CONFIRM:
+                names = app.session.match.names
+                hid = self.naming.pop(0)
+                names[hid] = clean_name(self.typed, names[hid])
+                self.typed = ""
+                if not self.naming:
+                    save_results(app.session, now)
+                    app.go("scoreboard", now)
+            return True
+        if cmd is Command.CONFIRM:
+            save_results(app.session, now)
+            app.go("scoreboard", now)
+            return True
+        if cmd is Command.RESTART:
+            app.new_match(now)
+            return True
+        return False
+
+    def draw(self, app, surf, lay, now: float) -> None:
+        box = screens.results(surf, app.presenter.results_view(self.naming, self.typed))
+        pics = app.presenter.pictures.of(app.session)
+        if pics:  # the last round's pictures in the panel's lower part (P: full size)
+            area = pygame.Rect(box.x + 20, box.y + box.h * 70 // 100, box.w - 40, box.h * 23 // 100)
+            draw_pictures(surf, area, pics, "")
+
+
+@register
+class Scoreboard(Scene):
+    """The best scores on this env; Enter or R play again."""
+
+    name = "scoreboard"
+    layer = 3
+
+    def command(self, app, cmd, now: float) -> bool:
+        if cmd is Command.PICTURES or (cmd is Command.CONFIRM and app.has("pictures")):
+            if app.presenter.pictures.of(app.session):
+                app.toggle("pictures", now)
+            return True
+        if cmd in (Command.CONFIRM, Command.RESTART):
+            app.new_match(now)
+            return True
+        return False
+
+    def draw(self, app, surf, lay, now: float) -> None:
+        screens.scoreboard(surf, app.presenter.board_view())

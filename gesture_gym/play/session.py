@@ -1,0 +1,310 @@
+"""The match being played, without pygame: match, turn, sim clock, humans, opponent, metrics, log.
+
+Everything a test needs to drive a game without a window. Scenes decide when the clock runs and
+which screen shows; the session holds the state they act on and emits plain events (gesture_gym.play.events).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from gesture_gym import envs
+from gesture_gym.control.calibration import Calibration
+from gesture_gym.control.geometry import palm_centre
+from gesture_gym.control.two_axis import is_two_axis
+from gesture_gym.game.contest import Contest, contest_opponent, reset_agent
+from gesture_gym.game.controllers import Decision, HandController, KeyController, config_for
+from gesture_gym.game.ladder import Level
+from gesture_gym.game.match import AGENT, HUMANS, Match, MatchConfig, Turn, league_agent, needs_agent
+from gesture_gym.game.opponents import Opponent, load_opponent
+from gesture_gym.game.scoreboard import Scoreboard, clean_name
+from gesture_gym.game.timeline import SimClock
+from gesture_gym.game.trajectory import PlayerTrack
+from gesture_gym.play import events
+from gesture_gym.play.calibrating import Calibrating
+from gesture_gym.play.events import Event
+from gesture_gym.play.options import STALL_AFTER, GameOptions
+from gesture_gym.play.players import Human, Metrics
+from gesture_gym.play.round_record import RoundRecord, turn_report
+
+
+def env_switched(session: Session, space) -> bool:
+    """Whether the env is not the one the options asked for and its action is not two values."""
+    return session.spec.name != session.opts.match.env and getattr(space, "shape", None) != (2,)
+
+
+class Session(Calibrating, RoundRecord):
+    """One window's match: its players, the turn being played, the sim clock and what happened."""
+
+    def __init__(self, opts: GameOptions, has_camera: bool, aspect: float = 16 / 9,
+                 scoreboard: Scoreboard | None = None, render: bool = True) -> None:
+        self.opts = opts
+        self.has_camera = has_camera
+        self.aspect = aspect
+        self.scoreboard = scoreboard
+        self.render_mode = "rgb_array" if render else None
+        self.sim = SimClock(opts.match.slowmo)
+        self.sim.pause(0.0)
+        self.metrics = Metrics()
+        self.log: list[tuple[float, str]] = []  # (loop time, what happened): for tests and --results
+        self.listeners: list[Callable[[Event], None]] = []  # sounds, other presenters
+        self.turns_played: list[dict] = []
+        self.camera: np.ndarray | None = None
+        self.hands: tuple = ()
+        self.steer_palm: tuple[float, float] | None = None  # one player: the steering palm last frame
+        self.hand_state = "lost"
+        self.last_frame_at: float | None = None
+        self.now = 0.0
+        self.trained: Opponent | None = None  # the agent trained in this window
+        self.calib_start = self.calib_timeout = 0.0
+        self.agent_level: int | None = opts.agent_level  # L changes it
+        self.setup(opts.match.env)
+
+    # ---- setting up ---------------------------------------------------------------------------
+
+    def setup(self, env_name: str, keep_names: bool = False) -> None:
+        """A new match on `env_name` (the config made afresh from the options and the knobs)."""
+        opts = self.opts
+        kept = dict(self.match.names) if keep_names else {}
+        self.spec = envs.get_spec(env_name)
+        names = {h: clean_name(n, f"Player {i + 1}") for i, (h, n) in enumerate(zip(HUMANS, opts.names,
+                                                                                   strict=False))}
+        self.config: MatchConfig = replace(opts.match, env=env_name, slowmo=self.sim.rate)
+        self.assist_share = self.config.assist_share
+        self.match = Match(self.config, names)
+        self.match.names.update(kept)
+        self.opponent: Opponent | None = None
+        self.league: dict[str, Opponent] = {}  # --mode league: the agents by driver id
+        self.level: Level | None = None  # the ladder level played, if one
+        if self.config.mode == "league":
+            self._load_league(env_name)
+        elif self.trained is not None and self.trained.trained_env == env_name:
+            self.opponent = self.trained  # the agent trained in this window, until the env changes
+        elif needs_agent(self.config.mode):
+            policy = opts.policy if env_name == opts.match.env and self.agent_level is None else None
+            if self.agent_level is None and not opts.agent_delay_ms and policy is None:
+                self.opponent = load_opponent(env_name, policy)
+            else:
+                self.opponent, self.level = contest_opponent(
+                    env_name, Contest(self.agent_level, opts.agent_delay_ms), policy)
+        self.round_tracks: dict[int, list[PlayerTrack]] = {}  # each round's lanes, for its plots
+        self.round_plots: dict[int, dict] = {}  # each finished round's plot data
+        probe = envs.make(env_name)
+        space = probe.action_space
+        probe.close()
+        people = HUMANS[: self.config.players] if self.config.mode != "watch" else ()  # watch: nobody
+        self.humans = [self._human(h, space) for h in people]
+        self.snapshots: dict[str, Any] = {}  # lane views of turns played this round, by owner
+        self.results_saved = False
+        self.league_file: str | None = None  # --mode league: the standings kept in the day's session
+        self.board_highlight: set[int] = set()
+        self.turn: Turn | None = None
+
+    def _load_league(self, env_name: str) -> None:
+        """The league's agents from their files, named by --name (after the players') or file name."""
+        from pathlib import Path
+
+        from gesture_gym.game.opponents import policy_opponent
+
+        names = self.opts.names[self.config.players:]
+        for i, path in enumerate(self.opts.league):
+            driver = league_agent(i + 1)
+            self.league[driver] = policy_opponent(env_name, path)
+            given = names[i] if i < len(names) else ""
+            self.match.names[driver] = clean_name(given, Path(path).stem)
+
+    def _human(self, hid: str, space) -> Human:
+        hand = None
+        if self.has_camera:
+            mapping = self.opts.hand.mapping or self.spec.default_mapping
+            if is_two_axis(mapping) and env_switched(self, space):
+                mapping = self.spec.default_mapping  # Tab from the lander: this env takes one value
+            # the rate limit is the Turn's, one for all
+            config = config_for(mapping, self.opts.hand.mapper, self.aspect)
+            if self.config.players == 2 and mapping == "position":
+                centre = 0.25 if hid == "p1" else 0.75  # each player's own half of the picture
+                config = replace(config, calibration=Calibration(centre, 0.125))
+            hand = HandController(self.spec, space, mapping, config, aspect=self.aspect)
+        return Human(hid, hand, KeyController(self.spec, space), "HAND" if hand else "KEYS")
+
+    def note(self, now: float, what: str) -> None:
+        self.log.append((round(now, 6), what))
+
+    def emit(self, kind: str, now: float, **data: Any) -> None:
+        event = Event(kind, now, data)
+        for listen in self.listeners:
+            listen(event)
+
+    # ---- turns --------------------------------------------------------------------------------
+
+    def new_turn(self, now: float) -> Turn:
+        """Close the turn being played and set up the match's current one (its clock not started)."""
+        self.close_turn()
+        if self.match.plan.turn == 1:
+            self.snapshots = {}
+        agent = self.opponent.act if self.opponent is not None else None
+        reset_agent(agent)  # a delayed agent forgets what it saw last turn
+        if self.league:
+            agent = {driver: o.act for driver, o in self.league.items()}
+        self.turn = self.match.start(agent, self.sim.sim(now), self.render_mode)
+        self.turn.assist_share = self.assist_share
+        for h in self.humans:
+            if h.decision is not None:
+                self.turn.use(h.id, h.decision)
+        self.emit(events.TURN_STARTED, now, round=self.turn.plan.round, turn=self.turn.plan.turn)
+        return self.turn
+
+    def close_turn(self) -> None:
+        if self.turn is not None:
+            self.turn.close()
+            self.turn = None
+
+    def set_clock(self, now: float, running: bool) -> None:
+        if running:
+            self.sim.resume(now)
+        else:
+            self.sim.pause(now)
+
+    def advance(self, now: float) -> None:
+        """Step the turn up to the sim time of loop time `now`."""
+        self._stepping(now, lambda: self.turn.advance(self.sim.sim(now)))
+
+    def _stepping(self, now: float, step: Callable[[], Any]) -> None:
+        """Run `step` (which steps the turn), count its env steps (F3) and emit what it made happen."""
+        lanes, before = self.turn.lanes, self.turn.clock.k
+        counts = [(lane.score.falls, lane.score.swing_ups, lane.score.knockdowns) for lane in lanes]
+        step()
+        for _ in range(self.turn.clock.k - before):  # a hand frame's steps count too
+            self.metrics.steps.append(now)
+        for lane, (falls, ups, downs) in zip(lanes, counts, strict=True):
+            score, owner = lane.score, lane.plan.owner
+            for kind, grew in ((events.FELL, score.falls > falls), (events.SWUNG_UP, score.swing_ups > ups),
+                               (events.DROPPED, score.knockdowns > downs)):
+                if grew:
+                    self.emit(kind, now, owner=owner)
+
+    def end_turn(self, now: float, snapshot: Callable[[Any, int], Any]) -> None:
+        """Record the finished turn; `snapshot(lane, i)` keeps how each lane looked at its end."""
+        turn = self.turn
+        self.turns_played.append(turn_report(turn))
+        for i, lane in enumerate(turn.lanes):
+            self.snapshots[lane.plan.owner] = snapshot(lane, i)
+        self.keep_tracks(turn)
+        self.match.finish(turn)
+        self.emit(events.TURN_OVER, now, round=turn.plan.round, turn=turn.plan.turn)
+        r = turn.plan.round
+        if len([x for x in self.match.results if x.plan.round == r]) == len(self.match.plans_of_round(r)):
+            w = self.match.round_winner(r)
+            kind = events.ROUND_DRAWN if w is None else events.ROUND_LOST if w == AGENT else events.ROUND_WON
+            self.emit(kind, now, round=r, winner=w)
+        if self.match.finished:
+            self.emit(events.MATCH_OVER, now, winner=self.match.outcome().winner)
+
+    def undo_turn(self) -> None:
+        """Forget the turn just finished (R on its banner plays it again)."""
+        self.match.index -= 1
+        self.match.results.pop()
+        self.turns_played.pop()
+
+    # ---- input --------------------------------------------------------------------------------
+
+    def track(self, now: float, rgb: np.ndarray | None, hf, captured: float, stepping: bool) -> None:
+        """A tracked camera picture (`captured`: its capture time on the loop clock)."""
+        self.now = now
+        self.camera = rgb
+        self.hands = tuple(h.landmarks for h in hf.hands)
+        self.last_frame_at = now
+        self.metrics.frames.append(now)
+        self.metrics.frames_total += 1
+        sim_t = self.sim.sim(captured)
+        driving: dict[str, Decision] = {}
+        for i, h in enumerate(self.humans):
+            if h.hand is None:
+                continue
+            lm = self._hand_of(hf, i)
+            d = h.hand.decide(captured, lm)  # filters and grace in real seconds, slow motion or not
+            if i == 0:
+                self.hand_state = d.state
+            if h.source == "HAND":
+                h.decision = driving[h.id] = d
+        self.drive(sim_t, driving, stepping)
+
+    def _hand_of(self, hf, index: int) -> np.ndarray | None:
+        """Player `index`'s hand: with one player the one nearest where the steering hand was (a
+        second hand in view only makes gestures); with two, the best hand in their half."""
+        if not hf.hands:
+            return None
+        if self.config.players == 1:
+            hands = [h.landmarks for h in hf.hands]
+            if len(hands) > 1 and self.steer_palm is not None:
+                last = self.steer_palm
+                hands.sort(key=lambda lm: math.dist(palm_centre(lm), last))
+            self.steer_palm = palm_centre(hands[0])
+            return hands[0]
+        side = [h for h in hf.hands if (float(h.landmarks[0, 0]) < 0.5) == (index == 0)]
+        return max(side, key=lambda h: h.score).landmarks if side else None
+
+    def drive(self, sim_t: float, decisions: dict[str, Decision], stepping: bool) -> None:
+        """Hand the decisions to the turn: stepping up to sim_t while playing, else held for later."""
+        if self.turn is None or not decisions:
+            return
+        if stepping:
+            self._stepping(self.now, lambda: self.turn.observe_all(sim_t, decisions))
+        else:
+            for player, d in decisions.items():
+                self.turn.use(player, d)
+
+    def steer(self, now: float, steering: list[tuple[bool, bool, float | None]], stepping: bool) -> None:
+        """Keys or the mouse drive a player while held (and always without a camera).
+
+        `steering[i]` is player i's (left held, right held, mouse value in [-1, 1] or None)."""
+        sim_t = self.sim.sim(now)
+        driving: dict[str, Decision] = {}
+        for h, (left, right, mouse) in zip(self.humans, steering, strict=False):
+            if mouse is not None or left or right or h.hand is None:
+                d = h.keys.decide(now, left, right, mouse)
+                h.source = "MOUSE" if mouse is not None else "KEYS"
+                h.decision = driving[h.id] = d
+            else:
+                h.keys.decide(now, False, False)
+                if h.source != "HAND":
+                    h.source = "HAND"
+                    if h.hand.last is not None:
+                        h.decision = driving[h.id] = h.hand.last
+        self.drive(sim_t, driving, stepping)
+
+    def camera_stalled(self, now: float, source_stalled: bool) -> bool:
+        """Whether the camera counts as stopped: the source says so, or no picture for STALL_AFTER s."""
+        if not self.has_camera:
+            return False
+        quiet = self.last_frame_at is None or now - self.last_frame_at > STALL_AFTER
+        return source_stalled or (quiet and self.last_frame_at is not None)
+
+    # ---- knobs and calibration ----------------------------------------------------------------
+
+    def set_slowmo(self, now: float, rate: float) -> None:
+        self.sim.set_rate(now, rate)
+        self.config = replace(self.config, slowmo=rate)
+
+    def set_share(self, share: float) -> None:
+        self.assist_share = round(float(np.clip(share, 0, 1)), 2)
+        if self.turn is not None:
+            self.turn.assist_share = self.assist_share
+
+    @property
+    def render_fps(self) -> float:
+        """The env's own render rate (Pendulum 30, CartPole 50), kept within 30..60 redraws a second."""
+        fps = 30.0
+        if self.turn is not None:
+            fps = float(self.turn.lanes[0].arena.env.metadata.get("render_fps", 30))
+        return min(60.0, max(30.0, fps))
+
+    def name_of(self, owner: str, short: bool = False) -> str:
+        if owner == "p1" and self.config.players == 1 and not short:
+            return "YOU"
+        return self.match.names.get(owner, owner).upper()

@@ -1,0 +1,98 @@
+"""Train, then challenge (#17): the in-class run (gesture_gym.agents.class_run) as the window sees it: a
+fresh DDPG agent learns on a background thread until its env's competence target is met or the
+time budget runs out; then it becomes the opponent (and is kept in the data folder)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from gesture_gym.errors import UserError
+from gesture_gym.game.opponents import Opponent
+
+DEFAULT_BUDGET = 60.0  # seconds: the lesson-sized wait (gesture_gym.agents.competence.DEFAULT_BUDGET)
+
+
+class TrainingRun:
+    """`TrainingRun(env, budget)` starts at once; poll `finished` (competent), `out_of_budget`,
+    `returns`, `time_left`, `picture()`; `train_on()` after a spent budget; `opponent()`."""
+
+    def __init__(self, env_name: str, budget: float = DEFAULT_BUDGET, seed: int = 0) -> None:
+        try:
+            from gesture_gym.agents.class_run import ClassTraining
+        except ImportError as exc:  # pragma: no cover - the agents package ships with the app
+            raise UserError(f"training is not available here ({exc})") from None
+        if not (math.isfinite(budget) and budget > 0):
+            raise UserError(f"the training budget must be a positive number of seconds, not {budget}: "
+                            "use --train-budget 60")
+        self.env_name, self.budget = env_name, float(budget)
+        self.run = ClassTraining(env_name, budget, seed=seed)
+        self.target = self.run.target
+        self.kept_name: str | None = None
+
+    # What the window shows -------------------------------------------------------------------
+    @property
+    def returns(self) -> list[float]:
+        return self.run.returns
+
+    @property
+    def error(self) -> BaseException | None:
+        return self.run.error
+
+    @property
+    def finished(self) -> bool:
+        """Competent: the challenge can start."""
+        return self.run.competent
+
+    @property
+    def out_of_budget(self) -> bool:
+        return self.run.ended and self.run.outcome.reason == "budget"
+
+    @property
+    def time_left(self) -> float:
+        return self.run.time_left
+
+    @property
+    def episodes_done(self) -> int:
+        return self.run.episodes
+
+    @property
+    def episodes(self) -> int:
+        """The curve's width in episodes: it grows as training goes on."""
+        return max(20, int(self.episodes_done * 1.25) + 1)
+
+    @property
+    def last_return(self) -> float:
+        return self.returns[-1] if self.returns else float("nan")
+
+    @property
+    def target_line(self) -> float:
+        """The target on the return axis (CartPole's: the whole episode's 500)."""
+        return float(self.target.target)
+
+    def line(self) -> str:
+        return self.run.line()
+
+    def picture(self) -> np.ndarray | None:
+        return self.run.picture()
+
+    # What the teacher can do -----------------------------------------------------------------
+    def train_on(self) -> None:
+        """T after a spent budget: another budget's worth, from where it stopped."""
+        self.run.train_on(self.budget)
+
+    def keep(self) -> str:
+        """Save the agent in the data folder (once); its name for `--policy`."""
+        if self.kept_name is None:
+            self.kept_name = self.run.keep().stem
+        return self.kept_name
+
+    def opponent(self) -> Opponent:
+        """The trained policy as the agent to beat."""
+        policy = self.run.policy()
+        note = f"{self.run.outcome.line(self.target)}; kept as {self.keep()}"
+        return Opponent("fresh DDPG agent", policy.act, note, self.env_name)
+
+    def stop(self) -> None:
+        self.run.stop()  # closes the env without quitting pygame under the window

@@ -1,0 +1,153 @@
+"""Headless replay: a recorded clip drives an env through the live pipeline; writes results and video.
+
+source -> tracker -> mapper -> session (arena at its physical rate, on the video's clock) -> recorder.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import sys
+import tempfile
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from gesture_gym import atomic, envs
+from gesture_gym.errors import UserError
+from gesture_gym.game.controllers import HandController
+from gesture_gym.game.match import HUMANS, Turn, solo_turn
+from gesture_gym.game.options import HandOptions
+from gesture_gym.progress import Progress
+from gesture_gym.replay.recorder import VideoRecorder, solo_frame
+from gesture_gym.vision.frames import VideoSource, open_file
+from gesture_gym.vision.model import load_model
+from gesture_gym.vision.tracker import HandTracker
+from gesture_gym.vision.worker import tracked
+
+PLAYER = HUMANS[0]
+
+
+@dataclass(frozen=True)
+class ReplayOptions:
+    video: str
+    env: str = "pendulum"
+    hand: HandOptions = field(default_factory=HandOptions)  # mapping, mapper, seconds to calibrate
+    seed: int = 0
+    out: str = "out/replay"
+    mirror: bool = True
+    model: str | None = None
+    write_video: bool = True
+    allow_partial: bool = False  # a damaged or cut clip: exit 0 all the same (results say partial)
+    progress: bool | None = None  # None: when stderr is a terminal
+
+
+def check_out_dir(out: Path) -> None:
+    """Create `out` if needed and make sure we can write there, or say what to do."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=out, prefix=".probe.")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise UserError(f"cannot write to {out} ({exc.strerror}): choose another --out DIR") from None
+
+
+def run_replay(opts: ReplayOptions) -> dict[str, Any]:
+    """Replay `opts.video`; write results.json (and replay.mp4) into `opts.out`; return the results."""
+    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")  # no window, no display needed
+    os.environ.setdefault("SDL_AUDIODRIVER", "dummy")  # envs call pygame.init(): no sound device
+    spec = envs.get_spec(opts.env)
+    out = Path(opts.out)
+    outputs = {out / "results.json", out / "replay.mp4"}
+    if Path(opts.video).resolve() in {p.resolve() for p in outputs}:
+        raise UserError(f"{opts.video} is an output of a replay into {out}: it would be overwritten; "
+                        "choose another --out DIR")
+    check_out_dir(out)
+    try:
+        source = open_file(opts.video, mirror=opts.mirror)  # a file only: "5" is not camera 5
+    except UserError as exc:
+        hint = "; for a camera use `gesture-gym play --camera N`" if opts.video.strip().isdigit() else ""
+        raise UserError(f"{exc}{hint}") from None
+    turn = solo_turn(spec.name, opts.seed)  # the game's own stepping: a replay is what a class saw
+    arena = turn.lanes[0].arena
+    controller = HandController(spec, arena.env.action_space, opts.hand.mapping, opts.hand.mapper,
+                                aspect=source.width / source.height)
+    if opts.hand.calibrate is not None:
+        controller.start_calibration(opts.hand.calibrate)
+    model = load_model(opts.model)
+    recorder = VideoRecorder(out / "replay.mp4", source.fps) if opts.write_video else None
+    frames = frames_with_hand = 0
+    env_rgb, env_version = None, -1
+    ok = False
+    bar = Progress(source.frame_count, "replay", enabled=opts.progress)
+    try:
+        with HandTracker(model, num_hands=1) as tracker:
+            # a worker thread pays off only when there is drawing and encoding to overlap
+            pairs = tracked(source, tracker) if recorder else ((f, tracker.track(f)) for f in source)
+            # closed before the tracker is: a worker still inside MediaPipe when Ctrl-C tears the
+            # tracker down aborts the process (SIGABRT) instead of exiting 130
+            with contextlib.closing(pairs):
+                for frame, hf in pairs:
+                    hand = hf.hands[0].landmarks if hf.hands else None
+                    decision = controller.decide(hf.t, hand)
+                    turn.observe(hf.t, PLAYER, decision)
+                    frames += 1
+                    frames_with_hand += hand is not None
+                    if recorder is not None:
+                        if arena.version != env_version:
+                            env_rgb, env_version = arena.render(), arena.version
+                        recorder.write(solo_frame(spec, frame.rgb, hf, decision, arena, env_rgb))
+                    bar.update(1, ret=arena.episode.ret)
+        if frames == 0:
+            raise UserError(f"{opts.video} has no frames that decode: check the file, or record a new clip")
+        ok = True
+    finally:
+        bar.close()
+        source.close()
+        arena.close()
+        if recorder is not None:
+            recorder.finish(ok)
+    results = _results(opts, spec, source.fps, turn, controller, frames, frames_with_hand)
+    partial = isinstance(source, VideoSource) and source.partial
+    if partial:
+        results["partial"] = {"frames_read": source.frames_read, "frame_count": source.frame_count}
+    atomic.write_json(out / "results.json", results)
+    if not opts.write_video:
+        (out / "replay.mp4").unlink(missing_ok=True)  # an older run's video would not match these results
+    if partial:
+        if not opts.allow_partial:
+            raise UserError(f"{source.damage_line()}: {out / 'results.json'} is marked partial; "
+                            "pass --allow-partial to accept it")
+        sys.stderr.write(f"gesture-gym replay: warning: {source.damage_line()}\n")
+    return results
+
+
+def calibration_dict(calibration) -> dict[str, float] | list[dict[str, float]]:
+    """A calibration for results.json: {"neutral", "span"}, or one per axis of a two-axis mapping."""
+    if isinstance(calibration, tuple):
+        return [calibration_dict(c) for c in calibration]
+    return {k: round(v, 6) for k, v in asdict(calibration).items()}
+
+
+def _results(opts: ReplayOptions, spec: envs.EnvSpec, fps: float, turn: Turn,
+             controller: HandController, frames: int, frames_with_hand: int) -> dict[str, Any]:
+    lane = turn.lanes[0]
+    episodes = [e for e in lane.arena.episodes if e.steps]
+    return {
+        "video": opts.video,
+        "env": spec.name,
+        "env_id": spec.env_id,
+        "env_kwargs": spec.kwargs,
+        "mapping": controller.mapping,
+        "calibration": calibration_dict(controller.mapper.calibration),
+        "mirror": opts.mirror,
+        "seed": opts.seed,
+        "fps": round(fps, 6),
+        "dt": lane.arena.dt,
+        "frames": frames,
+        "frames_with_hand": frames_with_hand,
+        "episode_return": round(episodes[0].ret, 6) if episodes else 0.0,
+        "episodes": [e.as_dict() for e in episodes],
+        "steps": [r.as_dict() for r in lane.records],
+    }

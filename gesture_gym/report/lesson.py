@@ -1,0 +1,136 @@
+"""What a lesson report shows, gathered from what the day left: the scoreboard, the day's session
+folder (leagues, matches), results JSON files with their round pictures, agents trained in class."""
+
+from __future__ import annotations
+
+import csv
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from gesture_gym.game import journal
+from gesture_gym.game.scoreboard import Entry, Scoreboard
+
+
+@dataclass
+class TrainedAgent:
+    name: str
+    env: str
+    created: str
+    episodes: int
+    seconds: float
+    evaluation: float | None
+    returns: list[float]  # the learning curve, one return an episode
+    moving_avg: list[float]
+    picture: Path | None  # NAME-curve.png where train wrote one
+
+
+@dataclass
+class Match:
+    """A results JSON of `play --results` or `replay` (or a match the session recorded)."""
+
+    path: Path
+    data: dict[str, Any]
+    pictures: list[Path] = field(default_factory=list)  # round pictures saved beside it
+
+
+@dataclass
+class Lesson:
+    day: str
+    board: list[Entry]  # the scoreboard's entries of the day, oldest first
+    top: dict[str, list[Entry]]  # per env played today: the scoreboard's best
+    leagues: list[dict[str, Any]]
+    matches: list[Match]
+    agents: list[TrainedAgent]
+    created: float = field(default_factory=time.time)
+
+    @property
+    def empty(self) -> bool:
+        return not (self.board or self.leagues or self.matches or self.agents)
+
+
+def _floats(rows: list[dict[str, str]], key: str) -> list[float]:
+    out = []
+    for r in rows:
+        try:
+            out.append(float(r[key]))
+        except (KeyError, TypeError, ValueError):
+            continue
+    return out
+
+
+def trained_agent(manifest_file: Path) -> TrainedAgent | None:
+    """An agent `gesture-gym train` wrote (NAME.json with NAME-log.csv beside it), or None."""
+    try:
+        m = json.loads(manifest_file.read_text(encoding="utf-8"))
+        if m.get("format") != "gesture-gym-policy":
+            return None
+        stem = manifest_file.with_suffix("")
+        log = manifest_file.with_name(f"{stem.name}-log.csv")
+        rows = list(csv.DictReader(log.open(encoding="utf-8"))) if log.is_file() else []
+        training = m.get("training") or {}
+        ev = (m.get("evaluation") or {}).get("mean")
+        picture = manifest_file.with_name(f"{stem.name}-curve.png")
+        # `train` writes NAME-log.csv; an agent kept from the game (T) has its curve in the manifest
+        returns = _floats(rows, "return") or [float(r) for r in m.get("curve") or []]
+        return TrainedAgent(stem.name, str(m["env"]["name"]), str(m.get("created", "")),
+                            int(training.get("episodes", len(returns))),
+                            float(training.get("wall_seconds", 0.0)),
+                            None if ev is None else float(ev), returns,
+                            _floats(rows, "moving_avg"), picture if picture.is_file() else None)
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return None
+
+
+def _agents(day: str, folders: list[Path]) -> list[TrainedAgent]:
+    """Agents created on `day` in `folders` (and their subfolders one deep), oldest first."""
+    seen, out = set(), []
+    for folder in folders:
+        files = [*folder.glob("*.json"), *folder.glob("*/*.json")] if folder.is_dir() else []
+        for f in files:
+            agent = trained_agent(f)
+            if agent is not None and agent.created.startswith(day) and f.resolve() not in seen:
+                seen.add(f.resolve())
+                out.append(agent)
+    return sorted(out, key=lambda a: (a.created, a.name))
+
+
+def match(path: Path) -> Match | None:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(data, dict) or "turns" not in data:
+        return None
+    pictures = sorted(p for p in path.parent.glob(f"{path.stem}*.png"))
+    return Match(path, data, pictures)
+
+
+def gather(day: str | None = None, scoreboard: str | Path | None = None, results: list[Path] = (),
+           agent_folders: list[Path] = ()) -> Lesson:
+    """Everything the report shows for `day` (default today)."""
+    from gesture_gym.agents.kept import agents_dir
+
+    day = day or journal.today()
+    start = journal.day_start(day)
+    board = Scoreboard(scoreboard)
+    try:
+        entries = [e for e in board.since(start) if e.created < start + 86400]
+        top = {env: board.top(env) for env in dict.fromkeys(e.env for e in entries)}
+    finally:
+        board.close()
+    leagues = [data for _, data in journal.records(day, "league")]
+    matches, seen = [], set()
+    for p, data in journal.records(day, "match"):
+        kept = Path(data["results_file"]) if data.get("results_file") else None
+        m = match(kept) if kept is not None and kept.is_file() else None  # with the pictures beside it
+        if m is not None:
+            seen.add(kept.resolve())
+        elif (m := match(p)) is None:
+            continue
+        matches.append(m)
+    matches += [m for p in results if p.resolve() not in seen and (m := match(p)) is not None]
+    agents = _agents(day, [agents_dir(), *agent_folders])
+    return Lesson(day, entries, top, leagues, matches, agents)

@@ -1,0 +1,238 @@
+"""Overlays and full screens drawn over the game: countdown, pause, camera stall, calibration, round
+banner, results with name entry, scoreboard, help, debug, and a passing message (toast)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import pygame
+
+from gesture_gym.ui import theme
+from gesture_gym.ui.layout import Layout, unit
+from gesture_gym.ui.panels import chip, px, text
+
+HELP_KEYS = (
+    ("Left / Right or A / D", "steer without a hand (P1; 2 players: P1 A/D, P2 arrows)"),
+    ("Mouse button + move", "steer with the mouse"),
+    ("Space", "pause / resume"),
+    ("R", "restart the round"),
+    ("C", "recalibrate the hand (roll or move it fully both ways)"),
+    ("Tab", "switch env (and gentler presets)"),
+    ("S", "slow motion: 1x, 0.75x, 0.5x, 0.25x"),
+    ("Up / Down", "assist mode: your share of the action"),
+    ("T", "train a fresh agent, then challenge it"),
+    ("M", "sound off / on"),
+    ("L / V", "next agent level (the ladder) / the agent's value map, live (Pendulum)"),
+    ("H", "this help"),
+    ("F3 / F11", "debug: fps and measured latency / fullscreen"),
+    ("Esc", "quit"),
+)
+
+
+@dataclass
+class ResultRow:
+    name: str
+    colour: tuple[int, int, int]
+    cells: list[str]
+    points: float = 0.0  # what orders a league's rows
+
+
+@dataclass
+class ResultsView:
+    headline: str
+    winner_colour: tuple[int, int, int]
+    columns: list[str]
+    rows: list[ResultRow]
+    lines: list[str] = field(default_factory=list)
+    prompt: str = ""  # "Name for Player 1:"
+    typed: str = ""
+    footer: str = "Enter: save and see the scoreboard   R: play again   Esc: quit"
+
+
+@dataclass
+class BoardView:
+    title: str
+    columns: list[str]
+    rows: list[list[str]]
+    highlight: set[int] = field(default_factory=set)
+    footer: str = "Enter or R: play again   Tab: switch env   Esc: quit"
+    note: str = ""
+
+
+def dim(surf: pygame.Surface, rect: pygame.Rect | None = None, alpha: int = 170) -> None:
+    rect = rect or surf.get_rect()
+    shade = pygame.Surface(rect.size, pygame.SRCALPHA)
+    shade.fill((0, 0, 0, alpha))
+    surf.blit(shade, rect)
+
+
+def lanes_area(lay: Layout) -> pygame.Rect:
+    """The rectangle covering every lane."""
+    rects = [r for lane in lay.lanes for r in lane]
+    return rects[0].unionall(rects[1:])
+
+
+def countdown(surf: pygame.Surface, lay: Layout, number: str, title: str, sub: str) -> None:
+    """A box over the lanes: whose round, a big number, and that everyone starts alike."""
+    area = lanes_area(lay)
+    dim(surf, area, 150)
+    u = lay.unit
+    box = pygame.Rect(0, 0, min(area.w - px(u, 40), px(u, 760)), min(area.h - px(u, 40), px(u, 420)))
+    box.center = area.center
+    pygame.draw.rect(surf, theme.BG, box, border_radius=px(u, 16))
+    pygame.draw.rect(surf, theme.WARN, box, 4, border_radius=px(u, 16))
+    text(surf, title, px(u, 48), theme.TEXT, (box.centerx, box.y + px(u, 26)), "midtop", bold=True,
+         max_w=box.w - 30)
+    text(surf, number, px(u, 230), theme.WARN, (box.centerx, box.centery + px(u, 10)), "center",
+         bold=True)
+    text(surf, sub, px(u, 28), theme.MUTED, (box.centerx, box.bottom - px(u, 24)), "midbottom",
+         max_w=box.w - 30)
+
+
+def banner(surf: pygame.Surface, lay: Layout, title: str, sub: str = "",
+           colour: tuple[int, int, int] = theme.WARN) -> None:
+    """A message across the lanes (paused, camera stopped, round over)."""
+    area = lanes_area(lay)
+    u = lay.unit
+    box = pygame.Rect(area.x, 0, area.w, px(u, 150) if sub else px(u, 100))
+    box.center = area.center
+    dim(surf, box, 215)
+    pygame.draw.rect(surf, colour, box, 4)
+    text(surf, title, px(u, 54), colour, (box.centerx, box.y + px(u, 16)), "midtop", bold=True,
+         max_w=box.w - 30)
+    if sub:
+        text(surf, sub, px(u, 30), theme.TEXT, (box.centerx, box.bottom - px(u, 18)), "midbottom",
+             max_w=box.w - 30)
+
+
+def progress(surf: pygame.Surface, lay: Layout, title: str, sub: str, frac: float) -> None:
+    banner(surf, lay, title, sub, theme.AGENT)
+    area = lanes_area(lay)
+    u = lay.unit
+    bar = pygame.Rect(0, 0, area.w * 2 // 3, px(u, 22))
+    bar.midtop = (area.centerx, area.centery + px(u, 90))
+    pygame.draw.rect(surf, theme.PANEL, bar, border_radius=8)
+    fill = bar.copy()
+    fill.w = round(bar.w * max(0.0, min(1.0, frac)))
+    pygame.draw.rect(surf, theme.AGENT, fill, border_radius=8)
+
+
+def _panel(surf: pygame.Surface, u: float) -> pygame.Rect:
+    dim(surf, alpha=200)
+    w, h = surf.get_size()
+    box = pygame.Rect(0, 0, min(w - px(u, 40), px(u, 1100)), h - px(u, 70))
+    box.center = (w // 2, h // 2)
+    pygame.draw.rect(surf, theme.BG, box, border_radius=px(u, 16))
+    pygame.draw.rect(surf, theme.PANEL, box, 3, border_radius=px(u, 16))
+    return box
+
+
+def _table(surf: pygame.Surface, box: pygame.Rect, y: int, u: float, columns: Sequence[str],
+           rows: Sequence[tuple[tuple[int, int, int], Sequence[str], bool]], size: int) -> int:
+    """Rows of cells under column titles; the first column left-aligned, the rest right-aligned."""
+    x0, x1 = box.x + px(u, 40), box.right - px(u, 40)
+    first_w = (x1 - x0) * 0.34
+    rest = (x1 - x0 - first_w) / max(1, len(columns) - 1)
+    xs = [x0] + [x0 + first_w + rest * (i + 1) for i in range(len(columns) - 1)]
+    for i, c in enumerate(columns):
+        text(surf, c, px(u, 24), theme.MUTED, (xs[i], y), "topleft" if i == 0 else "topright")
+    y += px(u, 34)
+    for colour, cells, strong in rows:
+        line_h = size + px(u, 12)
+        if strong:
+            pygame.draw.rect(surf, theme.PANEL, (x0 - 10, y - 4, x1 - x0 + 20, line_h), border_radius=8)
+        for i, cell in enumerate(cells):
+            c = colour if i == 0 else theme.TEXT
+            text(surf, cell, size, c, (xs[i], y), "topleft" if i == 0 else "topright", bold=i == 0,
+                 max_w=int(first_w if i == 0 else rest) - 8)
+        y += line_h
+    return y
+
+
+def results(surf: pygame.Surface, v: ResultsView) -> pygame.Rect:
+    u = unit(surf.get_size())
+    box = _panel(surf, u)
+    y = box.y + px(u, 24)
+    text(surf, "RESULTS", px(u, 30), theme.MUTED, (box.centerx, y), "midtop", bold=True)
+    y += px(u, 40)
+    r = text(surf, v.headline, px(u, 58), v.winner_colour, (box.centerx, y), "midtop", bold=True,
+             max_w=box.w - px(u, 40))
+    y = r.bottom + px(u, 24)
+    y = _table(surf, box, y, u, v.columns, [(row.colour, [row.name, *row.cells], False)
+                                              for row in v.rows], px(u, 40 if len(v.rows) <= 4 else 30))
+    y += px(u, 8)
+    for line in v.lines:
+        text(surf, line, px(u, 26), theme.MUTED, (box.centerx, y), "midtop", max_w=box.w - px(u, 40))
+        y += px(u, 32)
+    if v.prompt:
+        y += px(u, 10)
+        field_rect = pygame.Rect(0, 0, box.w * 2 // 3, px(u, 58))
+        field_rect.midtop = (box.centerx, y + px(u, 34))
+        text(surf, v.prompt, px(u, 30), theme.TEXT, (box.centerx, y), "midtop", bold=True)
+        pygame.draw.rect(surf, theme.PANEL, field_rect, border_radius=8)
+        pygame.draw.rect(surf, theme.WARN, field_rect, 3, border_radius=8)
+        text(surf, v.typed + "_", px(u, 40), theme.WARN, (field_rect.x + 16, field_rect.centery),
+             "midleft", bold=True, max_w=field_rect.w - 30)
+    text(surf, v.footer, px(u, 24), theme.MUTED, (box.centerx, box.bottom - px(u, 20)), "midbottom",
+         max_w=box.w - 30)
+    return box
+
+
+def scoreboard(surf: pygame.Surface, v: BoardView) -> pygame.Rect:
+    u = unit(surf.get_size())
+    box = _panel(surf, u)
+    y = box.y + px(u, 24)
+    r = text(surf, v.title, px(u, 48), theme.WARN, (box.centerx, y), "midtop", bold=True,
+             max_w=box.w - 40)
+    y = r.bottom + px(u, 16)
+    if not v.rows:
+        text(surf, "No scores yet: play a round!", px(u, 36), theme.MUTED, (box.centerx, y + px(u, 60)),
+             "midtop")
+    rows = [(theme.HUMAN if i in v.highlight else theme.TEXT, cells, i in v.highlight)
+            for i, cells in enumerate(v.rows)]
+    y = _table(surf, box, y, u, v.columns, rows, px(u, 32))
+    if v.note:
+        text(surf, v.note, px(u, 24), theme.MUTED, (box.centerx, box.bottom - px(u, 56)), "midbottom",
+             max_w=box.w - 30)
+    text(surf, v.footer, px(u, 24), theme.MUTED, (box.centerx, box.bottom - px(u, 20)), "midbottom",
+         max_w=box.w - 30)
+    return box
+
+
+def help_screen(surf: pygame.Surface, lines: str = "") -> pygame.Rect:
+    u = unit(surf.get_size())
+    box = _panel(surf, u)
+    y = box.y + px(u, 24)
+    text(surf, "KEYS", px(u, 48), theme.WARN, (box.centerx, y), "midtop", bold=True)
+    y += px(u, 64)
+    size = px(u, 30)
+    for key, what in HELP_KEYS:
+        text(surf, key, size, theme.TEXT, (box.x + px(u, 300), y), "topright", bold=True)
+        text(surf, what, size, theme.MUTED, (box.x + px(u, 330), y), max_w=box.right - box.x - px(u, 350))
+        y += size + px(u, 8)
+    if lines:
+        text(surf, lines, px(u, 24), theme.MUTED, (box.centerx, box.bottom - px(u, 20)), "midbottom",
+             max_w=box.w - 30)
+    return box
+
+
+def debug(surf: pygame.Surface, lines: Sequence[str]) -> pygame.Rect:
+    u = unit(surf.get_size())
+    size = px(u, 24)
+    w = max(theme.font(size).size(s)[0] for s in lines) + px(u, 24)
+    box = pygame.Rect(0, 0, w, len(lines) * (size + 4) + px(u, 16))
+    box.topright = (surf.get_width() - px(u, 14), px(u, 160))
+    dim(surf, box, 220)
+    pygame.draw.rect(surf, theme.AGENT, box, 2)
+    y = box.y + px(u, 8)
+    for s in lines:
+        text(surf, s, size, theme.TEXT, (box.x + px(u, 12), y))
+        y += size + 4
+    return box
+
+
+def toast(surf: pygame.Surface, message: str) -> pygame.Rect:
+    u = unit(surf.get_size())
+    w, h = surf.get_size()
+    return chip(surf, message, theme.WARN, (w // 2, h - px(u, 44)), px(u, 28), "midbottom")
