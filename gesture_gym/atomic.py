@@ -31,8 +31,12 @@ def atomic_path(path: str | Path, suffix: str | None = None) -> Iterator[Path]:
     """Yield a temporary path beside `path`; on success it replaces `path`, on error it is removed.
 
     `suffix` defaults to the target's own (writers such as cv2.VideoWriter pick a format by it).
+    A target that exists and is not a regular file (a device, a FIFO, a symlink) is refused, not replaced.
     """
+    from gesture_gym.outputs import refuse_special
+
     path = Path(path)
+    refuse_special(path)
     fd, tmp = tempfile.mkstemp(
         prefix=f".{path.name}.", suffix=suffix if suffix is not None else path.suffix,
         dir=path.parent,

@@ -94,29 +94,12 @@ def numbers(lo: float | None = None, hi: float | None = None, lo_open: bool = Fa
     return parse
 
 
-def check_output_file(path: str | None, flag: str) -> None:
-    """Before long work: `path` (a file the command writes at its end) can be written, or UserError."""
-    import os
-    import tempfile
-    from pathlib import Path
+def check_output_file(path: str | None, flag: str, inputs=()) -> None:
+    """Before long work: `path` (a file the command writes at its end) can be written, is not special
+    and is none of `inputs`, or UserError (the rule of gesture_gym/outputs.py)."""
+    from gesture_gym.outputs import check_output
 
-    from gesture_gym.errors import UserError
-
-    if path is None:
-        return
-    target = Path(path)
-    if target.is_dir():
-        raise UserError(f"{flag} {path} is a folder: give a file name, e.g. {target / 'out'}{target.suffix}")
-    folder = target.parent
-    if not folder.is_dir():
-        raise UserError(f"{flag} {path}: the folder {folder} does not exist: create it or choose another path")
-    try:
-        fd, probe = tempfile.mkstemp(dir=folder, prefix=".write-test-")
-        os.close(fd)
-        os.unlink(probe)
-    except OSError as exc:
-        raise UserError(f"{flag} {path}: cannot write in {folder} ({exc.strerror}): choose another "
-                        "folder") from None
+    check_output(path, flag, inputs)
 
 
 def camera(text: str) -> str:

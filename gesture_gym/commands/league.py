@@ -38,13 +38,14 @@ def run(args: argparse.Namespace) -> int:
     from gesture_gym.game import journal
     from gesture_gym.game.league import agent_files, load_entrants, run_league
     from gesture_gym.game.scoreboard import Scoreboard
+    from gesture_gym.outputs import agent_inputs, check_output
 
     if args.episodes < 1:
         raise UserError("--episodes must be at least 1")
     env = get_spec(args.env).name
-    if args.out is not None and not args.out.parent.is_dir():
-        raise UserError(f"--out {args.out}: the folder {args.out.parent} does not exist")
-    entrants, refused = load_entrants(agent_files(args.agents), env, args.names)
+    files = agent_files(args.agents)
+    check_output(args.out, "--out", [*agent_inputs(files), args.scoreboard])
+    entrants, refused = load_entrants(files, env, args.names)
     for f, reason in refused:
         sys.stderr.write(f"gesture-gym league: skipped {f}: {reason}\n")
     result = run_league(entrants, env, args.episodes, args.seed, refused)

@@ -103,8 +103,6 @@ def run(args: argparse.Namespace) -> int:
     from gesture_gym.play.driver import LiveOptions, has_display, run_live
     from gesture_gym.play.options import GameOptions
 
-    check_output_file(args.results, "--results")  # before the match, not after it
-    check_output_file(args.screenshot, "--screenshot")
     try:
         delay = agent_delay_ms(args.agent_delay)
     except ValueError as exc:
@@ -119,6 +117,11 @@ def run(args: argparse.Namespace) -> int:
                         max_rate=args.max_rate)
     hand = hand_options(args, args.env)
     policy, league = _agents(args)
+    from gesture_gym.outputs import agent_inputs
+
+    inputs = [_video(args.video), args.model, args.scoreboard, *agent_inputs([*args.policy, *league])]
+    check_output_file(args.results, "--results", inputs)  # before the match, not after it
+    check_output_file(args.screenshot, "--screenshot", [*inputs, args.results])
     if league:
         match = replace(match, agents=len(league))
     from gesture_gym.vision.stream import camera_spec

@@ -45,7 +45,9 @@ def check_out(path: str | Path) -> Path:
         raise UserError(f"--out {out}: the folder {out.parent} does not exist: create it or pick another")
     if out.is_dir():
         raise UserError(f"--out {out} is a folder: give a file name such as {out / 'clip.mp4'}")
-    return out
+    from gesture_gym.outputs import check_output
+
+    return check_output(out, "--out")
 
 
 def write_clip(frames: Iterable[np.ndarray], out: Path, fps: float,

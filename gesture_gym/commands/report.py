@@ -29,6 +29,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from gesture_gym.errors import UserError
     from gesture_gym.game import journal
+    from gesture_gym.outputs import check_output
 
     if args.day is not None:
         try:
@@ -42,8 +43,7 @@ def run(args: argparse.Namespace) -> int:
         if not d.is_dir():
             raise UserError(f"--runs {d} is not a folder: give the --out folder of `gesture-gym train`")
     out = args.out if args.out is not None else journal.day_dir(args.day) / "report.html"
-    if out.exists() and out.is_dir():
-        raise UserError(f"--out {out} is a folder: give a file name ending in .html")
+    check_output(out, "--out", [*args.results, args.scoreboard], folder_made=args.out is None)
     lesson = write_report(out, args.day, args.scoreboard, args.results, args.runs)
     note = " (nothing recorded that day yet)" if lesson.empty else ""
     print(f"lesson report: {out}{note}")

@@ -18,6 +18,7 @@ from gesture_gym.errors import UserError
 from gesture_gym.game.controllers import HandController
 from gesture_gym.game.match import HUMANS, Turn, solo_turn
 from gesture_gym.game.options import HandOptions
+from gesture_gym.outputs import check_output
 from gesture_gym.progress import Progress
 from gesture_gym.replay.recorder import VideoRecorder, solo_frame
 from gesture_gym.vision.frames import VideoSource, open_file
@@ -59,10 +60,8 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     os.environ.setdefault("SDL_AUDIODRIVER", "dummy")  # envs call pygame.init(): no sound device
     spec = envs.get_spec(opts.env)
     out = Path(opts.out)
-    outputs = {out / "results.json", out / "replay.mp4"}
-    if Path(opts.video).resolve() in {p.resolve() for p in outputs}:
-        raise UserError(f"{opts.video} is an output of a replay into {out}: it would be overwritten; "
-                        "choose another --out DIR")
+    for name in ("results.json", "replay.mp4"):  # the clip, a FIFO or a device under either name
+        check_output(out / name, "--out", [opts.video, opts.model], folder_made=True)
     check_out_dir(out)
     try:
         source = open_file(opts.video, mirror=opts.mirror)  # a file only: "5" is not camera 5
