@@ -1,4 +1,4 @@
-"""The `gesture-gym` command: parses arguments and hands each subcommand to its module."""
+"""The `gesture-gym` command: each subcommand is a module in gesture_gym/commands/."""
 
 from __future__ import annotations
 
@@ -15,8 +15,18 @@ from gesture_gym import __version__
 from gesture_gym.errors import UserError
 
 # Each module in gesture_gym/commands/ defines `add_parser(subparsers)` and `run(args) -> int`.
-COMMANDS = ("play", "replay", "demo", "train", "eval", "sweep", "model", "cameras", "record", "ladder",
-            "league", "report")
+# In the order a teacher meets them: getting ready, the lesson, after it, then the agents' workshop.
+STAGES = (
+    ("before class", ("model", "cameras", "demo", "record")),
+    ("in class", ("play",)),
+    ("after class", ("report", "league")),
+    ("agents: train your own, check them, rank them", ("train", "eval", "ladder", "sweep", "replay")),
+)
+COMMANDS = tuple(name for _, names in STAGES for name in names)
+DESCRIPTION = ("Steer a Gymnasium env with your hand in front of a webcam (or the keys and the mouse)\n"
+               "and race an agent trained by this app. Most lessons need only `gesture-gym play`.")
+EPILOG = ("Start with `gesture-gym demo` (no camera needed), then `gesture-gym play`.\n"
+          "`gesture-gym COMMAND --help` tells more of each command.")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -27,13 +37,30 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
+class _StagesFormatter(argparse.RawDescriptionHelpFormatter):
+    """The command list under the headings of STAGES, each command with its one-line help."""
+
+    def _format_action(self, action: argparse.Action) -> str:
+        if not isinstance(action, argparse._SubParsersAction):
+            return super()._format_action(action)
+        helps = {a.dest: a.help for a in action._choices_actions}
+        width = max(len(n) for n in helps) + 4
+        lines = []
+        for stage, names in STAGES:
+            lines.append(f"  {stage}:")
+            lines += [f"    {name:<{width}}{helps[name]}" for name in names]
+        return "\n".join(lines) + "\n"
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="gesture-gym", description=__doc__)
+    parser = _Parser(prog="gesture-gym", description=DESCRIPTION, epilog=EPILOG,
+                     formatter_class=_StagesFormatter)
     parser.add_argument("--version", action="version", version=f"gesture-gym {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser, title="commands")
     for name in COMMANDS:
         module = importlib.import_module(f"gesture_gym.commands.{name}")
         module.add_parser(sub)
+    parser._action_groups.insert(0, parser._action_groups.pop())  # the commands before the options
     return parser
 
 

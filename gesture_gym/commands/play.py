@@ -11,6 +11,16 @@ from gesture_gym.commands.checks import SECONDS, SEED, camera, check_output_file
 from gesture_gym.commands.mapper_args import add_mapper_args, hand_options
 from gesture_gym.envs import ENVS
 from gesture_gym.game.match import MODE_HELP, MODES
+from gesture_gym.ui.keys import keys_text
+
+
+class _KeysFormatter(argparse.HelpFormatter):
+    """Wrapped description and flags; the key table (the epilog) kept line by line."""
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        if text.startswith("keys in the window"):
+            return "".join(indent + line for line in text.splitlines(keepends=True))
+        return super()._fill_text(text, width, indent)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -18,8 +28,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "play", help="the game window: your hand (or keys/mouse) against the agent",
         description="Open the game window. With no camera the arrow keys and the mouse steer. "
-        f"Modes: {modes}. Keys: arrows steer, Space pause, R restart round, C recalibrate, Tab switch "
-        "env, S slow motion, H help, F3 debug, F11 fullscreen, Esc quit.",
+        f"Modes: {modes}.", epilog=f"keys in the window (H shows them too):\n{keys_text()}",
+        formatter_class=_KeysFormatter,
     )
     p.add_argument("--env", default="pendulum", help=f"one of {', '.join(ENVS)} (default pendulum)")
     p.add_argument("--mode", choices=MODES, default="versus", help="default versus")

@@ -11,6 +11,7 @@ from typing import Any
 
 from gesture_gym.commands import train_polish
 from gesture_gym.commands.checks import COUNT, SEED, integer, number
+from gesture_gym.commands.help_groups import group_flags
 from gesture_gym.commands.interrupts import first_ctrl_c_stops
 from gesture_gym.commands.run_folder import RunFolder, check_name, move_aside
 from gesture_gym.commands.train_record import HYPER, command_line, write_log
@@ -80,7 +81,21 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="TD3 instead of DDPG: twin critics, target policy smoothing, delayed "
                         "actor updates (CleanRL's settings)")
     train_polish.add_arguments(p)
+    group_flags(p, FLAG_GROUPS, "the learning algorithm's settings (defaults: CleanRL's DDPG)")
     p.set_defaults(run=run)
+
+
+# train --help's headings, the common flags first; a flag not named here is one of the algorithm's
+FLAG_GROUPS = (
+    ("the common flags", ("--env", "--episodes", "--until-competent", "--budget", "--seed", "--out",
+                          "--name", "--watch")),
+    ("continue a run, or start from a policy", ("--resume", "--force", "--init", "--checkpoint-every")),
+    ("the watch window", ("--render-every", "--watch-speed")),
+    ("what is kept: validation, evaluation, snapshots",
+     ("--keep-best", "--val-episodes", "--val-seed", "--eval-episodes", "--eval-seed", "--snapshot-at",
+      "--with-critic", "--record-competence")),
+    ("polish a trained policy (evolution strategies after DDPG)", ("--polish*",)),
+)
 
 
 def _given_hyper(args: argparse.Namespace) -> dict[str, Any]:

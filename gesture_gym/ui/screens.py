@@ -9,25 +9,9 @@ from dataclasses import dataclass, field
 import pygame
 
 from gesture_gym.ui import theme
+from gesture_gym.ui.keys import HELP_KEYS
 from gesture_gym.ui.layout import Layout, unit
 from gesture_gym.ui.panels import chip, px, text
-
-HELP_KEYS = (
-    ("Left / Right or A / D", "steer without a hand (P1; 2 players: P1 A/D, P2 arrows)"),
-    ("Mouse button + move", "steer with the mouse"),
-    ("Space", "pause / resume"),
-    ("R", "restart the round"),
-    ("C", "recalibrate the hand (roll or move it fully both ways)"),
-    ("Tab", "switch env (and gentler presets)"),
-    ("S", "slow motion: 1x, 0.75x, 0.5x, 0.25x"),
-    ("Up / Down", "assist mode: your share of the action"),
-    ("T", "train a fresh agent, then challenge it"),
-    ("M", "sound off / on"),
-    ("L / V", "next agent level (the ladder) / the agent's value map, live (Pendulum)"),
-    ("H", "this help"),
-    ("F3 / F11", "debug: fps and measured latency / fullscreen"),
-    ("Esc", "quit"),
-)
 
 
 @dataclass
@@ -210,7 +194,7 @@ def help_screen(surf: pygame.Surface, lines: str = "") -> pygame.Rect:
     for key, what in HELP_KEYS:
         text(surf, key, size, theme.TEXT, (box.x + px(u, 300), y), "topright", bold=True)
         text(surf, what, size, theme.MUTED, (box.x + px(u, 330), y), max_w=box.right - box.x - px(u, 350))
-        y += size + px(u, 8)
+        y += size + px(u, 4)
     if lines:
         text(surf, lines, px(u, 24), theme.MUTED, (box.centerx, box.bottom - px(u, 20)), "midbottom",
              max_w=box.w - 30)
