@@ -91,3 +91,50 @@ def test_league_refusals_are_one_line(folder: Path, tmp_path: Path,
     err = capsys.readouterr().err.strip().splitlines()
     assert all(line.startswith("gesture-gym league: ") for line in err)
     assert "no agent in the league could be loaded" in err[-1]
+
+
+def test_points_and_wins_agree_in_a_league_of_one() -> None:
+    (alone,) = standings(["solo"], ["DDPG"], np.array([[-100.0], [-120.0], [-90.0]]))
+    assert (alone.points, alone.wins) == (0.0, 0)  # nobody beaten, so no wins either
+
+
+def test_a_folder_gives_its_ladder_and_leaves_critics_out() -> None:
+    from gesture_gym.resources import policies_dir
+
+    files = agent_files([policies_dir()])
+    names = {f"{f.parent.name}/{f.name}" for f in files}
+    assert {f"ladder/pendulum-{i}.pt" for i in range(1, 6)} <= names
+    assert not any(f.stem.endswith("-critic") for f in files)
+
+
+def test_files_for_other_envs_fold_into_one_line_and_a_delayed_agent_is_told_its_delay() -> None:
+    from gesture_gym.game.contest import Contest, contest_opponent
+    from gesture_gym.game.league import refused_lines
+    from gesture_gym.resources import policies_dir
+
+    entrants, refused = load_entrants(agent_files([policies_dir()]), "pendulum")
+    assert {"pendulum", "pendulum-5", "pendulum-1"} <= {e.name for e in entrants}
+    lines = refused_lines(refused)
+    (other,) = [line for line in lines if "other envs" in line]
+    assert other.startswith("12 files for other envs (") and "cartpole" in other and "hvac" in other
+    (delay,) = [line for line in lines if line.startswith("pendulum-delay100.pt")]
+    assert "another env" not in delay and "--agent-delay 100" in delay
+    contest_opponent("pendulum", Contest(delay_ms=100), str(policies_dir() / "pendulum-delay100.pt"))  # as said
+
+
+def test_the_league_table_says_what_points_and_wins_are(folder: Path, tmp_path: Path,
+                                                        capsys: pytest.CaptureFixture[str]) -> None:
+    from gesture_gym.game.league import POINTS, WINS
+
+    assert main(["league", str(folder), "--episodes", "1", "--scoreboard", str(tmp_path / "b.sqlite3")]) == 0
+    out = capsys.readouterr().out
+    assert POINTS in out and WINS in out
+
+
+def test_play_league_without_policy_races_the_ladder() -> None:
+    from gesture_gym.cli import build_parser
+    from gesture_gym.commands.play import _agents
+
+    args = build_parser().parse_args(["play", "--mode", "league"])
+    _, files = _agents(args)
+    assert [Path(f).name for f in files] == [f"pendulum-{i}.pt" for i in range(1, 6)]

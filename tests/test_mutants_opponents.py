@@ -206,15 +206,16 @@ def refusal(env: str, path: Path) -> str:
 def test_a_policy_for_another_env_is_refused_saying_which_to_play(tmp_path):
     cart, pend = shipped_policy("cartpole"), shipped_policy("pendulum")
     # CSTR: 3 observations like Pendulum, 1 action in [-1, 1] like CartPole
-    assert refusal("cstr", cart) == (f"{cart} was trained for another env than cstr: give a policy for "
-                                     "cstr, or play --env cartpole")
-    assert refusal("cstr", pend).endswith("give a policy for cstr, or play --env pendulum")
-    # one end of the action range differs: refused too
+    assert refusal("cstr", cart) == f"{cart} was trained on cartpole, not cstr: play it with --env cartpole"
+    assert refusal("cstr", pend).endswith("not cstr: play it with --env pendulum")
+    # one end of the action range differs: refused too, without sending the user to the env they chose
     for low, high in (([-2.0], [1.0]), ([-1.0], [2.0])):
         path = policy_file(tmp_path, f"p{high[0]:.0f}", PEND, 3, low, high)
-        assert refusal("pendulum", path).endswith("or play --env pendulum")
+        assert refusal("pendulum", path) == (f"{path} does not fit pendulum (another observation size or "
+                                             "action range): give a policy trained on pendulum")
     two = policy_file(tmp_path, "two", PEND, 3, [-2.0, -2.0], [2.0, 2.0])
-    assert "trained for another env than pendulum" in refusal("pendulum", two)
+    said = refusal("pendulum", two)
+    assert "--env pendulum" not in said and "does not fit pendulum" in said
 
 
 def test_an_sb3_or_cleanrl_file_plays_the_env_the_user_names(cleanrl):

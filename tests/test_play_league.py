@@ -105,11 +105,12 @@ def test_league_refusals(agents: Path, tmp_path: Path, capsys: pytest.CaptureFix
     for i in range(7):
         (tmp_path / f"a{i}.zip").write_bytes((agents / "ada.zip").read_bytes())
     assert main(["play", "--headless", "--mode", "league", "--policy", str(tmp_path)]) == 2
-    assert main(["play", "--headless", "--mode", "league"]) == 2
+    assert main(["play", "--headless", "--mode", "league", "--env", "hvac"]) == 2  # no ladder to race
     assert main(["play", "--headless", "--policy", str(agents / "ada.zip"), "--policy", "x.zip"]) == 2
     assert main(["play", "--headless", "--mode", "league", "--policy", str(agents), "--env", "cartpole"]) == 2
     out = capsys.readouterr().err
     err = [line for line in out.splitlines() if line.startswith("gesture-gym play: error: ")]
     assert len(err) == 4 and "Traceback" not in out
     assert "at most 6" in err[0] and "gesture-gym league" in err[0]
-    assert "needs its agents" in err[1] and "--mode league" in err[2] and "cartpole has 4" in err[3]
+    assert "hvac has none (ladders: cartpole, pendulum)" in err[1]
+    assert "--mode league" in err[2] and "cartpole has 4" in err[3]

@@ -15,7 +15,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "league", help="rank agent files (ours, SB3 zips, CleanRL saves) on the same starts, headless",
         description="Every agent plays episodes from reset(seed=SEED+i) in lockstep; on each episode "
-                    "each pair is a match (1 point for the higher return, 1/2 each for a tie). "
+                    "each pair is a match (1 point for the higher return, 1/2 each for a tie). A folder gives "
+                    "the agent files in it and in its subfolders (policies/ includes policies/ladder/). "
                     "Standings go to the scoreboard and the day's session (`gesture-gym report`).")
     p.add_argument("agents", nargs="+", metavar="FILE_OR_DIR",
                    help="agent files, or folders of them (.pt with its .json, .zip, .cleanrl_model, .pth)")
@@ -36,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
     from gesture_gym.envs import get_spec
     from gesture_gym.errors import UserError
     from gesture_gym.game import journal
-    from gesture_gym.game.league import agent_files, load_entrants, run_league
+    from gesture_gym.game.league import agent_files, load_entrants, refused_lines, run_league
     from gesture_gym.game.scoreboard import Scoreboard
     from gesture_gym.outputs import agent_inputs, check_output
 
@@ -46,8 +47,8 @@ def run(args: argparse.Namespace) -> int:
     files = agent_files(args.agents)
     check_output(args.out, "--out", [*agent_inputs(files), args.scoreboard])
     entrants, refused = load_entrants(files, env, args.names)
-    for f, reason in refused:
-        sys.stderr.write(f"gesture-gym league: skipped {f}: {reason}\n")
+    for line in refused_lines(refused):
+        sys.stderr.write(f"gesture-gym league: skipped {line}\n")
     result = run_league(entrants, env, args.episodes, args.seed, refused)
     out = result.to_dict()
     board = Scoreboard(args.scoreboard)
@@ -67,13 +68,16 @@ def run(args: argparse.Namespace) -> int:
 
 
 def table(out: dict) -> str:
-    """The standings as text, one agent a line."""
+    """The standings as text, one agent a line, and what points and wins mean."""
+    from gesture_gym.game.league import POINTS, WINS
+
     lines = [f"league on {out['env']}: {len(out['standings'])} agents, {out['episodes']} episodes "
              f"(seeds {out['seeds'][0]}-{out['seeds'][1]}), {out['seconds']:.1f} s",
              f"{'#':>3} {'agent':<24} {'kind':<12} {'points':>7} {'wins':>5} {'mean':>9} {'std':>7}"]
     for s in out["standings"]:
         lines.append(f"{s['rank']:>3} {s['name'][:24]:<24} {s['label'][:12]:<12} {s['points']:>7.1f} "
                      f"{s['wins']:>5} {s['mean']:>9.1f} {s['std']:>7.1f}")
+    lines += [f"    {POINTS}", f"    {WINS}"]
     if out["refused"]:
         lines.append(f"skipped {len(out['refused'])} file(s) that could not play (see above)")
     return "\n".join(lines)

@@ -47,7 +47,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="one rate limit for human and agent, in action ranges a second (default none)")
     p.add_argument("--policy", action="append", default=[], metavar="FILE",
                    help="the agent: our .pt, an SB3 .zip or a CleanRL save (default: the shipped one for "
-                        "the env); --mode league: repeat it, or give a folder (up to six agents)")
+                        "the env); --mode league: repeat it, or give a folder (up to six agents; "
+                        "default: the env's agent ladder, levels 1-5)")
     p.add_argument("--agent-level", type=int, default=None, metavar="N",
                    help="play the agent ladder's level N (1-5: a beginner's agent to the master; "
                         "L in the window changes it; default: the shipped agent)")
@@ -181,8 +182,16 @@ def _agents(args: argparse.Namespace) -> tuple[str | None, tuple[str, ...]]:
             raise UserError("several --policy files race only in --mode league: give one, or add "
                             "--mode league")
         return (args.policy[0] if args.policy else None), ()
-    if not args.policy:
-        raise UserError("--mode league needs its agents: --policy FILE (repeat) or --policy FOLDER")
+    if not args.policy:  # the env's agent ladder, levels 1-5, against the hands
+        from gesture_gym.game.ladder import ladder_dir, load_ladder
+
+        try:
+            return None, tuple(str(lv.policy) for lv in load_ladder(args.env))
+        except UserError:
+            have = sorted(p.stem for p in ladder_dir().glob("*.json") if "-" not in p.stem)
+            raise UserError(f"--mode league without --policy races the env's agent ladder, and {args.env} "
+                            f"has none (ladders: {', '.join(have) or 'none'}): give --policy FILE (repeat) "
+                            "or --policy FOLDER") from None
     files = agent_files(args.policy)
     if len(files) > LEAGUE_MAX:
         raise UserError(f"{len(files)} agents: the window races at most {LEAGUE_MAX}; rank them all with "

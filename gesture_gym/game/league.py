@@ -1,8 +1,8 @@
 """A league: agents from files race in lockstep from the same starts; standings by round-robin points.
 
-Every agent plays episode i from `reset(seed=seed + i)`. On each episode every pair of agents is a
-match: the higher return takes 1 point, a tie (within 1e-6) half a point each. Standings: points,
-then mean return. Pure logic: no pygame; the game's league mode and `gesture-gym league` share it.
+Every agent plays episode i from `reset(seed=seed + i)`. Points and wins are defined once, in
+POINTS and WINS (shown wherever the standings are). Standings: points, then mean return. Pure logic:
+no pygame; the game's league mode and `gesture-gym league` share it.
 """
 
 from __future__ import annotations
@@ -21,6 +21,9 @@ from gesture_gym.errors import UserError
 AGENT_SUFFIXES = (".pt", ".zip", ".cleanrl_model", ".pth")
 WINDOW_MAX = 6  # lanes the window shows side by side
 TIE = 1e-6
+POINTS = "points: on each episode, 1 for every other agent it beat, 1/2 for a tie"
+WINS = "wins: episodes where it had the best return of all (shared on a tie; none in a league of one)"
+OTHER_ENV = "an agent for "  # how a refusal for a file of another env starts: folded into one line
 
 
 @dataclass
@@ -33,12 +36,20 @@ class Entrant:
     act: Callable[[np.ndarray], Any]
 
 
+def _is_agent_file(f: Path) -> bool:
+    """An agent's file: not a critic written beside its policy (NAME-critic.pt, for the value map)."""
+    return f.is_file() and f.suffix.lower() in AGENT_SUFFIXES and not f.stem.endswith("-critic")
+
+
 def agent_files(paths: Iterable[str | Path]) -> list[Path]:
-    """The agent files among `paths`, a folder giving the files in it (sorted); others refused."""
+    """The agent files among `paths`: a folder gives the files in it and in its subfolders one deep
+    (policies/ gives policies/ladder/ too), sorted; a path that is neither is refused."""
     out: list[Path] = []
     for p in map(Path, paths):
         if p.is_dir():
-            out += sorted(f for f in p.iterdir() if f.is_file() and f.suffix.lower() in AGENT_SUFFIXES)
+            out += sorted(f for f in p.iterdir() if _is_agent_file(f))
+            for sub in sorted(d for d in p.iterdir() if d.is_dir() and not d.name.startswith((".", "_"))):
+                out += sorted(f for f in sub.iterdir() if _is_agent_file(f))
         elif p.is_file():
             out.append(p)
         else:
@@ -57,6 +68,10 @@ def load_entrants(files: Sequence[Path], env_name: str, names: Sequence[str] = (
     entrants, refused = [], []
     taken: set[str] = set()
     for i, path in enumerate(files):
+        other = _other_env(path, env_name)
+        if other is not None:
+            refused.append((str(path), f"{OTHER_ENV}{other}"))
+            continue
         try:
             opp = policy_opponent(env_name, path)
         except UserError as exc:
@@ -69,6 +84,28 @@ def load_entrants(files: Sequence[Path], env_name: str, names: Sequence[str] = (
         taken.add(name)
         entrants.append(Entrant(name, path, opp.name.removesuffix(" agent"), opp.act))
     return entrants, refused
+
+
+def _other_env(path: Path, env_name: str) -> str | None:
+    """The env family our policy file's manifest names, where it is another family than `env_name`'s."""
+    import json
+
+    try:
+        env = json.loads(path.with_suffix(".json").read_text(encoding="utf-8"))["env"]
+        trained = envs.get_spec(str(env["name"])).family
+    except (OSError, ValueError, KeyError, TypeError, UserError):
+        return None
+    return trained if trained != envs.get_spec(env_name).family else None
+
+
+def refused_lines(refused: Sequence[tuple[str, str]]) -> list[str]:
+    """What could not play, for people: the files of other envs folded into one line, others one each."""
+    other = [(Path(f).name, r.removeprefix(OTHER_ENV)) for f, r in refused if r.startswith(OTHER_ENV)]
+    lines = [f"{Path(f).name}: {r}" for f, r in refused if not r.startswith(OTHER_ENV)]
+    if other:
+        names = ", ".join(dict.fromkeys(env for _, env in other))
+        lines.append(f"{len(other)} file{'s' if len(other) > 1 else ''} for other envs ({names})")
+    return lines
 
 
 @dataclass
@@ -119,8 +156,8 @@ class Standing:
     rank: int
     name: str
     label: str
-    points: float
-    wins: int  # episodes with the best return of all (shared on a tie)
+    points: float  # see POINTS
+    wins: int  # see WINS
     mean: float
     std: float
     min: float
@@ -135,7 +172,7 @@ def standings(names: Sequence[str], labels: Sequence[str], returns: np.ndarray) 
     returns = np.asarray(returns, float).reshape(-1, len(names))
     diff = returns[:, :, None] - returns[:, None, :]  # [episode, a, b]
     points = ((diff > TIE) + 0.5 * (np.abs(diff) <= TIE)).sum(axis=(0, 2)) - 0.5 * returns.shape[0]
-    wins = (returns >= returns.max(axis=1, keepdims=True) - TIE).sum(axis=0)
+    wins = (returns >= returns.max(axis=1, keepdims=True) - TIE).sum(axis=0) * (len(names) > 1)
     means = returns.mean(axis=0)
     order = sorted(range(len(names)), key=lambda i: (-points[i], -means[i], names[i]))
     out, rank = [], 0

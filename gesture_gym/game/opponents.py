@@ -119,8 +119,7 @@ def policy_opponent(env_name: str, path: str | Path) -> Opponent:
     high = np.asarray(getattr(policy, "high", space.high))
     if getattr(policy, "obs_dim", obs_shape[0]) != obs_shape[0] or low.shape != space.low.shape \
             or not (np.allclose(low, space.low) and np.allclose(high, space.high)):
-        raise UserError(f"{path} was trained for another env than {env_name}: give a policy for "
-                        f"{env_name}, or play --env {getattr(policy, 'env_name', 'its env')}")
+        raise UserError(_mismatch(path, env_name, policy))
     manifest = getattr(policy, "manifest", {}) or {}
     if "source" in manifest:  # an SB3 or CleanRL file: its env is the one the user named
         return Opponent(f"{manifest['label']} agent", policy.act, f"from {Path(path).name}", env_name)
@@ -129,6 +128,27 @@ def policy_opponent(env_name: str, path: str | Path) -> Opponent:
     if trained != envs.get_spec(env_name).name:  # `Pendulum-v1` is the pendulum preset
         note += f": off its training conditions on {env_name}"
     return Opponent("DDPG agent", policy.act, note, trained)
+
+
+def _mismatch(path: str | Path, env_name: str, policy: Any) -> str:
+    """Why a policy's observation or action does not fit `env_name`, and what to do instead."""
+    from gesture_gym.agents.delay import manifest_delay
+
+    trained = _policy_env(getattr(policy, "manifest", {}) or {})
+    steps = manifest_delay(getattr(policy, "manifest", {}) or {})
+    if steps and trained is not None and envs.get_spec(trained).family == envs.get_spec(env_name).family:
+        from gesture_gym.game.arena import step_period
+
+        probe = envs.make(env_name)
+        ms = steps * step_period(probe) * 1000
+        probe.close()
+        return (f"{path} was trained under a delay of {ms:.0f} ms (it sees its actions in flight), so it "
+                f"plays only with that delay: `gesture-gym play --env {env_name} --policy {path} "
+                f"--agent-delay {ms:.0f}`")
+    if trained is not None and trained != env_name:
+        return f"{path} was trained on {trained}, not {env_name}: play it with --env {trained}"
+    return (f"{path} does not fit {env_name} (another observation size or action range): give a "
+            f"policy trained on {env_name}")
 
 
 def family(env_name: str) -> str:
