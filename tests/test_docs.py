@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -121,3 +122,16 @@ def test_a_built_page_renders_in_chromium(site: Path, page: str, tmp_path: Path)
     white = sum(1 for c in body if min(c) > 240)
     assert white > len(body) // 3, "the page's body is not on white: the theme's styles did not load"
     assert dark > len(body) // 200, "no text was drawn in the page's body"
+
+
+def test_the_readme_links_resolve_and_its_test_command_is_cis() -> None:
+    readme = (REPO / "README.md").read_text(encoding="utf-8")
+    links = re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", readme)
+    local = [link for link in links if "://" not in link]
+    assert local, "the README links into docs/"
+    missing = [link for link in local if not (REPO / link).exists()]
+    assert not missing, f"README links to files that do not exist: {missing}"
+    test_command = next(line for line in readme.splitlines() if line.endswith("python -m pytest -q"))
+    assert test_command in (REPO / ".ci" / "run").read_text(encoding="utf-8"), (
+        "README's test command and .ci/run disagree: make them one command")
+    assert test_command in (REPO / "docs" / "install.md").read_text(encoding="utf-8")

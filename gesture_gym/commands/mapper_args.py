@@ -21,7 +21,7 @@ CHOICES = (*MAPPINGS, *TWO_AXIS)
 
 
 def add_mapper_args(p: argparse.ArgumentParser) -> None:
-    g = p.add_argument_group("hand mapping (defaults: see README, 'How a hand becomes an action')")
+    g = p.add_argument_group("hand mapping (the defaults are explained in docs/how-it-works/hand.md)")
     g.add_argument("--mapping", choices=CHOICES, default=None,
                    help="roll (turn the hand like a knob), position (palm left/right), height (palm "
                    "up/down), openness (fist..open), or two values at once: roll+height, roll+openness, "
