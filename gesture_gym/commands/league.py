@@ -38,6 +38,7 @@ def run(args: argparse.Namespace) -> int:
     from gesture_gym.errors import UserError
     from gesture_gym.game import journal
     from gesture_gym.game.league import agent_files, load_entrants, refused_lines, run_league
+    from gesture_gym.game.ratings import agent, each_alone
     from gesture_gym.game.scoreboard import Scoreboard
     from gesture_gym.outputs import agent_inputs, check_output
 
@@ -51,12 +52,17 @@ def run(args: argparse.Namespace) -> int:
         sys.stderr.write(f"gesture-gym league: skipped {line}\n")
     result = run_league(entrants, env, args.episodes, args.seed, refused)
     out = result.to_dict()
+    paths = {e.name: e.path for e in entrants}
+    rated = each_alone(env, "league", [(agent(paths[s["name"]], s["name"]), s["rank"] - 1)
+                                       for s in out["standings"]])
     board = Scoreboard(args.scoreboard)
     try:
-        board.add_league([{**s, "league": result.created, "env": env, "episodes": args.episodes,
-                           "seed": args.seed, "agent": s["label"]} for s in out["standings"]])
+        after = board.add_league([{**s, "league": result.created, "env": env, "episodes": args.episodes,
+                                   "seed": args.seed, "agent": s["label"]} for s in out["standings"]], rated)
     finally:
         board.close()
+    out["ratings"] = [{"name": r.label, "id": r.id, "mu": round(r.mu, 3), "sigma": round(r.sigma, 3),
+                       "rating": round(r.ordinal, 3), "matches": r.matches} for r in after]
     out["session_file"] = str(journal.record("league", out, result.created))
     if args.out is not None:
         write_json(args.out, out)

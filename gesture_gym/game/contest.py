@@ -6,6 +6,7 @@ A delayed agent keeps a memory of what it saw; `reset()` it when a turn starts.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 import gymnasium as gym
 
@@ -14,6 +15,8 @@ from gesture_gym.agents.delay import DelayedActor, delay_steps, manifest_delay, 
 from gesture_gym.errors import UserError
 from gesture_gym.game.ladder import Level, load_ladder, pick_level
 from gesture_gym.game.opponents import Opponent, default_policy, load_opponent, policy_opponent
+from gesture_gym.game.ratings import agent
+from gesture_gym.game.ratings import delayed as rated_late
 
 
 @dataclass(frozen=True)
@@ -32,7 +35,8 @@ def level_opponent(env_name: str, level: int) -> tuple[Opponent, Level]:
     note = f"level {lv.level} of {top}: score {lv.score:.0f}/100, after {lv.episode} training episodes"
     if opp.trained_env != env_name:
         note += f" (trained on {opp.trained_env})"
-    return replace(opp, name=f"agent level {lv.level}", note=note), lv
+    who = replace(opp.who, label=f"level {lv.level} ({env_name})") if opp.who else None
+    return replace(opp, name=f"agent level {lv.level}", note=note, who=who), lv
 
 
 def delayed(opponent: Opponent, env_name: str, ms: float, augmented_steps: int = 0) -> Opponent:
@@ -54,7 +58,8 @@ def delayed(opponent: Opponent, env_name: str, ms: float, augmented_steps: int =
     actor = DelayedActor(opponent.act, steps, neutral_action(space), bool(augmented_steps))
     note = f"{opponent.note}; sees {steps * dt * 1000:.0f} ms late" if opponent.note else \
         f"sees {steps * dt * 1000:.0f} ms late"
-    return replace(opponent, act=actor, note=note)
+    who = rated_late(opponent.who, steps * dt * 1000) if opponent.who else None
+    return replace(opponent, act=actor, note=note, who=who)
 
 
 def fair_opponent(env_name: str, path: str) -> Opponent:
@@ -67,7 +72,7 @@ def fair_opponent(env_name: str, path: str) -> Opponent:
                         f"{policy.env_name}")
     d = manifest_delay(policy.manifest)
     return Opponent("fair agent", policy.act, f"trained under a delay of {d} env steps",
-                    policy.env_name)
+                    policy.env_name, agent(path, f"fair {Path(path).name}"))
 
 
 def contest_opponent(env_name: str, contest: Contest, policy: str | None = None
@@ -108,8 +113,6 @@ def value_source(env_name: str, level: Level | None, policy: str | None = None):
     """The policy file whose critic draws Pendulum's value map: the level's, or the agent's
     (`policy`, else the shipped one the game plays) if it has a critic, else the top of the
     ladder (the master); None off Pendulum or with none."""
-    from pathlib import Path
-
     if not env_name.startswith("pendulum"):
         return None
     def candidates():  # the agent's file looked up only when the level has no critic

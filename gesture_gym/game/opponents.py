@@ -16,6 +16,7 @@ import numpy as np
 
 from gesture_gym import envs
 from gesture_gym.errors import UserError
+from gesture_gym.game.ratings import Competitor, agent
 
 
 @dataclass
@@ -26,6 +27,7 @@ class Opponent:
     act: Callable[[np.ndarray], Any]
     note: str = ""  # e.g. "trained on cartpole: off its training conditions"
     trained_env: str | None = None
+    who: Competitor | None = None  # its identity for the ratings (by file content); None: unrated
 
 
 def pendulum_controller(g: float = 9.81, max_torque: float = 2.0) -> Callable[[np.ndarray], np.ndarray]:
@@ -91,7 +93,8 @@ def classic_opponent(env_name: str) -> Opponent | None:
         act = cartpole_controller(**spec.kwargs)
     else:
         return None
-    return Opponent("classic controller", act, "no trained policy found: a hand-written one")
+    return Opponent("classic controller", act, "no trained policy found: a hand-written one",
+                    who=Competitor(f"agent:classic:{spec.family}", "classic controller", "agent"))
 
 
 def _policy_env(manifest: dict[str, Any]) -> str | None:
@@ -122,12 +125,13 @@ def policy_opponent(env_name: str, path: str | Path) -> Opponent:
         raise UserError(_mismatch(path, env_name, policy))
     manifest = getattr(policy, "manifest", {}) or {}
     if "source" in manifest:  # an SB3 or CleanRL file: its env is the one the user named
-        return Opponent(f"{manifest['label']} agent", policy.act, f"from {Path(path).name}", env_name)
+        return Opponent(f"{manifest['label']} agent", policy.act, f"from {Path(path).name}", env_name,
+                        agent(path, f"{manifest['label']} {Path(path).name}"))
     trained = _policy_env(manifest)
     note = f"trained on {trained}" if trained else "trained on an unknown env"
     if trained != envs.get_spec(env_name).name:  # `Pendulum-v1` is the pendulum preset
         note += f": off its training conditions on {env_name}"
-    return Opponent("DDPG agent", policy.act, note, trained)
+    return Opponent("DDPG agent", policy.act, note, trained, agent(path, f"DDPG {Path(path).name}"))
 
 
 def _mismatch(path: str | Path, env_name: str, policy: Any) -> str:

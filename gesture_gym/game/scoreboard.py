@@ -16,6 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TypeVar
 
+from gesture_gym.game.ratings import SCHEMA as RATINGS_SCHEMA
+from gesture_gym.game.ratings import Competitor, RatedMatch, Rating, RatingTable
 from gesture_gym.paths import data_dir
 
 T = TypeVar("T")
@@ -172,6 +174,7 @@ class Scoreboard:
             if db.execute("PRAGMA quick_check").fetchone()[0] != "ok":
                 raise sqlite3.DatabaseError("quick_check failed")
             db.executescript(SCHEMA)
+            db.executescript(RATINGS_SCHEMA)  # an existing board gains the ratings here
             columns = {row[1] for row in db.execute("PRAGMA table_info(scores)")}
             if "level" not in columns:  # a board from before the agent ladder
                 db.execute("ALTER TABLE scores ADD COLUMN level INTEGER")
@@ -187,12 +190,14 @@ class Scoreboard:
                 return int(self._db.execute(_INSERT, _row(entry)).lastrowid)
         return self._kept(write)
 
-    def add_many(self, entries: list[Entry]) -> None:
-        """Store several entries in one transaction: all of them or none."""
-        def write() -> None:
+    def add_many(self, entries: list[Entry], rated: RatedMatch | None = None) -> list[Rating]:
+        """Store several entries, and rate their match, in one transaction: all of it or none.
+        Returns the new ratings ([] when not rated)."""
+        def write() -> list[Rating]:
             with self._transaction():
                 self._db.executemany(_INSERT, [_row(e) for e in entries])
-        self._kept(write)
+                return RatingTable(self._db).record(rated) if rated is not None else []
+        return self._kept(write)
 
     def _kept(self, write: Callable[[], T]) -> T:
         """`write()`; if the board refuses it (locked, read-only, full), on a fallback board."""
@@ -221,14 +226,23 @@ class Scoreboard:
         ).fetchall()
         return [Entry(*row) for row in rows]
 
-    def add_league(self, rows: list[dict]) -> None:
-        """One league's standings (dicts with LEAGUE_COLUMNS; `league` is its start time), in one
-        transaction."""
+    def add_league(self, rows: list[dict], rated: RatedMatch | None = None) -> list[Rating]:
+        """One league's standings (dicts with LEAGUE_COLUMNS; `league` is its start time), and its
+        rating as one multi-player match, in one transaction."""
         marks = ", ".join("?" * (len(LEAGUE_COLUMNS) + 1))
         with self._transaction():
             self._db.executemany(
                 f"INSERT INTO league (created, {', '.join(LEAGUE_COLUMNS)}) VALUES ({marks})",
                 [(time.time(), *(r[c] for c in LEAGUE_COLUMNS)) for r in rows])
+            return RatingTable(self._db).record(rated) if rated is not None else []
+
+    def ratings(self, env: str | None = None, kind: str | None = None) -> list[Rating]:
+        """The ratings (of `env`, of `kind`: 'player' or 'agent'), best first."""
+        return RatingTable(self._db).table(env, kind)
+
+    def rating(self, env: str, who: Competitor) -> Rating:
+        """`who`'s rating on `env` (a fresh one if they never played it)."""
+        return RatingTable(self._db).get(env, who)
 
     def leagues(self, since: float = 0.0) -> list[list[dict]]:
         """The leagues run since `since` (a time), oldest first, each its standings by rank."""

@@ -92,12 +92,15 @@ class GameApp(SceneStack):
     def change_level(self, now: float, level: int | None = None) -> None:
         """L: play the agent ladder's next level (or `level`), from a new match."""
         from gesture_gym.game.ladder import cycle_level
+        from gesture_gym.play.rated import matched_level
 
         s = self.session
         top = s.ladder_top
         if top is None or s.opponent is None:
             self.say(f"no agent ladder for {s.spec.name}", now)
             return
+        if level is None and s.match.finished and (matched := matched_level(s)) is not None:
+            level = matched.level  # after a match: the level predicted nearest an even match
         s.agent_level = cycle_level(s.agent_level, top) if level is None else level
         self.new_match(now)
         self.say(f"agent {s.level.label}" if s.level else "the shipped agent", now, 4.0)

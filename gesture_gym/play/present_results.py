@@ -8,6 +8,7 @@ from typing import Any
 
 from gesture_gym.game.match import AGENT, HUMANS, is_agent
 from gesture_gym.game.scoring import Score, kind_of
+from gesture_gym.play.rated import matched_level, rating_lines
 from gesture_gym.play.report import board_modes
 from gesture_gym.ui import screens, text, theme
 from gesture_gym.ui.game_view import PLAYER2, TEAM
@@ -68,6 +69,8 @@ class ResultsPresenting:
         lines = said[:1] if out.decided == "rounds" else []
         lines.append(f"figures per round; every player started from the same states (seed {s.config.seed})")
         lines.extend(self.ladder_lines(out.winner))
+        if (matched := matched_level(s)) is not None:
+            lines.append(matched.line)
         headline = text.outcome_headline(out, s.match.names, s.config.players)
         view = screens.ResultsView(headline, COLOURS.get(out.winner, theme.WARN), columns, rows,
                                    lines, prompt, typed)
@@ -85,6 +88,8 @@ class ResultsPresenting:
         if s.level is None:
             return [] if s.ladder_top is None else ["L: play the agent ladder from level 1"]
         nxt = next_level(s.level.level, s.ladder_top or s.level.level, winner in HUMANS)
+        if nxt is not None and matched_level(s) is not None:  # L plays the matched level
+            return [f"You beat agent level {s.level.level}!"]
         if nxt is not None:
             return [f"You beat agent level {s.level.level}! L: climb to level {nxt}"]
         if winner in HUMANS:
@@ -111,8 +116,10 @@ class ResultsPresenting:
             note = f"for comparison, the agent this match: {fig.agent(a, n)}"
         if s.level is not None and (nxt := self.ladder_lines(s.match.outcome().winner)):
             note = f"{nxt[0]}   |   {note}" if note else nxt[0]
+        if (matched := matched_level(s)) is not None:
+            note = f"{matched.line}   |   {note}" if note else matched.line
         view = screens.BoardView(title, ["", "Return", fig.board_column, "Mode", "Speed", "Beat", "Date"],
-                                 rows, s.board_highlight, note=note)
+                                 rows, s.board_highlight, note=note, ratings=rating_lines(s))
         if s.round_plots:
             view.footer = "Enter or R: play again   P: the last round's pictures   Tab: switch env   Esc: quit"
         return view

@@ -10,6 +10,7 @@ from gesture_gym.game import journal
 from gesture_gym.game.league import Entrant, LeagueResult
 from gesture_gym.game.match import AGENT, ROUND_SEED_STRIDE
 from gesture_gym.game.scoreboard import Entry
+from gesture_gym.play.rated import rated_match
 from gesture_gym.play.round_record import turn_report
 from gesture_gym.play.session import Session
 from gesture_gym.ui import text
@@ -54,17 +55,19 @@ def save_results(s: Session, now: float) -> None:
         return
     s.results_saved = True
     rows = entries(s)
+    league = s.config.mode == "league"
+    rated = rated_match(s)
     if s.scoreboard is not None and rows:
-        s.scoreboard.add_many(rows)
+        s.ratings_after = s.scoreboard.add_many(rows, None if league else rated)
         top = s.scoreboard.top(s.spec.name, modes=board_modes(s.config.mode))
         s.board_highlight = {i for i, e in enumerate(top)
                              if any(e.name == r.name and abs(e.ret - r.ret) < 1e-9 for r in rows)}
-    if s.config.mode == "league" and s.scoreboard is not None:
-        league = league_result(s)
-        s.scoreboard.add_league([{**row, "league": league.created, "env": s.spec.name,
-                                  "episodes": league.episodes, "seed": s.config.seed, "agent": row["label"]}
-                                 for row in league.to_dict()["standings"]])
-        s.league_file = str(journal.record("league", league.to_dict(), league.created))
+    if league and s.scoreboard is not None:
+        result = league_result(s)
+        s.ratings_after = s.scoreboard.add_league(
+            [{**row, "league": result.created, "env": s.spec.name, "episodes": result.episodes,
+              "seed": s.config.seed, "agent": row["label"]} for row in result.to_dict()["standings"]], rated)
+        s.league_file = str(journal.record("league", result.to_dict(), result.created))
     s.note(now, f"saved {len(rows)} scores")
 
 

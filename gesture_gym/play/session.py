@@ -101,6 +101,7 @@ class Session(Calibrating, RoundRecord):
         self.humans = [self._human(h, space) for h in people]
         self.snapshots: dict[str, Any] = {}  # lane views of turns played this round, by owner
         self.results_saved = False
+        self.ratings_after: list = []  # the ratings this match gave, once saved (gesture_gym.game.ratings)
         self.league_file: str | None = None  # --mode league: the standings kept in the day's session
         self.board_highlight: set[int] = set()
         self.turn: Turn | None = None

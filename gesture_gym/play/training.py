@@ -10,6 +10,7 @@ import numpy as np
 
 from gesture_gym.errors import UserError
 from gesture_gym.game.opponents import Opponent
+from gesture_gym.game.ratings import Competitor, agent
 
 DEFAULT_BUDGET = 60.0  # seconds: the lesson-sized wait (gesture_gym.agents.competence.DEFAULT_BUDGET)
 
@@ -30,6 +31,7 @@ class TrainingRun:
         self.run = ClassTraining(env_name, budget, seed=seed)
         self.target = self.run.target
         self.kept_name: str | None = None
+        self.kept_who: Competitor | None = None  # the kept file's identity for the ratings
 
     # What the window shows -------------------------------------------------------------------
     @property
@@ -85,14 +87,16 @@ class TrainingRun:
     def keep(self) -> str:
         """Save the agent in the data folder (once); its name for `--policy`."""
         if self.kept_name is None:
-            self.kept_name = self.run.keep().stem
+            kept = self.run.keep()
+            self.kept_name = kept.stem
+            self.kept_who = agent(kept, f"kept {kept.stem}")
         return self.kept_name
 
     def opponent(self) -> Opponent:
         """The trained policy as the agent to beat."""
         policy = self.run.policy()
         note = f"{self.run.outcome.line(self.target)}; kept as {self.keep()}"
-        return Opponent("fresh DDPG agent", policy.act, note, self.env_name)
+        return Opponent("fresh DDPG agent", policy.act, note, self.env_name, self.kept_who)
 
     def stop(self) -> None:
         self.run.stop()  # closes the env without quitting pygame under the window

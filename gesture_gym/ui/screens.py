@@ -42,6 +42,7 @@ class BoardView:
     highlight: set[int] = field(default_factory=set)
     footer: str = "Enter or R: play again   Tab: switch env   Esc: quit"
     note: str = ""
+    ratings: list[str] = field(default_factory=list)  # lines above the note
 
 
 def dim(surf: pygame.Surface, rect: pygame.Rect | None = None, alpha: int = 170) -> None:
@@ -175,7 +176,11 @@ def scoreboard(surf: pygame.Surface, v: BoardView) -> pygame.Rect:
              "midtop")
     rows = [(theme.HUMAN if i in v.highlight else theme.TEXT, cells, i in v.highlight)
             for i, cells in enumerate(v.rows)]
-    y = _table(surf, box, y, u, v.columns, rows, px(u, 32))
+    size = px(u, 24 if v.ratings and len(rows) > 7 else 32)  # room for the ratings under ten rows
+    y = _table(surf, box, y, u, v.columns, rows, size)
+    for i, line in enumerate(reversed(v.ratings)):
+        text(surf, line, px(u, 26), theme.TEXT if i else theme.HUMAN,
+             (box.centerx, box.bottom - px(u, 92 + 32 * i)), "midbottom", max_w=box.w - 30)
     if v.note:
         text(surf, v.note, px(u, 24), theme.MUTED, (box.centerx, box.bottom - px(u, 56)), "midbottom",
              max_w=box.w - 30)
