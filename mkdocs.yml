@@ -45,6 +45,7 @@ nav:
       - The 45-minute lesson: teach/lesson-plan.md
       - After class, the report: teach/report.md
       - The game: play.md
+      - Ratings and matchmaking: ratings.md
       - The envs:
           - All envs: envs/index.md
           - Pendulum: envs/pendulum.md

@@ -250,3 +250,15 @@ def test_the_next_level_is_the_one_nearest_an_even_match(tmp_path: Path) -> None
     assert "predicted to beat Ann" in view.note
     game.command(Command.LEVEL, 1.7)
     assert s.level.level == 3 and s.match.results == []
+
+
+def test_the_report_shows_the_days_ratings(tmp_path: Path) -> None:
+    from gesture_gym.report.html import render
+    from gesture_gym.report.lesson import gather
+
+    path = _board(tmp_path)
+    lesson = gather(None, path)
+    assert [(r.label, r.matches) for r in lesson.ratings] == [("Ann", 1), ("bot", 2), ("Ben", 1)]
+    page = render(lesson)
+    assert "<h3>Ratings on pendulum</h3>" in page and "<td class=\"\">Ben</td>" in page
+    assert gather("2001-01-01", path).ratings == []  # nothing rated that day

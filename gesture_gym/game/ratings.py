@@ -209,6 +209,12 @@ class RatingTable:
             (env, env, kind, kind)).fetchall()
         return sorted((Rating(*r) for r in rows), key=lambda r: (r.env, -r.ordinal, r.label))
 
+    def envs(self, since: float = 0.0, until: float = float("inf")) -> list[str]:
+        """The envs with matches rated between `since` and `until` (times), by name."""
+        rows = self.db.execute("SELECT DISTINCT env FROM rated_matches WHERE created >= ? AND created < ?"
+                               " ORDER BY env", (since, until)).fetchall()
+        return [env for (env,) in rows]
+
     def matches(self, env: str | None = None) -> list[RatedMatch]:
         """The rated matches (of `env`), oldest first: the ratings are these replayed."""
         rows = self.db.execute("SELECT env, mode, teams, ranks FROM rated_matches WHERE (? IS NULL OR env = ?)"

@@ -240,6 +240,10 @@ class Scoreboard:
         """The ratings (of `env`, of `kind`: 'player' or 'agent'), best first."""
         return RatingTable(self._db).table(env, kind)
 
+    def rated_envs(self, since: float = 0.0, until: float = float("inf")) -> list[str]:
+        """The envs with matches rated between `since` and `until` (times)."""
+        return RatingTable(self._db).envs(since, until)
+
     def rating(self, env: str, who: Competitor) -> Rating:
         """`who`'s rating on `env` (a fresh one if they never played it)."""
         return RatingTable(self._db).get(env, who)

@@ -144,6 +144,21 @@ def board_section(lesson: Lesson) -> str:
     return "".join(out)
 
 
+def ratings_section(lesson: Lesson) -> str:
+    """The ratings of the envs rated that day: players and agents on one scale, best first."""
+    if not lesson.ratings:
+        return '<p class="muted">No rated match today (turns, versus, disturb or a league).</p>'
+    out = ['<p class="muted">openskill (Plackett-Luce); the rating is mu - 3 sigma, '
+           "<code>gesture-gym ratings</code> lists them.</p>"]
+    for env in dict.fromkeys(r.env for r in lesson.ratings):
+        mine = [r for r in lesson.ratings if r.env == env]
+        out.append(f"<h3>Ratings on {escape(env)}</h3>")
+        out.append(_table(["#", "name", "kind", "rating", "mu", "sigma", "matches"],
+                          [[i + 1, r.label, r.kind, round(r.ordinal, 2), round(r.mu, 2), round(r.sigma, 2),
+                            r.matches] for i, r in enumerate(mine)], {0, 3, 4, 5, 6}))
+    return "".join(out)
+
+
 def agent_section(agents: list[TrainedAgent]) -> str:
     if not agents:
         return '<p class="muted">No agent trained today (T in the game, or `gesture-gym train`).</p>'
@@ -173,6 +188,7 @@ def render(lesson: Lesson) -> str:
         f"<div class='cards'>{card_html}</div>"
         f"<h2>League standings</h2>{league_section(lesson.leagues)}"
         f"<h2>Scoreboard</h2>{board_section(lesson)}"
+        f"<h2>Ratings</h2>{ratings_section(lesson)}"
         f"{match_section(lesson.matches)}"
         f"<h2>Agents trained in class</h2>{agent_section(lesson.agents)}"
         "</body></html>"

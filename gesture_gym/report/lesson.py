@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from gesture_gym.game import journal
+from gesture_gym.game.ratings import Rating
 from gesture_gym.game.scoreboard import Entry, Scoreboard
 
 
@@ -45,10 +46,11 @@ class Lesson:
     matches: list[Match]
     agents: list[TrainedAgent]
     created: float = field(default_factory=time.time)
+    ratings: list[Rating] = field(default_factory=list)  # of the envs rated that day, as they stand now
 
     @property
     def empty(self) -> bool:
-        return not (self.board or self.leagues or self.matches or self.agents)
+        return not (self.board or self.leagues or self.matches or self.agents or self.ratings)
 
 
 def _floats(rows: list[dict[str, str]], key: str) -> list[float]:
@@ -119,6 +121,7 @@ def gather(day: str | None = None, scoreboard: str | Path | None = None, results
     try:
         entries = [e for e in board.since(start) if e.created < start + 86400]
         top = {env: board.top(env) for env in dict.fromkeys(e.env for e in entries)}
+        ratings = [r for env in board.rated_envs(start, start + 86400) for r in board.ratings(env)]
     finally:
         board.close()
     leagues = [data for _, data in journal.records(day, "league")]
@@ -133,4 +136,4 @@ def gather(day: str | None = None, scoreboard: str | Path | None = None, results
         matches.append(m)
     matches += [m for p in results if p.resolve() not in seen and (m := match(p)) is not None]
     agents = _agents(day, [agents_dir(), *agent_folders])
-    return Lesson(day, entries, top, leagues, matches, agents)
+    return Lesson(day, entries, top, leagues, matches, agents, ratings=ratings)
