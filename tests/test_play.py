@@ -43,7 +43,7 @@ def test_headless_video_clock_gives_the_same_steps_as_replay(media, model_path, 
                                       model=str(model_path), write_video=False, progress=False))
     out = tmp_path / "play.json"
     argv = ["play", "--headless", "--video", str(media / clip), "--env", env, "--mode", "solo",
-            "--seed", "5", "--rounds", "1", "--round-seconds", "60", "--results", str(out),
+            "--seed", "5", "--rounds", "1", "--round-seconds", "60", "--allow-partial", "--results", str(out),
             "--scoreboard", str(tmp_path / "s.sqlite3"), "--model", str(model_path)]
     if draw:
         argv += ["--screenshot", str(tmp_path / "last.png")]

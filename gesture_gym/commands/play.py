@@ -36,7 +36,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--players", type=int, choices=(0, 1, 2), default=1,
                    help="2: two hands, the left and right halves of the picture; 0: a league of "
                         "agents alone (default 1)")
-    p.add_argument("--rounds", type=integer(1, 100), default=3, help="rounds in a match (default 3)")
+    p.add_argument("--rounds", type=integer(1, 100), default=None,
+                   help="rounds in a match (default 3; from a clip on its clock, as many of 3 as it fills)")
+    p.add_argument("--allow-partial", action="store_true",
+                   help="accept a match the clip cuts short: exit 0 (the results say partial); "
+                        "default: the same results, exit 2")
     p.add_argument("--round-seconds", type=SECONDS, default=None,
                    help="simulated seconds a round lasts (default: Pendulum 10, CartPole 15)")
     p.add_argument("--slowmo", type=number(0, 10, lo_open=True), default=1.0,
@@ -123,7 +127,8 @@ def run(args: argparse.Namespace) -> int:
 
         pick_level(args.env, args.agent_level)  # a wrong level is refused before a window opens
 
-    match = MatchConfig(env=args.env, mode=args.mode, rounds=args.rounds, seed=args.seed, players=args.players,
+    match = MatchConfig(env=args.env, mode=args.mode, rounds=args.rounds or 3, seed=args.seed,
+                        players=args.players,
                         round_seconds=args.round_seconds, slowmo=args.slowmo, assist_share=args.assist_share,
                         max_rate=args.max_rate)
     hand = hand_options(args, args.env)
@@ -142,7 +147,7 @@ def run(args: argparse.Namespace) -> int:
     game = GameOptions(match=match, hand=hand, policy=policy, league=league, countdown=args.countdown,
                        names=tuple(args.names), train_budget=args.train_budget,
                        agent_level=args.agent_level, agent_delay_ms=delay, results=args.results,
-                       gestures=gestures)
+                       gestures=gestures, fit_rounds=args.rounds is None)
     opts = LiveOptions(
         game=game, camera=camera, video=_video(args.video), mirror=args.mirror, model=args.model,
         fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,
@@ -159,6 +164,13 @@ def run(args: argparse.Namespace) -> int:
 
         where = keep_match(report, opts.scoreboard, opts.results)
         sys.stderr.write(f"gesture-gym play: today's lesson report: {where}\n")
+    partial = report.get("partial")
+    if partial and partial.get("why") == "the clip ended":
+        said = (f"the clip ended with {partial['rounds_finished']} of {partial['rounds']} rounds "
+                f"finished: the results are marked partial")
+        if not args.allow_partial:
+            raise UserError(f"{said}; pass --allow-partial to accept it, or ask for fewer --rounds")
+        sys.stderr.write(f"gesture-gym play: warning: {said}\n")
     return 0
 
 

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field, replace
 
 from gesture_gym import atomic
 from gesture_gym.errors import UserError
+from gesture_gym.play.fit import fit_to_clip
 from gesture_gym.play.game import GameApp
 from gesture_gym.play.options import GameOptions
 from gesture_gym.play.script import Script
@@ -108,6 +109,10 @@ def run_live(opts: LiveOptions, source: FrameSource | None = None,
     game_opts = opts.game
     if clock == "video" and game_opts.countdown == GameOptions.countdown:
         game_opts = replace(game_opts, countdown=0.0)  # from a clip, a round starts with the clip
+    if clock == "video":
+        game_opts, said = fit_to_clip(game_opts, clip_seconds(source))
+        if said:
+            sys.stderr.write(f"gesture-gym play: {said}\n")
     tracker = None
     try:
         if source is not None:
@@ -128,7 +133,7 @@ def run_live(opts: LiveOptions, source: FrameSource | None = None,
         app = GameApp(game_opts, source is not None, aspect, scoreboard, camera_note=note, sounds=sounds)
         ticking = VideoClock(source, tracker) if clock == "video" else WallClock(source, tracker)
         try:
-            run(app, ticking, Script(opts.press), opts, hook)
+            ran_out = run(app, ticking, Script(opts.press), opts, hook)
         finally:
             ticking.close()
             app.finish(app.session.now)
@@ -140,6 +145,8 @@ def run_live(opts: LiveOptions, source: FrameSource | None = None,
         report = app.report()
         report["clock"] = clock
         report["source"] = getattr(source, "name", None)
+        if "partial" in report:
+            report["partial"]["why"] = "the clip ended" if ran_out and clock == "video" else "stopped"
         if opts.results:
             atomic.write_json(opts.results, report)
         return report
@@ -149,6 +156,12 @@ def run_live(opts: LiveOptions, source: FrameSource | None = None,
         if tracker is not None:
             tracker.close()
         pygame.quit()
+
+
+def clip_seconds(source: FrameSource | None) -> float | None:
+    """How long a clip runs on its own clock (None when its container does not say)."""
+    count = getattr(source, "frame_count", None)
+    return count / source.fps if count else None
 
 
 def _set_icon(pygame) -> None:
@@ -268,8 +281,10 @@ class WallClock:
 
 
 def run(app: GameApp, clock: VideoClock | WallClock, script: Script, opts: LiveOptions,
-        hook: Callable[[GameApp, float], None] | None = None) -> None:
-    """The one loop: times and tracked frames from `clock`, events from pygame, the screen drawn."""
+        hook: Callable[[GameApp, float], None] | None = None) -> bool:
+    """The one loop: times and tracked frames from `clock`, events from pygame, the screen drawn.
+
+    True when the clock ran out (a clip's end), False when the game quit or --seconds passed."""
     import pygame
 
     app.start(0.0)
@@ -298,5 +313,6 @@ def run(app: GameApp, clock: VideoClock | WallClock, script: Script, opts: LiveO
             app.draw(pygame.display.get_surface(), now)
             pygame.display.flip()
         if app.quit or (opts.seconds is not None and now >= opts.seconds):
-            break
+            return False
         clock.wait(app.session.render_fps)
+    return True  # the clock ran out: the clip ended

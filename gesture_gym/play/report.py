@@ -93,7 +93,14 @@ def report(s: Session, playing: bool) -> dict:
     if s.turn is not None and playing and s.turn.clock.k:
         turns.append(turn_report(s.turn, finished=False))
     out = s.match.outcome()
-    return {
+    headline = text.outcome_headline(out, s.match.names, s.config.players)
+    played = [res.plan.round for res in s.match.results]
+    finished = sum(1 for r in set(played) if played.count(r) == len(s.match.plans_of_round(r)))
+    partial = None
+    if turns and finished < s.config.rounds:  # cut short: say so, never a plain "X wins"
+        partial = {"rounds": s.config.rounds, "rounds_finished": finished}
+        headline = f"Cut short after {finished} of {s.config.rounds} rounds: {headline}"
+    result = {
         "env": s.spec.name, "env_id": s.spec.env_id, "env_kwargs": s.spec.kwargs,
         "mode": s.config.mode, "rounds": s.config.rounds, "players": s.config.players,
         "seed": s.config.seed, "slowmo": s.config.slowmo,
@@ -102,7 +109,9 @@ def report(s: Session, playing: bool) -> dict:
                     "file": s.opts.league[i]} for i, (d, o) in enumerate(s.league.items())] or None,
         "league_file": s.league_file,
         "turns": turns,
-        "outcome": {"headline": text.outcome_headline(out, s.match.names, s.config.players),
-                    "winner": out.winner, "rounds_won": out.rounds_won},
+        "outcome": {"headline": headline, "winner": out.winner, "rounds_won": out.rounds_won},
         "log": [list(e) for e in s.log],
     }
+    if partial is not None:
+        result["partial"] = partial
+    return result

@@ -105,10 +105,11 @@ def match_section(matches: list[Match]) -> str:
                    f"{escape(str(agent))}</p>")
         rows = []
         for i, turn in enumerate(d.get("turns", [])):
+            label = i + 1 if turn.get("finished", True) else f"{i + 1} (cut short)"
             for lane in turn.get("lanes", []):
                 sc = lane.get("score") or {}
                 who = names.get(lane.get("owner"), lane.get("owner"))
-                rows.append([i + 1, who, sc.get("return"), sc.get("score"), sc.get("upright_s")])
+                rows.append([label, who, sc.get("return"), sc.get("score"), sc.get("upright_s")])
         out.append(_table(["round", "player", "return", "score", "upright s"], rows, {0, 2, 3, 4}))
         turns = [{names.get(k, k): v for k, v in _lane_curves(turn).items()} for turn in d.get("turns", [])[:6]]
         if turns and all(len(c) == 1 for c in turns):  # turn by turn from the same start: one chart
