@@ -207,8 +207,8 @@ def test_the_game_scores_comfort_energy_and_cost(tmp_path) -> None:
     assert turn.done
     score = turn.lanes[0].score
     assert score.kind == "hvac" and score.steps == 288
-    assert score.discomfort_kh == pytest.approx(policy_days.discomfort_kh, rel=1e-9)
-    assert score.energy_kwh == pytest.approx(policy_days.energy_kwh, rel=1e-9)
+    assert score.sums["discomfort_kh"] == pytest.approx(policy_days.discomfort_kh, rel=1e-9)
+    assert score.sums["energy_kwh"] == pytest.approx(policy_days.energy_kwh, rel=1e-9)
     assert score.ret == pytest.approx(-policy_days.combined, rel=1e-9)
     assert text.headline(score) == (f"{policy_days.combined:.2f}", "cost + K·h (low wins)")
     rows = dict(text.score_rows(score))
@@ -217,11 +217,11 @@ def test_the_game_scores_comfort_energy_and_cost(tmp_path) -> None:
 
 
 def test_results_table_and_board_read_in_kwh_and_kh() -> None:
+    from gesture_gym.game import families
     from gesture_gym.game.scoring import Score
-    from gesture_gym.ui import text
 
-    s = Score("hvac", 0.1, ret=-1.5, discomfort_kh=0.5, energy_kwh=4.0, cost=1.0)
-    fig = text.FIGURES["hvac"]
+    s = Score("hvac", 0.1, ret=-1.5, sums={"discomfort_kh": 0.5, "energy_kwh": 4.0, "cost": 1.0})
+    fig = families.get("hvac").figures
     assert fig.cells([s]) == ["0.50 K·h", "4.00 kWh", "1.00", "1.50"]
     assert s.board_score == -1.5 and fig.board(s.board_score) == "1.50"
     assert s.as_dict()["energy_kwh"] == 4.0

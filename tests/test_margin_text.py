@@ -14,8 +14,8 @@ def _score(kind: str, **figures: float) -> Score:
 
 def test_a_margin_is_the_gap_in_its_unit():
     assert margin(_score("cstr", ret=712.26), _score("cstr", ret=700.0)) == "by 12.3 (712.3 vs 700.0)"
-    hvac = margin(_score("hvac", ret=-1.0, discomfort_kh=0.5, energy_kwh=2.0),
-                  _score("hvac", ret=-1.5, discomfort_kh=0.9, energy_kwh=2.1))
+    hvac = margin(_score("hvac", ret=-1.0, sums={"discomfort_kh": 0.5, "energy_kwh": 2.0}),
+                  _score("hvac", ret=-1.5, sums={"discomfort_kh": 0.9, "energy_kwh": 2.1}))
     assert hvac == "by 0.50 (0.50 vs 0.90 K·h, 2.0 vs 2.1 kWh)"
 
 

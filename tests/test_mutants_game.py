@@ -9,19 +9,17 @@ import numpy as np
 import pytest
 
 from gesture_gym.errors import UserError
-from gesture_gym.game.match import AGENT, Match, MatchConfig, TurnResult
-from gesture_gym.game.outcome import decide
-from gesture_gym.game.plans import LanePlan, TurnPlan
-from gesture_gym.game.scoring import (
+from gesture_gym.game.families.pendulum import (
     PENDULUM_ANCHORS,
     PENDULUM_BEST,
     PENDULUM_NOTHING,
     UPRIGHT_DEG,
-    Score,
-    is_upright,
-    kind_of,
     pendulum_score,
 )
+from gesture_gym.game.match import AGENT, Match, MatchConfig, TurnResult
+from gesture_gym.game.outcome import decide
+from gesture_gym.game.plans import LanePlan, TurnPlan
+from gesture_gym.game.scoring import Score, is_upright, kind_of
 
 UP, DOWN = np.array([1.0, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0])
 HVAC_INFO = {"discomfort_kh": 0.25, "energy_kwh": 0.5, "cost": 0.125}
@@ -63,12 +61,13 @@ def test_an_hvac_score_adds_discomfort_energy_and_cost_from_each_steps_info():
     assert s.board_score == -1.5 and s.points == -1.5
     other = Score.for_env("pendulum", 0.05)
     other.add(UP, -1.0, False, HVAC_INFO)  # another env's info is not HVAC's bill
-    assert (other.discomfort_kh, other.energy_kwh, other.cost) == (0.0, 0.0, 0.0)
+    assert other.sums == {}
 
 
 def test_other_envs_score_by_their_return_and_have_no_board_figure():
     s = Score.for_env("cstr", 0.6)
-    assert s.kind == "other" == kind_of("mountaincar")
+    assert s.kind == "cstr" and kind_of("mountaincar") == "mountaincar"
+    assert Score("nameless", 1.0).kind == "other"
     for _ in range(3):
         s.add(np.zeros(3), 0.5, False)
     assert s.points == 1.5 and s.board_score is None and s.normalised is None
@@ -117,7 +116,7 @@ def test_totals_add_every_rounds_tally():
         b.add(np.zeros(7), -2.0, False, HVAC_INFO)
     t = Score.total([a, b])
     assert (t.kind, t.dt, t.ret, t.steps, t.upright_steps) == ("hvac", 300.0, -5.0, 3, 3)
-    assert (t.discomfort_kh, t.energy_kwh, t.cost) == (0.75, 1.5, 0.375)
+    assert t.sums == {"discomfort_kh": 0.75, "energy_kwh": 1.5, "cost": 0.375}
     p = [pendulum([UP, DOWN, UP], env="pendulum-gentle"), pendulum([DOWN, UP, DOWN], env="pendulum-gentle")]
     tp = Score.total(p)
     assert tp.anchors == PENDULUM_ANCHORS["pendulum-gentle"] and tp.knockdowns == 2

@@ -71,7 +71,8 @@ def test_pendulum_plot_data_whole() -> None:
     data = plot_data("pendulum", [tr, PlayerTrack("agent")])
     assert data == {
         "env": "pendulum", "family": "pendulum", "title": "",
-        "axes": [{"label": "angle from upright", "unit": "deg", "series": ["angle"], "range": [-180.0, 180.0]},
+        "axes": [{"label": "angle from upright", "unit": "deg", "series": ["angle"], "range": [-180.0, 180.0],
+                  "wraps": True},
                  {"label": "torque", "unit": "N·m", "series": ["torque"], "range": [-2.0, 2.0]}],
         "players": [
             {"player": "p1", "steps": 2, "t": [0.0, 0.05], "episode": [0, 0],

@@ -76,7 +76,7 @@ def video_frames(path: Path, fps: float, times: tuple[float, ...]) -> list:
 
 def write_summary(out: Path, r: dict, agent: float) -> Path:
     """out/summary.png from the replay's results and video."""
-    from gesture_gym.game.scoring import pendulum_score
+    from gesture_gym.game.families.pendulum import pendulum_score
     from gesture_gym.ui import theme
     from gesture_gym.ui.summary import Series, SummaryView, save_summary
 

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from gesture_gym.errors import UserError
-from gesture_gym.game.scoring import PENDULUM_ANCHORS, pendulum_score
+from gesture_gym.game.families.pendulum import PENDULUM_ANCHORS, pendulum_score
 
 CARTPOLE_STEPS = 500  # a full continuous-CartPole episode: 10 s balanced
 

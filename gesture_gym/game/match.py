@@ -17,12 +17,12 @@ import numpy as np
 from gesture_gym import envs
 from gesture_gym.control.mapper import clip_action
 from gesture_gym.errors import UserError
+from gesture_gym.game import families
 from gesture_gym.game.arena import Arena, StepRecord
 from gesture_gym.game.clock import StepClock
 from gesture_gym.game.controllers import Decision, action_as_list
 from gesture_gym.game.outcome import AGENT, Outcome, decide
 from gesture_gym.game.plans import (  # the modes and turn plans, also read from here
-    DEFAULT_ROUND_SECONDS,
     HUMANS,
     LEAGUE_MAX,
     MODE_HELP,
@@ -36,10 +36,10 @@ from gesture_gym.game.plans import (  # the modes and turn plans, also read from
     needs_agent,
     plan_turns,
 )
-from gesture_gym.game.scoring import Score, kind_of
+from gesture_gym.game.scoring import Score
 
 __all__ = [  # the modes and plans live in gesture_gym/game/plans.py; callers read them from here too
-    "AGENT", "DEFAULT_ROUND_SECONDS", "HUMANS", "LEAGUE_MAX", "MODES", "MODE_HELP", "ROUND_SEED_STRIDE",
+    "AGENT", "HUMANS", "LEAGUE_MAX", "MODES", "MODE_HELP", "ROUND_SEED_STRIDE",
     "UNLIMITED_SECONDS", "Lane", "LanePlan", "Limits", "Match", "MatchConfig", "Outcome", "Turn", "TurnPlan",
     "TurnResult", "is_agent", "league_agent", "needs_agent", "plan_turns", "solo_turn",
 ]
@@ -134,7 +134,7 @@ class MatchConfig:
     def seconds(self) -> float:
         if self.round_seconds is not None:
             return float(self.round_seconds)
-        return DEFAULT_ROUND_SECONDS[kind_of(self.env)]
+        return families.of_env(self.env).round_seconds
 
 
 AgentAct = Callable[[np.ndarray], object]
@@ -285,8 +285,9 @@ class Match:
         return self.index >= len(self.plans)
 
     @property
-    def kind(self) -> str:
-        return kind_of(self.config.env)
+    def rules(self) -> families.Family:
+        """The env family's rules."""
+        return families.of_env(self.config.env)
 
     def start(self, agent: Agents | None, t0: float = 0.0, render_mode: str | None = "rgb_array") -> Turn:
         """The current turn, ready to step from time t0."""
@@ -329,10 +330,8 @@ class Match:
         return [p for p in self.plans if p.round == r]
 
     def _agent_held(self, score: Score) -> bool:
-        """Under disturbance the agent holds if it stayed upright most of the round (no fall: CartPole)."""
-        if self.kind == "cartpole":
-            return score.falls == 0
-        return score.upright_s >= 0.5 * score.seconds
+        """Under disturbance: whether the agent held, by its family's rule."""
+        return self.rules.held(score)
 
     def outcome(self) -> Outcome:
         """Who won the match and by how much, in numbers (gesture_gym.ui.text says it in words)."""

@@ -29,7 +29,6 @@ def league_agent(i: int) -> str:
 def is_agent(player: str) -> bool:
     return player == AGENT or player.startswith(f"{AGENT}:")
 ROUND_SEED_STRIDE = 100  # round r starts from seed + 100 (r - 1); its episodes use seed + j
-DEFAULT_ROUND_SECONDS = {"pendulum": 10.0, "cartpole": 15.0, "hvac": 28.8, "other": 20.0}  # hvac: a day
 UNLIMITED_SECONDS = 1e9  # a turn that runs as long as its clip (about 32 years)
 
 

@@ -16,55 +16,24 @@ from typing import Any
 
 import numpy as np
 
+from gesture_gym import envs
 from gesture_gym.atomic import write_bytes, write_json
-
-
-@dataclass(frozen=True)
-class Axis:
-    """One panel of the plot: the series drawn on it (name -> unit) and a label."""
-
-    label: str
-    unit: str
-    series: tuple[str, ...]
-    range: tuple[float, float] | None = None  # always shown (e.g. the whole circle, the limits)
-
-
-# per family: the panels, top to bottom
-AXES = {
-    "pendulum": (Axis("angle from upright", "deg", ("angle",), (-180.0, 180.0)),
-                 Axis("torque", "N·m", ("torque",), (-2.0, 2.0))),
-    "cartpole": (Axis("pole angle", "deg", ("angle",), (-12.0, 12.0)),
-                 Axis("cart position", "m", ("position",), (-2.4, 2.4)),
-                 Axis("force", "N", ("force",), (-10.0, 10.0))),
-    "cstr": (Axis("reactor temperature (white: setpoint)", "K", ("T", "setpoint")),
-             Axis("coolant Tc", "K", ("Tc",), (250.0, 350.0))),
-}
+from gesture_gym.game import families
 
 
 def family_of(env_name: str) -> str | None:
-    """'pendulum', 'cartpole', 'cstr' or None (no plot for the env)."""
-    for fam in AXES:
-        if env_name.startswith(fam) and env_name != "cartpole-discrete":
-            return fam
-    return "cartpole" if env_name == "cartpole-discrete" else None
+    """The name of the env's family if it has a plot ('pendulum', 'cartpole', 'cstr'), else None."""
+    rules = families.of_env(env_name)
+    return rules.name if rules.axes else None
 
 
 def physical(family: str, obs: np.ndarray, actions: np.ndarray, discrete: bool = False
              ) -> dict[str, list[float]]:
     """The named series of a family from rows of observations and actions (one row a step);
-    `discrete`: CartPole-v1's push left/right (0/1) rather than a force in [-1, 1]."""
+    `discrete`: the env takes a choice (CartPole-v1's push left/right) rather than a value."""
     o = np.asarray(obs, np.float64).reshape(len(obs), -1)
     a = np.asarray(actions, np.float64).reshape(len(actions), -1)
-    if family == "pendulum":
-        out = {"angle": np.degrees(np.arctan2(o[:, 1], o[:, 0])), "torque": a[:, 0]}
-    elif family == "cartpole":
-        force = (2.0 * a[:, 0] - 1.0) * 10.0 if discrete else a[:, 0] * 10.0
-        out = {"angle": np.degrees(o[:, 2]), "position": o[:, 0], "force": force}
-    elif family == "cstr":
-        out = {"T": 350.0 + 50.0 * o[:, 1], "setpoint": 350.0 + 50.0 * o[:, 2],
-               "Tc": 300.0 + 50.0 * a[:, 0]}
-    else:
-        raise ValueError(f"no plot for env family {family!r}")
+    out = families.get(family).series(o, a, discrete)
     return {k: [round(float(v), 5) for v in vals] for k, vals in out.items()}
 
 
@@ -90,23 +59,28 @@ class PlayerTrack:
 
 def plot_data(env_name: str, tracks: list[PlayerTrack], title: str = "") -> dict[str, Any]:
     """The plot's data: env, family, panels and each player's series (JSON-ready)."""
-    fam = family_of(env_name)
-    if fam is None:
+    rules = families.of_env(env_name)
+    if not rules.axes:
         raise ValueError(f"no trajectory plot for {env_name}")
+    discrete = envs.get_spec(env_name).discrete
     players = []
     for tr in tracks:
-        series = physical(fam, np.array(tr.obs), np.array(tr.action),
-                          env_name == "cartpole-discrete") if len(tr) else {
-            s: [] for ax in AXES[fam] for s in ax.series}
+        series = physical(rules.name, np.array(tr.obs), np.array(tr.action), discrete) if len(tr) else {
+            s: [] for ax in rules.axes for s in ax.series}
+        series.update(rules.extra_series(tr.obs))
         players.append({"player": tr.player, "steps": len(tr), "t": list(tr.t),
                         "episode": list(tr.episode), "series": series,
                         "obs": [list(o) for o in tr.obs]})
-        if fam == "pendulum" and len(tr):
-            players[-1]["series"]["speed"] = [round(o[2], 5) for o in tr.obs]
-    return {"env": env_name, "family": fam, "title": title,
-            "axes": [{"label": a.label, "unit": a.unit, "series": list(a.series),
-                      "range": list(a.range) if a.range else None} for a in AXES[fam]],
-            "players": players}
+    return {"env": env_name, "family": rules.name, "title": title,
+            "axes": [_axis(a) for a in rules.axes], "players": players}
+
+
+def _axis(a: families.Axis) -> dict[str, Any]:
+    out = {"label": a.label, "unit": a.unit, "series": list(a.series),
+           "range": list(a.range) if a.range else None}
+    if a.wraps:
+        out["wraps"] = True
+    return out
 
 
 def write_plot_data(data: dict[str, Any], json_path: str | Path, csv_path: str | Path) -> None:

@@ -12,13 +12,13 @@ from __future__ import annotations
 import numpy as np
 import pygame
 
-from gesture_gym import envs
 from gesture_gym.control.gestures import COMMANDS, DOES, LABELS, HandsFree
 from gesture_gym.errors import UserError
+from gesture_gym.game import families
 from gesture_gym.game.scoreboard import Scoreboard
 from gesture_gym.play import events
 from gesture_gym.play.inputs import Command, Inputs, Text
-from gesture_gym.play.options import CALIBRATE_SECONDS, GAME_ENVS, SLOWMO_STEPS, GameOptions
+from gesture_gym.play.options import CALIBRATE_SECONDS, SLOWMO_STEPS, GameOptions
 from gesture_gym.play.present import Presenter
 from gesture_gym.play.report import report, save_results
 from gesture_gym.play.scenes import SCENES
@@ -127,7 +127,7 @@ class GameApp(SceneStack):
         if self.session.config.mode == "league":
             self.say("a league stays on the env its agents were given for", now)
             return
-        names = [n for n in GAME_ENVS if n in envs.ENVS]
+        names = families.tab_envs()
         i = names.index(self.session.spec.name) if self.session.spec.name in names else -1
         self.change_env(names[(i + 1) % len(names)], now)
 

@@ -7,7 +7,6 @@ from dataclasses import dataclass, field
 from gesture_gym.game.match import MatchConfig
 from gesture_gym.game.options import HandOptions
 
-GAME_ENVS = ("pendulum", "cartpole", "pendulum-gentle", "cartpole-gentle")  # what Tab cycles
 SLOWMO_STEPS = (1.0, 0.75, 0.5, 0.25)
 STALL_AFTER = 0.6  # seconds without a new camera picture before the round pauses
 CALIBRATE_SECONDS = 3.0

@@ -10,9 +10,9 @@ from typing import Any
 import numpy as np
 
 from gesture_gym import envs
+from gesture_gym.game import families
 from gesture_gym.game.controllers import Decision
 from gesture_gym.game.match import AGENT, HUMANS, MODE_HELP
-from gesture_gym.game.scoring import kind_of
 from gesture_gym.play.pictures import RoundPictures
 from gesture_gym.play.present_results import COLOURS, ResultsPresenting
 from gesture_gym.play.session import Session
@@ -21,7 +21,6 @@ from gesture_gym.ui.game_view import TEAM, GameFrame, GaugeView, LaneView
 from gesture_gym.ui.plots import learning_curve
 
 DONE, READY = (90, 95, 110), (90, 95, 110)
-RETURN_RANGES = {"pendulum": (-1600.0, 0.0), "cartpole": (0.0, 500.0)}  # the learning curve's scale
 
 
 class Presenter(ResultsPresenting):
@@ -74,7 +73,7 @@ class Presenter(ResultsPresenting):
             badge, badge_colour = ("READY", READY)
         elif live and self.phase == "playing" and not s.sim.running:
             badge, badge_colour = ("PAUSED", theme.BAD)
-        if live and score.kind == "cartpole" and lane.arena.episode.steps == 0 and score.falls:
+        if live and score.rules.shows_fall and lane.arena.episode.steps == 0 and score.falls:
             badge, badge_colour = ("FELL", theme.BAD)
         rows = text.score_rows(score, headline=False)
         view = LaneView(title, colour, image, big, label, rows, badge, badge_colour)
@@ -146,7 +145,7 @@ class Presenter(ResultsPresenting):
                             "episodes", [("Last", f"{t.last_return:.0f}"), ("Best", best),
                                          ("Validation", val)],
                             status, colour, note=t.line() if t.out_of_budget else "starting...")
-        low, high = RETURN_RANGES.get(kind_of(self.s.spec.name), (None, None))
+        low, high = families.of_env(self.s.spec.name).return_range
         curve = learning_curve(rets, (640, 480), t.episodes, low, high, target=t.target_line)
         return [learning, LaneView("LEARNING CURVE", theme.WARN, curve, avg,
                                    f"target: {t.target.describe()}", [])]
@@ -155,7 +154,7 @@ class Presenter(ResultsPresenting):
         """How to play, in a line or three, for this env, mode and input."""
         s = self.s
         mapping = s.opts.hand.mapping or s.spec.default_mapping
-        family = s.spec.family
+        rules = families.get(s.spec.family)
         lines = []
         if self.trainer is not None and self.trainer.out_of_budget:
             return [self.trainer.line(), "T: train on for another "
@@ -166,10 +165,9 @@ class Presenter(ResultsPresenting):
         if s.config.mode == "watch":
             return ["Watch the agent play", "T: train a fresh one, then play it"]
         if s.config.mode == "disturb":
-            lines.append("Push the agent's pendulum over!" if family == "pendulum" else
-                         "Push the agent's pole over!")
-        elif family in text.GOALS:
-            lines.append(text.GOALS[family])
+            lines.append(rules.disturb_tip)
+        elif rules.goal:
+            lines.append(rules.goal)
         if s.has_camera:
             lines.append(text.HAND_TIPS.get(mapping, text.HAND_TIPS["position"]))
             if s.config.players == 2:

@@ -6,8 +6,9 @@ from __future__ import annotations
 import time
 from typing import Any
 
+from gesture_gym.game import families
 from gesture_gym.game.match import AGENT, HUMANS, is_agent
-from gesture_gym.game.scoring import Score, kind_of
+from gesture_gym.game.scoring import Score
 from gesture_gym.play.rated import matched_level, rating_lines
 from gesture_gym.play.report import board_modes
 from gesture_gym.ui import screens, text, theme
@@ -49,7 +50,7 @@ class ResultsPresenting:
     def results_view(self, naming: list[str], typed: str) -> screens.ResultsView:
         s = self.s
         out = s.match.outcome()
-        fig = text.FIGURES[kind_of(s.spec.name)]
+        fig = families.of_env(s.spec.name).figures
         columns = ["", *fig.columns, "Rounds won"]
         totals: dict[str, list[Score]] = {}
         for res in s.match.results:
@@ -98,7 +99,7 @@ class ResultsPresenting:
 
     def board_view(self) -> screens.BoardView:
         s = self.s
-        fig = text.FIGURES[kind_of(s.spec.name)]
+        fig = families.of_env(s.spec.name).figures
         modes = board_modes(s.config.mode)
         top = s.scoreboard.top(s.spec.name, modes=modes) if s.scoreboard is not None else []
         rows = []

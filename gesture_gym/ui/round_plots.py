@@ -125,7 +125,7 @@ def draw_trajectories(surf: pygame.Surface, rect: pygame.Rect, data: dict[str, A
                 if len(ys) != len(xs):
                     continue
                 width = 2 if j else 4  # a second series on a panel (the setpoint) is thin
-                jump = plot.h * 0.5 if s == "angle" and data["family"] == "pendulum" else None
+                jump = plot.h * 0.5 if ax.get("wraps") else None  # an angle that wraps round
                 _polylines(surf, colour_of(p["player"]) if not j else theme.TEXT,
                            _segments(xs, ys, p["episode"], jump), width)
 

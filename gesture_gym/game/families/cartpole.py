@@ -1,0 +1,64 @@
+"""CartPole's rules: a round may span several episodes (a fallen pole restarts at once), so it is
+scored by its longest balance, and the falls are counted."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from gesture_gym.game.families.base import Axis, Family, Figures, by, mean_return, mean_upright
+
+
+class CartPole(Family):
+    """Scored by the longest balance; under disturbance the agent holds if it never falls."""
+
+    name = "cartpole"
+    goal = "Keep the pole from falling"
+    round_seconds = 15.0
+    return_range = (0.0, 500.0)
+    tab = True
+    axes = (Axis("pole angle", "deg", ("angle",), (-12.0, 12.0)),
+            Axis("cart position", "m", ("position",), (-2.4, 2.4)),
+            Axis("force", "N", ("force",), (-10.0, 10.0)))
+    shows_fall = True
+    upright_word = "balanced"
+    figures = Figures(("Longest balance", "Falls", "Return"),
+                      lambda sc: [mean_upright(sc), str(sum(s.falls for s in sc)), mean_return(sc)],
+                      "Longest", lambda v: f"{v:.1f} s", lambda a, n: f"{a.upright_s / n:.1f} s")
+
+    def upright_s(self, score: Any) -> float:
+        """The longest balance without a fall."""
+        return score.best_streak * score.dt
+
+    def points(self, score: Any) -> float:
+        """The longest balance: the return only counts steps, and a fallen pole restarts."""
+        return score.upright_s
+
+    def board_score(self, score: Any) -> float:
+        return score.upright_s
+
+    def held(self, score: Any) -> bool:
+        return score.falls == 0
+
+    def knocks(self, score: Any) -> int:
+        return score.falls
+
+    def headline(self, score: Any) -> tuple[str, str]:
+        return f"{score.upright_s:.1f} s", "longest balance"
+
+    def rows(self, s: Any, headline: bool = True) -> list[tuple[str, str]]:
+        rows = [("Longest", f"{s.upright_s:.1f} s")] if headline else []
+        return [*rows, ("Falls", str(s.falls)), ("Now up", f"{s.streak * s.dt:.1f} s")]
+
+    def margin(self, a: Any, b: Any) -> str:
+        gap = by(abs(a.upright_s - b.upright_s), 1, " s of balance")
+        return f"{gap} ({a.upright_s:.1f} vs {b.upright_s:.1f} s)"
+
+    def summary(self, s: Any) -> str:
+        return f"longest balance {s.upright_s:.1f} of {s.seconds:.1f} s, {s.falls} falls"
+
+    def series(self, obs: np.ndarray, actions: np.ndarray, discrete: bool) -> dict[str, np.ndarray]:
+        """`discrete`: CartPole-v1's push left/right (0/1) rather than a force in [-1, 1]."""
+        force = (2.0 * actions[:, 0] - 1.0) * 10.0 if discrete else actions[:, 0] * 10.0
+        return {"angle": np.degrees(obs[:, 2]), "position": obs[:, 0], "force": force}
