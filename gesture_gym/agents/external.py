@@ -17,6 +17,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from gesture_gym.agents.bounded import check_state, check_torch_archive, probe_actions
 from gesture_gym.agents.trained import Policy
 from gesture_gym.errors import UserError
 
@@ -66,12 +67,12 @@ Layers = list[tuple[torch.Tensor, torch.Tensor]]
 def linear_chain(state: dict[str, torch.Tensor], prefixes: list[str]) -> Layers:
     """The (weight, bias) pairs under `prefixes` in order; KeyError/ValueError if they do not chain."""
     layers = [(state[f"{p}weight"], state[f"{p}bias"]) for p in prefixes]
-    for (w, b), (w_next, _) in itertools.pairwise(layers):
-        if w.ndim != 2 or b.shape != (w.shape[0],) or w_next.shape[1] != w.shape[0]:
+    for p, (w, b) in zip(prefixes, layers, strict=True):  # every layer a matrix and its bias vector
+        if w.ndim != 2 or b.ndim != 1 or b.shape != (w.shape[0],) or min(w.shape) < 1:
+            raise ValueError(f"{p}weight of shape {tuple(w.shape)} with a bias of {tuple(b.shape)}")
+    for (w, _), (w_next, _) in itertools.pairwise(layers):
+        if w_next.shape[1] != w.shape[0]:
             raise ValueError("layer shapes do not chain")
-    w, b = layers[-1]
-    if w.ndim != 2 or b.shape != (w.shape[0],):
-        raise ValueError("bad last layer")
     if not all(bool(torch.isfinite(t).all()) for pair in layers for t in pair):
         raise ValueError("non-finite weights")
     return layers
@@ -126,6 +127,7 @@ def read_bytes(path: Path) -> bytes:
 
 def load_tensors(data: bytes, path: Path, what: str) -> Any:
     """`torch.load(weights_only=True)`: tensors and plain containers only, never code."""
+    check_torch_archive(data, path, what)
     try:
         with warnings.catch_warnings():  # torch warns about pickle protocols: the refusal says enough
             warnings.simplefilter("ignore")
@@ -151,6 +153,7 @@ def load_cleanrl(path: Path, env_name: str | None, obj: Any):
     actor_state = obj[0] if isinstance(obj, tuple | list) and obj else obj
     if not isinstance(actor_state, dict) or "fc_mu.weight" not in actor_state:
         raise UserError(f"{path} is not a policy this game reads: {SUPPORTED}")
+    check_state(actor_state, path, "the actor")
     spec, obs_dim, low, high = env_spaces(env_name, path, "CleanRL save")
     try:
         layers = linear_chain(actor_state, ["fc1.", "fc2.", "fc_mu."])
@@ -167,8 +170,10 @@ def load_cleanrl(path: Path, env_name: str | None, obj: Any):
     algo = "TD3" if isinstance(obj, tuple | list) and len(obj) >= 3 else "DDPG"
     source = {"kind": "cleanrl", "algo": algo, "file": path.name}
     torch.set_num_threads(1)
-    return Policy(actor, manifest_for(spec, obs_dim, low, high, actor, source, f"CleanRL {algo}", "ReLU"),
-                  path)
+    policy = Policy(actor, manifest_for(spec, obs_dim, low, high, actor, source, f"CleanRL {algo}", "ReLU"),
+                    path)
+    probe_actions(policy, path)
+    return policy
 
 
 def _fmt(v: np.ndarray) -> str:

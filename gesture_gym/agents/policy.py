@@ -15,7 +15,15 @@ from typing import Any
 import numpy as np
 import torch
 
-from gesture_gym.agents.external import EXTERNAL_SUFFIXES
+from gesture_gym.agents.bounded import (
+    MAX_DIM,
+    check_state,
+    check_torch_archive,
+    dimension,
+    finite_numbers,
+    probe_actions,
+)
+from gesture_gym.agents.external import EXTERNAL_SUFFIXES, read_bytes
 from gesture_gym.agents.foreign import load_external
 from gesture_gym.agents.networks import Actor
 from gesture_gym.agents.trained import Policy
@@ -25,6 +33,7 @@ from gesture_gym.errors import UserError
 
 FORMAT = "gesture-gym-policy"
 FORMAT_VERSION = 1
+MANIFEST_LIMIT = 4 << 20  # a manifest is a few kB (a curve of thousands of returns at most)
 
 
 def _sha256(data: bytes) -> str:
@@ -55,8 +64,11 @@ def _read_manifest(path: Path) -> dict[str, Any]:
         raise UserError(f"policy manifest {mpath} is missing: keep the .json that "
                         "`gesture-gym train` wrote beside the .pt")
     try:
+        if mpath.stat().st_size > MANIFEST_LIMIT:
+            raise UserError(f"policy manifest {mpath} is {mpath.stat().st_size >> 20} MB, far too big for a "
+                            "manifest: restore it or retrain the policy")
         manifest = json.loads(mpath.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError, RecursionError) as exc:
         raise UserError(f"policy manifest {mpath} is not readable JSON ({exc.__class__.__name__}):"
                         " restore it or retrain the policy") from None
     if not isinstance(manifest, dict) or manifest.get("format") != FORMAT:
@@ -85,12 +97,17 @@ def _check_fields(m: dict[str, Any]) -> None:
         raise ValueError("env name and id must be strings")
     if not isinstance(env.get("kwargs", {}), dict):
         raise ValueError("env kwargs must be an object")
+    if not (finite_numbers(m["action_low"]) and finite_numbers(m["action_high"])):
+        raise ValueError("action bounds must be lists of finite numbers")
     low, high = np.asarray(m["action_low"], float), np.asarray(m["action_high"], float)
-    if low.ndim != 1 or low.shape != high.shape or not np.all(high > low):
+    if low.ndim != 1 or not 1 <= low.size <= MAX_DIM or low.shape != high.shape or not np.all(high > low):
         raise ValueError("bad action bounds")
-    if int(m["observation_dim"]) < 1 or not all(int(h) >= 1 for h in m["network"]["hidden"]):
-        raise ValueError("bad network sizes")
-    str(m["weights_sha256"])
+    hidden = m["network"]["hidden"]
+    if dimension(m["observation_dim"]) is None or not isinstance(hidden, list) or len(hidden) > 16 \
+            or not all(dimension(h) is not None for h in hidden):
+        raise ValueError(f"network sizes must be whole numbers from 1 to {MAX_DIM}")
+    if not isinstance(m["weights_sha256"], str):
+        raise ValueError("weights_sha256 must be a string")
 
 
 def load_policy(path: str | Path, env: str | None = None) -> Policy:
@@ -107,10 +124,8 @@ def load_policy(path: str | Path, env: str | None = None) -> Policy:
     if not path.is_file():
         raise UserError(f"policy file {path} not found: give a .pt written by `gesture-gym train`")
     manifest = _read_manifest(path)
-    try:
-        data = path.read_bytes()
-    except OSError as exc:
-        raise UserError(f"cannot read {path} ({exc.strerror}): check its permissions") from None
+    data = read_bytes(path)  # within MAX_BYTES
+    check_torch_archive(data, path, "the weights")
     try:
         state = torch.load(io.BytesIO(data), map_location="cpu", weights_only=True)
     except Exception as exc:  # torch raises many kinds for a damaged zip or pickle
@@ -119,8 +134,7 @@ def load_policy(path: str | Path, env: str | None = None) -> Policy:
     if _sha256(data) != manifest["weights_sha256"]:
         raise UserError(f"{path} does not match its manifest {manifest_path(path).name} "
                         "(checksum differs): use the .pt and .json written together")
-    if not isinstance(state, dict) or not all(isinstance(v, torch.Tensor) for v in state.values()):
-        raise UserError(f"{path} does not hold a state dict of tensors: retrain the policy")
+    check_state(state, path, "the weights")
     net = manifest["network"]
     actor = Actor(int(manifest["observation_dim"]), len(manifest["action_low"]), net["hidden"],
                   manifest["action_low"], manifest["action_high"])
@@ -134,7 +148,9 @@ def load_policy(path: str | Path, env: str | None = None) -> Policy:
     if not all(bool(torch.isfinite(v).all()) for v in state.values()):
         raise UserError(f"{path} holds non-finite weights: retrain the policy")
     torch.set_num_threads(1)  # one small matrix per action: a second thread only adds overhead
-    return Policy(actor, manifest, path)
+    policy = Policy(actor, manifest, path)
+    probe_actions(policy, path)
+    return policy
 
 
 def policies_dir() -> Path:

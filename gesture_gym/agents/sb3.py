@@ -8,7 +8,6 @@ and the spaces from the env the user names, checked against the shapes and bound
 from __future__ import annotations
 
 import io
-import json
 import re
 import zipfile
 from pathlib import Path
@@ -17,6 +16,14 @@ from typing import Any
 import numpy as np
 import torch
 
+from gesture_gym.agents.bounded import (
+    MEMBER_LIMITS,
+    check_state,
+    dimension,
+    json_object,
+    probe_actions,
+    read_member,
+)
 from gesture_gym.agents.external import (
     ACTIVATIONS,
     MAX_BYTES,
@@ -32,7 +39,7 @@ from gesture_gym.agents.external import (
 from gesture_gym.agents.trained import Policy
 from gesture_gym.errors import UserError
 
-_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*(?:e[-+]?\d+)?|\.\d+(?:e[-+]?\d+)?|inf)", re.IGNORECASE)
+_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*(?:e[-+]?\d+)?|\.\d+(?:e[-+]?\d+)?|inf|nan)", re.IGNORECASE)
 _CLASS = re.compile(r"<class '([\w.]+)'>")
 # (kind, policy_class module): default activation, whether the actor squashes with tanh
 FAMILIES = {
@@ -48,12 +55,7 @@ def _member(zf: zipfile.ZipFile, name: str, path: Path) -> bytes:
     except KeyError:
         raise UserError(f"{path} is a zip without {name!r}, so not a Stable-Baselines3 save: "
                         f"{SUPPORTED}") from None
-    if info.file_size > MAX_BYTES:
-        raise UserError(f"{path}: {name} unpacks to {info.file_size >> 20} MB, far too big: {SUPPORTED}")
-    try:
-        return zf.read(info)
-    except (zipfile.BadZipFile, OSError, EOFError, ValueError) as exc:
-        raise UserError(f"{path} is a damaged zip ({exc.__class__.__name__}): save the model again") from None
+    return read_member(zf, info, path, MEMBER_LIMITS.get(name, MAX_BYTES))
 
 
 def _class_name(entry: Any) -> str:
@@ -90,14 +92,19 @@ def _check_spaces(meta: dict[str, Any], path: Path, spec, obs_dim: int, low: np.
     obs_shape = obs.get("_shape")
     if _class_name(obs) != "Box" or not isinstance(obs_shape, list) or len(obs_shape) != 1:
         raise UserError(f"{path} is an SB3 agent for {_class_name(obs) or 'unknown'} observations of shape "
-                        f"{obs_shape} (an image or a dict policy): {SUPPORTED}")
+                        f"{_short(obs_shape)} (an image or a dict policy): {SUPPORTED}")
     act_shape = act.get("_shape")
-    trained_act = int(act_shape[0]) if isinstance(act_shape, list) and len(act_shape) == 1 else -1
-    check_fit(path, spec, obs_dim, low.shape[0], int(obs_shape[0]), trained_act)
+    trained_obs = dimension(obs_shape[0])
+    trained_act = dimension(act_shape[0]) if isinstance(act_shape, list) and len(act_shape) == 1 else None
+    if trained_obs is None or trained_act is None:
+        raise UserError(f"{path}: the zip's data gives the spaces' _shape as {_short(obs_shape)} and "
+                        f"{_short(act_shape)}, not whole sizes: a damaged save; save the model again")
+    check_fit(path, spec, obs_dim, low.shape[0], trained_obs, trained_act)
     a_low, a_high = _numbers(act.get("low"), low.shape[0]), _numbers(act.get("high"), low.shape[0])
-    if a_low is not None and a_high is not None and not (
+    if a_low is not None and a_high is not None and not (  # NaN bounds compare unequal: refused
             np.allclose(a_low, low, atol=1e-5) and np.allclose(a_high, high, atol=1e-5)):
-        raise UserError(f"{path} was trained with actions in [{act.get('low')}, {act.get('high')}] but "
+        raise UserError(f"{path} was trained with actions in [{_short(act.get('low'))}, "
+                        f"{_short(act.get('high'))}] but "
                         f"{spec.name} takes [{low}, {high}]: name the env it was trained on with --env")
 
 
@@ -151,18 +158,11 @@ def load_sb3(path: Path, data: bytes, env_name: str | None):
     except zipfile.BadZipFile:
         raise UserError(f"{path} is not a readable zip (truncated or corrupt): save the model again") from None
     with zf:
-        try:
-            meta = json.loads(_member(zf, "data", path).decode("utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError):
-            raise UserError(f"{path}: the zip's data is not JSON, so not a Stable-Baselines3 save: "
-                            f"{SUPPORTED}") from None
-        if not isinstance(meta, dict):
-            raise UserError(f"{path}: the zip's data is not a JSON object: {SUPPORTED}")
-        state = load_tensors(_member(zf, "policy.pth", path), path, "policy.pth")
-        version = zf.read("_stable_baselines3_version").decode("utf-8", "replace").strip()[:40] \
+        meta = json_object(_member(zf, "data", path), path, "the zip's data")
+        state = check_state(load_tensors(_member(zf, "policy.pth", path), path, "policy.pth"), path,
+                            "policy.pth")
+        version = _member(zf, "_stable_baselines3_version", path).decode("utf-8", "replace").strip()[:40] \
             if "_stable_baselines3_version" in zf.namelist() else "unknown"
-    if not isinstance(state, dict) or not all(isinstance(v, torch.Tensor) for v in state.values()):
-        raise UserError(f"{path}: policy.pth is not a state dict of tensors: {SUPPORTED}")
     family, algo, prefixes = _family(meta, state, path)
     _, activation_default, squash = FAMILIES[family]
     activation = _activation(meta, activation_default, path)
@@ -178,7 +178,15 @@ def load_sb3(path: Path, data: bytes, env_name: str | None):
     actor = MLPActor(layers, activation, squash, low, high)
     steps = meta.get("num_timesteps")
     source = {"kind": "sb3", "algo": algo, "file": path.name, "sb3_version": version,
-              "num_timesteps": steps if isinstance(steps, int) else None}
+              "num_timesteps": steps if isinstance(steps, int) and not isinstance(steps, bool) else None}
     torch.set_num_threads(1)
-    return Policy(actor, manifest_for(spec, obs_dim, low, high, actor, source, f"SB3 {algo}", activation),
-                  path)
+    policy = Policy(actor, manifest_for(spec, obs_dim, low, high, actor, source, f"SB3 {algo}", activation),
+                    path)
+    probe_actions(policy, path)
+    return policy
+
+
+def _short(value: Any, most: int = 60) -> str:
+    """A value from the file for a message: its repr, cut to `most` characters."""
+    text = value if isinstance(value, str) else repr(value)
+    return text if len(text) <= most else text[:most] + "..."

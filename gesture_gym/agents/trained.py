@@ -54,4 +54,10 @@ class Policy:
             raise ValueError(f"expected an observation of shape ({self.obs_dim},), got {x.shape}")
         with torch.inference_mode():
             a = self.actor(torch.from_numpy(x)).numpy()
+        if not np.isfinite(a).all():
+            from gesture_gym.agents.bounded import NonFiniteAction
+
+            where = f"{self.path}" if self.path is not None else "the agent"
+            raise NonFiniteAction(f"{where} gives a non-finite action (NaN or infinity) on an observation: "
+                                  "it cannot play; retrain it or check its weights")
         return np.clip(a, self.low, self.high)

@@ -51,6 +51,8 @@ def run(args: argparse.Namespace) -> int:
     for line in refused_lines(refused):
         sys.stderr.write(f"gesture-gym league: skipped {line}\n")
     result = run_league(entrants, env, args.episodes, args.seed, refused)
+    for f, reason in result.refused[len(refused):]:
+        sys.stderr.write(f"gesture-gym league: {f}: {reason}\n")
     out = result.to_dict()
     paths = {e.name: e.path for e in entrants}
     rated = each_alone(env, "league", [(agent(paths[s["name"]], s["name"]), s["rank"] - 1)

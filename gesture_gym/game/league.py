@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from gesture_gym import envs
+from gesture_gym.agents.bounded import NonFiniteAction
 from gesture_gym.errors import UserError
 
 AGENT_SUFFIXES = (".pt", ".zip", ".cleanrl_model", ".pth")
@@ -121,6 +122,7 @@ class Race:
     returns: np.ndarray = field(default_factory=lambda: np.zeros(0))
     done: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
     steps: int = 0
+    failed: dict[int, str] = field(default_factory=dict)  # lane -> why it stopped (a non-finite action)
 
     def __post_init__(self) -> None:
         self.envs_ = [envs.make(self.env_name, render_mode=self.render_mode) for _ in self.entrants]
@@ -134,7 +136,11 @@ class Race:
         for i, (entrant, env) in enumerate(zip(self.entrants, self.envs_, strict=True)):
             if self.done[i]:
                 continue
-            action = extra[i] if extra is not None and extra[i] is not None else entrant.act(self.obs[i])
+            try:
+                action = extra[i] if extra is not None and extra[i] is not None else entrant.act(self.obs[i])
+            except NonFiniteAction as exc:  # this agent is out; the others race on
+                self.failed[i], self.done[i] = str(exc), True
+                continue
             self.obs[i], r, term, trunc, _ = env.step(action)
             self.returns[i] += float(r)
             self.done[i] = term or trunc
@@ -224,14 +230,23 @@ def run_league(entrants: list[Entrant], env_name: str, episodes: int, seed: int 
         raise UserError("no agent in the league could be loaded: " +
                         "; ".join(r for _, r in (refused or [])[:3]))
     t0 = time.perf_counter()
-    rows = []
+    entrants, refused = list(entrants), list(refused or [])
+    rows: list[np.ndarray] = []
     for k in range(episodes):
         race = Race(env_name, entrants, seed + k)
         try:
-            rows.append(race.run())
+            row = race.run()
         finally:
             race.close()
+        if race.failed:  # out of the league with its reason, as a file that could not play
+            keep = [i for i in range(len(entrants)) if i not in race.failed]
+            refused += [(str(entrants[i].path or entrants[i].name), f"left out in episode {k + 1}: {why}")
+                        for i, why in race.failed.items()]
+            entrants, rows, row = [entrants[i] for i in keep], [r[keep] for r in rows], row[keep]
+            if not entrants:
+                raise UserError("no agent in the league could play: " + "; ".join(r for _, r in refused[-3:]))
+        rows.append(row)
         if progress is not None:
             progress(k + 1)
-    return LeagueResult(env_name, episodes, seed, entrants, np.array(rows), list(refused or []),
+    return LeagueResult(env_name, episodes, seed, entrants, np.array(rows), refused,
                         time.perf_counter() - t0)
