@@ -18,6 +18,9 @@ theme:
     - navigation.top
     - content.code.copy
 
+extra_css:
+  - stylesheets/print.css
+
 markdown_extensions:
   - tables
   - toc:

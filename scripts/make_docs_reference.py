@@ -124,8 +124,7 @@ def keys_page() -> str:
            "by the keyboard.", "", "| key | what it does |", "|---|---|"]
     out += [f"| **{_cell(k)}** | {_cell(v.replace('this help', 'the help screen: these keys'))} |"
             for k, v in HELP_KEYS]
-    out += ["", "On the results screen: type a name, **Enter** saves it and shows the scoreboard, "
-            "**P** shows each round's pictures full size, **R** plays again.", "",
+    out += ["", "On the results screen type a name, then **Enter**; **R** plays again.", "",
             "**Hands-free**: hold the gesture still for 1 s (a ring fills over the hand). While a round "
             "plays, only a second hand in view (the teacher's) gives commands.", "",
             "| gesture | does what this key does |", "|---|---|"]

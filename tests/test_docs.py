@@ -135,3 +135,14 @@ def test_the_readme_links_resolve_and_its_test_command_is_cis() -> None:
     assert test_command in (REPO / ".ci" / "run").read_text(encoding="utf-8"), (
         "README's test command and .ci/run disagree: make them one command")
     assert test_command in (REPO / "docs" / "install.md").read_text(encoding="utf-8")
+
+
+def test_the_keys_card_prints_on_one_sheet(site: Path, tmp_path: Path) -> None:
+    pdf = tmp_path / "keys.pdf"
+    done = subprocess.run([_chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--no-pdf-header-footer",
+                           f"--user-data-dir={tmp_path / 'profile'}", f"--print-to-pdf={pdf}",
+                           (site / "reference" / "keys.html").as_uri()],
+                          capture_output=True, text=True, timeout=120, check=False)
+    assert done.returncode == 0 and pdf.is_file(), done.stderr[-2000:]
+    pages = len(re.findall(rb"/Type\s*/Page(?!s)", pdf.read_bytes()))
+    assert pages == 1, f"the keys card prints on {pages} sheets (docs/stylesheets/print.css)"
