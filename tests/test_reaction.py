@@ -1,0 +1,92 @@
+"""The reaction check (#27): cue, response, false starts, misses; the median kept per player."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from gesture_gym.control.reaction import EARLY_S, TIMEOUT_S, WAIT_S, ReactionCheck
+from gesture_gym.errors import UserError
+from gesture_gym.game import reactions
+
+FPS = 30.0
+
+
+def play(check: ReactionCheck, respond_after: float | None, seconds: float = 60.0,
+         early_move: bool = False) -> ReactionCheck:
+    """Feed frames at FPS: the hand turns `respond_after` s after each cue (None: never)."""
+    cue = None
+    for k in range(int(seconds * FPS)):
+        t = k / FPS
+        state = check.state
+        if state == "cue" and cue is None:
+            cue = check.cue_at
+        if state != "cue":
+            cue = None
+        guessing = early_move and state == "wait" and check.cue_at - t < 0.5
+        turning = cue is not None and respond_after is not None and t >= cue + respond_after
+        value = 0.9 if guessing or turning else 0.0
+        check.update(t, value)
+        if check.done:
+            break
+    return check
+
+
+def test_each_reaction_is_timed_to_within_a_frame() -> None:
+    check = play(ReactionCheck(trials=5, seed=1), 0.25)
+    assert check.done and len(check.times_ms) == 5 and check.false_starts == check.missed == 0
+    assert all(250 <= t < 250 + 1000 / FPS + 1e-6 for t in check.times_ms)
+    assert check.median_ms == sorted(check.times_ms)[2]
+
+
+def test_the_cues_come_at_random_waits() -> None:
+    waits = []
+    check = ReactionCheck(trials=4, seed=2)
+    for k in range(int(60 * FPS)):
+        t = k / FPS
+        before = check.state
+        check.update(t, 0.9 if before == "cue" and t - check.cue_at > 0.3 else 0.0)
+        if before == "rest" and check.state == "wait":
+            waits.append(check.cue_at - t)
+        if check.done:
+            break
+    assert check.done and len(waits) == 4
+    assert all(WAIT_S[0] <= w <= WAIT_S[1] for w in waits) and len({round(w, 3) for w in waits}) == 4
+
+
+def test_moving_before_the_cue_or_too_soon_after_it_is_a_false_start() -> None:
+    early = play(ReactionCheck(trials=2, seed=3), None, seconds=10.0, early_move=True)
+    assert early.false_starts >= 1 and early.times_ms == []
+    guess = play(ReactionCheck(trials=2, seed=3), EARLY_S / 3, seconds=30.0)
+    assert guess.times_ms == [] and guess.false_starts >= 2
+
+
+def test_no_response_is_missed_and_the_check_ends() -> None:
+    check = play(ReactionCheck(trials=2, seed=4), None, seconds=30.0)
+    assert check.done and check.missed == 2 and check.times_ms == [] and check.median_ms is None
+    assert TIMEOUT_S < 30.0
+
+
+def test_the_median_is_kept_per_name(tmp_path: Path) -> None:
+    path = tmp_path / "reactions.json"
+    reactions.keep("Ann", [300.0, 200.0, 250.0], path=path)
+    reactions.keep("Ben", [400.0], false_starts=1, path=path)
+    reactions.keep("Ann", [210.0, 230.0, 220.0], path=path)  # measured again: the new one stands
+    assert reactions.median_ms("Ann", path) == 220.0 and reactions.median_ms("Ben", path) == 400.0
+    assert json.loads(path.read_text())["Ben"]["false_starts"] == 1
+    with pytest.raises(UserError, match=r"no reaction kept for 'Cy'.*Ann, Ben.*--reaction"):
+        reactions.median_ms("Cy", path)
+
+
+def test_a_damaged_file_is_refused_in_one_line_and_moved_aside_when_kept(tmp_path: Path) -> None:
+    path = tmp_path / "reactions.json"
+    path.write_text("{not json")
+    with pytest.raises(UserError, match="not a readable reactions file") as err:
+        reactions.median_ms("Ann", path)
+    assert "\n" not in str(err.value)
+    reactions.keep("Ann", [200.0], path=path)
+    assert reactions.median_ms("Ann", path) == 200.0
+    (aside,) = tmp_path.glob("reactions.json.damaged-*")
+    assert aside.read_text() == "{not json"
