@@ -12,7 +12,7 @@ import threading
 from collections.abc import Sequence
 
 from gesture_gym import __version__
-from gesture_gym.errors import UserError
+from gesture_gym.errors import UserError, printable
 
 # Each module in gesture_gym/commands/ defines `add_parser(subparsers)` and `run(args) -> int`.
 # In the order a teacher meets them: getting ready, the lesson, after it, then the agents' workshop.
@@ -33,7 +33,7 @@ class _Parser(argparse.ArgumentParser):
     """argparse whose errors are one line with a hint, not a usage dump."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        sys.stderr.write(f"{self.prog}: error: {message} (see `{self.prog} --help`)\n")
+        sys.stderr.write(f"{self.prog}: error: {printable(message)} (see `{self.prog} --help`)\n")
         raise SystemExit(2)
 
 
@@ -111,13 +111,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         code = int(args.run(args) or 0)
     except UserError as exc:
-        sys.stderr.write(f"gesture-gym {args.command}: error: {exc}\n")
+        sys.stderr.write(f"gesture-gym {args.command}: error: {printable(exc)}\n")
         return exc.exit_code
     except KeyboardInterrupt:
         sys.stderr.write(f"gesture-gym {args.command}: interrupted"
                          f"{' (SIGTERM)' if _signals else ''}\n")
         return 143 if _signals else 130
     except OSError as exc:
-        sys.stderr.write(f"gesture-gym {args.command}: error: {os_error_line(exc)}\n")
+        sys.stderr.write(f"gesture-gym {args.command}: error: {printable(os_error_line(exc))}\n")
         return 2
     return 143 if _signals and code == 130 else code

@@ -29,3 +29,14 @@ def install_hint(extra: str, checkout: bool | None = None) -> str:
     if checkout or not wanted:
         return f'pip install -e ".[{extra}]"'
     return "pip install " + " ".join(shlex.quote(w) for w in wanted)
+
+
+_CONTROL = {c: f"\\x{c:02x}" for c in (*range(0x20), 0x7F, *range(0x80, 0xA0))}
+LINE_MOST = 2000  # characters of one message line: a 100 kB URL is not echoed whole
+
+
+def printable(text: object, most: int = LINE_MOST) -> str:
+    """`text` safe for a terminal: control characters (ESC, BEL, CR, newlines...) written as \\xNN,
+    so a file name cannot set the window title or clear the screen; cut to `most` characters."""
+    s = str(text).translate(_CONTROL)
+    return s if len(s) <= most else f"{s[:most]}... ({len(s) - most} more characters)"

@@ -3,7 +3,6 @@ time) so tomorrow's class can face yesterday's agent: `gesture-gym eval --list`,
 
 from __future__ import annotations
 
-import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -62,7 +61,7 @@ class KeptAgent:
 
 
 def _kept(path: Path, m: dict[str, Any]) -> KeptAgent:
-    training = m.get("training", {})
+    training = m.get("training") or {}
     comp = m.get("competence") or {}
     ev = (m.get("evaluation") or {}).get("mean")
     return KeptAgent(path.stem, path.with_suffix(".pt"), str(m["env"]["name"]),
@@ -71,15 +70,24 @@ def _kept(path: Path, m: dict[str, Any]) -> KeptAgent:
                      str(comp.get("result", "")), None if ev is None else float(ev))
 
 
-def list_agents(folder: Path | None = None) -> list[KeptAgent]:
-    """The kept agents in `folder` (default agents_dir()), oldest first; unreadable files skipped."""
+def list_agents(folder: Path | None = None, skipped: list[tuple[Path, str]] | None = None) -> list[KeptAgent]:
+    """The kept agents in `folder` (default agents_dir()), oldest first; a damaged manifest is left
+    out (and added to `skipped` with the reason, when given)."""
+    from gesture_gym import schema
+
     folder = folder if folder is not None else agents_dir()
     out = []
     for path in sorted(folder.glob("*.json")) if folder.is_dir() else []:
-        try:
-            m = json.loads(path.read_text(encoding="utf-8"))
-            if m.get("format") == "gesture-gym-policy" and path.with_suffix(".pt").is_file():
-                out.append(_kept(path, m))
-        except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        if not path.with_suffix(".pt").is_file():
             continue
+        try:
+            m = schema.load(path, schema.ANY_OBJECT, schema.MANIFEST_LIMIT)
+            if m.get("format") != "gesture-gym-policy":
+                continue
+            if (problem := schema.check(m, schema.KEPT)) is not None:
+                raise ValueError(problem)
+            out.append(_kept(path, m))
+        except (OSError, ValueError) as exc:
+            if skipped is not None:
+                skipped.append((path, exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)))
     return sorted(out, key=lambda a: (a.created, a.name))

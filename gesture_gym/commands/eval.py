@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 import time
 from pathlib import Path
 
 from gesture_gym.commands.checks import COUNT, SEED
-from gesture_gym.errors import UserError
+from gesture_gym.errors import UserError, printable
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -76,8 +77,12 @@ def list_kept() -> int:
     """Print the kept agents, one a line, and where they are."""
     from gesture_gym.agents.kept import agents_dir, list_agents
 
-    agents = list_agents()
+    skipped: list = []
+    agents = list_agents(skipped=skipped)
     folder = agents_dir()
+    for path, why in skipped:
+        sys.stderr.write(f"gesture-gym eval: left out {printable(path)}: a damaged manifest "
+                         f"({printable(why, 200)})\n")
     if not agents:
         print(f"no kept agents in {folder}: train one with `gesture-gym train --until-competent "
               "--env cartpole` or with T in the game")

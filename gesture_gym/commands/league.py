@@ -9,6 +9,7 @@ from pathlib import Path
 
 from gesture_gym.commands.checks import COUNT, SEED
 from gesture_gym.envs import ENVS
+from gesture_gym.errors import printable
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -49,10 +50,10 @@ def run(args: argparse.Namespace) -> int:
     check_output(args.out, "--out", [*agent_inputs(files), args.scoreboard])
     entrants, refused = load_entrants(files, env, args.names)
     for line in refused_lines(refused):
-        sys.stderr.write(f"gesture-gym league: skipped {line}\n")
+        sys.stderr.write(f"gesture-gym league: skipped {printable(line)}\n")
     result = run_league(entrants, env, args.episodes, args.seed, refused)
     for f, reason in result.refused[len(refused):]:
-        sys.stderr.write(f"gesture-gym league: {f}: {reason}\n")
+        sys.stderr.write(f"gesture-gym league: {printable(f)}: {printable(reason)}\n")
     out = result.to_dict()
     paths = {e.name: e.path for e in entrants}
     rated = each_alone(env, "league", [(agent(paths[s["name"]], s["name"]), s["rank"] - 1)

@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from pathlib import Path
+
+from gesture_gym.errors import printable
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -45,6 +48,8 @@ def run(args: argparse.Namespace) -> int:
     out = args.out if args.out is not None else journal.day_dir(args.day) / "report.html"
     check_output(out, "--out", [*args.results, args.scoreboard], folder_made=args.out is None)
     lesson = write_report(out, args.day, args.scoreboard, args.results, args.runs)
+    for path, why in lesson.skipped:
+        sys.stderr.write(f"gesture-gym report: left out {printable(path)}: damaged ({printable(why, 200)})\n")
     note = " (nothing recorded that day yet)" if lesson.empty else ""
     print(f"lesson report: {out}{note}")
     return 0

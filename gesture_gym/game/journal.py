@@ -3,13 +3,13 @@ so `gesture-gym report` can put the lesson on one page."""
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 from typing import Any
 
 from gesture_gym.atomic import write_json
 from gesture_gym.paths import data_dir
+from gesture_gym.schema import READ_LIMIT, parse
 
 FOLDER = "sessions"
 
@@ -41,15 +41,24 @@ def record(kind: str, payload: dict[str, Any], when: float | None = None) -> Pat
     return path
 
 
-def records(day: str | None = None, kind: str | None = None) -> list[tuple[Path, dict[str, Any]]]:
-    """The day's readable records (of `kind`), oldest first; unreadable files are skipped."""
+def records(day: str | None = None, kind: str | None = None,
+            skipped: list[tuple[Path, str]] | None = None) -> list[tuple[Path, dict[str, Any]]]:
+    """The day's readable records (of `kind`), oldest first; unreadable files are left out (and
+    added to `skipped` with the reason, when given)."""
     folder = day_dir(day)
     out = []
     for path in sorted(folder.glob("*.json")) if folder.is_dir() else []:
         try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError):
+            if path.stat().st_size > READ_LIMIT:
+                raise ValueError(f"larger than {READ_LIMIT >> 20} MB")
+            data = parse(path.read_bytes())
+        except (OSError, ValueError) as exc:  # bad UTF-8, bad JSON, nested too deep: not a record
+            if skipped is not None:
+                skipped.append((path, str(exc)))
             continue
-        if isinstance(data, dict) and (kind is None or data.get("kind") == kind):
+        if not isinstance(data, dict):
+            if skipped is not None:
+                skipped.append((path, "not a JSON object"))
+        elif kind is None or data.get("kind") == kind:
             out.append((path, data))
     return out

@@ -62,8 +62,9 @@ def league_section(leagues: list[dict[str, Any]]) -> str:
     out = []
     for lg in leagues:
         st = lg.get("standings", [])
-        out.append(f"<h3>{escape(str(lg.get('env')))}: {len(st)} agents, {lg.get('episodes')} episodes "
-                   f"(seeds {lg.get('seeds', ['?', '?'])[0]}-{lg.get('seeds', ['?', '?'])[1]}), "
+        seeds = lg.get("seeds") or ["?", "?"]
+        out.append(f"<h3>{escape(str(lg.get('env')))}: {len(st)} agents, {escape(str(lg.get('episodes')))} "
+                   f"episodes (seeds {escape(str(seeds[0]))}-{escape(str(seeds[-1]))}), "
                    f"{escape(str(lg.get('created', ''))[11:16])}</h3>")
         out.append(_table(["#", "agent", "kind", "points", "wins", "mean", "std", "min", "max"],
                           [[s["rank"], s["name"], s["label"], s["points"], s["wins"], s["mean"], s["std"],

@@ -4,12 +4,13 @@ folder (leagues, matches), results JSON files with their round pictures, agents 
 from __future__ import annotations
 
 import csv
-import json
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from gesture_gym import schema
+from gesture_gym.errors import UserError
 from gesture_gym.game import journal
 from gesture_gym.game.ratings import Rating
 from gesture_gym.game.scoreboard import Entry, Scoreboard
@@ -47,6 +48,7 @@ class Lesson:
     agents: list[TrainedAgent]
     created: float = field(default_factory=time.time)
     ratings: list[Rating] = field(default_factory=list)  # of the envs rated that day, as they stand now
+    skipped: list[tuple[Path, str]] = field(default_factory=list)  # damaged files left out, and why
 
     @property
     def empty(self) -> bool:
@@ -66,8 +68,8 @@ def _floats(rows: list[dict[str, str]], key: str) -> list[float]:
 def trained_agent(manifest_file: Path) -> TrainedAgent | None:
     """An agent `gesture-gym train` wrote (NAME.json with NAME-log.csv beside it), or None."""
     try:
-        m = json.loads(manifest_file.read_text(encoding="utf-8"))
-        if m.get("format") != "gesture-gym-policy":
+        m = schema.load(manifest_file, schema.ANY_OBJECT, schema.MANIFEST_LIMIT)
+        if m.get("format") != "gesture-gym-policy" or schema.check(m, schema.KEPT) is not None:
             return None
         stem = manifest_file.with_suffix("")
         log = manifest_file.with_name(f"{stem.name}-log.csv")
@@ -99,15 +101,31 @@ def _agents(day: str, folders: list[Path]) -> list[TrainedAgent]:
     return sorted(out, key=lambda a: (a.created, a.name))
 
 
-def match(path: Path) -> Match | None:
+def match(path: Path, skipped: list[tuple[Path, str]] | None = None) -> Match | None:
+    """A results JSON (or a session's match record) checked against its schema; a damaged one goes to
+    `skipped` with its reason (None: refused in one line, as a file the user named)."""
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
-    if not isinstance(data, dict) or "turns" not in data:
+        data = schema.load(path, schema.RESULTS)
+    except (OSError, ValueError) as exc:
+        why = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        if skipped is None:
+            raise UserError(f"--results {path} is not a results JSON of play ({why}): give a file "
+                            "written by `gesture-gym play --results`") from None
+        skipped.append((path, why))
         return None
     pictures = sorted(p for p in path.parent.glob(f"{path.stem}*.png"))
     return Match(path, data, pictures)
+
+
+def _leagues(day: str, skipped: list[tuple[Path, str]]) -> list[dict[str, Any]]:
+    out = []
+    for p, data in journal.records(day, "league", skipped):
+        problem = schema.check(data, schema.LEAGUE)
+        if problem is None:
+            out.append(data)
+        else:
+            skipped.append((p, problem))
+    return out
 
 
 def gather(day: str | None = None, scoreboard: str | Path | None = None, results: list[Path] = (),
@@ -124,16 +142,19 @@ def gather(day: str | None = None, scoreboard: str | Path | None = None, results
         ratings = [r for env in board.rated_envs(start, start + 86400) for r in board.ratings(env)]
     finally:
         board.close()
-    leagues = [data for _, data in journal.records(day, "league")]
+    skipped: list[tuple[Path, str]] = []
+    given = [match(p) for p in results]  # the files named on the command line: refused in one line
+    leagues = _leagues(day, skipped)
     matches, seen = [], set()
-    for p, data in journal.records(day, "match"):
-        kept = Path(data["results_file"]) if data.get("results_file") else None
-        m = match(kept) if kept is not None and kept.is_file() else None  # with the pictures beside it
+    for p, data in journal.records(day, "match"):  # the unreadable ones noted once, with the leagues
+        file = data.get("results_file")
+        kept = Path(file) if isinstance(file, str) and file else None
+        m = match(kept, skipped) if kept is not None and kept.is_file() else None  # with its pictures
         if m is not None:
             seen.add(kept.resolve())
-        elif (m := match(p)) is None:
+        elif (m := match(p, skipped)) is None:
             continue
         matches.append(m)
-    matches += [m for p in results if p.resolve() not in seen and (m := match(p)) is not None]
+    matches += [m for m in given if m.path.resolve() not in seen]
     agents = _agents(day, [agents_dir(), *agent_folders])
-    return Lesson(day, entries, top, leagues, matches, agents, ratings=ratings)
+    return Lesson(day, entries, top, leagues, matches, agents, ratings=ratings, skipped=skipped)

@@ -8,6 +8,7 @@ from html import escape
 
 COLOURS = ("#3fa7e0", "#f0a030", "#5cc46a", "#e0507a", "#a77fe0", "#d0d060", "#60d0c8", "#c08060")
 W, H, PAD_L, PAD_R, PAD_T, PAD_B = 640, 260, 62, 16, 30, 38
+MAX_POINTS = 640  # a point per pixel of the chart's width
 
 
 def _ticks(lo: float, hi: float, n: int = 5) -> list[float]:
@@ -27,11 +28,16 @@ def _fmt(v: float) -> str:
 def line_chart(series: dict[str, Sequence[float]], title: str, xlabel: str, ylabel: str,
                xs: Sequence[float] | None = None, dashed: Sequence[str] = ()) -> str:
     """Lines of `series` (name -> values; x = 1..n or `xs`), with axes, ticks and a legend."""
-    finite = [float(v) for vals in series.values() for v in vals if math.isfinite(float(v))]
     n = max((len(v) for v in series.values()), default=0)
+    xs = list(xs) if xs is not None else list(range(1, n + 1))
+    if n > MAX_POINTS:  # a long series drawn as MAX_POINTS points: a page of kB, not of MB
+        keep = sorted({round(i * (n - 1) / (MAX_POINTS - 1)) for i in range(MAX_POINTS)})
+        series = {k: [v[i] for i in keep if i < len(v)] for k, v in series.items()}
+        xs = [xs[i] for i in keep if i < len(xs)]
+    finite = [float(v) for vals in series.values() for v in vals if math.isfinite(float(v))]
     if not finite or n == 0:
         return f'<p class="muted">{escape(title)}: no data</p>'
-    xs = list(xs) if xs is not None else list(range(1, n + 1))
+
     x0, x1 = min(xs), max(xs) if max(xs) > min(xs) else min(xs) + 1
     y0, y1 = min(finite), max(finite)
     if y1 - y0 < 1e-9:
