@@ -146,3 +146,12 @@ def test_the_keys_card_prints_on_one_sheet(site: Path, tmp_path: Path) -> None:
     assert done.returncode == 0 and pdf.is_file(), done.stderr[-2000:]
     pages = len(re.findall(rb"/Type\s*/Page(?!s)", pdf.read_bytes()))
     assert pages == 1, f"the keys card prints on {pages} sheets (docs/stylesheets/print.css)"
+
+
+def test_the_readme_table_has_every_command() -> None:
+    from gesture_gym.cli import build_parser
+
+    readme = (REPO / "README.md").read_text(encoding="utf-8")
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    missing = [name for name in sub.choices if f"| `gesture-gym {name}" not in readme]
+    assert not missing, f"README's commands table has no row for: {missing}"
