@@ -2,7 +2,8 @@
 
     .venv/bin/pip install "mutmut==3.*"
     .venv/bin/python bench/mutation.py                       # every group below, under nice, one job
-    .venv/bin/python bench/mutation.py --group game          # one group (core, game, envs, more) and its tests
+    .venv/bin/python bench/mutation.py --group game          # one group (core, game, envs, more, agents,
+                                                             # files, rest-FOLDER) and its tests
     .venv/bin/python bench/mutation.py --modules gesture_gym/game/match.py   # some modules, their group's tests
     .venv/bin/python bench/mutation.py --keep DIR NAME...    # re-test named mutants in a kept copy
 
@@ -75,7 +76,48 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
         "gesture_gym/envs/checked.py",
         "gesture_gym/envs/acrobot.py",
     ], MORE_TESTS),
+    "agents": ([  # the learner's parts and the readers of other people's agent files
+        "gesture_gym/agents/mlp.py", "gesture_gym/agents/buffer.py", "gesture_gym/agents/policy.py",
+        "gesture_gym/agents/foreign.py", "gesture_gym/agents/external.py", "gesture_gym/agents/sb3.py",
+        "gesture_gym/agents/bounded.py", "gesture_gym/agents/competence.py",
+    ], [
+        "tests/test_ddpg_update.py", "tests/test_ddpg_contract.py", "tests/test_agents_policy.py",
+        "tests/test_external_agents.py", "tests/test_hardening_agents.py", "tests/test_competence.py",
+        "tests/test_hardening_planted.py", "tests/test_hardening_manifest.py", "tests/test_mutants_ddpg.py",
+    ]),
+    "files": ([  # what reads and writes a user's files
+        "gesture_gym/vision/frames.py", "gesture_gym/report/html.py", "gesture_gym/report/lesson.py",
+        "gesture_gym/report/svg.py", "gesture_gym/sweep/grid.py", "gesture_gym/schema.py",
+        "gesture_gym/outputs.py",
+    ], [
+        "tests/test_frames.py", "tests/test_report.py", "tests/test_hardening_records.py",
+        "tests/test_hardening_outputs.py", "tests/test_sweep.py", "tests/test_hardening_video.py",
+    ]),
 }
+
+
+def _rest() -> dict[str, tuple[list[str], list[str]]]:
+    """Every other module of the package, a group per folder ('rest-play', 'rest-ui', 'rest-top', ...),
+    with the test files that name it."""
+    taken = {m for modules, _ in GROUPS.values() for m in modules}
+    tests = {t.relative_to(REPO).as_posix(): t.read_text(encoding="utf-8")
+             for t in sorted((REPO / "tests").glob("test_*.py"))}
+    out: dict[str, tuple[list[str], list[str]]] = {}
+    for path in sorted((REPO / "gesture_gym").rglob("*.py")):
+        rel = path.relative_to(REPO).as_posix()
+        if rel in taken:
+            continue
+        parts = path.relative_to(REPO / "gesture_gym").with_suffix("").parts
+        mods, reach = out.setdefault(f"rest-{parts[0] if len(parts) > 1 else 'top'}", ([], []))
+        mods.append(rel)
+        dotted = ".".join(("gesture_gym", *parts)).removesuffix(".__init__")
+        parent, _, name = dotted.rpartition(".")
+        reach += [t for t, text in tests.items() if t not in reach
+                  and (dotted in text or f"from {parent} import {name}" in text)]
+    return out
+
+
+GROUPS.update(_rest())
 MODULES = [m for modules, _ in GROUPS.values() for m in modules]
 
 

@@ -117,7 +117,9 @@ def test_missing_or_broken_manifest_is_refused(trained: tuple[Trainer, Path],
 def test_shipped_policy_paths(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     assert shipped_policy("pendulum") == policy_mod.policies_dir() / "pendulum.pt"
     assert shipped_policy("Pendulum-v1").name == "pendulum.pt"
-    assert policy_mod.policies_dir().parent == Path(__file__).resolve().parents[1]
+    # the folder the package resolves (this checkout's, or the editable install's, or the wheel's):
+    # each shipped .pt has its manifest beside it
+    assert (policy_mod.policies_dir() / "pendulum.json").is_file()
     with pytest.raises(UserError, match="unknown env"):
         shipped_policy("no-such-env")
     monkeypatch.setattr(policy_mod, "policies_dir", lambda: tmp_path)

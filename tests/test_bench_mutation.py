@@ -20,10 +20,19 @@ def _bench():
 
 def test_every_group_names_modules_and_tests_that_exist() -> None:
     bench = _bench()
-    assert set(bench.GROUPS) == {"core", "game", "envs", "more"}
+    assert {"core", "game", "envs", "more", "agents", "files"} <= set(bench.GROUPS)
     named = [f for modules, tests in bench.GROUPS.values() for f in modules + tests]
     assert [f for f in named if not (REPO / f).is_file()] == []
     assert len(bench.MODULES) == len(set(bench.MODULES))  # a module in one group only
+
+
+def test_every_module_of_the_package_is_in_a_group() -> None:
+    """#30: mlp.py, buffer.py, frames.py, the loaders, html.py, competence.py, grid.py were left out."""
+    bench = _bench()
+    package = sorted(p.relative_to(REPO).as_posix() for p in (REPO / "gesture_gym").rglob("*.py"))
+    assert sorted(bench.MODULES) == package
+    for named in ("gesture_gym/agents/mlp.py", "gesture_gym/agents/sb3.py", "gesture_gym/sweep/grid.py"):
+        assert bench.tests_for([named]), named
 
 
 def test_a_missing_test_file_is_refused_in_one_line_before_any_work() -> None:

@@ -176,8 +176,9 @@ def test_class_training_on_a_thread_trains_on_after_the_budget_and_keeps_the_age
     from gesture_gym.agents.class_run import ClassTraining
 
     never = Competence(1.0, episodes=1, check_every=1)  # Pendulum's return is never positive
+    ticks = iter(range(10**9))  # a clock of calls, not of seconds: the same run however busy the machine
     ct = ClassTraining("pendulum", budget=0.5, render=False, target=never, hidden=(16, 16),
-                       warmup_steps=0)
+                       warmup_steps=0, clock=lambda: next(ticks) * 0.001)
     while ct.running:
         _time.sleep(0.05)
     assert ct.outcome.reason == "budget" and not ct.competent

@@ -3,6 +3,7 @@ and nothing half-written left behind (real runs on a real clip, interrupted by a
 
 from __future__ import annotations
 
+import re
 import signal
 import subprocess
 import sys
@@ -13,6 +14,15 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 CLIP = "two_hands.mp4"  # 15 s: long enough to be interrupted in the middle
+
+
+NATIVE = re.compile(r"^(?:[IWEF]\d{4} \d\d:\d\d:\d\d\.\d+ +\d+ \S+:\d+\]|INFO: |WARNING: All log messages)")
+
+
+def _own_lines(err: str) -> list[str]:
+    """stderr without the lines MediaPipe's threads log in glog's format as they are torn down (they
+    come or not with the timing of the signal); a traceback or a second line of ours still shows."""
+    return [ln for ln in err.strip().splitlines() if not NATIVE.match(ln)]
 
 
 def threads(pid: int) -> int:
@@ -56,9 +66,9 @@ def test_ctrl_c_in_replay_exits_130_and_leaves_no_output(media, model_path, tmp_
 def test_ctrl_c_in_play_exits_130_with_one_line(media, model_path, tmp_path):
     results = tmp_path / "play.json"
     done = interrupt(["play", "--headless", "--video", str(media / CLIP), "--mode", "solo", "--rounds", "1",
-                      "--round-seconds", "60", "--results", str(results), "--scoreboard",
+                      "--round-seconds", "14", "--results", str(results), "--scoreboard",
                       str(tmp_path / "board.sqlite3"), "--model", str(model_path)],
                      lambda pid: threads(pid) >= 8)  # MediaPipe's threads: tracking has begun
     assert done.returncode == 130
-    assert done.stderr.strip().splitlines() == ["gesture-gym play: interrupted"]
+    assert _own_lines(done.stderr) == ["gesture-gym play: interrupted"]
     assert sorted(p.name for p in tmp_path.iterdir() if not p.name.startswith("board.sqlite3")) == []

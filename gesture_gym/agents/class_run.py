@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -24,12 +25,13 @@ class ClassTraining:
     `outcome`, `picture()`; `train_on()` after a spent budget; `keep()` saves the agent."""
 
     def __init__(self, env_name: str, budget: float = DEFAULT_BUDGET, seed: int = 0,
-                 render: bool = True, target: Competence | None = None, **overrides: Any) -> None:
+                 render: bool = True, target: Competence | None = None,
+                 clock: Callable[[], float] = time.perf_counter, **overrides: Any) -> None:
         self.env_name = env_name
         self.target = target if target is not None else target_of(env_name)
         self.trainer = Trainer(env_name, class_config(env_name, **overrides), seed=seed,
                                render_mode="rgb_array" if render else None)
-        self.run = CompetenceRun(self.trainer, budget, self.target)
+        self.run = CompetenceRun(self.trainer, budget, self.target, clock)  # wall seconds
         self.returns: list[float] = []
         self.error: BaseException | None = None
         self.kept: Path | None = None
