@@ -96,7 +96,7 @@ def test_value_overlay_reads_each_lanes_state(tmp_path):
 
 def test_agent_delay_and_level_flags_are_checked_first(tmp_path, capsys):
     assert main(["play", "--headless", "--agent-delay", "soon", "--seconds", "1"]) == 2
-    assert "--agent-delay takes milliseconds or 'fair'" in capsys.readouterr().err
+    assert "--agent-delay takes milliseconds, 'fair' or 'me'" in capsys.readouterr().err
     assert main(["play", "--headless", "--agent-level", "9", "--seconds", "1"]) == 2
     assert "--agent-level must be 1-5 for pendulum" in capsys.readouterr().err
 

@@ -5,11 +5,15 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pygame
 import pytest
+from test_game_support import key, make_game
 
+from gesture_gym.cli import main
 from gesture_gym.control.reaction import EARLY_S, TIMEOUT_S, WAIT_S, ReactionCheck
 from gesture_gym.errors import UserError
 from gesture_gym.game import reactions
+from gesture_gym.play.inputs import Command
 
 FPS = 30.0
 
@@ -90,3 +94,51 @@ def test_a_damaged_file_is_refused_in_one_line_and_moved_aside_when_kept(tmp_pat
     assert reactions.median_ms("Ann", path) == 200.0
     (aside,) = tmp_path.glob("reactions.json.damaged-*")
     assert aside.read_text() == "{not json"
+
+
+def _respond_with_keys(game, seconds: float, after: float, fps: float = 30.0) -> None:
+    """Tick the window; `after` s after each cue hold Right, let go once the trial is over."""
+    held = False
+    for k in range(int(seconds * fps)):
+        t = k / fps
+        scene, events = game.base, []
+        cueing = scene.name == "reaction" and scene.check.state == "cue"
+        cue = scene.check.cue_at if cueing else None
+        if cue is not None and not held and t >= cue + after:
+            events, held = [key(pygame.K_RIGHT)], True
+        elif cue is None and held:
+            events, held = [key(pygame.K_RIGHT, down=False)], False
+        game.tick(t, events)
+        if game.phase != "reaction" or scene.check.done:
+            return
+
+
+def test_the_window_checks_keeps_and_plays_the_agent_that_late(tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.setenv("GESTURE_GYM_DATA", str(tmp_path / "data"))
+    game = make_game(tmp_path, camera=False, mode="versus", names=("Ann",), reaction=True)
+    game.start(0.0)
+    assert game.phase == "reaction" and game.session.turn is None
+    _respond_with_keys(game, 60.0, after=0.2)
+    check = game.base.check
+    assert check.done and len(check.times_ms) == check.trials
+    assert all(200 <= t <= 200 + 1000 / 30 + 1000 for t in check.times_ms)  # + the keys' ramp
+    kept = reactions.median_ms("Ann", tmp_path / "data" / reactions.FILE_NAME)
+    assert kept == round(check.median_ms, 1)
+    view = game.base.view(game)
+    assert view.title == f"{kept:.0f} ms" and "Enter: play the agent" in view.footer
+    game.command(Command.CONFIRM, 61.0)
+    s = game.session
+    assert game.phase in ("countdown", "playing") and s.opts.agent_delay_ms == kept
+    assert "ms late" in s.opponent.note
+    game.command(Command.REACTION, 62.0)  # K: the check again, the turn put away
+    assert game.phase == "reaction" and s.turn is None
+
+
+def test_agent_delay_me_reads_the_kept_reaction_or_says_how(tmp_path: Path, monkeypatch, capsys) -> None:
+    monkeypatch.setenv("GESTURE_GYM_DATA", str(tmp_path / "data"))
+    (tmp_path / "data").mkdir()
+    argv = ["play", "--agent-delay", "me", "--name", "Zed", "--headless", "--seconds", "0.1",
+            "--scoreboard", str(tmp_path / "b.sqlite3")]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert "no reaction kept for 'Zed'" in err and "--reaction" in err and "\n" not in err

@@ -68,5 +68,5 @@ def test_the_agent_delay_takes_0_to_2000_ms_or_fair():
     for bad in ("-0.5", "2000.5"):
         with pytest.raises(ValueError, match=f"^--agent-delay must be 0-2000 ms, not {bad}$"):
             agent_delay_ms(bad)
-    with pytest.raises(ValueError, match=r"^--agent-delay takes milliseconds or 'fair', not 'soon'$"):
+    with pytest.raises(ValueError, match=r"^--agent-delay takes milliseconds, 'fair' or 'me', not 'soon'$"):
         agent_delay_ms("soon")

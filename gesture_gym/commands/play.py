@@ -58,7 +58,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         "L in the window changes it; default: the shipped agent)")
     p.add_argument("--agent-delay", default="0", metavar="MS",
                    help="the agent acts on what it saw MS ms ago, like a hand through a camera; "
-                        "'fair': this machine's capture-to-action latency + the camera's (default 0)")
+                        "'fair': this machine's capture-to-action latency + the camera's; 'me': the "
+                        "player's measured reaction (--reaction, kept by --name) (default 0)")
+    p.add_argument("--reaction", action="store_true",
+                   help="open on the reaction check: cues, the hand's response timed, the median kept "
+                        "by --name (K in the window)")
     src = p.add_mutually_exclusive_group()
     src.add_argument("--camera", type=camera, default=None, metavar="N|URL",
                      help="camera index, or a phone's stream: an MJPEG URL (http://PHONE-IP:8080/video) or "
@@ -118,10 +122,16 @@ def run(args: argparse.Namespace) -> int:
     from gesture_gym.play.driver import LiveOptions, has_display, run_live
     from gesture_gym.play.options import GameOptions
 
-    try:
-        delay = agent_delay_ms(args.agent_delay)
-    except ValueError as exc:
-        raise UserError(str(exc)) from None
+    if args.agent_delay.strip().lower() == "me":
+        from gesture_gym.game.reactions import median_ms
+        from gesture_gym.game.scoreboard import clean_name
+
+        delay = min(2000.0, median_ms(clean_name(args.names[0] if args.names else "", "Player 1")))
+    else:
+        try:
+            delay = agent_delay_ms(args.agent_delay)
+        except ValueError as exc:
+            raise UserError(str(exc)) from None
     if args.agent_level is not None:
         from gesture_gym.game.ladder import pick_level
 
@@ -147,7 +157,7 @@ def run(args: argparse.Namespace) -> int:
     game = GameOptions(match=match, hand=hand, policy=policy, league=league, countdown=args.countdown,
                        names=tuple(args.names), train_budget=args.train_budget,
                        agent_level=args.agent_level, agent_delay_ms=delay, results=args.results,
-                       gestures=gestures, fit_rounds=args.rounds is None)
+                       gestures=gestures, fit_rounds=args.rounds is None, reaction=args.reaction)
     opts = LiveOptions(
         game=game, camera=camera, video=_video(args.video), mirror=args.mirror, model=args.model,
         fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,

@@ -37,7 +37,7 @@ class ReactionCheck:
         if self.trials < 1 or not 0 < self.threshold < 2:
             raise ValueError("a reaction check needs at least one trial and a threshold in (0, 2)")
         self._rng = np.random.default_rng(self.seed)
-        self._rest_value = 0.0
+        self.rest_value = 0.0
         self.last_note = ""
 
     @property
@@ -57,14 +57,14 @@ class ReactionCheck:
                 self.false_starts += 1
                 self.state, self.last_note = "rest", "too soon: wait for the cue"
             elif t >= self.cue_at:
-                self.state, self._rest_value = "cue", value
+                self.state, self.rest_value = "cue", value
         elif self.state == "cue":
             self._respond(t, value)
         return self.state
 
     def _respond(self, t: float, value: float) -> None:
         waited = t - self.cue_at
-        if abs(value - self._rest_value) >= self.threshold:
+        if abs(value - self.rest_value) >= self.threshold:
             if waited < EARLY_S:
                 self.false_starts += 1
                 self.last_note = "too soon: wait for the cue"

@@ -20,7 +20,7 @@ def agent_delay_ms(value: str) -> float:
     try:
         ms = float(value)
     except ValueError:
-        raise ValueError(f"--agent-delay takes milliseconds or 'fair', not {value!r}") from None
+        raise ValueError(f"--agent-delay takes milliseconds, 'fair' or 'me', not {value!r}") from None
     if not 0 <= ms <= 2000:
         raise ValueError(f"--agent-delay must be 0-2000 ms, not {value}")
     return ms

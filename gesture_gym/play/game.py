@@ -9,6 +9,8 @@ the base scene steps the sim and no overlay holds it. Slow motion slows it, for 
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pygame
 
@@ -61,6 +63,10 @@ class GameApp(SceneStack):
         opts = self.session.opts
         if opts.hand.calibrate and self.session.has_camera:
             self.calibrate(now, opts.hand.calibrate)
+        if opts.reaction:  # --reaction: the check first (once; its Enter starts the match)
+            self.session.opts = replace(opts, reaction=False)
+            self.session.close_turn()
+            self.go("reaction", now)
 
     def begin_turn(self, now: float) -> None:
         self.session.new_turn(now)
@@ -266,6 +272,9 @@ class GameApp(SceneStack):
                 self.toggle("value", now)
         elif cmd is Command.CANCEL:
             self.cancel(now)
+        elif cmd is Command.REACTION:
+            self.session.close_turn()
+            self.go("reaction", now)
         elif cmd is Command.RESTART:
             self.restart_round(now)
 

@@ -29,4 +29,5 @@ class GameOptions:
     agent_delay_ms: float = 0.0  # the agent acts on what it saw this long ago
     results: str | None = None  # the results JSON: each round's pictures are saved beside it
     gestures: bool = False  # hands-free commands from held gestures (gesture_gym/control/gestures.py)
+    reaction: bool = False  # --reaction: the window opens on the reaction check
     fit_rounds: bool = False  # the rounds were not asked for: on a clip's clock, play those it fills
