@@ -195,7 +195,8 @@ def test_two_days_run_to_their_own_end() -> None:
 
 
 def test_the_game_scores_comfort_energy_and_cost(tmp_path) -> None:
-    from gesture_gym.game.match import MatchConfig, Turn, plan_turns
+    from gesture_gym.game.match import MatchConfig, Turn
+    from gesture_gym.game.modes import plan_turns
     from gesture_gym.game.scoring import kind_of
     from gesture_gym.ui import text
 

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from gesture_gym.errors import UserError
+from gesture_gym.game import modes
 from gesture_gym.game.families.pendulum import (
     PENDULUM_ANCHORS,
     PENDULUM_BEST,
@@ -16,9 +17,9 @@ from gesture_gym.game.families.pendulum import (
     UPRIGHT_DEG,
     pendulum_score,
 )
-from gesture_gym.game.match import AGENT, Match, MatchConfig, TurnResult
+from gesture_gym.game.match import Match, MatchConfig, TurnResult
 from gesture_gym.game.outcome import decide
-from gesture_gym.game.plans import LanePlan, TurnPlan
+from gesture_gym.game.plans import AGENT, LanePlan, TurnPlan
 from gesture_gym.game.scoring import Score, is_upright, kind_of
 
 UP, DOWN = np.array([1.0, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0])
@@ -179,7 +180,7 @@ def test_equal_rounds_and_totals_are_a_draw_and_a_tied_round_has_no_winner():
 
 
 def test_nothing_played_and_a_player_alone():
-    assert decide([], lambda r: None, "versus").decided == "nothing"
+    assert decide([], lambda r: None, modes.get("versus")).decided == "nothing"
     alone = match("solo", 1, {"p1": -10.0}).outcome()
     assert (alone.decided, alone.winner, set(alone.totals)) == ("alone", None, {"p1"})
 
@@ -299,7 +300,7 @@ def test_gauges_read_a_box_action_over_its_own_range():
 
 
 def test_only_solo_plays_without_an_agent():
-    from gesture_gym.game.plans import MODES, needs_agent
+    from gesture_gym.game.modes import MODES, needs_agent
 
     assert [m for m in MODES if not needs_agent(m)] == ["solo"]
 
@@ -454,7 +455,7 @@ def test_the_settings_a_match_refuses():
 
 
 def test_every_mode_but_turns_plays_one_turn_a_round_from_the_rounds_seed():
-    from gesture_gym.game.plans import MODES, plan_turns
+    from gesture_gym.game.modes import MODES, plan_turns
 
     for mode in MODES:
         plans = plan_turns(mode, 2, seed=5, players=1, agents=2)
@@ -505,7 +506,7 @@ def test_a_round_each_and_equal_totals_is_a_draw():
 
 def test_a_league_races_one_to_six_agents_and_a_two_way_env_has_no_agent():
     from gesture_gym.game.match import Turn
-    from gesture_gym.game.plans import plan_turns
+    from gesture_gym.game.modes import plan_turns
 
     assert plan_turns("league", 1)[0].players == ("p1", "agent:1")
     assert len(plan_turns("league", 1, players=0, agents=1)[0].lanes) == 1

@@ -14,7 +14,7 @@ from test_game_support import drive, key, make_game, screen, ticks
 from tracks import track_clip
 
 from gesture_gym.cli import main
-from gesture_gym.game.match import AGENT
+from gesture_gym.game.plans import AGENT
 from gesture_gym.replay.run import ReplayOptions, run_replay
 from gesture_gym.ui import theme
 from gesture_gym.ui.text import outcome_headline

@@ -11,8 +11,10 @@ import pytest
 
 from gesture_gym.cli import main
 from gesture_gym.errors import UserError
-from gesture_gym.game.match import MatchConfig, Turn, league_agent, plan_turns
+from gesture_gym.game.match import MatchConfig, Turn
+from gesture_gym.game.modes import plan_turns
 from gesture_gym.game.opponents import pendulum_controller
+from gesture_gym.game.plans import league_agent
 from gesture_gym.game.scoreboard import Scoreboard
 from gesture_gym.ui.game_view import GameFrame, LaneView
 from gesture_gym.ui.league_view import draw_league, grid

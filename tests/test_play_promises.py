@@ -14,7 +14,7 @@ from test_game_support import key, make_game, screen, ticks
 from tracks import clip_path, track_clip
 
 from gesture_gym.cli import main
-from gesture_gym.game.match import AGENT
+from gesture_gym.game.plans import AGENT
 from gesture_gym.play.driver import _toggle_fullscreen
 from gesture_gym.ui import theme
 from gesture_gym.ui.game_view import layout

@@ -6,7 +6,7 @@ import numpy as np
 import pygame
 from test_game_support import key, options, screen, ticks
 
-from gesture_gym.game.match import AGENT
+from gesture_gym.game.plans import AGENT
 from gesture_gym.game.scoreboard import Scoreboard
 from gesture_gym.game.scoring import Score
 from gesture_gym.play import events

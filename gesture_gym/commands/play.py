@@ -10,7 +10,7 @@ from pathlib import Path
 from gesture_gym.commands.checks import SECONDS, SEED, camera, check_output_file, integer, number
 from gesture_gym.commands.mapper_args import add_mapper_args, hand_options
 from gesture_gym.envs import ENVS
-from gesture_gym.game.match import MODE_HELP, MODES
+from gesture_gym.game import modes as game_modes
 from gesture_gym.ui.keys import keys_text
 
 
@@ -24,7 +24,7 @@ class _KeysFormatter(argparse.HelpFormatter):
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    modes = "; ".join(f"{m}: {h}" for m, h in MODE_HELP.items())
+    modes = game_modes.help_text()
     p = sub.add_parser(
         "play", help="the game window: your hand (or keys/mouse) against the agent",
         description="Open the game window. With no camera the arrow keys and the mouse steer. "
@@ -32,7 +32,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         formatter_class=_KeysFormatter,
     )
     p.add_argument("--env", default="pendulum", help=f"one of {', '.join(ENVS)} (default pendulum)")
-    p.add_argument("--mode", choices=MODES, default="versus", help="default versus")
+    p.add_argument("--mode", choices=list(game_modes.MODES), default="versus", help="default versus")
     p.add_argument("--players", type=int, choices=(0, 1, 2), default=1,
                    help="2: two hands, the left and right halves of the picture; 0: a league of "
                         "agents alone (default 1)")
@@ -197,9 +197,9 @@ def _agents(args: argparse.Namespace) -> tuple[str | None, tuple[str, ...]]:
     """(the one --policy, or None; the league's files): several files only in league mode."""
     from gesture_gym.errors import UserError
     from gesture_gym.game.league import agent_files
-    from gesture_gym.game.match import LEAGUE_MAX
+    from gesture_gym.game.plans import LEAGUE_MAX
 
-    if args.mode != "league":
+    if not game_modes.get(args.mode).from_files:
         if len(args.policy) > 1:
             raise UserError("several --policy files race only in --mode league: give one, or add "
                             "--mode league")

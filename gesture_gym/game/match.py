@@ -17,32 +17,14 @@ import numpy as np
 from gesture_gym import envs
 from gesture_gym.control.mapper import clip_action
 from gesture_gym.errors import UserError
-from gesture_gym.game import families
+from gesture_gym.game import families, modes
 from gesture_gym.game.arena import Arena, StepRecord
 from gesture_gym.game.clock import StepClock
 from gesture_gym.game.controllers import Decision, action_as_list
-from gesture_gym.game.outcome import AGENT, Outcome, decide
-from gesture_gym.game.plans import (  # the modes and turn plans, also read from here
-    HUMANS,
-    LEAGUE_MAX,
-    MODE_HELP,
-    MODES,
-    ROUND_SEED_STRIDE,
-    UNLIMITED_SECONDS,
-    LanePlan,
-    TurnPlan,
-    is_agent,
-    league_agent,
-    needs_agent,
-    plan_turns,
-)
+from gesture_gym.game.modes import Mode, plan_turns
+from gesture_gym.game.outcome import Outcome, decide
+from gesture_gym.game.plans import AGENT, UNLIMITED_SECONDS, LanePlan, TurnPlan, is_agent
 from gesture_gym.game.scoring import Score
-
-__all__ = [  # the modes and plans live in gesture_gym/game/plans.py; callers read them from here too
-    "AGENT", "HUMANS", "LEAGUE_MAX", "MODES", "MODE_HELP", "ROUND_SEED_STRIDE",
-    "UNLIMITED_SECONDS", "Lane", "LanePlan", "Limits", "Match", "MatchConfig", "Outcome", "Turn", "TurnPlan",
-    "TurnResult", "is_agent", "league_agent", "needs_agent", "plan_turns", "solo_turn",
-]
 
 
 @dataclass
@@ -129,6 +111,11 @@ class MatchConfig:
         if self.round_seconds is not None and not self.round_seconds > 0:
             raise UserError(f"a round must last more than 0 s, not {self.round_seconds}")
         object.__setattr__(self, "assist_share", float(np.clip(self.assist_share, 0.0, 1.0)))
+
+    @property
+    def game_mode(self) -> Mode:
+        """The mode's rules."""
+        return modes.get(self.mode)
 
     @property
     def seconds(self) -> float:
@@ -285,7 +272,7 @@ class Match:
         return self.index >= len(self.plans)
 
     @property
-    def rules(self) -> families.Family:
+    def family(self) -> families.Family:
         """The env family's rules."""
         return families.of_env(self.config.env)
 
@@ -311,28 +298,12 @@ class Match:
     def round_winner(self, r: int) -> str | None:
         """Who won round r: the best return of its competitors (None for a tie or no contest)."""
         scores = {k: v for k, v in self.round_results(r).items() if k != "team"}
-        if self.config.mode == "disturb":
-            agent = scores.get(AGENT)
-            if agent is None:
-                return None
-            return AGENT if self._agent_held(agent) else "humans"
-        if len(scores) < 2 or self.config.mode in ("watch", "assist"):
-            return None
-        expected = len(self.plans_of_round(r))
-        if sum(1 for res in self.results if res.plan.round == r) < expected:
-            return None
-        ranked = sorted(scores.items(), key=lambda kv: kv[1].points, reverse=True)
-        if ranked[0][1].points == ranked[1][1].points:
-            return None
-        return ranked[0][0]
+        complete = sum(1 for res in self.results if res.plan.round == r) >= len(self.plans_of_round(r))
+        return self.config.game_mode.round_winner(scores, complete, self.family)
 
     def plans_of_round(self, r: int) -> list[TurnPlan]:
         return [p for p in self.plans if p.round == r]
 
-    def _agent_held(self, score: Score) -> bool:
-        """Under disturbance: whether the agent held, by its family's rule."""
-        return self.rules.held(score)
-
     def outcome(self) -> Outcome:
         """Who won the match and by how much, in numbers (gesture_gym.ui.text says it in words)."""
-        return decide(self.results, self.round_winner, self.config.mode)
+        return decide(self.results, self.round_winner, self.config.game_mode)

@@ -9,7 +9,6 @@ from dataclasses import dataclass, field
 
 from gesture_gym.game.scoring import Score
 
-AGENT = "agent"
 # how a match was decided: no rounds; one score alone; disturb (did the agent hold?); a draw; more
 # rounds won; or one round's margin (or equal rounds and a better total)
 DECIDED = ("nothing", "alone", "disturb", "draw", "rounds", "margin")
@@ -27,8 +26,9 @@ class Outcome:
     rounds_played: int = 0
 
 
-def decide(results, round_winner, mode: str) -> Outcome:
-    """The outcome of played `results` (TurnResults); `round_winner(r)` says who won round r."""
+def decide(results, round_winner, mode) -> Outcome:
+    """The outcome of played `results` (TurnResults); `round_winner(r)` says who won round r, and
+    the `mode` (gesture_gym.game.modes) decides from the totals and rounds won."""
     played = sorted({res.plan.round for res in results})
     per_owner: dict[str, list[Score]] = {}
     for res in results:
@@ -42,15 +42,17 @@ def decide(results, round_winner, mode: str) -> Outcome:
         w = round_winner(r)
         if w is not None:
             wins[w] = wins.get(w, 0) + 1
-    base = {"totals": totals, "rounds_won": wins, "rounds_played": len(played)}
-    if mode == "disturb":
-        lost, held = wins.get("humans", 0), wins.get(AGENT, 0)
-        return Outcome("disturb", winner="humans" if lost > held else AGENT, **base)
+    return mode.decide(totals, wins, len(played))
+
+
+def race(totals: dict[str, Score], wins: dict[str, int], played: int) -> Outcome:
+    """A race's outcome: more rounds won, then the better total, win; one score alone is reported."""
+    base = {"totals": totals, "rounds_won": wins, "rounds_played": played}
     if len(totals) == 1:  # one player, or a match stopped before a second one played
         return Outcome("alone", totals=totals)
     ranked = sorted(totals.items(), key=lambda kv: (wins.get(kv[0], 0), kv[1].points), reverse=True)
     (first, s1), (second, s2) = ranked[0], ranked[1]
     if wins.get(first, 0) == wins.get(second, 0) and s1.points == s2.points:
         return Outcome("draw", **base)
-    by_rounds = len(played) > 1 and wins.get(first, 0) != wins.get(second, 0)
+    by_rounds = played > 1 and wins.get(first, 0) != wins.get(second, 0)
     return Outcome("rounds" if by_rounds else "margin", winner=first, runner_up=second, **base)

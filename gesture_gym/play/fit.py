@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from gesture_gym.game.match import plan_turns
+from gesture_gym.game.modes import plan_turns
 from gesture_gym.play.options import GameOptions
 
 

@@ -130,7 +130,7 @@ class GameApp(SceneStack):
         self.start(now)
 
     def switch_env(self, now: float) -> None:
-        if self.session.config.mode == "league":
+        if self.session.config.game_mode.from_files:
             self.say("a league stays on the env its agents were given for", now)
             return
         names = families.tab_envs()
@@ -148,7 +148,7 @@ class GameApp(SceneStack):
         if self.trainer is not None:
             self.say("already training", now)
             return
-        if self.session.config.mode == "league":
+        if self.session.config.game_mode.from_files:
             self.say("a league plays the agents from their files: train with `gesture-gym train`", now)
             return
         from gesture_gym.play.training import TrainingRun
@@ -255,7 +255,7 @@ class GameApp(SceneStack):
             self.set_slowmo(now, SLOWMO_STEPS[(i + 1) % len(SLOWMO_STEPS)])
         elif cmd is Command.TRAIN:
             self.start_training(now)
-        elif cmd in (Command.SHARE_UP, Command.SHARE_DOWN) and self.session.config.mode == "assist":
+        elif cmd in (Command.SHARE_UP, Command.SHARE_DOWN) and self.session.config.game_mode.shares:
             s = self.session
             s.set_share(s.assist_share + (0.1 if cmd is Command.SHARE_UP else -0.1))
             self.say(f"your share: {s.assist_share:.0%}", now)

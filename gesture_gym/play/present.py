@@ -12,7 +12,7 @@ import numpy as np
 from gesture_gym import envs
 from gesture_gym.game import families
 from gesture_gym.game.controllers import Decision
-from gesture_gym.game.match import AGENT, HUMANS, MODE_HELP
+from gesture_gym.game.plans import AGENT
 from gesture_gym.play.pictures import RoundPictures
 from gesture_gym.play.present_results import COLOURS, ResultsPresenting
 from gesture_gym.play.session import Session
@@ -77,7 +77,7 @@ class Presenter(ResultsPresenting):
             badge, badge_colour = ("FELL", theme.BAD)
         rows = text.score_rows(score, headline=False)
         view = LaneView(title, colour, image, big, label, rows, badge, badge_colour)
-        if s.config.mode == "league":
+        if s.config.game_mode.from_files:
             agent = s.league.get(owner)
             view.note = f"{label}  |  {agent.name.removesuffix(' agent') if agent else 'your hand'}"
             if live and self.phase == "playing" and s.turn is not None:
@@ -92,7 +92,7 @@ class Presenter(ResultsPresenting):
     def standings(self) -> list[tuple[str, str, tuple[int, int, int], str]]:
         """League: (rank, name, colour, headline) for every lane of the turn, best first."""
         s = self.s
-        if s.config.mode != "league" or s.turn is None:
+        if not s.config.game_mode.from_files or s.turn is None:
             return []
         ranks = self._ranks()
         rows = [(str(ranks[la.plan.owner]), s.match.names.get(la.plan.owner, la.plan.owner),
@@ -106,10 +106,7 @@ class Presenter(ResultsPresenting):
         lanes: list[LaneView] = []
         if turn is not None:
             live = {lane.plan.owner: (i, lane) for i, lane in enumerate(turn.lanes)}
-            order = list(live)
-            if cfg.mode == "turns":
-                order = [*HUMANS[: cfg.players], AGENT]
-            for owner in order:
+            for owner in cfg.game_mode.lane_order(list(live), cfg.players):
                 if owner in live:
                     i, lane = live[owner]
                     lanes.append(self.lane_view(lane, key=i))
@@ -122,7 +119,7 @@ class Presenter(ResultsPresenting):
         elif self.trainer is not None:
             lanes += self._training_lanes(self.trainer)
         return GameFrame(
-            mode=cfg.mode, env_title=env_title(s.spec.name), info=self.info(),
+            mode=cfg.mode, league=cfg.game_mode.from_files, env_title=env_title(s.spec.name), info=self.info(),
             round_text=self.round_text(), time_text=self.time_text(), turn_text=self.turn_text(),
             inputs=[(h.id.upper(), h.source, theme.GOOD if h.source == "HAND" else theme.WARN)
                     for h in s.humans],
@@ -162,12 +159,11 @@ class Presenter(ResultsPresenting):
         if self.trainer is not None:
             return [f"The agent trains until {self.trainer.target.describe()}, then you play it",
                     "R: stop training and play the shipped agent"]
-        if s.config.mode == "watch":
-            return ["Watch the agent play", "T: train a fresh one, then play it"]
-        if s.config.mode == "disturb":
-            lines.append(rules.disturb_tip)
-        elif rules.goal:
-            lines.append(rules.goal)
+        mode = s.config.game_mode
+        if mode.fixed_tips:
+            return list(mode.fixed_tips)
+        if goal := mode.goal_line(rules):
+            lines.append(goal)
         if s.has_camera:
             lines.append(text.HAND_TIPS.get(mapping, text.HAND_TIPS["position"]))
             if s.config.players == 2:
@@ -188,7 +184,7 @@ class Presenter(ResultsPresenting):
             value = limits.value(d.action) if limits is not None and h.decision is not None else 0.0
             out.append(self._gauge(f"{s.name_of(h.id, short=True)}  {h.source}", COLOURS[h.id], value,
                                    d.action if h.decision is not None else None, limits))
-        if s.opponent is not None and turn is not None and s.config.mode != "league":
+        if s.opponent is not None and turn is not None and not s.config.game_mode.from_files:
             lane = next((la for la in turn.lanes if AGENT in la.plan.drivers), None)
             a = lane.last.get(AGENT) if lane is not None else None
             label = "AGENT" if lane is not None else "AGENT (waits)"
@@ -223,10 +219,10 @@ class Presenter(ResultsPresenting):
             parts.append(f"agent: {o.name}" + (f" ({o.note})" if o.note else ""))
         elif s.league:
             parts.append(f"{len(s.league)} agents from files")
-        if s.config.mode == "assist":
+        if s.config.game_mode.shares:
             parts.append(f"your share {s.assist_share:.0%} (Up / Down)")
         elif len(parts) < 3:
-            parts.append(MODE_HELP[s.config.mode])
+            parts.append(s.config.game_mode.help)
         return "   |   ".join(parts)
 
     def round_text(self) -> str:
@@ -246,17 +242,9 @@ class Presenter(ResultsPresenting):
 
     def turn_text(self) -> str:
         s = self.s
-        plan, mode = s.match.plan, s.config.mode
         if self.phase == "training":
             return "not competent in time" if self.trainer.out_of_budget else "the agent is learning"
-        if mode == "turns":
-            p = plan.players[0]
-            return "AGENT'S TURN" if p == AGENT else (
-                "YOUR TURN" if s.config.players == 1 else f"{s.match.names[p].upper()}'S TURN")
-        return {"solo": "your go" if s.config.players == 1 else "both players at once",
-                "watch": "watch the agent", "versus": "everyone at once, same start",
-                "disturb": "knock the agent over!", "assist": "you and the agent together",
-                "league": "everyone races from the same start"}[mode]
+        return s.config.game_mode.turn_text(s.match.plan.players[0], s.config.players, s.match.names)
 
     def value_view(self):
         """The V overlay's view: the value map and, for each lane now, V(s) and the torque."""

@@ -7,7 +7,7 @@ import time
 from typing import Any
 
 from gesture_gym.game import families
-from gesture_gym.game.match import AGENT, HUMANS, is_agent
+from gesture_gym.game.plans import AGENT, HUMANS, is_agent
 from gesture_gym.game.scoring import Score
 from gesture_gym.play.rated import matched_level, rating_lines
 from gesture_gym.play.report import board_modes
@@ -63,7 +63,7 @@ class ResultsPresenting:
             rows.append(screens.ResultRow(name, COLOURS.get(owner, theme.TEXT),
                                           [*cells, str(out.rounds_won.get(owner, 0))],
                                           sum(x.points for x in scores)))
-        if s.config.mode == "league":  # the standings: best first
+        if s.config.game_mode.from_files:  # the standings: best first
             rows.sort(key=lambda row: (-int(row.cells[-1]), -row.points))
         prompt = f"Name for {s.match.names[naming[0]]} (type, then Enter):" if naming else ""
         said = text.outcome_lines(out, s.match.names)
@@ -108,11 +108,10 @@ class ResultsPresenting:
             rows.append([f"{i + 1}. {e.name}", f"{e.ret:.0f}", score,
                          e.mode, f"{e.slowmo:g}x", "-" if e.beaten is None else f"level {e.beaten}",
                          time.strftime("%d %b", time.localtime(e.created))])
-        which = {"disturb": "disturbers (lowest agent return first)", "assist": "teams with the agent"}
-        title = f"SCOREBOARD  {s.spec.name}  " + which.get(s.config.mode, "best hands")
+        title = f"SCOREBOARD  {s.spec.name}  {s.config.game_mode.board_title}"
         note = s.scoreboard.note if s.scoreboard is not None else "no scoreboard"
         agent = [res.scores[AGENT] for res in s.match.results if AGENT in res.scores]
-        if agent and not note and s.config.mode != "disturb":
+        if agent and not note and s.config.game_mode.compares_agent:
             a, n = Score.total(agent), len(agent)
             note = f"for comparison, the agent this match: {fig.agent(a, n)}"
         if s.level is not None and (nxt := self.ladder_lines(s.match.outcome().winner)):

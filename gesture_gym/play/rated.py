@@ -8,7 +8,7 @@ from typing import Any
 
 from gesture_gym.errors import UserError
 from gesture_gym.game.ladder import Level, load_ladder
-from gesture_gym.game.match import AGENT, HUMANS
+from gesture_gym.game.plans import AGENT, HUMANS
 from gesture_gym.game.ratings import (
     Competitor,
     RatedMatch,
@@ -21,9 +21,6 @@ from gesture_gym.game.ratings import (
     updated,
 )
 from gesture_gym.game.scoreboard import clean_name
-
-UNRATED = ("solo", "watch", "assist")  # nobody to beat: alone, the agent alone, a team with it
-MATCHED = ("turns", "versus")  # the modes where a level is matched to the player
 
 
 @dataclass(frozen=True)
@@ -51,10 +48,10 @@ def competitor(s: Any, owner: str) -> Competitor | None:
 def rated_match(s: Any) -> RatedMatch | None:
     """This match as teams in finishing order (None: nothing to rate)."""
     mode = s.config.mode
-    if mode in UNRATED or not s.match.results:
+    if not s.config.game_mode.rated or not s.match.results:
         return None
     out = s.match.outcome()
-    if mode == "disturb":  # the humans together against the agent
+    if s.config.game_mode.rated_as_team:  # the humans together against the agent
         humans = tuple(c for h in dict.fromkeys(p for r in s.match.results for p in r.plan.humans)
                        if (c := competitor(s, h)) is not None)
         them = competitor(s, AGENT)
@@ -109,7 +106,7 @@ def matched_level(s: Any) -> Matched | None:
 
 
 def _matched_level(s: Any) -> Matched | None:
-    if s.scoreboard is None or s.config.mode not in MATCHED or not s.humans:
+    if s.scoreboard is None or not s.config.game_mode.matches_level or not s.humans:
         return None
     levels = level_competitors(s)
     if not levels:

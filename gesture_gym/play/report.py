@@ -6,9 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
-from gesture_gym.game import journal
+from gesture_gym.game import journal, modes
 from gesture_gym.game.league import Entrant, LeagueResult
-from gesture_gym.game.match import AGENT, ROUND_SEED_STRIDE
+from gesture_gym.game.plans import ROUND_SEED_STRIDE
 from gesture_gym.game.scoreboard import Entry
 from gesture_gym.play.rated import rated_match
 from gesture_gym.play.round_record import turn_report
@@ -18,28 +18,25 @@ from gesture_gym.ui import text
 
 def board_modes(mode: str) -> tuple[str, ...]:
     """Modes whose scores compare on one board: a human alone (solo, turns, versus), or the same mode."""
-    return ("solo", "turns", "versus") if mode in ("solo", "turns", "versus") else (mode,)
+    return modes.get(mode).board_group or (mode,)
 
 
 def entries(s: Session) -> list[Entry]:
     """The scoreboard rows of this match: one per human, their return per round."""
     out = s.match.outcome()
-    mode = s.config.mode
+    mode, rules = s.config.mode, s.config.game_mode
     rows = []
     for hid in dict.fromkeys(p for res in s.match.results for p in res.plan.humans):
-        owned = [res.scores[hid] for res in s.match.results if hid in res.scores]
-        if mode == "disturb":
-            owned = [res.scores[AGENT] for res in s.match.results]
-        elif mode == "assist":
-            owned = [res.scores["team"] for res in s.match.results]
+        owner = rules.board_owner or hid
+        owned = [res.scores[owner] for res in s.match.results if owner in res.scores]
         if not owned:
             continue
         n = len(owned)
         result = "-"
         if out.winner is not None:
-            won = out.winner == hid or (out.winner == "humans" and mode == "disturb")
+            won = out.winner == hid or (rules.team_winner is not None and out.winner == rules.team_winner)
             result = "won" if won else "lost"
-        elif len(out.rounds_won) or mode in ("turns", "versus"):
+        elif len(out.rounds_won) or rules.draws_count:
             result = "draw"
         board = [sc.board_score for sc in owned if sc.board_score is not None]
         rows.append(Entry(s.match.names[hid], s.spec.name, mode, n, s.config.seed,
@@ -55,7 +52,7 @@ def save_results(s: Session, now: float) -> None:
         return
     s.results_saved = True
     rows = entries(s)
-    league = s.config.mode == "league"
+    league = s.config.game_mode.from_files
     rated = rated_match(s)
     if s.scoreboard is not None and rows:
         s.ratings_after = s.scoreboard.add_many(rows, None if league else rated)

@@ -20,8 +20,9 @@ from gesture_gym.control.two_axis import is_two_axis
 from gesture_gym.game.contest import Contest, contest_opponent, reset_agent
 from gesture_gym.game.controllers import Decision, HandController, KeyController, config_for
 from gesture_gym.game.ladder import Level
-from gesture_gym.game.match import AGENT, HUMANS, Match, MatchConfig, Turn, league_agent, needs_agent
+from gesture_gym.game.match import Match, MatchConfig, Turn
 from gesture_gym.game.opponents import Opponent, load_opponent
+from gesture_gym.game.plans import AGENT, HUMANS, league_agent
 from gesture_gym.game.scoreboard import Scoreboard, clean_name
 from gesture_gym.game.timeline import SimClock
 from gesture_gym.game.trajectory import PlayerTrack
@@ -81,11 +82,11 @@ class Session(Calibrating, RoundRecord):
         self.opponent: Opponent | None = None
         self.league: dict[str, Opponent] = {}  # --mode league: the agents by driver id
         self.level: Level | None = None  # the ladder level played, if one
-        if self.config.mode == "league":
+        if self.config.game_mode.from_files:
             self._load_league(env_name)
         elif self.trained is not None and self.trained.trained_env == env_name:
             self.opponent = self.trained  # the agent trained in this window, until the env changes
-        elif needs_agent(self.config.mode):
+        elif self.config.game_mode.needs_agent:
             policy = opts.policy if env_name == opts.match.env and self.agent_level is None else None
             if self.agent_level is None and not opts.agent_delay_ms and policy is None:
                 self.opponent = load_opponent(env_name, policy)
@@ -97,7 +98,7 @@ class Session(Calibrating, RoundRecord):
         probe = envs.make(env_name)
         space = probe.action_space
         probe.close()
-        people = HUMANS[: self.config.players] if self.config.mode != "watch" else ()  # watch: nobody
+        people = HUMANS[: self.config.players] if self.config.game_mode.humans_play else ()
         self.humans = [self._human(h, space) for h in people]
         self.snapshots: dict[str, Any] = {}  # lane views of turns played this round, by owner
         self.results_saved = False

@@ -7,7 +7,7 @@ The agent's own swings and falls stay silent, so the sounds say what the players
 
 from __future__ import annotations
 
-from gesture_gym.game.match import AGENT
+from gesture_gym.game.plans import AGENT
 from gesture_gym.play import events
 from gesture_gym.play.events import Event
 from gesture_gym.ui.sound import Sounds

@@ -16,8 +16,9 @@ from typing import Any
 from gesture_gym import atomic, envs
 from gesture_gym.errors import UserError
 from gesture_gym.game.controllers import HandController
-from gesture_gym.game.match import HUMANS, Turn, solo_turn
+from gesture_gym.game.match import Turn, solo_turn
 from gesture_gym.game.options import HandOptions
+from gesture_gym.game.plans import HUMANS
 from gesture_gym.outputs import check_output
 from gesture_gym.progress import Progress
 from gesture_gym.replay.recorder import VideoRecorder, solo_frame

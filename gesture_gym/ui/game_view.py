@@ -67,11 +67,12 @@ class GameFrame:
                  "T train an agent   L level   V value   M sound   Esc quit")
     tips: list[str] = field(default_factory=list)  # how to play, a line each
     standings: list[tuple[str, str, tuple[int, int, int], str]] = field(default_factory=list)  # league
+    league: bool = False  # agents from files race side by side: the league's layout
 
 
 def draw_game(surf: pygame.Surface, f: GameFrame) -> Layout:
     """Draw `f` over the whole of `surf`; returns the layout used."""
-    if f.mode == "league":
+    if f.league:
         from gesture_gym.ui.league_view import draw_league
 
         draw_league(surf, f, top_bar)

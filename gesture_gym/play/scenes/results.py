@@ -26,7 +26,7 @@ class Results(Scene):
     def enter(self, app, now: float) -> None:
         s = app.session
         played = {p for res in s.match.results for p in res.plan.humans}
-        self.naming = [h.id for h in s.humans if h.id in played and s.config.mode != "watch"]
+        self.naming = [h.id for h in s.humans if h.id in played and s.config.game_mode.humans_play]
 
     @property
     def wants_text(self) -> bool:

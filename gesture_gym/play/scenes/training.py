@@ -64,6 +64,7 @@ def challenge(app, trained) -> None:
     """Set up a versus match on this env against `trained` (None: the shipped agent)."""
     s = app.session
     s.trained = trained
-    if s.opts.match.mode in ("solo", "watch"):  # the point of training: a challenger
-        s.opts = replace(s.opts, match=replace(s.opts.match, mode="versus"))
+    challenge_in = s.opts.match.game_mode.after_training  # the point of training: a challenger
+    if challenge_in is not None:
+        s.opts = replace(s.opts, match=replace(s.opts.match, mode=challenge_in))
     s.setup(s.spec.name, keep_names=True)  # picks up the trained agent for this env, if any
