@@ -276,8 +276,10 @@ def test_the_hvac_settings_and_spaces():
 
     for kwargs in ({"days": 1, "step_minutes": 0.5, "substeps": 1}, {"days": 2, "step_minutes": 30.0}):
         HVACEnv(**kwargs)
-    refusal = r"^days must be 1 or 2, step_minutes 0\.5-30, substeps at least 1$"
-    for kwargs in ({"days": 3}, {"days": 0}, {"step_minutes": 0.49}, {"step_minutes": 30.5}, {"substeps": 0}):
+    HVACEnv(substeps=100)
+    refusal = r"^days must be 1 or 2, step_minutes 0\.5-30, substeps 1-100$"
+    for kwargs in ({"days": 3}, {"days": 0}, {"step_minutes": 0.49}, {"step_minutes": 30.5}, {"substeps": 0},
+                   {"substeps": 101}):
         with pytest.raises(ValueError, match=refusal):
             HVACEnv(**kwargs)
     with pytest.raises(ValueError, match=r"^render_mode must be one of \['human', 'rgb_array'\]$"):

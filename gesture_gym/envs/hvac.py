@@ -18,6 +18,29 @@ from gesture_gym.envs import hvac_model as m
 
 W_COMFORT = 1.0  # cost units per K*h outside the comfort band
 STEPS_PER_DAY = 288
+MAX_SUBSTEPS = 100  # RK4 steps per 5-minute step: 2 are exact to 1e-4 K; 10**9 would never return
+
+
+def _action(action: Any) -> float:
+    """The heat pump's share in [-1, 1] from a one-value action; NaN, None, several or no values refused."""
+    try:
+        a = np.asarray(action, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise ValueError(f"the HVAC action is one number in [-1, 1], not {action!r:.40}") from None
+    if a.size != 1 or not np.isfinite(a[0]):
+        raise ValueError(f"the HVAC action is one finite number in [-1, 1], not {action!r:.40}")
+    return float(np.clip(a[0], -1.0, 1.0))
+
+
+def _state(state: Any) -> tuple[float, float]:
+    """(T_in, T_m) from reset's options: two finite temperatures, -40..60 degC."""
+    try:
+        t_in, t_m = (float(v) for v in state)
+    except (TypeError, ValueError):
+        raise ValueError(f"options['state'] is (T_in, T_m) in degC, not {state!r:.40}") from None
+    if not all(math.isfinite(v) and -40.0 <= v <= 60.0 for v in (t_in, t_m)):
+        raise ValueError(f"options['state'] temperatures must be -40..60 degC, not {state!r:.40}")
+    return t_in, t_m
 
 
 class HVACEnv(gym.Env):
@@ -65,8 +88,9 @@ class HVACEnv(gym.Env):
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}")
-        if int(days) not in (1, 2) or not 0.5 <= float(step_minutes) <= 30.0 or int(substeps) < 1:
-            raise ValueError("days must be 1 or 2, step_minutes 0.5-30, substeps at least 1")
+        if int(days) not in (1, 2) or not 0.5 <= float(step_minutes) <= 30.0 \
+                or not 1 <= int(substeps) <= MAX_SUBSTEPS:
+            raise ValueError(f"days must be 1 or 2, step_minutes 0.5-30, substeps 1-{MAX_SUBSTEPS}")
         self.render_mode = render_mode
         self.days = int(days)
         self.step_minutes = float(step_minutes)  # not `dt`: the arena reads dt as seconds
@@ -92,13 +116,15 @@ class HVACEnv(gym.Env):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """A seeded day and indoor start; `options` may give `state=(T_in, T_m)`."""
+        if options is not None and not isinstance(options, dict):
+            raise ValueError(f"options must be a dict such as {{'state': (18.0, 17.5)}}, not {options!r:.40}")
         super().reset(seed=seed)
         options = options or {}
         self.day = m.seeded_day(self.np_random)
         self.t_in = float(self.np_random.uniform(15.0, 19.0))
         self.t_m = self.t_in - float(self.np_random.uniform(0.0, 1.0))
         if "state" in options:
-            self.t_in, self.t_m = (float(v) for v in options["state"])
+            self.t_in, self.t_m = _state(options["state"])
         self.steps = 0
         self.ledger = dict.fromkeys(m.EXTERNAL_FLOWS, 0.0)
         self.last = {"power_kw": 0.0, "heat_kw": 0.0, "energy_kwh": 0.0, "cost": 0.0, "discomfort_kh": 0.0}
@@ -109,7 +135,7 @@ class HVACEnv(gym.Env):
         return self._obs(), self._info()
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        a = float(np.clip(np.asarray(action, dtype=np.float64).reshape(-1)[0], -1.0, 1.0))
+        a = _action(action)  # one finite value, or ValueError before the state is touched
         hour0 = self.hour
         electric, q_hp = m.heat_pump(a, self.t_in, self.day.outdoor(hour0))
         occ = m.occupied(hour0)
