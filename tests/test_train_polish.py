@@ -146,9 +146,16 @@ def test_the_flags_defaults_in_the_help_are_the_configs() -> None:
     from dataclasses import fields
 
     from gesture_gym.agents.polish import PolishConfig
-    from gesture_gym.commands.train_polish import POLISH_FLAGS
+    from gesture_gym.cli import build_parser
 
+    import argparse
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    train = sub.choices["train"]
+    by_flag = {s: a for a in train._actions for s in a.option_strings}
     defaults = {f.name: f.default for f in fields(PolishConfig)}
-    for _, field, _, help_ in POLISH_FLAGS:
-        shown = re.search(r"\(default ([0-9.]+)\)", help_).group(1)
+    for flag, field in (("--polish-sigma", "sigma"), ("--polish-lr", "lr"),
+                        ("--polish-pairs", "pairs"), ("--polish-starts", "starts"),
+                        ("--polish-val-episodes", "val_episodes")):
+        shown = re.search(r"\(default ([0-9.]+)\)", by_flag[flag].help).group(1)
         assert float(shown) == defaults[field], field

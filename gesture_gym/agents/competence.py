@@ -14,6 +14,7 @@ from typing import Any
 from gesture_gym.agents.ddpg import DDPGConfig
 from gesture_gym.agents.evaluate import EvalResult, evaluate
 from gesture_gym.agents.train import EpisodeStats, Trainer
+from gesture_gym.agents.training.callbacks import Callback
 from gesture_gym.envs import Competence, get_spec, make
 from gesture_gym.errors import UserError
 
@@ -109,22 +110,19 @@ def validate(trainer: Trainer, target: Competence) -> EvalResult:
     return evaluate(trainer.agent.act, lambda: make(trainer.spec.name), target.episodes, target.seed)
 
 
-class CompetenceRun:
-    """Drives a Trainer until its env's target is met or `budget` seconds pass; `run()` yields each
-    finished episode. Call `run()` again with more budget (`extend`) to train on."""
+class UntilCompetent(Callback):
+    """A TrainRun callback: halt when the env's target is met (validated every few episodes) or
+    `budget` seconds of wall time pass (all sessions: `extend` trains on)."""
 
-    def __init__(self, trainer: Trainer, budget: float = DEFAULT_BUDGET,
-                 target: Competence | None = None,
+    def __init__(self, budget: float, target: Competence | Any,
                  clock: Callable[[], float] = time.perf_counter) -> None:
-        if not budget > 0:
-            raise UserError(f"the time budget must be positive, not {budget}: try --budget 60")
-        self.trainer = trainer
-        self.target = target if target is not None else target_of(trainer.spec.name)
+        self.target = target
         self.budget = float(budget)
         self.clock = clock
         self.outcome = Outcome()
         self._spent = 0.0  # seconds of earlier sessions
         self._t0: float | None = None
+        self._reason = "running"
 
     @property
     def elapsed(self) -> float:
@@ -141,53 +139,80 @@ class CompetenceRun:
         self.budget = self.elapsed + float(seconds)
         self.outcome.reason = "running"
 
-    def _on_step(self, inner: Callable[[Trainer], None] | None) -> Callable[[Trainer], None]:
-        def on_step(t: Trainer) -> None:
-            if inner is not None:
-                inner(t)
-            if self.elapsed >= self.budget:
-                t.request_stop()
-        return on_step
-
-    def check(self) -> Check:
+    def check(self, trainer: Trainer) -> Check:
         """Validate now and record it."""
-        t = self.trainer
-        result = validate(t, self.target)
-        c = Check(t.episode, t.steps, self.elapsed, self.target.score(result.returns),
+        result = validate(trainer, self.target)
+        c = Check(trainer.episode, trainer.steps, self.elapsed, self.target.score(result.returns),
                   self.target.met(result.returns))
         self.outcome.checks.append(c)
         return c
 
-    def run(self, on_step: Callable[[Trainer], None] | None = None) -> Iterator[EpisodeStats]:
-        """Train, yielding each finished episode, until competent, out of budget or stopped."""
-        t = self.trainer
-        t.clear_stop()
+    def on_training_start(self, run: Any) -> None:
+        run.trainer.clear_stop()
         self._t0 = self.clock()
-        reason = "stopped"
-        try:
-            while True:
-                if self.elapsed >= self.budget:
-                    reason = "budget"
-                    break
-                stats = t.train_episode(self._on_step(on_step))
-                if stats is None:  # stopped mid-episode: by the budget or by the caller
-                    reason = "budget" if self.elapsed >= self.budget else "stopped"
-                    break
-                self._note(stats)
-                met = stats.episode % self.target.check_every == 0 and self.check().met
-                yield stats
-                if met:
-                    reason = "competent"
-                    break
-                if t.stopped:  # by the budget at an episode's last step, or by the caller
-                    reason = "budget" if self.elapsed >= self.budget else "stopped"
-                    break
-        finally:
-            self._spent = self.elapsed
-            self._t0 = None
-            self.outcome.reason = reason
-            self.outcome.seconds = self._spent
+        self._reason = "running"
 
-    def _note(self, stats: EpisodeStats) -> None:
+    def on_episode_start(self, run: Any) -> None:
+        if self.elapsed >= self.budget:
+            self._reason = "budget"
+            run.halt()
+
+    def on_step(self, run: Any) -> None:
+        if self.elapsed >= self.budget:
+            run.trainer.request_stop()
+
+    def on_episode_end(self, run: Any, stats: EpisodeStats) -> None:
         self.outcome.episodes = stats.episode
         self.outcome.steps = stats.steps
+        if stats.episode % self.target.check_every == 0 and self.check(run.trainer).met:
+            self._reason = "competent"
+            run.halt()
+
+    def on_loop_end(self, run: Any) -> None:
+        if self._reason == "running":  # stopped: by the budget mid-episode, or by the caller
+            self._reason = "budget" if self.elapsed >= self.budget else "stopped"
+        self._spent = self.elapsed
+        self._t0 = None
+        self.outcome.reason = self._reason
+        self.outcome.seconds = self._spent
+
+    def entries(self, run: Any) -> dict[str, Any]:
+        return {"competence": self.outcome.to_dict(self.target, self.budget)}
+
+
+class CompetenceRun:
+    """Drives a Trainer until its env's target is met or `budget` seconds pass; `run()` yields each
+    finished episode (the training service with an UntilCompetent callback). Call `run()` again with
+    more budget (`extend`) to train on."""
+
+    def __init__(self, trainer: Trainer, budget: float = DEFAULT_BUDGET,
+                 target: Competence | None = None,
+                 clock: Callable[[], float] = time.perf_counter) -> None:
+        if not budget > 0:
+            raise UserError(f"the time budget must be positive, not {budget}: try --budget 60")
+        self.trainer = trainer
+        self.competence = UntilCompetent(budget, target if target is not None
+                                     else target_of(trainer.spec.name), clock)
+
+    target = property(lambda self: self.competence.target)
+    budget = property(lambda self: self.competence.budget)
+    outcome = property(lambda self: self.competence.outcome)
+    elapsed = property(lambda self: self.competence.elapsed)
+    time_left = property(lambda self: self.competence.time_left)
+
+    def extend(self, seconds: float) -> None:
+        self.competence.extend(seconds)
+
+    def check(self) -> Check:
+        return self.competence.check(self.trainer)
+
+    def run(self, on_step: Callable[[Trainer], None] | None = None) -> Iterator[EpisodeStats]:
+        """Train, yielding each finished episode, until competent, out of budget or stopped."""
+        from gesture_gym.agents.training.callbacks import OnStep
+        from gesture_gym.agents.training.config import TrainConfig
+        from gesture_gym.agents.training.run import TrainRun
+
+        t = self.trainer
+        callbacks = [self.competence, *([OnStep(on_step)] if on_step is not None else [])]
+        run = TrainRun(TrainConfig(ddpg=t.config, seed=t.seed), t, callbacks)
+        yield from run.episodes()

@@ -6,78 +6,14 @@ limit is not a terminal state), with the page's behaviour behind `truncation_as_
 
 from __future__ import annotations
 
-import math
-from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 import numpy as np
 import torch
 
 from gesture_gym.agents.buffer import Batch
+from gesture_gym.agents.ddpg_config import DDPGConfig
 from gesture_gym.agents.mlp import F32, MLP, Adam
-
-
-@dataclass
-class DDPGConfig:
-    """Every DDPG setting; the defaults are the source page's (warm-up is our addition, off)."""
-
-    hidden: tuple[int, ...] = (128, 128)
-    buffer_size: int = 100_000
-    actor_lr: float = 1e-3
-    critic_lr: float = 1e-3
-    batch_size: int = 64
-    gamma: float = 0.99
-    tau: float = 0.005
-    noise: float = 0.1  # Gaussian exploration std as a fraction of max_action (half the range)
-    episodes: int = 200
-    warmup_steps: int = 0  # uniform random actions, and no updates, for this many first steps
-    truncation_as_terminal: bool = False  # the page's bug: `done = terminated or truncated`
-    noise_final: float | None = None  # noise decays linearly to this by the last episode (agents.schedule)
-    lr_decay: float = 1.0  # learning rates fall linearly to this fraction of their start
-    delay_steps: int = 0  # actions reach the env this many steps late (gesture_gym.agents.delay)
-    updates_per_step: int = 1  # gradient updates after each env step (the page: 1)
-    td3: bool = False  # TD3's twin critics, target smoothing, delayed actor (gesture_gym.agents.td3)
-    critic_warmup: int = 0  # the first updates move only the critic (for a run started by --init)
-    n_step: int = 1  # rewards per stored transition, bootstrapped with gamma^n (gesture_gym.agents.nstep)
-
-    def __post_init__(self) -> None:
-        self.hidden = tuple(int(h) for h in self.hidden)
-        checks = {  # a NaN fails every comparison; `< math.inf` refuses infinity where no bound does
-            "hidden": bool(self.hidden) and min(self.hidden) >= 1,
-            "buffer_size": self.buffer_size >= max(1, self.batch_size),
-            "actor_lr": 0 < self.actor_lr < math.inf,
-            "critic_lr": 0 < self.critic_lr < math.inf,
-            "batch_size": self.batch_size >= 1,
-            "gamma": 0 <= self.gamma <= 1,
-            "tau": 0 < self.tau <= 1,
-            "noise": 0 <= self.noise < math.inf,
-            "episodes": self.episodes >= 0,
-            "warmup_steps": self.warmup_steps >= 0,
-            "noise_final": self.noise_final is None or 0 <= self.noise_final < math.inf,
-            "lr_decay": 0 < self.lr_decay <= 1,
-            "delay_steps": 0 <= self.delay_steps <= 100,
-            "updates_per_step": self.updates_per_step >= 1,
-            "critic_warmup": self.critic_warmup >= 0,
-            "n_step": 1 <= self.n_step <= 1000,
-        }
-        bad = [k for k, ok in checks.items() if not ok]
-        if bad:
-            raise ValueError(f"invalid DDPG setting(s): {', '.join(bad)}")
-
-    @property
-    def learning_starts(self) -> int:
-        """Updates begin once the buffer holds a batch and the warm-up is over."""
-        return max(self.batch_size, self.warmup_steps)
-
-    def to_dict(self) -> dict[str, Any]:
-        d = asdict(self)
-        d["hidden"] = list(self.hidden)
-        return d
-
-    @classmethod
-    def from_dict(cls, d: dict[str, Any]) -> DDPGConfig:
-        known = {f.name for f in fields(cls)}
-        return cls(**{k: (tuple(v) if k == "hidden" else v) for k, v in d.items() if k in known})
 
 
 def terminal_flag(terminated: bool, truncated: bool, truncation_as_terminal: bool = False) -> bool:

@@ -11,41 +11,15 @@ validation (seeds apart from the evaluation's).
 from __future__ import annotations
 
 import copy
-import math
 from collections.abc import Iterator
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import numpy as np
 import torch
 
 from gesture_gym.agents.networks import Actor
 from gesture_gym.agents.pendulum_model import PendulumModel, flat_parameters, load_flat, population
-
-
-@dataclass(frozen=True)
-class PolishConfig:
-    """Every polish setting (`gesture-gym train --polish N` and its `--polish-*` flags)."""
-
-    generations: int
-    pairs: int = 32  # antithetic pairs per generation: 2 * pairs actors scored
-    sigma: float = 0.01  # perturbation std, in weight units
-    lr: float = 0.002  # Adam step on the weights
-    starts: int = 256  # fresh random starts per generation, the same for every actor
-    every: int = 25  # generations between validations
-    val_episodes: int = 500
-    val_seed: int = 100_000
-
-    def __post_init__(self) -> None:
-        checks = {"generations": self.generations >= 1, "pairs": self.pairs >= 1,
-                  "sigma": 0 < self.sigma < math.inf, "lr": 0 < self.lr < math.inf,
-                  "starts": self.starts >= 1, "every": self.every >= 1,
-                  "val_episodes": self.val_episodes >= 1, "val_seed": self.val_seed >= 0}
-        bad = [k for k, ok in checks.items() if not ok]
-        if bad:
-            raise ValueError(f"invalid polish setting: {', '.join(bad)}")
-
-    def to_dict(self) -> dict[str, float | int]:
-        return asdict(self)
+from gesture_gym.agents.polish_config import PolishConfig
 
 
 def centered_ranks(x: torch.Tensor) -> torch.Tensor:

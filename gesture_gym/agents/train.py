@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import io
 import math
-import platform
 import random
 import time
 from collections.abc import Callable, Iterator
@@ -21,7 +20,6 @@ import gymnasium as gym
 import numpy as np
 import torch
 
-import gesture_gym
 from gesture_gym.agents.buffer import ReplayBuffer
 from gesture_gym.agents.ddpg import DDPGConfig, terminal_flag
 from gesture_gym.agents.mlp import F32, flush_denormals
@@ -56,11 +54,6 @@ class EpisodeStats:
 
     def to_row(self) -> dict[str, Any]:
         return asdict(self)
-
-
-def versions() -> dict[str, str]:
-    return {"gesture_gym": gesture_gym.__version__, "python": platform.python_version(),
-            "torch": torch.__version__, "numpy": np.__version__, "gymnasium": gym.__version__}
 
 
 def _rng_state(gen: np.random.Generator) -> dict[str, Any]:
@@ -253,30 +246,10 @@ class Trainer:
 
     # The policy ---------------------------------------------------------------------------
     def manifest(self) -> dict[str, Any]:
-        """Everything about this run a policy manifest records (the caller adds the evaluation
-        and the command)."""
-        manifest = {
-            "algorithm": "TD3" if self.config.td3 else "DDPG",
-            "env": {"name": self.spec.name, "id": self.spec.env_id, "kwargs": dict(self.spec.kwargs)},
-            "observation_dim": self.obs_dim,
-            "action_low": self.low.tolist(),
-            "action_high": self.high.tolist(),
-            "network": {"hidden": list(self.config.hidden), "activation": "relu",
-                        "output": "tanh * action_scale + action_offset"},
-            "hyperparameters": self.config.to_dict(),
-            "training": {
-                "seed": self.seed, "episodes": self.episode, "steps": self.steps,
-                "updates": self.agent.updates, "wall_seconds": round(self.wall, 3),
-                "bootstrap": ("page bug: time limits treated as terminal"
-                              if self.config.truncation_as_terminal
-                              else "masks terminated only (time limits bootstrap)"),
-                "final_moving_avg": self.history[-1].moving_avg if self.history else None,
-            },
-            "versions": versions(),
-        }
-        if "init" in self.meta:  # the policy it started from (--init)
-            manifest["training"]["init"] = self.meta["init"]
-        return manifest
+        """Everything about this run a policy manifest records (agents.training.manifest)."""
+        from gesture_gym.agents.training.manifest import run_manifest
+
+        return run_manifest(self)
 
     def policy(self, state: dict[str, torch.Tensor] | None = None) -> Policy:
         """The current deterministic policy (a copy: training on does not change it), or the

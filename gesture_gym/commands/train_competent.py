@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from gesture_gym.agents.training.callbacks import Callback
 from gesture_gym.errors import UserError
 
 BUDGET_OUT = 1  # exit status when the budget runs out before the target is met
@@ -49,29 +50,17 @@ class CompetenceMode:
         except ValueError as exc:
             raise UserError(f"{exc}: fix the flag") from None
 
-    def start(self, trainer: Any) -> Any:
-        from gesture_gym.agents.competence import CompetenceRun
+    def start(self, trainer: Any, bar: Any) -> list[Any]:
+        """The callbacks: the stopping rule first (it validates before the others see the
+        episode), then the bar and the lines."""
+        from gesture_gym.agents.competence import UntilCompetent
 
-        self.run = CompetenceRun(trainer, self.budget, self.target)
+        self.run = UntilCompetent(self.budget, self.target)
+        self.trainer = trainer
         sys.stderr.write(f"training {trainer.spec.name} until {self.target.describe()} "
                          f"(checked every {self.target.check_every} episodes), "
                          f"budget {self.budget:g} s\n")
-        return self.run
-
-    def episode_done(self, stats: Any, bar: Any) -> None:
-        """Advance the bar; off a terminal, a line at each validation."""
-        run = self.run
-        bar.update(1, ret=round(stats.ret, 1), left=f"{run.time_left:.0f}s")
-        checks = run.outcome.checks
-        if not bar.enabled and checks and checks[-1].episode == stats.episode:
-            c = checks[-1]
-            shown = f"{c.score:.0%}" if self.target.rule == "share" else f"{c.score:.1f}"
-            sys.stderr.write(f"episode {stats.episode}: validation {shown} "
-                             f"({'met' if c.met else 'not yet'}), {run.time_left:.0f} s left\n")
-
-    def record(self) -> dict[str, Any]:
-        """The manifest's "competence" entry."""
-        return self.run.outcome.to_dict(self.target, self.budget)
+        return [self.run, CompetenceBar(self.run, bar)]
 
     def report(self, out: Path, name: str, interrupted: bool) -> int:
         """The closing lines; 0 if competent, BUDGET_OUT if the budget ran out, 130 if stopped."""
@@ -85,32 +74,28 @@ class CompetenceMode:
             where = ["--name", name] if out == agents_dir() else ["--out", out.as_posix(), "--name", name]
             print("train on with: gesture-gym train --until-competent --resume " + " ".join(where))
             return BUDGET_OUT
-        print(f"play it: gesture-gym play --env {self.run.trainer.spec.name} --policy "
+        print(f"play it: gesture-gym play --env {self.trainer.spec.name} --policy "
               f"{name if out == agents_dir() else (out / (name + '.pt')).as_posix()}")
         return 0
 
 
-class CompetenceLog:
-    """`train --record-competence`: validate every few episodes until the env's target is first
-    met, without stopping; the manifest's "competence_record" says when (for sweeps)."""
+class CompetenceBar(Callback):
+    """Advance the bar with the time left; off a terminal, a line at each validation."""
 
-    def __init__(self, env_name: str) -> None:
-        from gesture_gym.agents.competence import target_of
+    def __init__(self, rule: Any, bar: Any) -> None:
+        self.rule, self.bar = rule, bar
 
-        self.target = target_of(env_name)
-        self.first: dict[str, Any] | None = None
-        self.checks = 0
+    def on_episode_end(self, run: Any, stats: Any) -> None:
+        rule, bar = self.rule, self.bar
+        bar.update(1, ret=round(stats.ret, 1), left=f"{rule.time_left:.0f}s")
+        checks = rule.outcome.checks
+        if not bar.enabled and checks and checks[-1].episode == stats.episode:
+            c = checks[-1]
+            shown = f"{c.score:.0%}" if rule.target.rule == "share" else f"{c.score:.1f}"
+            sys.stderr.write(f"episode {stats.episode}: validation {shown} "
+                             f"({'met' if c.met else 'not yet'}), {rule.time_left:.0f} s left\n")
 
-    def episode_done(self, trainer: Any) -> None:
-        from gesture_gym.agents.competence import validate
-
-        if self.first is not None or trainer.episode % self.target.check_every:
-            return
-        self.checks += 1
-        if self.target.met(validate(trainer, self.target).returns):
-            self.first = {"episode": trainer.episode, "steps": trainer.steps,
-                          "seconds": round(trainer.wall, 3)}
-
-    def record(self) -> dict[str, Any]:
-        return {"target": self.target.describe(), "first_met": self.first,
-                "seconds": "training seconds (validation not counted)", "checks": self.checks}
+    def on_loop_end(self, run: Any) -> None:
+        bar_close = getattr(self.bar, "close", None)
+        if bar_close is not None:
+            bar_close()
