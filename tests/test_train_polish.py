@@ -142,13 +142,12 @@ def test_no_episodes_polishes_the_init_policy_itself(tmp_path: Path,
 
 
 def test_the_flags_defaults_in_the_help_are_the_configs() -> None:
+    import argparse
     import re
     from dataclasses import fields
 
     from gesture_gym.agents.polish import PolishConfig
     from gesture_gym.cli import build_parser
-
-    import argparse
 
     sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
     train = sub.choices["train"]

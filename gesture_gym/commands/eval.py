@@ -24,7 +24,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     src.add_argument("--shipped", metavar="ENV", help="the policy shipped in policies/ for ENV")
     src.add_argument("--list", action="store_true",
                      help="list the agents kept in the data folder (trained with "
-                          "`train --until-competent` or in the game); play one with --policy NAME")
+                          "`train --until-competent` or in the game) and the runs under ./runs/ "
+                          "(`train`'s); play one with --policy NAME")
     p.add_argument("--env", default=None,
                    help="the env an SB3 or CleanRL file plays (default for our files: their manifest's)")
     p.add_argument("--episodes", type=COUNT, default=100, help="episodes (default 100)")
@@ -74,11 +75,11 @@ def run(args: argparse.Namespace) -> int:
 
 
 def list_kept() -> int:
-    """Print the kept agents, one a line, and where they are."""
-    from gesture_gym.agents.kept import agents_dir, list_agents
+    """Print the kept agents and the runs under ./runs/, one a line, saying which is which."""
+    from gesture_gym.agents.kept import RUNS, agents_dir, list_agents, list_runs
 
     skipped: list = []
-    agents = list_agents(skipped=skipped)
+    agents, runs = list_agents(skipped=skipped), list_runs(skipped=skipped)
     folder = agents_dir()
     for path, why in skipped:
         sys.stderr.write(f"gesture-gym eval: left out {printable(path)}: a damaged manifest "
@@ -86,10 +87,16 @@ def list_kept() -> int:
     if not agents:
         print(f"no kept agents in {folder}: train one with `gesture-gym train --until-competent "
               "--env cartpole` or with T in the game")
-        return 0
-    print(f"{len(agents)} kept agent(s) in {folder} (play one: gesture-gym play --env ENV --policy NAME)")
+    else:
+        print(f"{len(agents)} kept agent(s) in {folder}:")
     for a in agents:
         print(a.line())
+    if runs:
+        print(f"{len(runs)} run(s) under {RUNS}/ (written by `gesture-gym train`):")
+    for a in runs:
+        print(a.line())
+    if agents or runs:
+        print("play one: gesture-gym play --env ENV --policy NAME")
     return 0
 
 

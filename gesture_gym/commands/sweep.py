@@ -1,4 +1,4 @@
-"""`gesture-gym sweep`: a grid of `train` settings x seeds on Ray Tune, locally or on a cluster;
+"""`gesture-gym sweep`: a grid of `train` settings x seeds on Ray, locally or on a cluster;
 one CSV, a figure, a table per setting and the best policy in --out."""
 
 from __future__ import annotations
@@ -9,6 +9,7 @@ import shutil
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 from gesture_gym.commands.checks import COUNT, integer
 from gesture_gym.errors import UserError
@@ -18,9 +19,9 @@ SPEC = "sweep.json"
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
-        "sweep", help="a grid of train settings x seeds on Ray Tune (the optional .[sweep] extra)",
+        "sweep", help="a grid of train settings x seeds on Ray (the optional .[sweep] extra)",
         description="Every combination of the --grid values x every seed is one `gesture-gym train` "
-                    "run (same code, same manifest), run in parallel on Ray Tune. Writes, in --out: "
+                    "run (same code, same manifest), run in parallel on Ray. Writes, in --out: "
                     "one folder per run, curves.csv, table.md, curves.png, best.pt (+ .json).")
     p.add_argument("--env", default="pendulum", help="env short name (default pendulum)")
     p.add_argument("--grid", action="append", default=[], metavar="NAME=V1,V2",
@@ -45,53 +46,78 @@ def _spec(args: argparse.Namespace, runs: list) -> dict:
             "eval_episodes": args.eval_episodes, "runs": [r.folder for r in runs]}
 
 
-def run(args: argparse.Namespace) -> int:
-    from gesture_gym.agents.competence import target_of
-    from gesture_gym.envs import get_spec
-    from gesture_gym.sweep.grid import expand, parse_axes
-    from gesture_gym.sweep.results import is_done
-    from gesture_gym.sweep.runner import require_ray
+def _old_plan(spec_path: Path) -> dict:
+    try:
+        old = json.loads(spec_path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise UserError(f"{spec_path} is damaged ({exc.__class__.__name__}): delete it to start "
+                        "the sweep afresh, or choose another --out") from None
+    if not isinstance(old, dict):
+        raise UserError(f"{spec_path} is not a sweep's record: delete it or choose another --out")
+    return old
 
-    spec = get_spec(args.env)
-    if args.seeds < 1:
-        raise UserError("--seeds must be at least 1")
-    for flag, value in (("--episodes", args.episodes), ("--eval-episodes", args.eval_episodes),
-                        ("--cpus", args.cpus)):
-        if value is not None and value < 1:
-            raise UserError(f"{flag} must be at least 1")
-    axes = parse_axes(args.grid)
-    extra: tuple[str, ...] = ("--eval-episodes", str(args.eval_episodes))
-    if spec.competence is not None:
-        target_of(spec.name)
-        extra += ("--record-competence",)
-    runs = expand(spec.name, axes, list(range(args.seeds)), args.episodes, extra)
-    require_ray()
+
+def _check_out(args: argparse.Namespace, plan: dict) -> None:
+    """--out is empty, or holds this very sweep and --resume was given."""
     out: Path = args.out
     spec_path = out / SPEC
-    plan = _spec(args, runs)
     if spec_path.exists():
-        old = json.loads(spec_path.read_text(encoding="utf-8"))
+        old = _old_plan(spec_path)
         if not args.resume:
             raise UserError(f"{out} already holds a sweep: add --resume to finish it, or choose "
                             "another --out")
         if {k: old.get(k) for k in plan} != plan:
             raise UserError(f"--resume: {out} holds another sweep (its grid, seeds or episodes "
                             f"differ); give the same flags, or choose another --out")
-    elif out.exists() and any(out.iterdir()):
+    elif out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise UserError(f"{out} is not empty and holds no sweep: choose another --out")
+
+
+def _plan(args: argparse.Namespace) -> tuple[Any, list, bool]:
+    """The env, the runs and whether to record competence: every value checked, nothing run."""
+    from gesture_gym.envs import get_spec
+    from gesture_gym.sweep.grid import check_settings, count_runs, expand, parse_axes
+
+    spec = get_spec(args.env)
+    axes = parse_axes(args.grid)
+    count_runs(axes, args.seeds)
+    check_settings(axes)
+    record = spec.competence is not None
+    extra: tuple[str, ...] = ("--eval-episodes", str(args.eval_episodes))
+    if record:
+        extra += ("--record-competence",)
+    return spec, expand(spec.name, axes, list(range(args.seeds)), args.episodes, extra), record
+
+
+def _write_plan(out: Path, plan: dict) -> None:
+    from gesture_gym.atomic import write_json
+
     try:
         out.mkdir(parents=True, exist_ok=True)
-        from gesture_gym.atomic import write_json
-
-        write_json(spec_path, plan)
+        write_json(out / SPEC, plan)
     except OSError as exc:
         raise UserError(f"cannot write to {out} ({exc.strerror}): choose another --out") from None
+
+
+def run(args: argparse.Namespace) -> int:
+    from gesture_gym.sweep.results import is_done
+    from gesture_gym.sweep.runner import Cluster, job_of
+
+    spec, runs, record = _plan(args)
+    out: Path = args.out
+    plan = _spec(args, runs)
+    _check_out(args, plan)
     todo = [r for r in runs if not is_done(out / r.folder)]
     kept = len(runs) - len(todo)
+    print(f"{len(runs)} runs ({len(todo)} to run, {kept} finished before)", flush=True)
     complete = True
     t0 = time.perf_counter()
     if todo:
-        complete = _run(todo, out, args, kept, len(runs))
+        with Cluster(args.address, args.cpus) as cluster:
+            _write_plan(out, plan)  # only once Ray is up: a failed start leaves nothing
+            jobs = [job_of(r, out, spec.name, args.episodes, args.eval_episodes, record)
+                    for r in todo]
+            complete = _run(cluster, todo, jobs, out, kept, len(runs))
     seconds = time.perf_counter() - t0
     finished = _summarise(out, runs, spec.name, args.episodes)
     print(f"{finished} of {len(runs)} runs finished ({len(todo)} to run now, {seconds:.1f} s; "
@@ -105,7 +131,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _run(todo: list, out: Path, args: argparse.Namespace, kept: int, total: int) -> bool:
+def _run(cluster: Any, todo: list, jobs: list, out: Path, kept: int, total: int) -> bool:
     from gesture_gym.progress import Progress
     from gesture_gym.sweep.runner import run_all
 
@@ -122,7 +148,7 @@ def _run(todo: list, out: Path, args: argparse.Namespace, kept: int, total: int)
             sys.stderr.write(f"run {bar.n}/{total} done: {r.setting or 'default'} seed {r.seed}\n")
 
     try:
-        complete = run_all(todo, out, args.address, args.cpus, on_done)
+        complete = run_all(cluster, todo, jobs, out, on_done)
     finally:
         bar.close()
     for f in failures:

@@ -1,19 +1,23 @@
 """A sweep's grid (#14): `--grid noise=0.05,0.1,0.3 --grid gamma=0.95,0.99` x seeds, each run one
-`gesture-gym train` command. Pure: no Ray, no training."""
+`gesture-gym train` run. Every value is checked by train's own checks (the settings' ranges, then
+DDPGConfig itself) before Ray starts. Pure: no Ray, no training."""
 
 from __future__ import annotations
 
-import argparse
 import itertools
+import math
 import shlex
 from dataclasses import dataclass
 
-from gesture_gym.commands.train import HYPER
+from gesture_gym.agents.ddpg_config import DDPGConfig
+from gesture_gym.agents.settings import flag_of, settings_of
 from gesture_gym.errors import UserError
 
 BUG = "truncation_as_terminal"  # the page's bootstrap bug, an axis with values on/off
 _ON, _OFF = ("on", "true", "1", "yes"), ("off", "false", "0", "no")
-AXES = {field: (flag, typ) for flag, field, typ, _ in HYPER} | {BUG: ("--truncation-as-terminal", bool)}
+# every DDPG setting but the episodes (the sweep's own --episodes): field -> (flag, Setting)
+AXES = {f.name: (flag_of(f, s), s) for f, s in settings_of(DDPGConfig) if f.name != "episodes"}
+MAX_RUNS = 10_000  # a grid beyond this is a typo, not a sweep
 ALIASES = {"bug": BUG, "truncation-as-terminal": BUG}
 
 
@@ -27,22 +31,43 @@ def axis_name(text: str) -> str:
 
 
 def _value(key: str, text: str) -> object:
-    typ = AXES[key][1]
-    if typ is bool:
+    s = AXES[key][1]
+    shown = key.replace("_", "-")
+    if s.kind is bool:
         if text.lower() in _ON:
             return True
         if text.lower() in _OFF:
             return False
-        raise UserError(f"--grid {key}: {text!r} is not on or off")
-    if key == "hidden":
-        try:
-            return tuple(int(v) for v in text.split("x"))
-        except ValueError:
-            raise UserError(f"--grid hidden: {text!r} is not sizes like 64x64") from None
+        raise UserError(f"--grid {shown}: {text!r} is not on or off")
     try:
-        return typ(text)  # train's own checked type: range and finiteness too
-    except (ValueError, argparse.ArgumentTypeError) as exc:
-        raise UserError(f"--grid {key.replace('_', '-')}: {exc}") from None
+        if s.many:
+            return tuple(s.parse(v) for v in text.split("x"))
+        return s.parse(text)  # train's own check: kind, range and finiteness
+    except ValueError as exc:
+        hint = " (sizes like 64x64)" if s.many else ""
+        raise UserError(f"--grid {shown}{hint}: {exc}") from None
+
+
+def count_runs(axes: dict[str, list[object]], seeds: int) -> int:
+    """How many runs the grid makes, refused beyond MAX_RUNS before any is built."""
+    n = math.prod(len(v) for v in axes.values()) * seeds
+    if n > MAX_RUNS:
+        raise UserError(f"the grid makes {n:,} runs (more than {MAX_RUNS:,}): list fewer values "
+                        "or seeds")
+    return n
+
+
+def check_settings(axes: dict[str, list[object]]) -> None:
+    """Every combination as DDPGConfig checks it (e.g. --buffer-size below --batch-size)."""
+    keys = list(axes)
+    for combo in itertools.product(*(axes[k] for k in keys)):
+        params = dict(zip(keys, combo, strict=True))
+        try:
+            DDPGConfig(**params)
+        except ValueError as exc:
+            shown = " ".join(f"{k.replace('_', '-')}={_show(v)}" for k, v in params.items())
+            raise UserError(f"--grid: the setting {shown} is not a valid run ({exc}): drop "
+                            "that value") from None
 
 
 def parse_axes(items: list[str]) -> dict[str, list[object]]:

@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from gesture_gym.atomic import write_bytes
+from gesture_gym.errors import UserError
 from gesture_gym.sweep.grid import Run
 
 DONE = "done.json"  # written last in a run's folder: the run is finished
@@ -33,14 +34,26 @@ class RunResult:
 
     @classmethod
     def read(cls, run: Run, folder: Path) -> RunResult:
-        info = json.loads((folder / DONE).read_text(encoding="utf-8"))
-        m = json.loads((folder / f"{info['name']}.json").read_text(encoding="utf-8"))
-        rows = list(csv.DictReader(io.StringIO((folder / f"{info['name']}-log.csv").read_text())))
-        first = (m.get("competence_record") or {}).get("first_met") or {}
-        return cls(run, tuple(float(r["return"]) for r in rows),
-                   tuple(float(r["moving_avg"]) for r in rows), tuple(float(r["wall_s"]) for r in rows),
-                   float(m["evaluation"]["mean"]), float(m["evaluation"]["std"]),
-                   first.get("seconds"), first.get("episode"))
+        """A finished run's folder, or a one-line UserError if any of its files is damaged."""
+        try:
+            info = json.loads((folder / DONE).read_text(encoding="utf-8"))
+            name = info["name"]
+            if not isinstance(name, str) or not name or name.startswith(".") or \
+                    any(c in name for c in "/\\\0"):
+                raise UserError(f"{folder / DONE} names {str(name)[:60]!r}, not a file in its "
+                                "folder: delete that run's folder and --resume")
+            m = json.loads((folder / f"{name}.json").read_text(encoding="utf-8"))
+            rows = list(csv.DictReader(io.StringIO((folder / f"{name}-log.csv").read_text())))
+            first = (m.get("competence_record") or {}).get("first_met") or {}
+            return cls(run, tuple(float(r["return"]) for r in rows),
+                       tuple(float(r["moving_avg"]) for r in rows),
+                       tuple(float(r["wall_s"]) for r in rows),
+                       float(m["evaluation"]["mean"]), float(m["evaluation"]["std"]),
+                       first.get("seconds"), first.get("episode"))
+        except (OSError, UnicodeDecodeError, ValueError, KeyError, TypeError,
+                AttributeError) as exc:
+            raise UserError(f"the finished run in {folder} is damaged ({exc.__class__.__name__}): "
+                            "delete that run's folder and finish with --resume") from None
 
 
 def is_done(folder: Path) -> bool:

@@ -1,73 +1,150 @@
-"""Runs a sweep's runs on Ray Tune (this machine's cores, or a cluster at `address`) and writes each
-run's folder the moment it finishes, so Ctrl-C and --resume keep every finished run."""
+"""Runs a sweep's runs on Ray (this machine's cores, or a cluster at `address`): one long-lived
+worker actor per CPU, each taking the next run as it finishes one; each run's folder is written
+the moment its result arrives, so Ctrl-C and --resume keep every finished run."""
 
 from __future__ import annotations
 
 import os
-import tempfile
+import socket
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from gesture_gym.errors import UserError, install_hint
 from gesture_gym.sweep.grid import Run
-from gesture_gym.sweep.handoff import SINKS
+from gesture_gym.sweep.results import write_run
+from gesture_gym.sweep.trial import NAME
+
+CONNECT_WAIT = 3.0  # seconds an --address has to answer as a gRPC server before we give up
+GCS_WAIT, GCS_RETRIES = "RAY_gcs_server_port_wait_time_s", 4  # Ray's tries (~1 s each) at a head
+_H2_PREFACE = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + b"\x00\x00\x00\x04\x00\x00\x00\x00\x00"
 
 
-# The driver's callbacks, looked up by key: Tune pickles its callbacks, and these hold streams.
 def require_ray() -> Any:
     """The ray module, or a one-line UserError saying how to get it."""
     try:
         import ray
-        from ray import tune  # noqa: F401
     except ImportError:
-        raise UserError(f"gesture-gym sweep runs on Ray Tune, an optional extra: {install_hint('sweep')}") \
+        raise UserError(f"gesture-gym sweep runs on Ray, an optional extra: {install_hint('sweep')}") \
             from None
     return ray
 
 
-def run_all(runs: list[Run], out: Path, address: str | None, cpus: int | None,
-            on_done: Callable[[Run, dict[str, Any]], None]) -> bool:
-    """Run `runs` on Ray Tune, one CPU each; write each run's folder under `out` as it finishes and
-    call `on_done(run, info)`. False if interrupted (Ctrl-C) before every run finished."""
-    ray = require_ray()
-    from ray import tune
-
-    os.environ.setdefault("TUNE_DISABLE_AUTO_CALLBACK_LOGGERS", "1")
-    os.environ.setdefault("RAY_AIR_NEW_OUTPUT", "0")
-    by_folder = {r.folder: r for r in runs}
+def probe(address: str, wait: float = CONNECT_WAIT) -> None:
+    """A host:port --address must answer within `wait` seconds as Ray's head does (gRPC, i.e. an
+    HTTP/2 SETTINGS frame), or a one-line UserError; Ray's own wait is minutes."""
+    if address == "auto":
+        return
+    hostport = address.removeprefix("ray://")
+    host, sep, port = hostport.rpartition(":")
+    if not sep or not port.isdigit() or not host or not 0 < int(port) < 65536:
+        raise UserError(f"--address {address[:80]!r} is not HOST:PORT (e.g. 10.0.0.5:6379) or auto")
     try:
-        # "local": a fresh Ray here, never a cluster some `ray start` left behind on this machine
-        ray.init(address=address or "local", num_cpus=None if address else cpus, log_to_driver=False,
-                 include_dashboard=False, configure_logging=True, logging_level="ERROR")
-    except (ConnectionError, RuntimeError, ValueError) as exc:
-        where = f"the Ray cluster at {address}" if address else "a local Ray"
-        raise UserError(f"cannot start or reach {where} ({str(exc).splitlines()[0]}): check "
-                        "--address (ray status shows it)") from None
+        with socket.create_connection((host.strip("[]"), int(port)), timeout=wait) as s:
+            s.settimeout(wait)
+            s.sendall(_H2_PREFACE)
+            head = s.recv(9)
+    except OSError as exc:
+        raise UserError(f"no Ray cluster answers at {address} ({exc.__class__.__name__}"
+                        f"{': ' + exc.strerror if getattr(exc, 'strerror', None) else ''}, "
+                        f"waited {wait:g} s): check --address (ray status on the head shows it)") \
+            from None
+    if len(head) < 9 or head[3] != 0x4:
+        raise UserError(f"{address} answers, but not as a Ray head (no gRPC): check --address "
+                        "(ray status on the head shows it)")
 
-    key = id(on_done)
-    SINKS[key] = on_done
-    from gesture_gym.sweep.collect import Collect
 
-    space = {"run": tune.grid_search([{"folder": r.folder, "argv": list(r.argv)} for r in runs])}
-    with tempfile.TemporaryDirectory(prefix="gesture-gym-tune-") as storage:
-        tuner = tune.Tuner(
-            tune.with_resources(_trainable(), {"cpu": 1}), param_space=space,
-            run_config=tune.RunConfig(name="sweep", storage_path=storage, verbose=0,
-                                      callbacks=[Collect(key, by_folder, out)]),
-        )
+class Cluster:
+    """`with Cluster(address, cpus):` Ray started here (or reached at `address`), shut down after."""
+
+    def __init__(self, address: str | None, cpus: int | None) -> None:
+        self.address, self.cpus = address, cpus
+        self.ray = require_ray()
+
+    def __enter__(self) -> Cluster:
+        if self.address:
+            probe(self.address)
+        # Ray retries a head that answers but is not (yet) its GCS once a second, ~20 s by default
+        wait = os.environ.get(GCS_WAIT)
+        if self.address:
+            os.environ[GCS_WAIT] = str(int(GCS_RETRIES))
         try:
-            grid = tuner.fit()
-            complete = not grid.errors and all(r.metrics.get("rc") == 0 for r in grid)
-        except KeyboardInterrupt:
-            complete = False
+            # "local": a fresh Ray here, never a cluster some `ray start` left behind on this machine
+            self.ray.init(address=self.address or "local",
+                          num_cpus=None if self.address else self.cpus, log_to_driver=False,
+                          include_dashboard=False, configure_logging=True, logging_level="ERROR")
+        except (ConnectionError, RuntimeError, ValueError) as exc:
+            where = f"the Ray cluster at {self.address}" if self.address else "a local Ray"
+            raise UserError(f"cannot start or reach {where} ({str(exc).splitlines()[0]}): check "
+                            "--address (ray status shows it)") from None
         finally:
-            ray.shutdown()
-            SINKS.pop(key, None)
-    return complete
+            if wait is None:
+                os.environ.pop(GCS_WAIT, None)
+            else:
+                os.environ[GCS_WAIT] = wait
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.ray.shutdown()
+
+    def cpus_free(self) -> int:
+        return max(1, int(self.ray.cluster_resources().get("CPU", 1)))
 
 
-def _trainable() -> Callable[[dict[str, Any]], None]:
-    from gesture_gym.sweep.trial import train_trial
+def job_of(run: Run, out: Path, env: str, episodes: int | None, eval_episodes: int,
+           record_competence: bool) -> dict[str, Any]:
+    return {"folder": (out / run.folder).as_posix(), "env": env, "seed": run.seed,
+            "episodes": episodes, "params": list(run.params), "eval_episodes": eval_episodes,
+            "record_competence": record_competence}
 
-    return train_trial
+
+def run_all(cluster: Cluster, runs: list[Run], jobs: list[dict[str, Any]], out: Path,
+            on_done: Callable[[Run, dict[str, Any]], None]) -> bool:
+    """Run `jobs` (one per run) on `cluster`'s workers; write each run's folder under `out` as it
+    finishes and call `on_done(run, info)`. False if interrupted (Ctrl-C) or a run failed."""
+    ray = cluster.ray
+    from gesture_gym.sweep.trial import Worker
+
+    remote = ray.remote(num_cpus=1, max_restarts=0)(Worker)
+    workers = [remote.remote() for _ in range(min(len(jobs), cluster.cpus_free()))]
+    queue = list(zip(runs, jobs, strict=True))
+    pending: dict[Any, tuple[Any, Run]] = {}
+
+    def submit(worker: Any) -> None:
+        if queue:
+            run, job = queue.pop(0)
+            pending[worker.run.remote(job)] = (worker, run)
+
+    for w in workers:
+        submit(w)
+    ok = True
+    try:
+        while pending:
+            done, _ = ray.wait(list(pending), num_returns=1, timeout=0.5)
+            for ref in done:
+                worker, run = pending.pop(ref)
+                ok = _deliver(ray, ref, run, out, on_done) and ok
+                submit(worker)
+    except KeyboardInterrupt:
+        return False
+    finally:
+        for w in workers:
+            ray.kill(w)
+    return ok
+
+
+def _deliver(ray: Any, ref: Any, run: Run, out: Path,
+             on_done: Callable[[Run, dict[str, Any]], None]) -> bool:
+    try:
+        result = ray.get(ref)
+    except Exception as exc:  # the worker died (a crash, a lost node): that run failed
+        result = {"rc": 1, "output": str(exc).strip().splitlines()[-1][:300]}
+    if result.get("rc") != 0:
+        on_done(run, {"failed": True, "rc": result.get("rc"), "output": result.get("output")})
+        return False
+    folder = out / run.folder
+    meta = {"setting": run.setting, "seed": run.seed, "name": NAME,
+            "command": run.command(folder.as_posix()), "node": result.get("node")}
+    write_run(folder, result["files"], meta)
+    on_done(run, meta)
+    return True

@@ -1,12 +1,13 @@
-"""One sweep run on a Ray worker: the `gesture-gym train` command itself, in a scratch folder; its
-files go back to the driver in the result (so a worker on another machine needs no shared disk)."""
+"""One sweep run on a Ray worker: the training service itself (no CLI), in a scratch folder; its
+files go back to the driver in the result (so a worker on another machine needs no shared disk).
+`Worker` stays up across runs: torch, Gymnasium and the app are imported once per worker."""
 
 from __future__ import annotations
 
-import base64
 import contextlib
 import io
 import tempfile
+import traceback
 from pathlib import Path
 from typing import Any
 
@@ -14,26 +15,69 @@ KEEP = (".pt", ".json", "-log.csv", "-curve.png")  # the checkpoint (.ckpt) stay
 NAME = "run"  # file stem in each run's folder
 
 
-def run_train(argv: list[str], scratch: Path) -> tuple[int, dict[str, bytes], str]:
-    """`gesture-gym train ARGV --out scratch --name run`: exit status, the files it kept, its output."""
-    from gesture_gym.cli import main
+def _train(job: dict[str, Any], scratch: Path) -> None:
+    from gesture_gym.agents.ddpg_config import DDPGConfig
+    from gesture_gym.agents.training.callbacks import Checkpoint, CompetenceRecord
+    from gesture_gym.agents.training.command import train_command
+    from gesture_gym.agents.training.config import TrainConfig
+    from gesture_gym.agents.training.paths import RunPaths
+    from gesture_gym.agents.training.run import TrainRun
+    from gesture_gym.ui.train_view import save_curve
+
+    params = dict(job["params"])
+    ddpg = DDPGConfig(**params, **({"episodes": job["episodes"]} if job["episodes"] else {}))
+    run_given = {"eval_episodes": job["eval_episodes"]}
+    callbacks: list[Any] = []
+    if job["record_competence"]:
+        run_given["record_competence"] = True
+        callbacks.append(CompetenceRecord(job["env"]))
+    callbacks.append(Checkpoint(10**9, curve=save_curve, checkpoint=False))
+    config = TrainConfig(ddpg=ddpg, seed=job["seed"], **run_given)
+    command = train_command(job["env"], job["seed"], ddpg.episodes, Path(job["folder"]),
+                            name=NAME, ddpg=params, run=run_given)
+    scratch.mkdir(parents=True, exist_ok=True)
+    run = TrainRun(config, job["env"], callbacks, paths=RunPaths(scratch, NAME), command=command)
+    try:
+        run.train()
+        run.finish()
+    finally:
+        run.trainer.close()
+
+
+def train_run(job: dict[str, Any], scratch: Path) -> dict[str, Any]:
+    """Run `job` (env, seed, episodes, params, eval_episodes, record_competence, folder): its exit
+    status (0, 2 for a refusal, 1 for a bug), the files it kept and its output."""
+    from gesture_gym.errors import UserError
 
     out = io.StringIO()
+    rc = 0
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(out):
-        rc = main([*argv, "--out", str(scratch), "--name", NAME])
+        try:
+            _train(job, scratch)
+        except UserError as exc:
+            rc = 2
+            print(f"gesture-gym train: {exc}")
+        except Exception:
+            rc = 1
+            traceback.print_exc()
     files = {p.name: p.read_bytes() for p in sorted(scratch.iterdir())
-             if p.is_file() and p.name.endswith(KEEP)}
-    return rc, files, out.getvalue()
+             if p.is_file() and p.name.endswith(KEEP)} if scratch.is_dir() else {}
+    return {"rc": rc, "files": files, "output": out.getvalue()[-2000:]}
 
 
-def train_trial(config: dict[str, Any]) -> None:
-    """Ray Tune's function trainable: one run, reported once with its files (base64)."""
-    import ray
-    from ray import tune
+class Worker:
+    """A long-lived Ray actor: one compute thread, the app imported once, one run at a time."""
 
-    with tempfile.TemporaryDirectory(prefix="gesture-gym-sweep-") as tmp:
-        rc, files, text = run_train(list(config["run"]["argv"]), Path(tmp) / "out")
-        scratch = str(Path(tmp) / "out")
-    tune.report({"rc": rc, "scratch": scratch, "output": text[-2000:],
-                 "node": ray.get_runtime_context().get_node_id(),
-                 "files": {k: base64.b64encode(v).decode() for k, v in files.items()}})
+    def __init__(self) -> None:
+        from gesture_gym.agents.threads import single_thread
+        from gesture_gym.agents.training import run  # noqa: F401 (torch, Gymnasium, the app)
+
+        single_thread()
+
+    def run(self, job: dict[str, Any]) -> dict[str, Any]:
+        import ray
+
+        with tempfile.TemporaryDirectory(prefix="gesture-gym-sweep-") as tmp:
+            result = train_run(job, Path(tmp) / "out")
+        result["node"] = ray.get_runtime_context().get_node_id()
+        return result

@@ -123,15 +123,18 @@ def write_log(path: Path, rows: list[dict[str, Any]]) -> None:
 
 
 class Checkpoint(Callback):
-    """Every `every` episodes the checkpoint and the log; at the end, those and the curve
-    (drawn by `curve(path, returns, moving, title)` if given)."""
+    """Every `every` episodes the checkpoint (unless `checkpoint` is False: a sweep's run keeps
+    none) and the log; at the end, those and the curve (drawn by `curve(path, returns, moving,
+    title)` if given)."""
 
-    def __init__(self, every: int, curve: Callable[..., None] | None = None) -> None:
-        self.every, self.curve = every, curve
+    def __init__(self, every: int, curve: Callable[..., None] | None = None,
+                 checkpoint: bool = True) -> None:
+        self.every, self.curve, self.checkpoint = every, curve, checkpoint
 
     def save(self, run: Any, final: bool) -> None:
         t, paths = run.trainer, run.paths
-        t.save_checkpoint(paths.ckpt)
+        if self.checkpoint:
+            t.save_checkpoint(paths.ckpt)
         write_log(paths.log, [s.to_row() for s in t.history])
         if final and t.history and self.curve is not None:
             self.curve(paths.curve, [s.ret for s in t.history], [s.moving_avg for s in t.history],
