@@ -64,6 +64,7 @@ nav:
       - The league: students/league.md
       - The sweep lesson: students/sweeps.md
       - Training the agent: train.md
+      - The training service: training.md
       - Replay, demo, record: replay.md
   - Reference:
       - Commands and flags: reference/commands.md

@@ -1,5 +1,5 @@
 """Sweeps (#14): the grid, the results table and CSV, the message without Ray, and a real small sweep
-on Ray Tune that gives the same runs as the same `train` commands, resumes, and ships best.pt."""
+on Ray that gives the same runs as the same `train` commands, resumes, and ships best.pt."""
 
 from __future__ import annotations
 

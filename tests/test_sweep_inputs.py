@@ -135,3 +135,39 @@ def test_the_run_count_is_printed_before_ray_starts(tmp_path, capsys, monkeypatc
     assert main(["sweep", "--grid", "noise=0.1,0.2,0.3", "--seeds", "2",
                  "--out", str(tmp_path / "s")]) == 2
     assert "6 runs (6 to run, 0 finished before)" in capsys.readouterr().out
+
+
+def test_ctrl_c_keeps_the_finished_runs_and_resume_finishes_the_rest(tmp_path):
+    """A real SIGINT once the first run's folder is written: exit 130, that run kept; --resume
+    runs only the rest."""
+    pytest.importorskip("ray", reason="the sweep extra is not installed")
+    import signal
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    repo = Path(__file__).resolve().parents[1]
+    out = tmp_path / "s"
+    argv = ["sweep", "--grid", "noise=0.1,0.2,0.3", "--seeds", "1", "--episodes", "3",
+            "--eval-episodes", "1", "--cpus", "1", "--out", str(out)]
+    p = subprocess.Popen([sys.executable, "-m", "gesture_gym", *argv], cwd=repo, text=True,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        deadline = time.monotonic() + 240
+        while p.poll() is None and not list(out.glob("*/seed0/done.json")):
+            assert time.monotonic() < deadline, "no run finished"
+            time.sleep(0.1)
+        assert p.poll() is None, "the sweep finished before it could be interrupted"
+        p.send_signal(signal.SIGINT)
+        said, err = p.communicate(timeout=120)
+    finally:
+        p.kill()
+    assert p.returncode == 130, err[-500:]
+    assert "--resume" in said and "Traceback" not in err
+    kept = len(list(out.glob("*/seed0/done.json")))
+    assert 1 <= kept < 3
+    r = subprocess.run([sys.executable, "-m", "gesture_gym", *argv, "--resume"], cwd=repo,
+                       text=True, capture_output=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-500:]
+    assert f"{3 - kept} to run now" in r.stdout and len(list(out.glob("*/seed0/done.json"))) == 3
