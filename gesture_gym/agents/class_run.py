@@ -115,16 +115,17 @@ class ClassTraining:
         from gesture_gym.agents.evaluate import evaluate
         from gesture_gym.agents.kept import agents_dir, new_name
         from gesture_gym.agents.policy import save_policy
+        from gesture_gym.agents.training.manifest import policy_manifest
 
         folder = folder if folder is not None else agents_dir()
         name = new_name(self.env_name, folder)
         policy = self.policy()
-        manifest = self.trainer.manifest()
-        manifest["competence"] = self.run.outcome.to_dict(self.target, self.run.budget)
-        manifest["evaluation"] = evaluate(policy.act, policy.make_env, 20, 1000).to_dict()
-        manifest["command"] = "trained in the game (T): in-class settings until competent"
-        manifest["created"] = time.strftime("%Y-%m-%dT%H:%M:%S%z")
-        manifest["curve"] = [round(r, 3) for r in self.returns]
+        manifest = policy_manifest(
+            self.trainer, selection=None,
+            evaluation=evaluate(policy.act, policy.make_env, 20, 1000),
+            command="trained in the game (T): in-class settings until competent",
+            entries={"competence": self.run.outcome.to_dict(self.target, self.run.budget),
+                     "curve": [round(r, 3) for r in self.returns]})
         self.kept = save_policy(folder / f"{name}.pt", self.trainer.agent.actor_state_dict(), manifest)
         return self.kept
 
