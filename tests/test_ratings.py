@@ -229,10 +229,9 @@ def test_the_next_level_is_the_one_nearest_an_even_match(tmp_path: Path) -> None
 
     levels = {lv.level: agent(lv.policy, f"level {lv.level} (pendulum)") for lv in load_ladder("pendulum")}
     board = Scoreboard(tmp_path / "scores.sqlite3")
-    for _ in range(6):  # Ann beats levels 1-2 and loses to 4-5: level 3 should be near even
+    for _ in range(6):  # Ann beats levels 1-2, draws with 3 and loses to 4-5: 3 should be near even
         for n, c in levels.items():
-            if n != 3:
-                board.add_many([], duel(ANN, c, n < 3))
+            board.add_many([], duel(ANN, c, None if n == 3 else n < 3))
     board.close()
     game = make_game(tmp_path, camera=False, mode="versus", rounds=1, round_seconds=1.0, agent_level=5,
                      names=["Ann"])
@@ -244,7 +243,7 @@ def test_the_next_level_is_the_one_nearest_an_even_match(tmp_path: Path) -> None
     lines = game.presenter.results_view(["p1"], "").lines
     assert matched.line in lines and "predicted to beat Ann" in matched.line
     game.command(Command.CONFIRM, 1.6)  # the name as given: saved, then the scoreboard
-    assert game.phase == "scoreboard" and s.scoreboard.rating("pendulum", ANN).matches == 6 * 4 + 1
+    assert game.phase == "scoreboard" and s.scoreboard.rating("pendulum", ANN).matches == 6 * 5 + 1
     view = game.presenter.board_view()
     assert view.ratings[0].startswith("ratings (mu - 3 sigma):") and "Ann" in view.ratings[1]
     assert "predicted to beat Ann" in view.note
@@ -262,3 +261,26 @@ def test_the_report_shows_the_days_ratings(tmp_path: Path) -> None:
     page = render(lesson)
     assert "<h3>Ratings on pendulum</h3>" in page and "<td class=\"\">Ben</td>" in page
     assert gather("2001-01-01", path).ratings == []  # nothing rated that day
+
+
+def test_no_level_is_matched_until_two_are_rated(tmp_path: Path) -> None:
+    from gesture_gym.game.ladder import load_ladder
+    from gesture_gym.play.rated import matched_level
+
+    def results(folder: Path):
+        game = make_game(folder, camera=False, mode="versus", rounds=1, round_seconds=1.0, agent_level=2,
+                         names=["Ann"])
+        ticks(game, 1.5)
+        assert game.phase == "results"
+        return game
+
+    alone = results(tmp_path / "a")  # only level 2 has a rating (this match's)
+    assert matched_level(alone.session) is None
+    assert any("climb" in line for line in alone.presenter.results_view(["p1"], "").lines)
+    (tmp_path / "b").mkdir()
+    board = Scoreboard(tmp_path / "b" / "scores.sqlite3")
+    four = agent(load_ladder("pendulum")[3].policy, "level 4 (pendulum)")
+    board.add_many([], duel(BEN, four, False))
+    board.close()
+    matched = matched_level(results(tmp_path / "b").session)
+    assert matched is not None and matched.level in (2, 4)

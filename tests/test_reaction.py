@@ -142,3 +142,48 @@ def test_agent_delay_me_reads_the_kept_reaction_or_says_how(tmp_path: Path, monk
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert "no reaction kept for 'Zed'" in err and "--reaction" in err and "\n" not in err
+
+
+def test_a_clip_with_a_known_onset_is_read_back(truth_dir: Path, model_bytes: bytes, tmp_path: Path) -> None:
+    """Real frames of the roll truth clip: the hand held level, then from a stated frame turned 40
+    degrees (its frame at the sweep's peak); the check, cued before, reads the onset back within a
+    camera frame plus the pipeline's measured capture-to-action latency (video clock: the tracker's
+    own time does not count, the mapper's smoothing does)."""
+    import cv2
+
+    from gesture_gym.control.mapper import GestureMapper, MapperConfig
+    from gesture_gym.game.fair import CAPTURE_TO_ACTION_MS
+    from gesture_gym.vision.frames import VideoSource
+    from gesture_gym.vision.tracker import HandTracker
+
+    info = json.loads((truth_dir / "truth.json").read_text())
+    fps, rows = float(info["fps"]), info["frames"]
+    peak = max(range(len(rows)), key=lambda k: rows[k]["roll_deg"])
+    assert rows[0]["roll_deg"] == 0.0 and rows[peak]["roll_deg"] > 39
+    cap = cv2.VideoCapture(str(truth_dir / "roll_sweep.mp4"))
+    frames = []
+    while len(frames) <= peak and (got := cap.read())[0]:
+        frames.append(got[1])
+    cap.release()
+    onset = 45  # the stated frame: level before it, turned from it on
+    clip = tmp_path / "onset.mp4"
+    h, w = frames[0].shape[:2]
+    out = cv2.VideoWriter(str(clip), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
+    for k in range(onset + 30):
+        out.write(frames[0] if k < onset else frames[peak])
+    out.release()
+
+    check = ReactionCheck(trials=1, seed=0, wait=(0.5, 0.5))
+    with VideoSource(clip) as src, HandTracker(model_bytes) as tracker:
+        mapper = GestureMapper(-1.0, 1.0, MapperConfig(mapping="roll", aspect=src.width / src.height))
+        for frame in src:
+            hf = tracker.track(frame)
+            value = mapper.update(frame.t, hf.hands[0].landmarks if hf.hands else None).value
+            check.update(frame.t, float(value))
+            if check.done:
+                break
+    assert check.done and check.false_starts == check.missed == 0 and check.cue_at < onset / fps
+    truth_ms = 1000.0 * (onset / fps - check.cue_at)
+    (read,) = check.times_ms
+    print(f"onset read back: {read:.1f} ms, truth {truth_ms:.1f} ms")
+    assert truth_ms - 1e-6 <= read <= truth_ms + 1000.0 / fps + CAPTURE_TO_ACTION_MS, (read, truth_ms)

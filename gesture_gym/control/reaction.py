@@ -27,6 +27,7 @@ class ReactionCheck:
     trials: int = TRIALS
     seed: int = 0
     threshold: float = THRESHOLD
+    wait: tuple[float, float] = WAIT_S  # the random wait's bounds, s
     times_ms: list[float] = field(default_factory=list)  # the reactions measured, in order
     false_starts: int = 0
     missed: int = 0
@@ -34,8 +35,8 @@ class ReactionCheck:
     cue_at: float | None = None
 
     def __post_init__(self) -> None:
-        if self.trials < 1 or not 0 < self.threshold < 2:
-            raise ValueError("a reaction check needs at least one trial and a threshold in (0, 2)")
+        if self.trials < 1 or not 0 < self.threshold < 2 or not 0 <= self.wait[0] <= self.wait[1]:
+            raise ValueError("a reaction check needs a trial, a threshold in (0, 2) and a wait of 0 s or more")
         self._rng = np.random.default_rng(self.seed)
         self.rest_value = 0.0
         self.last_note = ""
@@ -51,7 +52,7 @@ class ReactionCheck:
     def update(self, t: float, value: float) -> str:
         """The mapped action's value at time `t`; returns the state after it."""
         if self.state == "rest" and abs(value) <= STILL:
-            self.state, self.cue_at = "wait", t + float(self._rng.uniform(*WAIT_S))
+            self.state, self.cue_at = "wait", t + float(self._rng.uniform(*self.wait))
         elif self.state == "wait":
             if abs(value) > self.threshold:  # moved before the cue: wait again
                 self.false_starts += 1

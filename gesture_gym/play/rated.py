@@ -113,7 +113,10 @@ def _matched_level(s: Any) -> Matched | None:
         return None
     me = competitor(s, HUMANS[0])
     now = ratings_now(s, [me, *(c for _, c in levels)])
-    best = nearest_even(now[me.id], [now[c.id] for _, c in levels])
+    known = [now[c.id] for _, c in levels if now[c.id].matches]  # an unplayed level says nothing yet
+    if len(known) < 2:
+        return None  # the ladder's own rule (beat it to climb) until two levels are rated here
+    best = nearest_even(now[me.id], known)
     if best is None:
         return None
     rating, chance = best
