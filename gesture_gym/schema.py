@@ -170,12 +170,15 @@ ANY_OBJECT = Obj()
 STEP = Obj(may={"t": NUM, "reward": NUM})
 SCORE = Obj(may={"return": Maybe(NUM), "score": Maybe(NUM), "upright_s": Maybe(NUM)})
 LANE = Obj(may={"owner": TEXT, "score": Maybe(SCORE), "steps": List(STEP)})
-TURN = Obj(may={"round": INT, "finished": Bool(), "lanes": List(LANE, most=64)})
+TURN = Obj(may={"round": INT, "turn": INT, "finished": Bool(), "lanes": List(LANE, most=64)})
+# what the window keeps beside a results file for the lesson report: each turn's env, mode, agent, names
+CONTEXT = Obj(may={"env": TEXT, "mode": TEXT, "agent": Maybe(TEXT), "names": Map(TEXT)})
+LESSON = Obj(may={"names": Map(TEXT), "turns": List(CONTEXT, most=10_000)})
 RESULTS = Obj(need={"turns": List(TURN, most=10_000)},
               may={"env": TEXT, "mode": TEXT, "outcome": Maybe(Obj(may={"headline": TEXT})),
                    "agent": Maybe(Obj(may={"name": TEXT})),
                    "league": Maybe(List(Obj(may={"lane": TEXT, "name": TEXT}))),
-                   "results_file": Maybe(TEXT),
+                   "results_file": Maybe(TEXT), "lesson": Maybe(LESSON),
                    "partial": Maybe(Obj(may={"rounds": INT, "rounds_finished": INT, "why": TEXT}))})
 STANDING = Obj(need={"rank": INT, "name": TEXT, "label": TEXT, "points": NUM, "wins": INT, "mean": NUM,
                      "std": NUM, "min": NUM, "max": NUM})

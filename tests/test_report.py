@@ -72,7 +72,8 @@ def test_report_is_one_self_contained_page(day: dict[str, Path], tmp_path: Path,
     out = tmp_path / "lesson.html"
     assert main(["report", "--scoreboard", str(day["board"]), "--results", str(day["results"]),
                  "--runs", str(day["runs"]), "--out", str(out)]) == 0
-    assert capsys.readouterr().out.strip() == f"lesson report: {out}"
+    said = capsys.readouterr().out.strip()
+    assert said == f"lesson report: {out}, its rounds as a table: {out.with_suffix('.csv')}"
     html = out.read_text(encoding="utf-8")
     for text in ("League standings", "energy_pump", "Ada", "Grace", "Agents trained in class", "class-agent",
                  "watch on pendulum"):

@@ -15,7 +15,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "report", help="the day's lesson as one HTML page: leagues, scoreboard, matches, agents trained",
         description="Gather the day's scoreboard entries, leagues and matches (the session folder in the "
                     "data folder), results JSON files with their round pictures and the agents trained "
-                    "in class (with their learning curves) into one HTML file with everything embedded.")
+                    "in class (with their learning curves) into one HTML file with everything embedded, "
+                    "and the matches' rounds into a CSV beside it (report.csv). It prints one match "
+                    "a page.")
     p.add_argument("--day", default=None, metavar="YYYY-MM-DD", help="the day (default today)")
     p.add_argument("--out", type=Path, default=None,
                    help="the HTML file (default: report.html in the day's session folder)")
@@ -46,12 +48,16 @@ def run(args: argparse.Namespace) -> int:
         if not d.is_dir():
             raise UserError(f"--runs {d} is not a folder: give the --out folder of `gesture-gym train`")
     out = args.out if args.out is not None else journal.day_dir(args.day) / "report.html"
+    if out.suffix.lower() == ".csv":
+        raise UserError(f"--out {out}: give the page's name, ending in .html (the CSV goes beside it)")
     check_output(out, "--out", [*args.results, args.scoreboard], folder_made=args.out is None)
+    check_output(csv_path(out), "--out (its CSV)", [*args.results, args.scoreboard],
+                 folder_made=args.out is None)
     lesson = write_report(out, args.day, args.scoreboard, args.results, args.runs)
     for path, why in lesson.skipped:
         sys.stderr.write(f"gesture-gym report: left out {printable(path)}: damaged ({printable(why, 200)})\n")
     note = " (nothing recorded that day yet)" if lesson.empty else ""
-    print(f"lesson report: {out}{note}")
+    print(f"lesson report: {out}{note}, its rounds as a table: {csv_path(out)}")
     return 0
 
 
@@ -61,11 +67,18 @@ def write_report(out: Path, day: str | None = None, scoreboard: str | None = Non
     from gesture_gym.atomic import write_bytes
     from gesture_gym.report.html import render
     from gesture_gym.report.lesson import gather
+    from gesture_gym.report.table import to_csv
 
     lesson = gather(day, scoreboard, list(results), list(runs))
     out.parent.mkdir(parents=True, exist_ok=True)
     write_bytes(out, render(lesson).encode("utf-8"))
+    write_bytes(csv_path(out), to_csv(lesson).encode("utf-8"))
     return lesson
+
+
+def csv_path(out: Path) -> Path:
+    """The CSV beside the page: report.html -> report.csv."""
+    return out.with_suffix(".csv")
 
 
 def keep_match(report: dict, scoreboard: str | None = None, results: str | None = None) -> Path:

@@ -149,6 +149,7 @@ def run_live(opts: LiveOptions, source: FrameSource | None = None,
             report["partial"]["why"] = "the clip ended" if ran_out and clock == "video" else "stopped"
         if opts.results:
             atomic.write_json(opts.results, report)
+        report["lesson"] = app.lesson_context()  # for the day's report, not the results file
         return report
     finally:
         if source is not None:

@@ -22,7 +22,7 @@ from gesture_gym.play import events
 from gesture_gym.play.inputs import Command, Inputs, Text
 from gesture_gym.play.options import CALIBRATE_SECONDS, SLOWMO_STEPS, GameOptions
 from gesture_gym.play.present import Presenter
-from gesture_gym.play.report import report, save_results
+from gesture_gym.play.report import lesson_context, report, save_results
 from gesture_gym.play.scenes import SCENES
 from gesture_gym.play.scenes.stack import SceneStack
 from gesture_gym.play.session import Session
@@ -331,3 +331,6 @@ class GameApp(SceneStack):
 
     def report(self) -> dict:
         return report(self.session, self.phase == "playing")
+
+    def lesson_context(self) -> dict:
+        return lesson_context(self.session, self.phase == "playing")

@@ -82,6 +82,15 @@ def league_result(s: Session) -> LeagueResult:
                         seed_stride=ROUND_SEED_STRIDE)
 
 
+def lesson_context(s: Session, playing: bool) -> dict:
+    """For the lesson report, beside the results JSON: each reported turn's env, mode, agent and the
+    players' names (the names as typed by the end of the match)."""
+    turns = list(s.turns_context)
+    if s.turn is not None and playing and s.turn.clock.k:
+        turns.append(s.turn_context())
+    return {"names": dict(s.match.names), "turns": turns}
+
+
 def report(s: Session, playing: bool) -> dict:
     """What happened: settings, each turn's lanes with their per-step records, and the outcome.
 

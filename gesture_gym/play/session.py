@@ -55,6 +55,7 @@ class Session(Calibrating, RoundRecord):
         self.log: list[tuple[float, str]] = []  # (loop time, what happened): for tests and --results
         self.listeners: list[Callable[[Event], None]] = []  # sounds, other presenters
         self.turns_played: list[dict] = []
+        self.turns_context: list[dict] = []  # beside each played turn: its env, mode, agent, names
         self.camera: np.ndarray | None = None
         self.hands: tuple = ()
         self.steer_palm: tuple[float, float] | None = None  # one player: the steering palm last frame
@@ -161,6 +162,13 @@ class Session(Calibrating, RoundRecord):
         self.emit(events.TURN_STARTED, now, round=self.turn.plan.round, turn=self.turn.plan.turn)
         return self.turn
 
+    def turn_context(self) -> dict:
+        """What the results JSON does not say of a turn: the env, mode and agent it was played on (Tab
+        and L change them between turns) and the players' typed names."""
+        agent = None if self.opponent is None else self.opponent.name
+        return {"env": self.spec.name, "mode": self.config.mode, "agent": agent,
+                "names": dict(self.match.names)}
+
     def close_turn(self) -> None:
         if self.turn is not None:
             self.turn.close()
@@ -194,6 +202,7 @@ class Session(Calibrating, RoundRecord):
         """Record the finished turn; `snapshot(lane, i)` keeps how each lane looked at its end."""
         turn = self.turn
         self.turns_played.append(turn_report(turn))
+        self.turns_context.append(self.turn_context())
         for i, lane in enumerate(turn.lanes):
             self.snapshots[lane.plan.owner] = snapshot(lane, i)
         self.keep_tracks(turn)
@@ -212,6 +221,7 @@ class Session(Calibrating, RoundRecord):
         self.match.index -= 1
         self.match.results.pop()
         self.turns_played.pop()
+        self.turns_context.pop()
 
     # ---- input --------------------------------------------------------------------------------
 

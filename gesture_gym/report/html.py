@@ -9,21 +9,34 @@ from itertools import groupby
 from pathlib import Path
 from typing import Any
 
+from gesture_gym.game.league import POINTS, WINS, refused_lines
+from gesture_gym.report.games import UNITS, Game, games
 from gesture_gym.report.lesson import Lesson, Match, TrainedAgent
 from gesture_gym.report.svg import line_chart
+from gesture_gym.ui.palette import hex_colour, owner_colour
 
 STYLE = """
-body{background:#161a22;color:#e8e8e8;font:15px/1.45 system-ui,sans-serif;margin:0 auto;max-width:1180px;
-padding:24px}
-h1{font-size:30px;margin:0 0 4px}h2{font-size:22px;border-bottom:2px solid #3fa7e0;padding-bottom:4px;
-margin-top:34px}h3{font-size:17px;margin:20px 0 6px}.muted{color:#a8acb6}
-table{border-collapse:collapse;margin:8px 0 14px}th,td{padding:4px 12px;text-align:left}
-th{background:#262c38;color:#a8acb6;font-weight:600}tr:nth-child(even) td{background:#1c212b}
-td.n,th.n{text-align:right;font-variant-numeric:tabular-nums}.won{color:#5cc46a}.lost{color:#e0507a}
+body{background:#161a22;color:#e8e8e8;font:16px/1.45 system-ui,sans-serif;margin:0;padding:24px 3vw}
+h1{font-size:32px;margin:0 0 4px}h2{font-size:24px;border-bottom:2px solid #56b4e9;padding-bottom:4px;
+margin-top:34px}h3{font-size:19px;margin:20px 0 6px}.muted{color:#a8acb6}
+table{border-collapse:collapse;margin:8px 0 14px}th,td{padding:4px 14px;text-align:left}
+th{background:#262c38;color:#c8ccd6;font-weight:600}tr:nth-child(even) td{background:#1c212b}
+td.n,th.n{text-align:right;font-variant-numeric:tabular-nums}.won{color:#009e73}.lost{color:#d55e00}
 .cards{display:flex;gap:14px;flex-wrap:wrap;margin:14px 0}.card{background:#1f2430;border-radius:8px;
-padding:10px 16px;min-width:130px}.card b{font-size:26px;display:block}svg{max-width:100%}
-img{max-width:min(100%,640px)}img,svg{border-radius:6px;margin:4px 8px 4px 0}
-.row{display:flex;flex-wrap:wrap;align-items:flex-start}
+padding:10px 16px;min-width:130px}.card b{font-size:28px;display:block}
+.row{display:grid;grid-template-columns:repeat(auto-fill,minmax(540px,1fr));gap:14px;align-items:start;
+margin:6px 0 10px}.row svg,.row img{width:100%;height:auto}img,svg{border-radius:6px;display:block}
+.defs{font-size:14px;margin:0 0 10px}.swatch{display:inline-block;width:14px;height:14px;
+border-radius:3px;margin-right:6px;vertical-align:-2px}
+@media print{
+  @page{size:A4 landscape;margin:12mm}
+  body{background:#fff;color:#111;padding:0;font-size:12pt}
+  .muted{color:#444}th{background:#e8e8e8;color:#111}tr:nth-child(even) td{background:#f4f4f4}
+  .card{background:#f0f0f0}h2{border-color:#0072b2}
+  section.match{break-before:page}section.match:first-of-type{break-before:auto}
+  section.match,table,svg,img{break-inside:avoid}
+  .row{grid-template-columns:repeat(2,1fr)}
+}
 """
 
 
@@ -69,27 +82,58 @@ def league_section(leagues: list[dict[str, Any]]) -> str:
         out.append(_table(["#", "agent", "kind", "points", "wins", "mean", "std", "min", "max"],
                           [[s["rank"], s["name"], s["label"], s["points"], s["wins"], s["mean"], s["std"],
                             s["min"], s["max"]] for s in st], {0, 3, 4, 5, 6, 7, 8}))
+        out.append(f'<p class="muted defs">{escape(POINTS)}; {escape(WINS)}.</p>')
         best = [s["name"] for s in st[:8]]
         returns = lg.get("returns", {})
         out.append(line_chart({n: returns.get(n, []) for n in best}, "return per episode (same starts)",
                               "episode", "return"))
         if lg.get("refused"):
-            items = "".join(f"<li>{escape(Path(r['file']).name)}: {escape(r['reason'])}</li>"
-                            for r in lg["refused"])
-            out.append(f'<p class="muted">Could not play:</p><ul class="muted">{items}</ul>')
+            lines = refused_lines([(r["file"], r["reason"]) for r in lg["refused"]])
+            out.append(f'<p class="muted">Left out: {escape("; ".join(lines))}</p>')
     return "".join(out)
 
 
-def _lane_curves(turn: dict[str, Any]) -> dict[str, tuple[list[float], list[float]]]:
-    curves = {}
-    for lane in turn.get("lanes", []):
-        t, total, ys = [], 0.0, []
-        for s in lane.get("steps", []):
-            total += float(s.get("reward", 0.0))
-            t.append(float(s.get("t", len(t))))
-            ys.append(total)
-        curves[str(lane.get("owner", "?"))] = (t, ys)
-    return curves
+def _curve(steps: list[dict[str, Any]]) -> tuple[list[float], list[float]]:
+    """A lane's return so far against its seconds."""
+    t, total, ys = [], 0.0, []
+    for st in steps:
+        total += float(st.get("reward", 0.0))
+        t.append(float(st.get("t", len(t))))
+        ys.append(total)
+    return t, ys
+
+
+def _swatch(owner: str) -> str:
+    return f'<span class="swatch" style="background:{hex_colour(owner_colour(owner))}"></span>'
+
+
+def _game_table(g: Game) -> str:
+    numeric = set(range(2, 2 + len(g.columns))) | {0}
+    head = ["round", "player", *(f"{c} ({UNITS[c]})" if c in UNITS else c for c in g.columns)]
+    th = "".join(f'<th class="{"n" if i in numeric else ""}">{escape(h)}</th>' for i, h in enumerate(head))
+    body = []
+    for lane, row in zip(g.lanes, g.rows(), strict=True):
+        cells = [f'<td class="n">{row[0]}{"" if lane.finished else " (cut short)"}</td>',
+                 f"<td>{_swatch(lane.owner)}{escape(lane.name)}</td>"]
+        cells += [f'<td class="n">{escape(_text(v))}</td>' for v in row[2:]]
+        body.append(f"<tr>{''.join(cells)}</tr>")
+    return f"<table><tr>{th}</tr>{''.join(body)}</table>"
+
+
+def _game_charts(g: Game) -> list[str]:
+    """One chart a round (a turns-mode round's turns together): each player's return so far."""
+    charts = []
+    for r in dict.fromkeys(lane.round for lane in g.lanes):
+        lanes = [lane for lane in g.lanes if lane.round == r and lane.steps]
+        if not lanes:
+            continue
+        curves = {lane.name: _curve(lane.steps) for lane in lanes}
+        colours = {lane.name: hex_colour(owner_colour(lane.owner)) for lane in lanes}
+        xs = max(curves.values(), key=lambda c: len(c[0]))[0]
+        title = f"round {r}: return so far" if g.rounds > 1 else "return so far"
+        charts.append(line_chart({k: ys for k, (_, ys) in curves.items()}, title, "seconds", "return", xs,
+                                 colours=colours))
+    return charts
 
 
 def match_section(matches: list[Match]) -> str:
@@ -97,32 +141,11 @@ def match_section(matches: list[Match]) -> str:
         return ""
     out = ["<h2>Matches played, step by step</h2>"]
     for m in matches:
-        d = m.data
-        head = (d.get("outcome") or {}).get("headline", "")
-        names = {a.get("lane"): a.get("name") for a in d.get("league") or []}
-        agent = f"{len(names)} agents" if names else (d.get("agent") or {}).get("name", "-")
-        out.append(f"<h3>{escape(str(d.get('mode', '')))} on {escape(str(d.get('env', '')))}: "
-                   f"{escape(str(head))}</h3><p class='muted'>{escape(m.path.name)}, "
-                   f"{escape(str(agent))}</p>")
-        rows = []
-        for i, turn in enumerate(d.get("turns", [])):
-            label = i + 1 if turn.get("finished", True) else f"{i + 1} (cut short)"
-            for lane in turn.get("lanes", []):
-                sc = lane.get("score") or {}
-                who = names.get(lane.get("owner"), lane.get("owner"))
-                rows.append([label, who, sc.get("return"), sc.get("score"), sc.get("upright_s")])
-        out.append(_table(["round", "player", "return", "score", "upright s"], rows, {0, 2, 3, 4}))
-        turns = [{names.get(k, k): v for k, v in _lane_curves(turn).items()} for turn in d.get("turns", [])[:6]]
-        if turns and all(len(c) == 1 for c in turns):  # turn by turn from the same start: one chart
-            turns = [{f"{k} (turn {i + 1})": v for i, c in enumerate(turns) for k, v in c.items()}]
-        charts = []
-        for i, curves in enumerate(turns):
-            if curves and any(ys for _, ys in curves.values()):
-                xs = max(curves.values(), key=lambda c: len(c[0]))[0]
-                title = "return so far" if len(turns) == 1 else f"round {i + 1}: return so far"
-                charts.append(line_chart({k: ys for k, (_, ys) in curves.items()}, title, "seconds",
-                                         "return", xs))
-        out.append(f'<div class="row">{"".join(charts)}{"".join(_png(p) for p in m.pictures)}</div>')
+        for i, g in enumerate(games(m.data)):
+            out.append(f'<section class="match"><h3>{escape(g.title)}</h3>'
+                       f"<p class='muted'>{escape(m.path.name)}</p>{_game_table(g)}")
+            pictures = "".join(_png(p) for p in m.pictures) if i == len(games(m.data)) - 1 else ""
+            out.append(f'<div class="row">{"".join(_game_charts(g))}{pictures}</div></section>')
     return "".join(out)
 
 

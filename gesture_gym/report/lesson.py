@@ -113,8 +113,12 @@ def match(path: Path, skipped: list[tuple[Path, str]] | None = None) -> Match | 
                             "written by `gesture-gym play --results`") from None
         skipped.append((path, why))
         return None
-    pictures = sorted(p for p in path.parent.glob(f"{path.stem}*.png"))
-    return Match(path, data, pictures)
+    return Match(path, data, _pictures(path))
+
+
+def _pictures(results: Path) -> list[Path]:
+    """The round pictures `play --results` saved beside its file."""
+    return sorted(p for p in results.parent.glob(f"{results.stem}*.png"))
 
 
 def _leagues(day: str, skipped: list[tuple[Path, str]]) -> list[dict[str, Any]]:
@@ -147,13 +151,13 @@ def gather(day: str | None = None, scoreboard: str | Path | None = None, results
     leagues = _leagues(day, skipped)
     matches, seen = [], set()
     for p, data in journal.records(day, "match"):  # the unreadable ones noted once, with the leagues
+        if (m := match(p, skipped)) is None:  # the session's record: the results and the window's context
+            continue
         file = data.get("results_file")
         kept = Path(file) if isinstance(file, str) and file else None
-        m = match(kept, skipped) if kept is not None and kept.is_file() else None  # with its pictures
-        if m is not None:
+        if kept is not None and kept.is_file():  # named by its --results file, its pictures beside it
             seen.add(kept.resolve())
-        elif (m := match(p, skipped)) is None:
-            continue
+            m = Match(kept, m.data, _pictures(kept))
         matches.append(m)
     matches += [m for m in given if m.path.resolve() not in seen]
     agents = _agents(day, [agents_dir(), *agent_folders])

@@ -25,9 +25,28 @@ def _fmt(v: float) -> str:
     return f"{v:.0f}" if abs(v) >= 100 or float(v).is_integer() else f"{v:.2g}"
 
 
+LEGEND_ROW = 20
+
+
+def _legend_rows(names: Sequence[str], width: int) -> list[list[int]]:
+    """The series' indices in legend rows under the plot, as many to a row as fit `width`."""
+    rows: list[list[int]] = [[]]
+    used = 0
+    for i, name in enumerate(names):
+        need = 34 + 9 * len(name)
+        if rows[-1] and used + need > width:
+            rows.append([])
+            used = 0
+        rows[-1].append(i)
+        used += need
+    return rows
+
+
 def line_chart(series: dict[str, Sequence[float]], title: str, xlabel: str, ylabel: str,
-               xs: Sequence[float] | None = None, dashed: Sequence[str] = ()) -> str:
-    """Lines of `series` (name -> values; x = 1..n or `xs`), with axes, ticks and a legend."""
+               xs: Sequence[float] | None = None, dashed: Sequence[str] = (),
+               colours: dict[str, str] | None = None) -> str:
+    """Lines of `series` (name -> values; x = 1..n or `xs`), with axes, ticks and a legend under the
+    plot (never over the lines); `colours` gives a series its colour (the game's, by player)."""
     n = max((len(v) for v in series.values()), default=0)
     xs = list(xs) if xs is not None else list(range(1, n + 1))
     if n > MAX_POINTS:  # a long series drawn as MAX_POINTS points: a page of kB, not of MB
@@ -50,9 +69,11 @@ def line_chart(series: dict[str, Sequence[float]], title: str, xlabel: str, ylab
     def py(y: float) -> float:
         return PAD_T + (y1 - y) / (y1 - y0) * (H - PAD_T - PAD_B)
 
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {W} {H}" width="{W}" height="{H}" '
-           f'role="img" aria-label="{escape(title)}">',
-           f'<rect width="{W}" height="{H}" fill="#1f2430"/>',
+    legend = _legend_rows(list(series), W - PAD_L - PAD_R)
+    full_h = H + LEGEND_ROW * len(legend) + 6
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {W} {full_h}" width="{W}" '
+           f'height="{full_h}" role="img" aria-label="{escape(title)}">',
+           f'<rect width="{W}" height="{full_h}" fill="#1f2430"/>',
            f'<text x="{PAD_L}" y="19" fill="#e8e8e8" font-size="14" font-weight="bold">{escape(title)}</text>']
     for t in _ticks(y0, y1):
         out.append(f'<line x1="{PAD_L}" x2="{W - PAD_R}" y1="{py(t):.1f}" y2="{py(t):.1f}" stroke="#3a4150"/>')
@@ -66,15 +87,20 @@ def line_chart(series: dict[str, Sequence[float]], title: str, xlabel: str, ylab
     mid = (PAD_T + H - PAD_B) / 2
     out.append(f'<text x="14" y="{mid}" fill="#a8acb6" font-size="12" text-anchor="middle" '
                f'transform="rotate(-90 14 {mid})">{escape(ylabel)}</text>')
+    picked = [(colours or {}).get(name) or COLOURS[i % len(COLOURS)] for i, name in enumerate(series)]
     for i, (name, vals) in enumerate(series.items()):
-        colour = COLOURS[i % len(COLOURS)]
         pts = " ".join(f"{px(x):.1f},{py(float(v)):.1f}" for x, v in zip(xs, vals, strict=False)
                        if math.isfinite(float(v)))
         dash = ' stroke-dasharray="5 4"' if name in dashed else ""
-        out.append(f'<polyline points="{pts}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>')
-        lx = W - PAD_R - 150
-        ly = PAD_T + 12 + 16 * i
-        out.append(f'<rect x="{lx}" y="{ly - 9}" width="12" height="4" fill="{colour}"/>'
-                   f'<text x="{lx + 18}" y="{ly - 4}" fill="#e8e8e8" font-size="12">{escape(name[:20])}</text>')
+        out.append(f'<polyline points="{pts}" fill="none" stroke="{picked[i]}" stroke-width="2.5"{dash}>'
+                   f'<title>{escape(name)}</title></polyline>')
+    names = list(series)
+    for row, members in enumerate(legend):
+        lx, ly = PAD_L, H + 4 + LEGEND_ROW * row
+        for i in members:
+            out.append(f'<g class="legend"><rect x="{lx}" y="{ly + 6}" width="18" height="5" '
+                       f'fill="{picked[i]}"/><text x="{lx + 24}" y="{ly + 13}" fill="#e8e8e8" '
+                       f'font-size="14">{escape(names[i])}</text></g>')
+            lx += 34 + 9 * len(names[i])
     out.append("</svg>")
     return "".join(out)

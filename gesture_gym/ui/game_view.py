@@ -10,12 +10,11 @@ from dataclasses import dataclass, field
 import numpy as np
 import pygame
 
-from gesture_gym.ui import hands_free, panels, theme
+from gesture_gym.ui import hands_free, palette, panels, theme
 from gesture_gym.ui.layout import Layout, layout
 from gesture_gym.ui.panels import chip, px, text
 
-PLAYER2 = (204, 121, 167)  # Okabe-Ito reddish purple
-TEAM = theme.GOOD
+PLAYER2, TEAM = palette.PLAYER2, palette.TEAM  # reddish purple, bluish green
 DIM = (0, 0, 0, 170)
 
 

@@ -5,13 +5,11 @@ from __future__ import annotations
 
 import pygame
 
-from gesture_gym.ui import panels, theme
+from gesture_gym.ui import palette, panels, theme
 from gesture_gym.ui.layout import layout
 from gesture_gym.ui.panels import chip, px, text
 
-# Okabe-Ito after the hands' orange and purple: blue, sky blue, green, yellow, vermillion, grey
-LEAGUE_COLOURS = ((0, 114, 178), (86, 180, 233), (0, 158, 115), (240, 228, 66), (213, 94, 0),
-                  (190, 190, 200))
+LEAGUE_COLOURS = palette.LEAGUE_COLOURS
 HINT = "H help   Space pause   R restart the round   C calibrate   S slow motion   M sound   Esc quit"
 
 

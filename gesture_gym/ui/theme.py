@@ -6,13 +6,13 @@ from functools import cache
 
 import pygame
 
+from gesture_gym.ui import palette
+
 BG = (18, 20, 26)
 PANEL = (32, 35, 44)
 TEXT = (235, 235, 240)
 MUTED = (150, 155, 170)
-HUMAN = (230, 159, 0)  # orange
-AGENT = (86, 180, 233)  # sky blue
-GOOD = (0, 158, 115)  # bluish green
+HUMAN, AGENT, GOOD = palette.HUMAN, palette.AGENT, palette.GOOD  # orange, sky blue, bluish green
 WARN = (240, 228, 66)  # yellow
 BAD = (213, 94, 0)  # vermillion
 SKELETON = (0, 158, 115)
