@@ -64,7 +64,6 @@ nav:
       - The league: students/league.md
       - The sweep lesson: students/sweeps.md
       - Training the agent: train.md
-      - The training service: training.md
       - Replay, demo, record: replay.md
   - Reference:
       - Commands and flags: reference/commands.md
@@ -74,6 +73,7 @@ nav:
   - How it works:
       - Architecture: how-it-works/architecture.md
       - How a hand becomes an action: how-it-works/hand.md
+      - The training service: training.md
   - Experiments:
       - The master policy: experiments/master.md
       - The delay table: experiments/delay.md
