@@ -134,7 +134,7 @@ def test_cli_until_competent_keeps_the_agent_lists_it_and_loads_it_by_name(data_
 
 
 def test_cli_budget_out_says_so_and_how_to_train_on(data_dir, capsys):
-    rc = main(["train", "--until-competent", "--budget", "0.5", "--env", "pendulum", "--hidden",
+    rc = main(["train", "--until-competent", "--budget", "1", "--env", "pendulum", "--hidden",
                "16", "16", "--eval-episodes", "1"])
     out = capsys.readouterr().out
     assert rc == 1
@@ -145,7 +145,9 @@ def test_cli_budget_out_says_so_and_how_to_train_on(data_dir, capsys):
 
 @pytest.mark.parametrize("argv, message", [
     (["--budget", "5"], "--budget needs --until-competent"),
-    (["--until-competent", "--budget", "-1"], "positive"),
+    (["--until-competent", "--budget", "-1"], "from 1 to 86400"),
+    (["--until-competent", "--budget", "0.001"], "from 1 to 86400"),  # trained nothing, 'best nan'
+
     (["--until-competent", "--env", "lunarlander"], "no competence target"),
 ])
 def test_cli_bad_input_is_one_line_exit_2(data_dir, capsys, argv, message):

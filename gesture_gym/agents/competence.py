@@ -89,8 +89,8 @@ class Outcome:
         """What the screen and the terminal say when the run ends."""
         if self.competent:
             return f"competent after {self.episodes} episodes in {self.seconds:.0f} s"
-        best = max((c.score for c in self.checks), default=float("nan"))
-        shown = f"{best:.0%}" if target.rule == "share" else f"{best:.1f}"
+        best = max((c.score for c in self.checks), default=None)
+        shown = "none yet" if best is None else f"{best:.0%}" if target.rule == "share" else f"{best:.1f}"
         if self.reason == "budget":
             return (f"not competent within {self.seconds:.0f} s ({self.episodes} episodes; best "
                     f"validation {shown}, target {target.describe()})")

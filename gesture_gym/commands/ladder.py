@@ -85,6 +85,20 @@ def replace_top(args: argparse.Namespace, out: Path) -> None:
     write_json(out / f"{env}.json", meta)
 
 
+def _rising(picks: list[str]) -> None:
+    """--pick: episodes (whole numbers) that rise, 'final' only last; else a one-line UserError."""
+    last = 0
+    for i, p in enumerate(picks):
+        if p == "final" and i == len(picks) - 1:
+            return
+        if not p.isdigit() or int(p) < 1:
+            raise UserError(f"--pick {p!r}: give episode numbers (1 or more) and 'final' last")
+        if int(p) <= last:
+            raise UserError(f"--pick {' '.join(picks)}: the levels must rise, lowest first "
+                            f"({p} after {last}): e.g. --pick 10 40 final")
+        last = int(p)
+
+
 def build(args: argparse.Namespace, out: Path) -> None:
     from gesture_gym.envs import get_spec
     from gesture_gym.game.ladder import ladder_row
@@ -92,6 +106,7 @@ def build(args: argparse.Namespace, out: Path) -> None:
     if not args.pick or args.env is None:
         raise UserError("--build needs --env and --pick EP ... (lowest level first)")
     env = get_spec(args.env).name
+    _rising(args.pick)
     picks = [_snapshot(args.build, env, p) for p in args.pick]  # all checked before writing
     out.mkdir(parents=True, exist_ok=True)
     rows = []

@@ -121,7 +121,10 @@ def run(args: argparse.Namespace) -> int:
     from gesture_gym.game.match import MatchConfig
     from gesture_gym.play.driver import LiveOptions, has_display, run_live
     from gesture_gym.play.options import GameOptions
+    from gesture_gym.play.script import parse_press
 
+    for item in args.press:
+        parse_press(item)  # a time that is not finite, or a hold ending first: refused before the window
     if args.agent_delay.strip().lower() == "me":
         from gesture_gym.game.reactions import median_ms
         from gesture_gym.game.scoreboard import clean_name

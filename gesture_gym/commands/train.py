@@ -45,8 +45,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="train with the env's in-class settings until it meets its competence "
                         "target (validated every few episodes) or --budget runs out; without "
                         "--out, keep it in the data folder (see `gesture-gym eval --list`)")
-    p.add_argument("--budget", type=number(0, 86_400, lo_open=True), default=None, metavar="SECONDS",
-                   help="with --until-competent: the time budget (default 60)")
+    p.add_argument("--budget", type=number(1, 86_400), default=None, metavar="SECONDS",
+                   help="with --until-competent: the time budget, 1 s to a day (default 60)")
     train_polish.add_arguments(p)
     group_flags(p, FLAG_GROUPS, "the learning algorithm's settings (defaults: CleanRL's DDPG)")
     p.set_defaults(run=run)
