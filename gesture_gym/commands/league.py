@@ -46,7 +46,10 @@ def run(args: argparse.Namespace) -> int:
     if args.episodes < 1:
         raise UserError("--episodes must be at least 1")
     env = get_spec(args.env).name
-    files = agent_files(args.agents)
+    unread: list[tuple[str, str]] = []
+    files = agent_files(args.agents, unread)
+    for f, why in unread:
+        sys.stderr.write(f"gesture-gym league: skipped {printable(f)}: {why}\n")
     check_output(args.out, "--out", [*agent_inputs(files), args.scoreboard])
     entrants, refused = load_entrants(files, env, args.names)
     for line in refused_lines(refused):
@@ -84,7 +87,8 @@ def table(out: dict) -> str:
              f"(seeds {out['seeds'][0]}-{out['seeds'][1]}), {out['seconds']:.1f} s",
              f"{'#':>3} {'agent':<24} {'kind':<12} {'points':>7} {'wins':>5} {'mean':>9} {'std':>7}"]
     for s in out["standings"]:
-        lines.append(f"{s['rank']:>3} {s['name'][:24]:<24} {s['label'][:12]:<12} {s['points']:>7.1f} "
+        lines.append(f"{s['rank']:>3} {printable(s['name'])[:24]:<24} {printable(s['label'])[:12]:<12} "
+                     f"{s['points']:>7.1f} "
                      f"{s['wins']:>5} {s['mean']:>9.1f} {s['std']:>7.1f}")
     lines += [f"    {POINTS}", f"    {WINS}"]
     if out["refused"]:

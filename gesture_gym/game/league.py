@@ -42,15 +42,29 @@ def _is_agent_file(f: Path) -> bool:
     return f.is_file() and f.suffix.lower() in AGENT_SUFFIXES and not f.stem.endswith("-critic")
 
 
-def agent_files(paths: Iterable[str | Path]) -> list[Path]:
+def _not_plain(folder: Path, skipped: list[tuple[str, str]] | None) -> None:
+    """Entries of `folder` named like agents that are not plain files (a FIFO, a device, a folder
+    called x.pt): left out unread, and listed in `skipped` when given."""
+    if skipped is None:
+        return
+    for f in sorted(folder.iterdir()):
+        if f.suffix.lower() in AGENT_SUFFIXES and not f.is_file():
+            kind = "a folder" if f.is_dir() else "not a plain file (a FIFO, a device or a broken link)"
+            skipped.append((str(f), f"{kind}: left out unread"))
+
+
+def agent_files(paths: Iterable[str | Path], skipped: list[tuple[str, str]] | None = None) -> list[Path]:
     """The agent files among `paths`: a folder gives the files in it and in its subfolders one deep
-    (policies/ gives policies/ladder/ too), sorted; a path that is neither is refused."""
+    (policies/ gives policies/ladder/ too), sorted; a path that is neither is refused. Entries of a
+    folder named like agents that are not plain files go to `skipped` with the reason."""
     out: list[Path] = []
     for p in map(Path, paths):
         if p.is_dir():
             out += sorted(f for f in p.iterdir() if _is_agent_file(f))
+            _not_plain(p, skipped)
             for sub in sorted(d for d in p.iterdir() if d.is_dir() and not d.name.startswith((".", "_"))):
                 out += sorted(f for f in sub.iterdir() if _is_agent_file(f))
+                _not_plain(sub, skipped)
         elif p.is_file():
             out.append(p)
         else:

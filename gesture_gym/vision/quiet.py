@@ -15,6 +15,9 @@ import cv2
 VERBOSE = os.environ.get("GESTURE_GYM_VERBOSE", "") not in ("", "0")
 if not VERBOSE:  # FFmpeg's own log (a network camera's "Stream ends prematurely"), read when it starts
     os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")
+    # OpenCV's own warnings come from its reader threads at any time, outside any quiet block: a
+    # stream's reconnect logs "Stream timeout triggered after 30000 ms" through cv2's logger
+    cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_ERROR)
 
 _lock = threading.Lock()
 _depth = 0  # quiet_native blocks open now, over all threads

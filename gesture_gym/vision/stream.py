@@ -19,12 +19,16 @@ def camera_spec(text: str) -> int | str:
         return int(text)
     if is_stream_url(text):
         return text
-    raise UserError(f"--camera {text!r}: give a camera index (0, 1, ...) or a stream URL "
+    raise UserError(f"--camera {redact(text)!r}: give a camera index (0, 1, ...) or a stream URL "
                     "(http://PHONE-IP:8080/video, rtsp://...)")
 
 
+URL_SHOWN = 120  # characters of a URL in names and messages: a 100 kB one is not echoed whole
+
+
 def redact(url: str) -> str:
-    """The URL without a user:password@ part, for names and messages."""
+    """The URL without a user:password@ part, cut to URL_SHOWN characters, for names and messages."""
     scheme, sep, rest = url.partition("://")
     host, slash, path = rest.partition("/")
-    return f"{scheme}{sep}{host.rpartition('@')[2]}{slash}{path}"
+    shown = f"{scheme}{sep}{host.rpartition('@')[2]}{slash}{path}"
+    return shown if len(shown) <= URL_SHOWN else f"{shown[:URL_SHOWN]}...({len(shown)} characters)"
