@@ -31,6 +31,12 @@ if MODEL.is_file():
 _SANDBOX = Path(tempfile.mkdtemp(prefix="gesture-gym-tests-"))
 os.environ["GESTURE_GYM_CACHE"] = str(_SANDBOX / "cache")
 os.environ["GESTURE_GYM_DATA"] = str(_SANDBOX / "data")
+try:  # Hypothesis keeps its examples and constants in the sandbox, not in a .hypothesis/ of the checkout
+    from hypothesis import configuration as _hypothesis
+
+    _hypothesis.set_hypothesis_home_dir(str(_SANDBOX / "hypothesis"))
+except ImportError:
+    pass
 
 
 @pytest.fixture(scope="session")
