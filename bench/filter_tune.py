@@ -19,8 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from gesture_gym.control.calibration import DEFAULT_CALIBRATIONS
-from gesture_gym.control.filters import FILTER_DEFAULTS, OneEuroFilter
+from gesture_gym.control import mappings
+from gesture_gym.control.calibration import default_calibration
+from gesture_gym.control.filters import OneEuroFilter
 
 TRACES = Path(__file__).resolve().parents[1].parent / "shared" / "media" / "traces"
 FPS = {"one_hand_steady.mp4": 29.776, "one_hand_roll.mp4": 30.008, "one_hand_sweep.mp4": 23.997}
@@ -30,7 +31,7 @@ STEADY_FRAMES = slice(0, 200)
 def signal(name: str, mapping: str) -> tuple[np.ndarray, np.ndarray]:
     """(t, normalised value) over the frames with a hand."""
     frames = json.loads((TRACES / f"{name}.json").read_text())
-    cal = DEFAULT_CALIBRATIONS[mapping]
+    cal = default_calibration(mapping)
     t, v = [], []
     for i, f in enumerate(frames):
         if f["k"]:
@@ -67,7 +68,7 @@ def table(mapping: str, moving: str, candidates: list[tuple[float, float]]) -> N
     for min_cutoff, beta in candidates:
         out_s = run(ts, vs, min_cutoff, beta)
         out_m = run(tm, vm, min_cutoff, beta)
-        chosen = FILTER_DEFAULTS[mapping]
+        chosen = mappings.get(mapping)
         mark = " <- default" if (min_cutoff, beta) == (chosen.min_cutoff, chosen.beta) else ""
         print(f"  {min_cutoff:10.2f} {beta:6.2f} {jitter(out_s):8.4f} {np.std(out_s):7.4f}"
               f" {lag_ms(tm, vm, out_m):7.0f}{mark}")
@@ -80,7 +81,7 @@ def main() -> int:
     cutoffs = [0.3, 0.5, 1.0, 1.5, 2.0, 3.0, 5.0]
     betas = [0.0, 0.3, 1.0, 2.0, 3.0, 5.0, 10.0]
     for mapping, moving in (("roll", "one_hand_roll.mp4"), ("position", "one_hand_sweep.mp4")):
-        chosen = FILTER_DEFAULTS[mapping].min_cutoff
+        chosen = mappings.get(mapping).min_cutoff
         table(mapping, moving, [(c, 0.0) for c in cutoffs] + [(chosen, b) for b in betas[1:]])
     return 0
 

@@ -20,10 +20,10 @@ from pathlib import Path
 
 import numpy as np
 
-from gesture_gym.control import geometry
-from gesture_gym.control.calibration import DEFAULT_CALIBRATIONS
+from gesture_gym.control import geometry, mappings
+from gesture_gym.control.calibration import default_calibration
 from gesture_gym.control.mapper import MapperConfig
-from gesture_gym.control.two_axis import TWO_AXIS, TwoAxisConfig, TwoAxisMapper
+from gesture_gym.control.two_axis import TwoAxisConfig, TwoAxisMapper
 from gesture_gym.vision.frames import open_source
 from gesture_gym.vision.tracker import HandTracker
 
@@ -68,7 +68,7 @@ def run(mapping: str, frames: list, aspect: float, trace: list[dict]):
         out = m.update(t, lms)
         if lms is not None and trace[i]["k"]:
             outs.append(out.values)
-            truths.append([truth(f, trace[i], lms, aspect) for f in TWO_AXIS[mapping]])
+            truths.append([truth(f, trace[i], lms, aspect) for f in mappings.PAIRS[mapping].axes])
             seen.append(i)
     return np.array(outs), np.array(truths), seen
 
@@ -81,7 +81,7 @@ def main() -> int:
     traces = {name: json.loads((MEDIA / "traces" / f"{name}.json").read_text()) for name in CLIPS}
     print(f"{'mapping':16} {'clip':24} {'axis':9} {'moved':>6} {'corr':>6} {'output p05..p95':>16}")
     jitter_rows = []
-    for mapping, features in TWO_AXIS.items():
+    for mapping, features in ((m, p.axes) for m, p in mappings.PAIRS.items()):
         for name in CLIPS:
             frames, aspect = tracks[name]
             out, tru, seen = run(mapping, frames, aspect, traces[name])
@@ -92,12 +92,13 @@ def main() -> int:
             for k, feature in enumerate(features):
                 lo, hi = np.percentile(out[:, k], [5, 95])
                 t_lo, t_hi = np.percentile(tru[:, k], [5, 95])
-                moved = (t_hi - t_lo) / DEFAULT_CALIBRATIONS[feature].span / 2.0
+                moved = (t_hi - t_lo) / default_calibration(feature).span / 2.0
                 r = f"{corr(out[:, k], tru[:, k]):6.2f}" if moved >= 0.3 else f"{'-':>6}"
                 print(f"{mapping:16} {name:24} {feature:9} {moved:6.2f} {r} {lo:+8.2f}..{hi:+5.2f}")
     print("\nstill hand (one_hand_steady.mp4 frames 0-199), output jitter per axis:")
     for mapping, j in jitter_rows:
-        print(f"  {mapping:16} {TWO_AXIS[mapping][0]} {j[0]:.4f}   {TWO_AXIS[mapping][1]} {j[1]:.4f}")
+        steer, lift = mappings.PAIRS[mapping].axes
+        print(f"  {mapping:16} {steer} {j[0]:.4f}   {lift} {j[1]:.4f}")
     return 0
 
 

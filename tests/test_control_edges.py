@@ -9,7 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from gesture_gym.control.calibration import MIN_SPANS, Calibrator
+from gesture_gym.control import mappings
+from gesture_gym.control.calibration import Calibrator
 from gesture_gym.control.discrete import Hysteresis
 from gesture_gym.control.geometry import mirror, openness, synthetic_hand
 
@@ -37,7 +38,7 @@ def test_the_span_is_the_wider_side_of_p05_and_p95_from_the_median():
 
 def test_the_calibrator_defaults_to_three_seconds_and_refuses_nonsense():
     c = Calibrator(mapping="position")
-    assert c.seconds == 3.0 and c.mapping == "position" and c.min_span == MIN_SPANS["position"]
+    assert c.seconds == 3.0 and c.mapping == "position" and c.min_span == mappings.get("position").min_span
     for t in np.arange(0.0, 2.95, 0.1):
         c.add(float(t), 0.5)
     assert not c.done
@@ -51,7 +52,7 @@ def test_the_calibrator_defaults_to_three_seconds_and_refuses_nonsense():
         Calibrator(mapping="wave")
     with pytest.raises(ValueError, match="no hand was seen while calibrating"):
         Calibrator().result()
-    assert Calibrator.for_mapping("position", 2.0).min_span == MIN_SPANS["position"]
+    assert Calibrator.for_mapping("position", 2.0).min_span == mappings.get("position").min_span
 
 
 def test_hysteresis_switches_only_past_the_line_not_on_it():

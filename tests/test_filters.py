@@ -9,8 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gesture_gym.control.calibration import DEFAULT_CALIBRATIONS
-from gesture_gym.control.filters import FILTER_DEFAULTS, OneEuroFilter
+from gesture_gym.control import mappings
+from gesture_gym.control.calibration import default_calibration
+from gesture_gym.control.filters import OneEuroFilter
 
 FPS = 30.0
 
@@ -25,7 +26,7 @@ def test_constant_stays_constant() -> None:
 
 
 def test_step_settles_without_overshoot() -> None:
-    p = FILTER_DEFAULTS["roll"]
+    p = mappings.get("roll")
     out = run(OneEuroFilter(p.min_cutoff, p.beta), [0.0] * 10 + [1.0] * 60)
     after = out[10:]
     assert after[0] > 0.0  # it starts moving at once
@@ -37,7 +38,7 @@ def test_step_settles_without_overshoot() -> None:
 def test_jitter_is_reduced_on_noisy_data() -> None:
     rng = np.random.default_rng(0)
     raw = 0.3 + rng.normal(0.0, 0.02, 600)
-    for p in FILTER_DEFAULTS.values():
+    for p in mappings.MAPPINGS.values():
         out = run(OneEuroFilter(p.min_cutoff, p.beta), raw)[30:]
         assert np.std(out) < 0.5 * np.std(raw[30:])
         assert np.mean(out) == pytest.approx(0.3, abs=0.005)
@@ -51,7 +52,7 @@ def ramp_lag(f: OneEuroFilter, speed: float) -> float:
 
 
 def test_lag_on_a_fast_move_is_bounded_and_beta_is_what_bounds_it() -> None:
-    p = FILTER_DEFAULTS["roll"]
+    p = mappings.get("roll")
     fast = ramp_lag(OneEuroFilter(p.min_cutoff, p.beta), speed=3.0)  # 3 spans a second
     assert 0.0 < fast < 0.04
     assert ramp_lag(OneEuroFilter(p.min_cutoff, 0.0), speed=3.0) > 0.1
@@ -87,7 +88,7 @@ def test_bad_parameters_rejected() -> None:
 def trace_signal(media: Path, name: str, mapping: str) -> tuple[np.ndarray, np.ndarray]:
     frames = json.loads((media / "traces" / f"{name}.json").read_text())
     fps = {"one_hand_steady.mp4": 29.776, "one_hand_roll.mp4": 30.008}[name]
-    cal = DEFAULT_CALIBRATIONS[mapping]
+    cal = default_calibration(mapping)
     t, v = [], []
     for i, fr in enumerate(frames):
         if fr["k"]:
@@ -101,7 +102,7 @@ def trace_signal(media: Path, name: str, mapping: str) -> tuple[np.ndarray, np.n
 def test_defaults_halve_jitter_of_the_still_hand(media: Path, mapping: str) -> None:
     t, raw = trace_signal(media, "one_hand_steady.mp4", mapping)
     t, raw = t[:200], raw[:200]  # before the clip's tilt
-    p = FILTER_DEFAULTS[mapping]
+    p = mappings.get(mapping)
     f = OneEuroFilter(p.min_cutoff, p.beta)
     out = np.array([f(x, ti) for x, ti in zip(raw, t, strict=True)])
     assert np.std(np.diff(out)) < 0.7 * np.std(np.diff(raw))
@@ -109,7 +110,7 @@ def test_defaults_halve_jitter_of_the_still_hand(media: Path, mapping: str) -> N
 
 def test_defaults_follow_the_real_roll_within_a_frame(media: Path) -> None:
     t, raw = trace_signal(media, "one_hand_roll.mp4", "roll")
-    p = FILTER_DEFAULTS["roll"]
+    p = mappings.get("roll")
     f = OneEuroFilter(p.min_cutoff, p.beta)
     out = np.array([f(x, ti) for x, ti in zip(raw, t, strict=True)])
     lags = np.arange(0.0, 0.2, 0.002)
@@ -173,7 +174,7 @@ def test_the_mappers_default_filter_is_the_readmes(mapping: str) -> None:
 
     beta = {"roll": 2.0, "position": 3.0}[mapping]
     xs, ts = wobbly_signal(seed=2)
-    cal = DEFAULT_CALIBRATIONS[mapping]
+    cal = default_calibration(mapping)
     m = GestureMapper(-1.0, 1.0, MapperConfig(mapping=mapping, dead_zone=0.0))
     got = []
     for x, t in zip(xs, ts, strict=True):

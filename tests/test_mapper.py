@@ -10,7 +10,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from gesture_gym.control.calibration import MIN_SPANS, Calibration, Calibrator
+from gesture_gym.control import mappings
+from gesture_gym.control.calibration import Calibration, Calibrator
 from gesture_gym.control.discrete import Hysteresis
 from gesture_gym.control.geometry import palm_centre, synthetic_hand
 from gesture_gym.control.mapper import GestureMapper, MapperConfig, clip_action, dead_zone
@@ -221,8 +222,8 @@ def test_calibrator_uses_median_and_robust_half_range() -> None:
     assert cal.span == pytest.approx(0.2, abs=0.02)
     with pytest.raises(ValueError):
         Calibrator().result()
-    assert Calibrator(mapping="position").min_span == MIN_SPANS["position"]
-    assert Calibrator.for_mapping("roll").min_span == MIN_SPANS["roll"]
+    assert Calibrator(mapping="position").min_span == mappings.get("position").min_span
+    assert Calibrator.for_mapping("roll").min_span == mappings.get("roll").min_span
 
 
 def load_trace(media: Path, manifest: dict, name: str) -> tuple[float, list[dict]]:
@@ -250,8 +251,8 @@ def test_calibrator_on_the_still_hand_gives_the_floor(media: Path, manifest: dic
         cal = c.result()
         # the floor is the right answer only because the still hand's own spread is smaller
         spread = max(np.percentile(used, 95) - np.median(used), np.median(used) - np.percentile(used, 5))
-        assert 0 < spread < 0.6 * MIN_SPANS[mapping]
-        assert c.done and cal.span == pytest.approx(MIN_SPANS[mapping])
+        assert 0 < spread < 0.6 * mappings.get(mapping).min_span
+        assert c.done and cal.span == pytest.approx(mappings.get(mapping).min_span)
         median = (math.radians(np.median([f["roll"] for f in frames])) if mapping == "roll"
                   else float(np.median([palm_centre(trace_hand(f))[0] for f in frames])))
         tolerance = math.radians(3.0) if mapping == "roll" else 0.02
@@ -272,7 +273,7 @@ def test_calibrating_on_a_rolling_hand_measures_its_range_from_the_trace(media: 
     cal = c.result()
     assert cal.neutral == pytest.approx(median, abs=math.radians(2))
     assert cal.span == pytest.approx(max(p95 - median, median - p05), abs=math.radians(2))
-    assert cal.span > 1.5 * MIN_SPANS["roll"]  # a real roll, well past the floor
+    assert cal.span > 1.5 * mappings.get("roll").min_span  # a real roll, well past the floor
     m.calibrate(cal)
     values = [m.update(i / fps, trace_hand(fr)).value for i, fr in enumerate(frames)]
     assert min(values) == -1.0  # the calibrated roll reaches full torque one way

@@ -14,9 +14,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from gesture_gym import schema
-from gesture_gym.control.calibration import MIN_SPANS, Calibration, Calibrator
+from gesture_gym.control import mappings
+from gesture_gym.control.calibration import Calibration, Calibrator
 from gesture_gym.control.filters import OneEuroFilter
-from gesture_gym.control.mapper import MAPPINGS, GestureMapper, MapperConfig
+from gesture_gym.control.mapper import GestureMapper, MapperConfig
 from gesture_gym.envs import ACROBOT_CONTINUOUS_ID, CARTPOLE_CONTINUOUS_ID, CSTR_ID, HVAC_ID
 from gesture_gym.errors import printable
 from gesture_gym.game.outcome import DECIDED, race
@@ -31,7 +32,7 @@ frame = st.one_of(st.none(), hand, hand.map(lambda a: np.where(a > 1.2, np.nan, 
 
 
 @FAST
-@given(mapping=st.sampled_from(MAPPINGS), frames=st.lists(frame, min_size=1, max_size=40),
+@given(mapping=st.sampled_from(list(mappings.MAPPINGS)), frames=st.lists(frame, min_size=1, max_size=40),
        gaps=st.lists(st.floats(0.0, 0.5), min_size=40, max_size=40),
        gain=st.floats(0.1, 5.0), dead=st.floats(0.0, 0.5), rate=st.one_of(st.none(), st.floats(0.1, 50)))
 def test_the_mapper_stays_in_its_range_whatever_the_hand(mapping, frames, gaps, gain, dead, rate) -> None:
@@ -63,7 +64,7 @@ def test_the_one_euro_filter_never_leaves_the_range_of_its_inputs(xs, gaps, cuto
 
 
 @FAST
-@given(mapping=st.sampled_from(list(MIN_SPANS)),
+@given(mapping=st.sampled_from(list(mappings.MAPPINGS)),
        features=st.lists(st.one_of(st.none(), st.just(float("nan")), st.floats(-10, 10)), min_size=1,
                          max_size=80))
 def test_calibration_gives_a_finite_neutral_and_a_floored_span(mapping, features) -> None:
@@ -75,7 +76,7 @@ def test_calibration_gives_a_finite_neutral_and_a_floored_span(mapping, features
             cal.result()
         return
     c = cal.result()
-    assert math.isfinite(c.neutral) and c.span >= MIN_SPANS[mapping]
+    assert math.isfinite(c.neutral) and c.span >= mappings.get(mapping).min_span
     assert c.normalise(c.neutral) == 0.0
 
 

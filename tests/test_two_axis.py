@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 from tracks import clip_path, trace, track_clip
 
+from gesture_gym.control import mappings
 from gesture_gym.control.geometry import mirror, palm_centre, synthetic_hand
 from gesture_gym.control.mapper import MapperConfig
-from gesture_gym.control.two_axis import TWO_AXIS, TwoAxisConfig, TwoAxisMapper
+from gesture_gym.control.two_axis import TwoAxisConfig, TwoAxisMapper
 from gesture_gym.errors import UserError
 from gesture_gym.vision.frames import open_source
 
@@ -155,7 +156,7 @@ def test_real_open_close_opens_and_closes_the_lift(media, model_path) -> None:
     values, _ = _run("one_hand_open_close.mp4", "roll+openness")
     lift = values[:, 1]
     assert lift.min() < -0.7 and lift.max() > 0.95  # fists and open palms reach both ends
-    assert set(TWO_AXIS) == {"roll+height", "roll+openness", "position+height"}
+    assert set(mappings.PAIRS) == {"roll+height", "roll+openness", "position+height"}
 
 
 def _args(*flags: str):

@@ -11,13 +11,14 @@ import math
 
 from gesture_gym.commands.checks import SECONDS, numbers
 from gesture_gym.control.calibration import Calibration
-from gesture_gym.control.mapper import MAPPINGS, MapperConfig
-from gesture_gym.control.two_axis import TWO_AXIS, TwoAxisConfig
+from gesture_gym.control.mapper import MapperConfig
+from gesture_gym.control.mappings import MAPPINGS, PAIRS
+from gesture_gym.control.two_axis import TwoAxisConfig
 from gesture_gym.envs import get_spec
 from gesture_gym.errors import UserError
 from gesture_gym.game.options import HandOptions
 
-CHOICES = (*MAPPINGS, *TWO_AXIS)
+CHOICES = (*MAPPINGS, *PAIRS)
 
 
 def add_mapper_args(p: argparse.ArgumentParser) -> None:
@@ -61,7 +62,7 @@ def _one_axis(args: argparse.Namespace, feature: str, i: int, axes: int) -> Mapp
     calibration = None
     if neutral is not None or span is not None:
         base = MapperConfig(mapping=feature).resolved_calibration
-        to_unit = math.radians if feature == "roll" else float
+        to_unit = math.radians if MAPPINGS[feature].angle else float
         neutral = base.neutral if neutral is None else to_unit(neutral)
         span = base.span if span is None else to_unit(span)
         try:
@@ -79,8 +80,8 @@ def mapper_config(args: argparse.Namespace, default_mapping: str) -> MapperConfi
     """The MapperConfig (or, for a two-axis mapping, TwoAxisConfig) the flags ask for (UserError
     on a bad value)."""
     mapping = args.mapping or default_mapping
-    if mapping in TWO_AXIS:
-        first, second = (_one_axis(args, f, i, 2) for i, f in enumerate(TWO_AXIS[mapping]))
+    if mapping in PAIRS:
+        first, second = (_one_axis(args, f, i, 2) for i, f in enumerate(PAIRS[mapping].axes))
         return TwoAxisConfig(mapping, (first, second))
     return _one_axis(args, mapping, 0, 1)
 

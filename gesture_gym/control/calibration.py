@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gesture_gym.control import mappings
+
 
 @dataclass(frozen=True)
 class Calibration:
@@ -23,44 +25,21 @@ class Calibration:
         return (feature - self.neutral) / self.span
 
 
-# Defaults, from the recorded traces in ../shared/media (manifest.json, traces/*.json):
-# - roll: upright is neutral; full torque at 45 degrees. one_hand_roll.mp4 rolls from its rest pose
-#   (-5..-10 degrees) to -75..-85 degrees, so a deliberate roll is ~70 degrees and 45 leaves room;
-#   a "still" hand wanders by about +/-6 degrees (one_hand_steady.mp4, 15..28 degrees outside its
-#   tilt), which stays under 0.15 of the range.
-# - position: the image's centre is neutral; full action at a quarter of the width either side.
-#   one_hand_sweep.mp4 sweeps 0.42 of the width (wrist x p05..p95), so +/-0.25 is the whole of a
-#   comfortable sweep without reaching the frame's edges, where the tracker loses the hand.
-# - height (1 - palm centre y): the picture's middle is neutral, full action a quarter of the
-#   height above or below it, as for position; the sweep clip's wrist rises and falls over 0.38-0.94.
-# - openness (0 fist .. 1 open palm, geometry.openness): half-open is neutral, full action at 0.1
-#   (closed) and 0.9 (open): on the clips a fist reads 0-0.2 (p05 0.2 on one_hand_open_close.mp4,
-#   0 on one_hand_roll.mp4 and two_hands.mp4) and an open palm 0.9-1.
-DEFAULT_CALIBRATIONS: dict[str, Calibration] = {
-    "roll": Calibration(neutral=0.0, span=math.radians(45.0)),
-    "position": Calibration(neutral=0.5, span=0.25),
-    "height": Calibration(neutral=0.5, span=0.25),
-    "openness": Calibration(neutral=0.5, span=0.4),
-}
-
-# The smallest span a Calibrator returns: a still hand must not give a huge gain. Both are above
-# the half-range of a still hand over 3 s (one_hand_steady.mp4: roll ~6 degrees, x ~0.02).
-MIN_SPANS: dict[str, float] = {
-    "roll": math.radians(20.0), "position": 0.08, "height": 0.08, "openness": 0.2,
-}
+def default_calibration(mapping: str) -> Calibration:
+    """The mapping's default neutral and span (gesture_gym.control.mappings)."""
+    m = mappings.get(mapping)
+    return Calibration(m.neutral, m.span)
 
 
 class Calibrator:
     """Collects a feature for `seconds` (the hand moving over its comfortable range), then gives
     neutral = median and span = the larger distance from the median to p05 or p95, at least
-    `min_span` (None = the mapping's MIN_SPANS entry)."""
+    `min_span` (None = the mapping's floor, gesture_gym.control.mappings)."""
 
     def __init__(
         self, seconds: float = 3.0, mapping: str = "roll", min_span: float | None = None
     ) -> None:
-        if mapping not in MIN_SPANS:
-            raise ValueError(f"unknown mapping {mapping!r}: choose one of {', '.join(MIN_SPANS)}")
-        min_span = MIN_SPANS[mapping] if min_span is None else min_span
+        min_span = mappings.get(mapping).min_span if min_span is None else min_span
         if seconds <= 0 or min_span <= 0:
             raise ValueError("Calibrator needs seconds > 0 and min_span > 0")
         self.seconds = seconds
@@ -72,7 +51,7 @@ class Calibrator:
 
     @classmethod
     def for_mapping(cls, mapping: str, seconds: float = 3.0) -> Calibrator:
-        """A Calibrator with that mapping's span floor (MIN_SPANS)."""
+        """A Calibrator with that mapping's span floor."""
         return cls(seconds, mapping)
 
     def add(self, t: float, feature: float | None) -> None:

@@ -13,21 +13,6 @@ class OneEuroParams:
     d_cutoff: float = 1.0  # Hz: the cutoff of the speed estimate
 
 
-# Defaults per mapping, for the normalised value (feature - neutral) / span with the default spans
-# (roll 45 degrees, position 0.25 of the image width), measured on the recorded traces by
-# bench/filter_tune.py and tuned as the paper says. With beta 0, min_cutoff 1 Hz cuts the still
-# hand's frame-to-frame jitter (one_hand_steady.mp4) from 0.014 to 0.005, a tenth of the default
-# dead zone, but lags fast moves by 114 ms (roll) / 145 ms (position). Raising beta until the lag
-# is about half a frame: roll beta 2 -> jitter 0.0065, lag 16 ms on one_hand_roll.mp4; position
-# beta 3 -> jitter 0.0088, lag 20 ms on one_hand_sweep.mp4.
-FILTER_DEFAULTS: dict[str, OneEuroParams] = {
-    "roll": OneEuroParams(min_cutoff=1.0, beta=2.0),
-    "position": OneEuroParams(min_cutoff=1.0, beta=3.0),
-    "height": OneEuroParams(min_cutoff=1.0, beta=3.0),
-    "openness": OneEuroParams(min_cutoff=1.0, beta=2.0),
-}
-
-
 def _alpha(cutoff: float, dt: float) -> float:
     tau = 1.0 / (2.0 * math.pi * cutoff)
     return 1.0 / (1.0 + tau / dt)

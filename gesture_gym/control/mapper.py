@@ -13,14 +13,11 @@ from typing import Literal
 
 import numpy as np
 
-from gesture_gym.control import geometry
-from gesture_gym.control.calibration import DEFAULT_CALIBRATIONS, Calibration, Calibrator
-from gesture_gym.control.filters import FILTER_DEFAULTS, OneEuroFilter
+from gesture_gym.control.calibration import Calibration, Calibrator, default_calibration
+from gesture_gym.control.filters import OneEuroFilter
+from gesture_gym.control.mappings import MAPPINGS
 from gesture_gym.errors import UserError
 
-# position = palm centre x (mirrored image: right is +), height = 1 - palm centre y (up is +),
-# openness = 0 fist .. 1 open palm (geometry.openness)
-MAPPINGS = ("roll", "position", "height", "openness")
 HandState = Literal["tracking", "holding", "lost"]  # holding = inside the grace after a loss
 
 _UNWRAP_LIMIT = 1.5 * math.pi  # roll is followed continuously past +/-pi up to this far
@@ -35,7 +32,7 @@ class MapperConfig:
     calibration: Calibration | None = None
     dead_zone: float = 0.05  # normalised: |value| < dead_zone -> 0, the rest rescaled onto 0..1
     gain: float = 1.0
-    min_cutoff: float | None = None  # One Euro, Hz (filters.FILTER_DEFAULTS per mapping)
+    min_cutoff: float | None = None  # One Euro, Hz (None: the mapping's, control/mappings.py)
     beta: float | None = None
     grace: float = 0.3  # seconds holding the last value after the hand is lost
     ease: float = 0.5  # seconds easing linearly from the held value to zero after the grace
@@ -61,12 +58,12 @@ class MapperConfig:
 
     @property
     def resolved_calibration(self) -> Calibration:
-        return self.calibration or DEFAULT_CALIBRATIONS[self.mapping]
+        return self.calibration or default_calibration(self.mapping)
 
     @property
     def filter_params(self) -> tuple[float, float]:
         """(min_cutoff, beta) after applying the mapping's defaults."""
-        d = FILTER_DEFAULTS[self.mapping]
+        d = MAPPINGS[self.mapping]
         return (
             d.min_cutoff if self.min_cutoff is None else self.min_cutoff,
             d.beta if self.beta is None else self.beta,
@@ -179,14 +176,7 @@ class GestureMapper:
 
     def feature(self, landmarks: np.ndarray) -> float:
         """The mapping's raw feature: roll in radians, palm-centre x, height, or openness."""
-        mapping = self.config.mapping
-        if mapping == "roll":
-            return geometry.roll(landmarks, self.config.aspect)
-        if mapping == "height":
-            return geometry.height(landmarks)
-        if mapping == "openness":
-            return geometry.openness(landmarks, self.config.aspect)
-        return geometry.palm_centre(landmarks)[0]
+        return MAPPINGS[self.config.mapping].feature(landmarks, self.config.aspect)
 
     def to_action(self, value: float) -> np.ndarray:
         """low + (value + 1) / 2 * (high - low), float32 in the space's shape."""
@@ -225,7 +215,7 @@ class GestureMapper:
 
     def _tracked(self, raw: float, t: float) -> float:
         cal, cfg = self._calibration, self.config
-        if cfg.mapping == "roll":
+        if MAPPINGS[cfg.mapping].angle:
             angle = _wrap(raw - cal.neutral)
             if self._prev_angle is not None:  # follow the hand continuously past pointing down
                 followed = self._prev_angle + _wrap(angle - self._prev_angle)

@@ -15,20 +15,12 @@ import numpy as np
 
 from gesture_gym.control.calibration import Calibration, Calibrator
 from gesture_gym.control.mapper import GestureMapper, HandState, MapperConfig
+from gesture_gym.control.mappings import MAPPINGS, PAIRS
 from gesture_gym.errors import UserError
-
-TWO_AXIS: dict[str, tuple[str, str]] = {
-    "roll+height": ("roll", "height"),
-    "roll+openness": ("roll", "openness"),
-    "position+height": ("position", "height"),
-}
-
-
-STEER_SIGN = {"roll": -1.0, "position": 1.0}  # roll is counter-clockwise positive on its own
 
 
 def is_two_axis(mapping: str | None) -> bool:
-    return mapping in TWO_AXIS
+    return mapping in PAIRS
 
 
 @dataclass(frozen=True)
@@ -39,21 +31,21 @@ class TwoAxisConfig:
     axes: tuple[MapperConfig, MapperConfig]
 
     def __post_init__(self) -> None:
-        if self.mapping not in TWO_AXIS:
-            raise UserError(f"unknown two-axis mapping {self.mapping!r}: choose one of {', '.join(TWO_AXIS)}")
+        if self.mapping not in PAIRS:
+            raise UserError(f"unknown two-axis mapping {self.mapping!r}: choose one of {', '.join(PAIRS)}")
         features = tuple(c.mapping for c in self.axes)
-        if features != TWO_AXIS[self.mapping]:
-            raise UserError(f"{self.mapping} needs the axes {TWO_AXIS[self.mapping]}, got {features}")
+        if features != PAIRS[self.mapping].axes:
+            raise UserError(f"{self.mapping} needs the axes {PAIRS[self.mapping].axes}, got {features}")
 
     @classmethod
     def like(cls, mapping: str, base: MapperConfig | None = None) -> TwoAxisConfig:
         """Both axes with `base`'s dead zone, gain, filter, grace, ease, rate and aspect; each
         axis its own default calibration (base's calibration is per axis, so it is dropped)."""
-        if mapping not in TWO_AXIS:
-            raise UserError(f"unknown two-axis mapping {mapping!r}: choose one of {', '.join(TWO_AXIS)}")
+        if mapping not in PAIRS:
+            raise UserError(f"unknown two-axis mapping {mapping!r}: choose one of {', '.join(PAIRS)}")
         base = base or MapperConfig()
         return cls(mapping, tuple(  # type: ignore[arg-type]
-            replace(base, mapping=feature, calibration=None) for feature in TWO_AXIS[mapping]
+            replace(base, mapping=feature, calibration=None) for feature in PAIRS[mapping].axes
         ))
 
     def with_aspect(self, aspect: float) -> TwoAxisConfig:
@@ -121,7 +113,7 @@ class TwoAxisMapper:
         self.config = config
         self.order = tuple(order)
         self.axes = tuple(GestureMapper(-1.0, 1.0, c) for c in config.axes)
-        self.signs = (STEER_SIGN[config.axes[0].mapping], 1.0)
+        self.signs = (MAPPINGS[config.axes[0].mapping].steer_sign, 1.0)
 
     @property
     def calibration(self) -> tuple[Calibration, Calibration]:
@@ -150,7 +142,7 @@ class TwoAxisMapper:
             axis.calibrate(cal)
 
     def calibrator(self, seconds: float = 3.0) -> PairCalibrator:
-        return PairCalibrator(seconds, TWO_AXIS[self.config.mapping])
+        return PairCalibrator(seconds, PAIRS[self.config.mapping].axes)
 
     def feature(self, landmarks: np.ndarray) -> tuple[float, float]:
         first, second = (a.feature(landmarks) for a in self.axes)

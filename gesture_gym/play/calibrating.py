@@ -3,19 +3,14 @@ player's neutral and range, as replay's --calibrate does; the session says what 
 
 from __future__ import annotations
 
-import math
-
+from gesture_gym.control import mappings
 from gesture_gym.control.calibration import Calibration
-from gesture_gym.control.two_axis import TWO_AXIS
 from gesture_gym.play.options import CALIBRATE_SECONDS, CALIBRATE_TIMEOUT
 
 
 def _calibrated(feature: str, cal: Calibration) -> str:
     """What a calibration measured, as a person reads it."""
-    if feature == "roll":
-        return f"upright at {math.degrees(cal.neutral):+.0f} deg, full at +/-{math.degrees(cal.span):.0f} deg"
-    name = "centre" if feature in ("position", "height") else "half-open"
-    return f"{name} at {cal.neutral:.2f}, full at +/-{cal.span:.2f}"
+    return mappings.get(feature).describe(cal.neutral, cal.span)
 
 
 class Calibrating:
@@ -62,7 +57,7 @@ class Calibrating:
                 msgs.append(f"{h.id.upper()}: no hand seen, kept the old setting")
                 continue
             if isinstance(result, tuple):  # a two-axis mapping: each axis its own
-                parts = zip(TWO_AXIS[h.hand.mapping], result, strict=True)
+                parts = zip(mappings.PAIRS[h.hand.mapping].axes, result, strict=True)
                 msgs.append(f"{h.id.upper()}: " + "; ".join(_calibrated(f, c) for f, c in parts))
             else:
                 msgs.append(f"{h.id.upper()}: {_calibrated(h.hand.mapping, result)}")

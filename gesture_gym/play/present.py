@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from gesture_gym import envs
+from gesture_gym.control import mappings
 from gesture_gym.game import families
 from gesture_gym.game.controllers import Decision
 from gesture_gym.game.plans import AGENT
@@ -165,7 +166,7 @@ class Presenter(ResultsPresenting):
         if goal := mode.goal_line(rules):
             lines.append(goal)
         if s.has_camera:
-            lines.append(text.HAND_TIPS.get(mapping, text.HAND_TIPS["position"]))
+            lines.append(mappings.tip(mapping))
             if s.config.players == 2:
                 lines.append("P1 left half, P2 right half")
         if s.config.players == 2:

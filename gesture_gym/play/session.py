@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from gesture_gym import envs
+from gesture_gym.control import mappings
 from gesture_gym.control.calibration import Calibration
 from gesture_gym.control.geometry import palm_centre
 from gesture_gym.control.two_axis import is_two_axis
@@ -129,7 +130,8 @@ class Session(Calibrating, RoundRecord):
                 mapping = self.spec.default_mapping  # Tab from the lander: this env takes one value
             # the rate limit is the Turn's, one for all
             config = config_for(mapping, self.opts.hand.mapper, self.aspect)
-            if self.config.players == 2 and mapping == "position":
+            one = mappings.MAPPINGS.get(mapping)
+            if self.config.players == 2 and one is not None and one.halves:
                 centre = 0.25 if hid == "p1" else 0.75  # each player's own half of the picture
                 config = replace(config, calibration=Calibration(centre, 0.125))
             hand = HandController(self.spec, space, mapping, config, aspect=self.aspect)

@@ -7,14 +7,6 @@ PRESET_NOTES = {
     "cartpole-gentle": "gentle physics: pole 3 m, g 4.9, track 7.2 m, falls at 24 deg",
     "pendulum-gentle": "gentle physics: g 4.0 instead of 9.81",
 }
-HAND_TIPS = {  # how a hand drives, per mapping (a two-axis mapping: steering; lifting)
-    "roll": "Turn your hand like a knob", "position": "Move your hand left and right",
-    "height": "Raise and lower your hand", "openness": "Open and close your hand",
-    "roll+height": "Lean your hand to steer; raise it to lift",
-    "roll+openness": "Lean your hand to steer; open it to lift",
-    "position+height": "Move your hand: left / right steers, up lifts",
-}
-
 
 def headline(score) -> tuple[str, str]:
     """A score's big figure and what it is: '73' 'score / 100', '4.2 s' 'longest balance', a return."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import ClassVar
 
+from gesture_gym.control import mappings
 from gesture_gym.play.scenes.base import Overlay, register
 from gesture_gym.ui import screens, theme
 from gesture_gym.ui.round_plots import draw_pictures
@@ -74,8 +75,7 @@ class Calibrating(Overlay):
         if not s.calibrating:
             return
         mapping = s.humans[0].hand.mapping if s.humans[0].hand else "roll"
-        how = "roll your hand fully left and right" if mapping == "roll" else \
-            "move your hand fully left and right"
+        how = mappings.MAPPINGS.get(mapping, mappings.get("position")).how
         screens.progress(surf, lay, "CALIBRATING", how, s.calibration_progress())
 
 
