@@ -326,7 +326,9 @@ def test_train_until_competent_then_challenge_from_the_window(tmp_path, class_en
     game.draw(surf, 0.1)
     frame = game.presenter.frame()
     assert [lane.title for lane in frame.lanes] == ["AGENT LEARNING", "LEARNING CURVE"]
-    assert frame.time_text.endswith("s left") and "validation mean >= -5000" in frame.info
+    assert frame.time_text.startswith("budget ") and "validation mean >= -5000" in frame.info
+    assert frame.round_text == "Training" and frame.inputs == []  # no round's clock, no HAND chip lit
+    assert not any("nan" in value for _, value in frame.lanes[0].lines)  # before an episode: a dash
     t = _train_until(game, surf, 0.1, lambda g: g.phase != "training")
     opponent = game.session.opponent
     assert opponent.name == "fresh DDPG agent" and "competent after 1 episodes in" in opponent.note
@@ -355,7 +357,7 @@ def test_out_of_budget_says_so_and_offers_train_on_or_the_shipped_agent(tmp_path
     assert frame.lanes[0].badge == "OUT OF TIME"
     spent = run.run.run.elapsed
     game.handle(key(pygame.K_t), t)  # T again: trains on, with a fresh budget
-    assert not run.out_of_budget and game.presenter.frame().time_text.endswith("s left")
+    assert not run.out_of_budget and game.presenter.frame().time_text == "budget 2 of 2 s"
     t = _train_until(game, surf, t + 0.05, lambda g: g.presenter.trainer.out_of_budget)
     assert run.error is None, run.error
     assert run.run.run.elapsed >= spent + 2.0

@@ -69,7 +69,8 @@ class Presenter(ResultsPresenting):
         score = lane.score
         big, label = text.headline(score)
         image = self._env_image(key, lane.arena) if live else self._env_cache.get(key, (0, None))[1]
-        badge, badge_colour = ("PLAYING", (25, 27, 34)) if live else ("DONE", DONE)
+        over = live and self.phase == "turn_over"  # the turn has ended: its banner is up
+        badge, badge_colour = ("PLAYING", (25, 27, 34)) if live and not over else ("DONE", DONE)
         if live and self.phase == "countdown":
             badge, badge_colour = ("READY", READY)
         elif live and self.phase == "playing" and not s.sim.running:
@@ -122,8 +123,8 @@ class Presenter(ResultsPresenting):
         return GameFrame(
             mode=cfg.mode, league=cfg.game_mode.from_files, env_title=env_title(s.spec.name), info=self.info(),
             round_text=self.round_text(), time_text=self.time_text(), turn_text=self.turn_text(),
-            inputs=[(h.id.upper(), h.source, theme.GOOD if h.source == "HAND" else theme.WARN)
-                    for h in s.humans],
+            inputs=[] if self.phase == "training" else  # nobody steers while the agent learns
+            [(h.id.upper(), h.source, theme.GOOD if h.source == "HAND" else theme.WARN) for h in s.humans],
             camera=s.camera, hands=s.hands if s.has_camera else (),
             hand_colours=[COLOURS["p1"], COLOURS["p2"]] if cfg.players == 2 else [theme.SKELETON],
             hand_state=s.hand_state if s.has_camera and s.humans else "tracking",
@@ -134,13 +135,14 @@ class Presenter(ResultsPresenting):
     def _training_lanes(self, t) -> list[LaneView]:
         rets = t.returns
         best = f"{max(rets):.0f}" if rets else "-"
+        last = f"{rets[-1]:.0f}" if rets else "-"  # no episode yet: a dash, not nan
         avg = f"{np.mean(rets[-10:]):.0f}" if rets else "-"
         checks = t.run.checks
         val = "-" if not checks else (f"{checks[-1].score:.0%}" if t.target.rule == "share"
                                       else f"{checks[-1].score:.0f}")
         status, colour = ("OUT OF TIME", theme.WARN) if t.out_of_budget else ("TRAINING", theme.GOOD)
         learning = LaneView("AGENT LEARNING", theme.AGENT, t.picture(), f"{t.episodes_done}",
-                            "episodes", [("Last", f"{t.last_return:.0f}"), ("Best", best),
+                            "episodes", [("Last", last), ("Best", best),
                                          ("Validation", val)],
                             status, colour, note=t.line() if t.out_of_budget else "starting...")
         low, high = families.of_env(self.s.spec.name).return_range
@@ -227,7 +229,11 @@ class Presenter(ResultsPresenting):
         return "   |   ".join(parts)
 
     def round_text(self) -> str:
+        if self.phase == "training":  # no round is being played while the agent learns
+            return "Training"
         plan, cfg = self.s.match.plan, self.s.config
+        if self.phase == "turn_over" and self.s.match.results:  # the banner's turn, not the next one
+            plan = self.s.match.results[-1].plan
         out = f"Round {plan.round}/{cfg.rounds}"
         per_round = len(self.s.match.plans_of_round(plan.round))
         if per_round > 1:
@@ -235,10 +241,14 @@ class Presenter(ResultsPresenting):
         return out
 
     def time_text(self) -> str:
-        if self.trainer is not None:
-            return "out of time" if self.trainer.out_of_budget else f"{self.trainer.time_left:.0f} s left"
+        if self.trainer is not None:  # the training budget, not a round's clock
+            return "out of time" if self.trainer.out_of_budget else \
+                f"budget {self.trainer.time_left:.0f} of {self.trainer.budget:.0f} s"
         if self.s.turn is None:
             return ""
+        if self.phase == "turn_over":
+            return "round over" if self.s.match.plans_of_round(self.s.match.results[-1].plan.round)[-1] \
+                == self.s.match.results[-1].plan else "turn over"
         return f"{self.s.turn.time_left:4.1f} s left"
 
     def turn_text(self) -> str:

@@ -136,6 +136,8 @@ def _table(surf: pygame.Surface, box: pygame.Rect, y: int, u: float, columns: Se
 
 
 def results(surf: pygame.Surface, v: ResultsView) -> pygame.Rect:
+    """The results panel; returns the room left in it, under the name field and over the footer (for
+    the round's pictures, which must not cover what is written)."""
     u = unit(surf.get_size())
     box = _panel(surf, u)
     y = box.y + px(u, 24)
@@ -159,9 +161,11 @@ def results(surf: pygame.Surface, v: ResultsView) -> pygame.Rect:
         pygame.draw.rect(surf, theme.WARN, field_rect, 3, border_radius=8)
         text(surf, v.typed + "_", px(u, 40), theme.WARN, (field_rect.x + 16, field_rect.centery),
              "midleft", bold=True, max_w=field_rect.w - 30)
-    text(surf, v.footer, px(u, 24), theme.MUTED, (box.centerx, box.bottom - px(u, 20)), "midbottom",
-         max_w=box.w - 30)
-    return box
+        y = field_rect.bottom
+    foot = text(surf, v.footer, px(u, 24), theme.MUTED, (box.centerx, box.bottom - px(u, 20)), "midbottom",
+                max_w=box.w - 30)
+    top = y + px(u, 8)
+    return pygame.Rect(box.x + px(u, 20), top, box.w - px(u, 40), max(0, foot.top - px(u, 6) - top))
 
 
 def scoreboard(surf: pygame.Surface, v: BoardView) -> pygame.Rect:
@@ -223,5 +227,6 @@ def debug(surf: pygame.Surface, lines: Sequence[str]) -> pygame.Rect:
 
 def toast(surf: pygame.Surface, message: str) -> pygame.Rect:
     u = unit(surf.get_size())
-    w, h = surf.get_size()
-    return chip(surf, message, theme.WARN, (w // 2, h - px(u, 44)), px(u, 28), "midbottom")
+    w = surf.get_width()
+    # over the top of the env pictures: not on the score panels, the lane names or the top bar
+    return chip(surf, message, theme.WARN, (w // 2, px(u, 156)), px(u, 28), "midtop")

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 NO_CAMERA_NOTE = "No camera found\nSteer with the arrow keys\nor hold the mouse button\nand move left / right"
 PRESET_NOTES = {
     "cartpole-gentle": "gentle physics: pole 3 m, g 4.9, track 7.2 m, falls at 24 deg",
@@ -53,13 +55,26 @@ def outcome_headline(out, names: dict[str, str], players: int = 1) -> str:
     if out.decided == "rounds":
         won = out.rounds_won
         return f"{who} wins {won.get(out.winner, 0)}-{won.get(out.runner_up, 0)} in rounds"
-    return f"{who} wins {margin(out.totals[out.winner], out.totals[out.runner_up])}"
+    return f"{who} wins {margin(per_round(out, out.winner), per_round(out, out.runner_up))}"
+
+
+def per_round(out, owner: str):
+    """`owner`'s match figures per round, as the results table and the scoreboard give them: the totals
+    over the rounds played, each counter divided by their number (a 0-100 score is unchanged)."""
+    total, n = out.totals[owner], max(1, out.rounds_played)
+    if n == 1:
+        return total
+    return replace(total, ret=total.ret / n, steps=total.steps / n, upright_steps=total.upright_steps / n,
+                   falls=total.falls / n, knockdowns=total.knockdowns / n, best_streak=total.best_streak / n,
+                   sums={k: v / n for k, v in total.sums.items()})
 
 
 def outcome_lines(out, names: dict[str, str]) -> list[str]:
-    """The lines under it: the margin over all rounds (when rounds decided), then each owner's totals."""
-    lines = [f"{names.get(o, o)}: " + ", ".join(f"{k.lower()} {v}" for k, v in score_rows(s))
-             for o, s in out.totals.items()]
+    """The lines under it: the margin over all rounds, per round (when rounds decided), then each owner's
+    figures per round: the same numbers as the results table's."""
+    lines = [f"{names.get(o, o)}: " + ", ".join(f"{k.lower()} {v}" for k, v in score_rows(per_round(out, o)))
+             for o in out.totals]
     if out.decided == "rounds":
-        lines.insert(0, f"Over all rounds: {margin(out.totals[out.winner], out.totals[out.runner_up])}")
+        gap = margin(per_round(out, out.winner), per_round(out, out.runner_up))
+        lines.insert(0, f"Over all rounds, per round: {gap}")
     return lines

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import pygame
-
 from gesture_gym.game.scoreboard import clean_name
 from gesture_gym.play.inputs import Command, Text
 from gesture_gym.play.report import save_results
@@ -61,10 +59,9 @@ class Results(Scene):
         return False
 
     def draw(self, app, surf, lay, now: float) -> None:
-        box = screens.results(surf, app.presenter.results_view(self.naming, self.typed))
+        area = screens.results(surf, app.presenter.results_view(self.naming, self.typed))
         pics = app.presenter.pictures.of(app.session)
-        if pics:  # the last round's pictures in the panel's lower part (P: full size)
-            area = pygame.Rect(box.x + 20, box.y + box.h * 70 // 100, box.w - 40, box.h * 23 // 100)
+        if pics and area.h >= 40:  # the last round's pictures in the room left (P: full size)
             draw_pictures(surf, area, pics, "")
 
 
