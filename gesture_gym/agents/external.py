@@ -18,12 +18,10 @@ import torch
 from torch import nn
 
 from gesture_gym.agents.bounded import check_state, check_torch_archive, probe_actions
+from gesture_gym.agents.formats import supported
 from gesture_gym.agents.trained import Policy
 from gesture_gym.errors import UserError
 
-SUPPORTED = ("gesture-gym reads its own .pt + .json, Stable-Baselines3 zips of TD3, DDPG, SAC, PPO or A2C "
-             "(MLP policy, continuous actions) and CleanRL DDPG/TD3 saves (fc1, fc2, fc_mu)")
-EXTERNAL_SUFFIXES = (".zip", ".cleanrl_model", ".pth")
 MAX_BYTES = 256 * 1024 * 1024  # a policy for these envs is a few MB: refuse anything far bigger
 ACTIVATIONS: dict[str, type[nn.Module]] = {
     "ReLU": nn.ReLU, "Tanh": nn.Tanh, "ELU": nn.ELU, "LeakyReLU": nn.LeakyReLU, "GELU": nn.GELU,
@@ -116,10 +114,11 @@ def manifest_for(spec, obs_dim: int, low: np.ndarray, high: np.ndarray, actor: M
 
 def read_bytes(path: Path) -> bytes:
     if not path.is_file():
-        raise UserError(f"policy file {path} not found: {SUPPORTED}")
+        raise UserError(f"policy file {path} not found: {supported()}")
     try:
         if path.stat().st_size > MAX_BYTES:
-            raise UserError(f"{path} is {path.stat().st_size >> 20} MB, far too big for a policy: {SUPPORTED}")
+            raise UserError(f"{path} is {path.stat().st_size >> 20} MB, far too big for a policy: "
+                            f"{supported()}")
         return path.read_bytes()
     except OSError as exc:
         raise UserError(f"cannot read {path} ({exc.strerror}): check its permissions") from None
@@ -134,10 +133,10 @@ def load_tensors(data: bytes, path: Path, what: str) -> Any:
             return torch.load(io.BytesIO(data), map_location="cpu", weights_only=True)
     except pickle.UnpicklingError:
         raise UserError(f"{path}: {what} is not plain tensors (a pickle that names code), refused unread:"
-                        f" {SUPPORTED}") from None
+                        f" {supported()}") from None
     except Exception as exc:  # torch raises many kinds for a damaged zip or pickle
         raise UserError(f"{path}: {what} is not a readable torch file ({exc.__class__.__name__}): "
-                        f"{SUPPORTED}") from None
+                        f"{supported()}") from None
 
 
 def check_fit(path: Path, spec, obs_dim: int, act_dim: int, trained_obs: int, trained_act: int,
@@ -152,7 +151,7 @@ def load_cleanrl(path: Path, env_name: str | None, obj: Any):
     """A CleanRL `ddpg_continuous_action.py` / `td3_continuous_action.py` save: (actor, qf1[, qf2])."""
     actor_state = obj[0] if isinstance(obj, tuple | list) and obj else obj
     if not isinstance(actor_state, dict) or "fc_mu.weight" not in actor_state:
-        raise UserError(f"{path} is not a policy this game reads: {SUPPORTED}")
+        raise UserError(f"{path} is not a policy this game reads: {supported()}")
     check_state(actor_state, path, "the actor")
     spec, obs_dim, low, high = env_spaces(env_name, path, "CleanRL save")
     try:
@@ -160,7 +159,7 @@ def load_cleanrl(path: Path, env_name: str | None, obj: Any):
         scale = actor_state["action_scale"].float().reshape(-1).numpy()
         bias = actor_state["action_bias"].float().reshape(-1).numpy()
     except (KeyError, ValueError, RuntimeError, AttributeError) as exc:
-        raise UserError(f"{path} is not a whole CleanRL DDPG/TD3 actor ({exc}): {SUPPORTED}") from None
+        raise UserError(f"{path} is not a whole CleanRL DDPG/TD3 actor ({exc}): {supported()}") from None
     check_fit(path, spec, obs_dim, low.shape[0], layers[0][0].shape[1], layers[-1][0].shape[0])
     if scale.shape != low.shape or not (np.allclose(scale, (high - low) / 2, atol=1e-5)
                                         and np.allclose(bias, (high + low) / 2, atol=1e-5)):

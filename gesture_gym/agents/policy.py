@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 import torch
 
+from gesture_gym.agents import formats
 from gesture_gym.agents.bounded import (
     MAX_DIM,
     check_state,
@@ -23,7 +24,7 @@ from gesture_gym.agents.bounded import (
     finite_numbers,
     probe_actions,
 )
-from gesture_gym.agents.external import EXTERNAL_SUFFIXES, read_bytes
+from gesture_gym.agents.external import read_bytes
 from gesture_gym.agents.foreign import load_external
 from gesture_gym.agents.networks import Actor
 from gesture_gym.agents.trained import Policy
@@ -119,7 +120,8 @@ def load_policy(path: str | Path, env: str | None = None) -> Policy:
     path = resolve(path)  # a bare name: an agent kept in the data folder (`eval --list`)
     if path.suffix == ".json":
         path = path.with_suffix(".pt")
-    if path.suffix.lower() in EXTERNAL_SUFFIXES or (path.is_file() and not manifest_path(path).is_file()):
+    foreign = path.suffix.lower() in formats.foreign_suffixes()
+    if foreign or (path.is_file() and not manifest_path(path).is_file()):
         return load_external(path, env)
     if not path.is_file():
         raise UserError(f"policy file {path} not found: give a .pt written by `gesture-gym train`")

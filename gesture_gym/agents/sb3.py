@@ -27,7 +27,6 @@ from gesture_gym.agents.bounded import (
 from gesture_gym.agents.external import (
     ACTIVATIONS,
     MAX_BYTES,
-    SUPPORTED,
     MLPActor,
     check_fit,
     env_spaces,
@@ -36,6 +35,7 @@ from gesture_gym.agents.external import (
     manifest_for,
     numbered,
 )
+from gesture_gym.agents.formats import supported
 from gesture_gym.agents.trained import Policy
 from gesture_gym.errors import UserError
 
@@ -54,7 +54,7 @@ def _member(zf: zipfile.ZipFile, name: str, path: Path) -> bytes:
         info = zf.getinfo(name)
     except KeyError:
         raise UserError(f"{path} is a zip without {name!r}, so not a Stable-Baselines3 save: "
-                        f"{SUPPORTED}") from None
+                        f"{supported()}") from None
     return read_member(zf, info, path, MEMBER_LIMITS.get(name, MAX_BYTES))
 
 
@@ -77,7 +77,7 @@ def _numbers(text: Any, size: int) -> np.ndarray | None:
 def _space(meta: dict[str, Any], key: str, path: Path) -> dict[str, Any]:
     entry = meta.get(key)
     if not isinstance(entry, dict):
-        raise UserError(f"{path}: the zip's data has no {key}, so not a Stable-Baselines3 save: {SUPPORTED}")
+        raise UserError(f"{path}: the zip's data has no {key}, so not a Stable-Baselines3 save: {supported()}")
     return entry
 
 
@@ -88,11 +88,11 @@ def _check_spaces(meta: dict[str, Any], path: Path, spec, obs_dim: int, low: np.
     kind = _class_name(act)
     if kind != "Box":
         raise UserError(f"{path} is an SB3 agent with {kind or 'unknown'} actions (e.g. DQN): this game "
-                        f"plays continuous forces; {SUPPORTED}")
+                        f"plays continuous forces; {supported()}")
     obs_shape = obs.get("_shape")
     if _class_name(obs) != "Box" or not isinstance(obs_shape, list) or len(obs_shape) != 1:
         raise UserError(f"{path} is an SB3 agent for {_class_name(obs) or 'unknown'} observations of shape "
-                        f"{_short(obs_shape)} (an image or a dict policy): {SUPPORTED}")
+                        f"{_short(obs_shape)} (an image or a dict policy): {supported()}")
     act_shape = act.get("_shape")
     trained_obs = dimension(obs_shape[0])
     trained_act = dimension(act_shape[0]) if isinstance(act_shape, list) and len(act_shape) == 1 else None
@@ -114,7 +114,7 @@ def _activation(meta: dict[str, Any], default: str, path: Path) -> str:
         return default
     extractor = _CLASS.search(str(kwargs.get("features_extractor_class", "")))
     if extractor and not extractor.group(1).endswith(".FlattenExtractor"):
-        raise UserError(f"{path} uses the feature extractor {extractor.group(1)}: {SUPPORTED}")
+        raise UserError(f"{path} uses the feature extractor {extractor.group(1)}: {supported()}")
     if "activation_fn" not in kwargs:
         return default
     match = _CLASS.search(str(kwargs["activation_fn"]))
@@ -130,14 +130,14 @@ def _family(meta: dict[str, Any], state: dict[str, torch.Tensor], path: Path) ->
     """(family, algorithm label, Linear layer prefixes of the deterministic actor)."""
     keys = set(state)
     if any(k.startswith("q_net.") for k in keys):
-        raise UserError(f"{path} is an SB3 DQN (discrete actions): {SUPPORTED}")
+        raise UserError(f"{path} is an SB3 DQN (discrete actions): {supported()}")
     if any("features_extractor." in k for k in keys):
-        raise UserError(f"{path} is an SB3 image (CNN) or custom-extractor policy: {SUPPORTED}")
+        raise UserError(f"{path} is an SB3 image (CNN) or custom-extractor policy: {supported()}")
     module = str(meta.get("policy_class", {}).get("__module__", "")) \
         if isinstance(meta.get("policy_class"), dict) else ""
     if meta.get("use_sde"):
         raise UserError(f"{path} uses gSDE exploration (use_sde=True), which this game does not rebuild: "
-                        f"{SUPPORTED}")
+                        f"{supported()}")
     if "actor.mu.0.weight" in keys and module == FAMILIES["td3"][0]:
         kwargs = meta.get("policy_kwargs") if isinstance(meta.get("policy_kwargs"), dict) else {}
         ddpg = meta.get("policy_delay") == 1 and kwargs.get("n_critics") == 1
@@ -148,7 +148,7 @@ def _family(meta: dict[str, Any], state: dict[str, torch.Tensor], path: Path) ->
         algo = "PPO" if "clip_range" in meta else "A2C"
         return "actor-critic", algo, [*numbered(state, "mlp_extractor.policy_net."), "action_net."]
     raise UserError(f"{path} is a zip of an agent this game does not know ({module or 'no policy class'}):"
-                    f" {SUPPORTED}")
+                    f" {supported()}")
 
 
 def load_sb3(path: Path, data: bytes, env_name: str | None):

@@ -8,6 +8,7 @@ import sys
 import time
 from pathlib import Path
 
+from gesture_gym.agents import formats
 from gesture_gym.commands.checks import COUNT, SEED
 from gesture_gym.errors import UserError, printable
 
@@ -19,8 +20,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "starting from reset(seed=SEED+i).")
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--policy", type=Path,
-                     help="a policy .pt (with its .json beside it), a kept agent's name, a "
-                          "Stable-Baselines3 .zip or a CleanRL save (these two with --env)")
+                     help=f"a kept agent's name or an agent file: {formats.short_text()} (the .pt with its "
+                          ".json beside it; the others with --env)")
     src.add_argument("--shipped", metavar="ENV", help="the policy shipped in policies/ for ENV")
     src.add_argument("--list", action="store_true",
                      help="list the agents kept in the data folder (trained with "

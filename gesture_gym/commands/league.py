@@ -7,6 +7,7 @@ import json
 import sys
 from pathlib import Path
 
+from gesture_gym.agents import formats
 from gesture_gym.commands.checks import COUNT, SEED
 from gesture_gym.envs import ENVS
 from gesture_gym.errors import printable
@@ -20,7 +21,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "the agent files in it and in its subfolders (policies/ includes policies/ladder/). "
                     "Standings go to the scoreboard and the day's session (`gesture-gym report`).")
     p.add_argument("agents", nargs="+", metavar="FILE_OR_DIR",
-                   help="agent files, or folders of them (.pt with its .json, .zip, .cleanrl_model, .pth)")
+                   help=f"agent files, or folders of them ({formats.suffix_text()})")
     p.add_argument("--env", default="pendulum", help=f"one of {', '.join(ENVS)} (default pendulum)")
     p.add_argument("--episodes", type=COUNT, default=20, help="episodes per agent (default 20)")
     p.add_argument("--seed", type=SEED, default=1000, help="first seed (default 1000)")

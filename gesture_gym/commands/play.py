@@ -7,6 +7,7 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
+from gesture_gym.agents import formats
 from gesture_gym.commands.checks import SECONDS, SEED, camera, check_output_file, integer, number
 from gesture_gym.commands.mapper_args import add_mapper_args, hand_options
 from gesture_gym.envs import ENVS
@@ -50,7 +51,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--max-rate", type=number(0, None, lo_open=True), default=None,
                    help="one rate limit for human and agent, in action ranges a second (default none)")
     p.add_argument("--policy", action="append", default=[], metavar="FILE",
-                   help="the agent: our .pt, an SB3 .zip or a CleanRL save (default: the shipped one for "
+                   help=f"the agent: {formats.short_text()} (default: the shipped one for "
                         "the env); --mode league: repeat it, or give a folder (up to six agents; "
                         "default: the env's agent ladder, levels 1-5)")
     p.add_argument("--agent-level", type=int, default=None, metavar="N",

@@ -16,10 +16,10 @@ from typing import Any
 import numpy as np
 
 from gesture_gym import envs
+from gesture_gym.agents import formats
 from gesture_gym.agents.bounded import NonFiniteAction
 from gesture_gym.errors import UserError
 
-AGENT_SUFFIXES = (".pt", ".zip", ".cleanrl_model", ".pth")
 WINDOW_MAX = 6  # lanes the window shows side by side
 TIE = 1e-6
 POINTS = "points: on each episode, 1 for every other agent it beat, 1/2 for a tie"
@@ -39,7 +39,7 @@ class Entrant:
 
 def _is_agent_file(f: Path) -> bool:
     """An agent's file: not a critic written beside its policy (NAME-critic.pt, for the value map)."""
-    return f.is_file() and f.suffix.lower() in AGENT_SUFFIXES and not f.stem.endswith("-critic")
+    return f.is_file() and f.suffix.lower() in formats.suffixes() and not f.stem.endswith("-critic")
 
 
 def _not_plain(folder: Path, skipped: list[tuple[str, str]] | None) -> None:
@@ -48,7 +48,7 @@ def _not_plain(folder: Path, skipped: list[tuple[str, str]] | None) -> None:
     if skipped is None:
         return
     for f in sorted(folder.iterdir()):
-        if f.suffix.lower() in AGENT_SUFFIXES and not f.is_file():
+        if f.suffix.lower() in formats.suffixes() and not f.is_file():
             kind = "a folder" if f.is_dir() else "not a plain file (a FIFO, a device or a broken link)"
             skipped.append((str(f), f"{kind}: left out unread"))
 
@@ -70,7 +70,7 @@ def agent_files(paths: Iterable[str | Path], skipped: list[tuple[str, str]] | No
         else:
             raise UserError(f"{p} is neither an agent file nor a folder of them: check the path")
     if not out:
-        raise UserError("no agent files found (.pt + .json, .zip, .cleanrl_model, .pth): give files "
+        raise UserError(f"no agent files found ({formats.suffix_text()}): give files "
                         "or a folder that holds them")
     return list(dict.fromkeys(out))
 
