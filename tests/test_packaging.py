@@ -55,6 +55,16 @@ def test_the_wheel_carries_every_policy_and_asset(built: tuple[Path, Path]) -> N
     assert not any(n.startswith(("assets/", "policies/", "tests/", "scripts/")) for n in names)
 
 
+def test_the_wheel_installs_gesture_gym_and_nothing_named_app(built: tuple[Path, Path]) -> None:
+    """One top-level package, named as the distribution: a generic `app` would clash in site-packages."""
+    with zipfile.ZipFile(built[0]) as zf:
+        tops = {n.split("/", 1)[0] for n in zf.namelist() if not n.split("/", 1)[0].endswith(".dist-info")}
+        top_level = [n for n in zf.namelist() if n.endswith(".dist-info/entry_points.txt")]
+        entry_points = zf.read(top_level[0]).decode()
+    assert tops == {"gesture_gym"}, tops
+    assert "gesture-gym = gesture_gym.cli:main" in entry_points
+
+
 def test_the_sdist_carries_them_where_the_repository_has_them(built: tuple[Path, Path]) -> None:
     with tarfile.open(built[1]) as tf:
         names = {n.split("/", 1)[1] for n in tf.getnames() if "/" in n}
