@@ -2,10 +2,17 @@
 (#8): a clip, a seed and a few scripted keys must give byte-identical JSON after any reorganisation.
 
 Regenerate (only when a change of behaviour is meant): GESTURE_GYM_WRITE_PINS=1 pytest tests/test_pin.py
+
+Bytes are equal on the CPU that recorded them. On another CPU family the agent's MLP rounds in its last
+float bits (torch's MKL kernels: AVX2 here, AVX-512 where the pins were made; -228.704252 against
+-228.704251): there every key, string, integer and list length must still be equal and each float within
+FLOAT_TOL of the pin.
 """
 
 from __future__ import annotations
 
+import json
+import math
 import os
 from pathlib import Path
 
@@ -21,11 +28,45 @@ PLAY = ["--env", "pendulum", "--mode", "versus", "--rounds", "2", "--round-secon
         "--press", "enter@12.7", "--seconds", "13.5"]
 
 
+FLOAT_TOL = {"rel_tol": 1e-5, "abs_tol": 5e-5}
+
+
+def _differences(got: object, want: object, where: str = "") -> list[str]:
+    """Where got and want differ: anything but a float exactly, a float beyond FLOAT_TOL."""
+    if isinstance(want, float) or isinstance(got, float):
+        ok = isinstance(got, float) and isinstance(want, float) and math.isclose(got, want, **FLOAT_TOL)
+        return [] if ok else [f"{where}: {got!r} != {want!r}"]
+    if isinstance(want, dict) and isinstance(got, dict):
+        if got.keys() != want.keys():
+            return [f"{where}: keys {sorted(got)} != {sorted(want)}"]
+        return [d for k in want for d in _differences(got[k], want[k], f"{where}/{k}")]
+    if isinstance(want, list) and isinstance(got, list):
+        if len(got) != len(want):
+            return [f"{where}: {len(got)} items != {len(want)}"]
+        pairs = enumerate(zip(got, want, strict=True))
+        return [d for i, (g, w) in pairs for d in _differences(g, w, f"{where}[{i}]")]
+    return [] if type(got) is type(want) and got == want else [f"{where}: {got!r} != {want!r}"]
+
+
 def _check(name: str, data: bytes) -> None:
     path = GOLDEN / name
     if os.environ.get("GESTURE_GYM_WRITE_PINS"):
         path.write_bytes(data)
-    assert data == path.read_bytes(), f"{name} changed: diff it against tests/golden/{name}"
+    if data == path.read_bytes():
+        return
+    diffs = _differences(json.loads(data), json.loads(path.read_bytes()))
+    assert not diffs, f"{name} changed: diff it against tests/golden/{name}: {diffs[:5]}"
+
+
+def test_the_pin_comparison_tolerates_rounding_only():
+    pin = {"a": [1.345544, -228.704252], "n": 60, "s": "agent", "f": None}
+    assert _differences({"a": [1.345536, -228.704251], "n": 60, "s": "agent", "f": None}, pin) == []
+    assert _differences({"a": [1.3456, -228.704251], "n": 60, "s": "agent", "f": None}, pin)
+    assert _differences({"a": [1.345544, -228.704252], "n": 61, "s": "agent", "f": None}, pin)
+    assert _differences({"a": [1.345544, -228.704252], "n": 60, "s": "human", "f": None}, pin)
+    assert _differences({"a": [1.345544], "n": 60, "s": "agent", "f": None}, pin)
+    assert _differences({"a": [1.345544, -228.704252], "n": 60, "s": "agent", "f": 0.0}, pin)
+    assert _differences({"a": [1.345544, -228.704252], "n": 60.0, "s": "agent", "f": None}, pin)
 
 
 def test_play_report_is_pinned(demo_clip, model_path, tmp_path):
