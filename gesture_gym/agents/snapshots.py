@@ -1,4 +1,4 @@
-"""Policies written during a run (the rungs of an agent ladder) and critic files (for value maps).
+"""Critic files (for value maps); the ladder's snapshots are written by the training service.
 
 A critic file `NAME-critic.pt` is a plain state dict of the critic MLP on concat(obs, action),
 named in the policy manifest's "critic" entry with its layer sizes and checksum.
@@ -6,10 +6,8 @@ named in the policy manifest's "critic" entry with its layer sizes and checksum.
 
 from __future__ import annotations
 
-import argparse
 import hashlib
 import io
-import time
 from pathlib import Path
 from typing import Any
 
@@ -62,25 +60,3 @@ def q_values(critic: MLP, obs: np.ndarray, actions: np.ndarray) -> np.ndarray:
     """Q(s, a) for rows of observations and actions, shape (n,)."""
     x = np.concatenate([np.asarray(obs, np.float32), np.asarray(actions, np.float32)], axis=1)
     return critic(x)[:, 0]
-
-
-def write_snapshot(trainer: Any, out: Path, name: str, command: str,
-                   args: argparse.Namespace) -> Path:
-    """The current policy as `NAME-epEP.pt` + manifest (evaluated as the final one is)."""
-    from gesture_gym.agents.evaluate import evaluate
-    from gesture_gym.agents.policy import save_policy
-
-    ep = trainer.episode
-    policy = trainer.policy()
-    result = evaluate(policy.act, policy.make_env, args.eval_episodes, args.eval_seed)
-    manifest = trainer.manifest()
-    manifest["selection"] = {"rule": f"snapshot after episode {ep} of the run", "episode": ep,
-                             "steps": trainer.steps}
-    manifest["evaluation"] = result.to_dict()
-    manifest["command"] = command
-    manifest["created"] = time.strftime("%Y-%m-%dT%H:%M:%S%z")
-    path = out / f"{name}-ep{ep}.pt"
-    if getattr(args, "with_critic", False):
-        manifest["critic"] = save_critic(path, trainer, trainer.agent.critic.state_dict())
-    save_policy(path, trainer.agent.actor_state_dict(), manifest)
-    return path
