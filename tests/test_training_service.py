@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import shlex
 from dataclasses import fields
+from pathlib import Path
 
 import torch
 
@@ -114,3 +115,18 @@ def test_train_says_how_to_play_it_and_runs_play_by_name(tmp_path, monkeypatch, 
     assert line.startswith("run ")
     assert main(["eval", "--policy", "pendulum-seed2", "--episodes", "1"]) == 0
     assert "DDPG on pendulum" in capsys.readouterr().out  # found under runs/ by its name
+
+
+def test_sweeps_and_the_service_import_no_command():
+    """The sweep's modules and the training service sit below the commands (no cycle)."""
+    import subprocess
+    import sys
+
+    code = ("import sys; import gesture_gym.sweep.grid, gesture_gym.sweep.trial, "
+            "gesture_gym.sweep.runner, gesture_gym.sweep.results, gesture_gym.agents.training.run, "
+            "gesture_gym.agents.training.polish, gesture_gym.agents.competence; "
+            "print(sorted(m for m in sys.modules if m.startswith(('gesture_gym.commands', "
+            "'gesture_gym.cli'))))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         cwd=Path(__file__).resolve().parents[1]).stdout
+    assert out.strip() == "[]", out
