@@ -133,6 +133,7 @@ class Checkpoint(Callback):
 
     def save(self, run: Any, final: bool) -> None:
         t, paths = run.trainer, run.paths
+        paths.out.mkdir(parents=True, exist_ok=True)
         if self.checkpoint:
             t.save_checkpoint(paths.ckpt)
         write_log(paths.log, [s.to_row() for s in t.history])
