@@ -61,3 +61,12 @@ def test_a_budget_too_short_to_train_is_refused(capsys: Cap) -> None:
 def test_a_run_that_never_validated_says_so_not_nan() -> None:
     line = Outcome(reason="budget").line(target_of("pendulum"))
     assert "nan" not in line.lower() and "none yet" in line
+
+
+@pytest.mark.parametrize("size", ["99999x99999", "7681x1080"])
+def test_a_window_size_past_8k_is_refused_before_the_window(size: str, tmp_path: Path, capsys: Cap) -> None:
+    """#30 item 8: --size 99999x99999 ran past --seconds at 1.6 GB."""
+    t0 = time.monotonic()
+    assert main(["play", "--headless", "--seconds", "60", "--size", size,
+                 "--scoreboard", str(tmp_path / "s.sqlite3")]) == 2
+    assert "too big" in _one_line(capsys.readouterr().err) and time.monotonic() - t0 < 30

@@ -104,6 +104,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=run)
 
 
+SIZE_MOST = (7680, 4320)
+
+
 def _size(text: str) -> tuple[int, int]:
     from gesture_gym.errors import UserError
 
@@ -113,6 +116,9 @@ def _size(text: str) -> tuple[int, int]:
         raise UserError(f"--size {text!r}: write WIDTHxHEIGHT, e.g. 1920x1080") from None
     if w < 320 or h < 240:
         raise UserError(f"--size {text!r} is too small: use at least 320x240")
+    if w > SIZE_MOST[0] or h > SIZE_MOST[1]:  # 99999x99999 asked SDL for 40 GB of window
+        raise UserError(f"--size {text!r} is too big: use at most {SIZE_MOST[0]}x{SIZE_MOST[1]} (8K), "
+                        "or --fullscreen for the whole screen")
     return w, h
 
 

@@ -50,8 +50,8 @@ class RunResult:
                        tuple(float(r["wall_s"]) for r in rows),
                        float(m["evaluation"]["mean"]), float(m["evaluation"]["std"]),
                        first.get("seconds"), first.get("episode"))
-        except (OSError, UnicodeDecodeError, ValueError, KeyError, TypeError,
-                AttributeError) as exc:
+        except (OSError, UnicodeDecodeError, ValueError, KeyError, TypeError, AttributeError,
+                RecursionError, OverflowError) as exc:  # JSON nested too deep, a 1e999 float()
             raise UserError(f"the finished run in {folder} is damaged ({exc.__class__.__name__}): "
                             "delete that run's folder and finish with --resume") from None
 
