@@ -24,9 +24,8 @@ sys.path.insert(0, str(REPO))
 
 from gesture_gym.agents.delay import delay_steps, evaluate_delayed, manifest_delay  # noqa: E402
 from gesture_gym.agents.policy import load_policy, policies_dir  # noqa: E402
-from gesture_gym.envs import make  # noqa: E402
+from gesture_gym.envs import make, step_period  # noqa: E402
 from gesture_gym.errors import UserError  # noqa: E402
-from gesture_gym.game.arena import step_period  # noqa: E402
 
 DELAYS = (0, 50, 100, 150, 200)
 GAME = ("pendulum", "cartpole")

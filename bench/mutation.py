@@ -56,7 +56,7 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
     "core": ([
         "gesture_gym/atomic.py",
         "gesture_gym/control/filters.py", "gesture_gym/control/mapper.py", "gesture_gym/control/calibration.py",
-        "gesture_gym/control/discrete.py", "gesture_gym/control/geometry.py",
+        "gesture_gym/control/geometry.py",
         "gesture_gym/game/clock.py", "gesture_gym/game/arena.py", "gesture_gym/game/scoreboard.py",
         "gesture_gym/agents/ddpg.py",
         "gesture_gym/envs/cartpole_continuous.py",

@@ -17,7 +17,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from gesture_gym import envs
-from gesture_gym.game.arena import step_period
+from gesture_gym.envs import step_period
 
 
 def fall_times(name: str, seeds: int) -> np.ndarray:

@@ -17,8 +17,8 @@ from pathlib import Path
 import mediapipe as mp
 from mediapipe.tasks.python import BaseOptions, vision
 
+from gesture_gym.quiet import quiet_native
 from gesture_gym.vision.frames import VideoSource
-from gesture_gym.vision.quiet import quiet_native
 from gesture_gym.vision.tracker import HandTracker
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"

@@ -77,7 +77,7 @@ def check_video(tmp: str | Path, frames: int, path: str | Path) -> None:
     import cv2
 
     from gesture_gym.errors import UserError
-    from gesture_gym.vision.quiet import quiet_native
+    from gesture_gym.quiet import quiet_native
 
     readable = 0
     with quiet_native():

@@ -11,8 +11,8 @@ import pytest
 
 from gesture_gym.control import mappings
 from gesture_gym.control.calibration import Calibrator
-from gesture_gym.control.discrete import Hysteresis
 from gesture_gym.control.geometry import mirror, openness, synthetic_hand
+from gesture_gym.envs.choosers import Hysteresis
 
 
 def calibrate(values, min_span: float = 1e-6) -> tuple[float, float]:

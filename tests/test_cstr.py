@@ -215,6 +215,6 @@ def test_pi_controller_beats_holding_the_coolant_constant():
 
 
 def test_the_arena_paces_it_at_render_fps():
-    from gesture_gym.game.arena import step_period
+    from gesture_gym.envs import step_period
 
     assert step_period(envs.make("cstr")) == pytest.approx(1.0 / 20.0)

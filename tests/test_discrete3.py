@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from gesture_gym import envs
-from gesture_gym.control.discrete import Hysteresis, ThreeWay, chooser
+from gesture_gym.envs.choosers import Hysteresis, ThreeWay, chooser
 from gesture_gym.game.controllers import HandController, KeyController
 
 

@@ -12,9 +12,9 @@ import pytest
 
 from gesture_gym.control import mappings
 from gesture_gym.control.calibration import Calibration, Calibrator
-from gesture_gym.control.discrete import Hysteresis
 from gesture_gym.control.geometry import palm_centre, synthetic_hand
 from gesture_gym.control.mapper import GestureMapper, MapperConfig, clip_action, dead_zone
+from gesture_gym.envs.choosers import Hysteresis
 from gesture_gym.errors import UserError
 
 FPS = 30.0

@@ -15,7 +15,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from gesture_gym import envs
-from gesture_gym.control.discrete import ThreeWay
+from gesture_gym.envs.choosers import ThreeWay
 from gesture_gym.errors import UserError
 from gesture_gym.game.options import HandOptions
 from gesture_gym.replay.run import ReplayOptions, run_replay
@@ -82,7 +82,7 @@ def test_acrobot_wrapper_is_acrobot_v1_through_the_three_way_chooser():
 
 
 def test_acrobot_steps_at_its_physical_rate():
-    from gesture_gym.game.arena import step_period
+    from gesture_gym.envs import step_period
 
     assert step_period(envs.make("acrobot")) == pytest.approx(0.2)
     assert step_period(envs.make("acrobot-discrete")) == pytest.approx(0.2)

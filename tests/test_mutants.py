@@ -15,9 +15,9 @@ from gesture_gym import envs
 from gesture_gym.agents.ddpg import DDPG, DDPGConfig, terminal_flag
 from gesture_gym.control import geometry
 from gesture_gym.control.calibration import Calibration, Calibrator
-from gesture_gym.control.discrete import Hysteresis, ThreeWay
 from gesture_gym.control.filters import OneEuroFilter
 from gesture_gym.control.mapper import GestureMapper, MapperConfig, clip_action
+from gesture_gym.envs.choosers import Hysteresis, ThreeWay
 from gesture_gym.errors import UserError
 
 
@@ -227,7 +227,7 @@ class _Still(gym.Env):
 
 
 def test_the_step_period_is_dt_or_tau_else_the_render_rate():
-    from gesture_gym.game.arena import step_period
+    from gesture_gym.envs import step_period
 
     assert step_period(envs.make("pendulum")) == 0.05 and step_period(envs.make("cartpole")) == 0.02
     cart = envs.make("cartpole")

@@ -22,9 +22,10 @@ from gesture_gym import atomic
 from gesture_gym.agents.ddpg import DDPGConfig
 from gesture_gym.control import geometry
 from gesture_gym.control.mapper import GestureMapper, MapperConfig, clip_action
+from gesture_gym.envs import close_under_window as close_env
 from gesture_gym.envs.cartpole_continuous import ContinuousCartPoleEnv
 from gesture_gym.errors import UserError
-from gesture_gym.game.arena import Arena, close_env
+from gesture_gym.game.arena import Arena
 from gesture_gym.game.scoreboard import LEAGUE_COLUMNS, Entry, Scoreboard
 
 LOST = ("could not be written completely: the disk may be full or the folder not writable; free some "

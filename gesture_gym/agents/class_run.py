@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from gesture_gym import envs
 from gesture_gym.agents.competence import DEFAULT_BUDGET, CompetenceRun, Outcome, class_config, target_of
 from gesture_gym.agents.policy import Policy
 from gesture_gym.agents.train import Trainer
@@ -133,7 +134,4 @@ class ClassTraining:
         self.trainer.request_stop()
         if self._thread is not None:
             self._thread.join(timeout=5.0)
-        inner = self.trainer.env.unwrapped
-        if getattr(inner, "screen", None) is not None:
-            inner.screen = None  # Gymnasium's close() would otherwise quit pygame under the window
-        self.trainer.close()
+        envs.close_under_window(self.trainer.env)  # the trainer's env, under the game's window

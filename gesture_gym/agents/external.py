@@ -91,9 +91,8 @@ def env_spaces(env_name: str | None, path: Path, kind: str):
         raise UserError(f"{path} is a {kind}, which does not say which env it was trained on: "
                         f"name it with --env (one of {', '.join(envs.ENVS)})")
     spec = envs.get_spec(env_name)
-    probe = envs.make(spec.name)
-    obs_space, act_space = probe.observation_space, probe.action_space
-    probe.close()
+    probe = envs.spaces(spec.name)
+    obs_space, act_space = probe.observation, probe.action
     import gymnasium as gym
 
     if not isinstance(act_space, gym.spaces.Box) or len(obs_space.shape or ()) != 1:

@@ -58,7 +58,7 @@ def write_clip(frames: Iterable[np.ndarray], out: Path, fps: float,
     An exception in `keep_on` (Ctrl-C) ends the clip and keeps it; any other leaves no file."""
     import cv2
 
-    from gesture_gym.vision.quiet import quiet_native
+    from gesture_gym.quiet import quiet_native
 
     count, why = 0, ""
     with atomic.atomic_path(out) as tmp:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -190,3 +191,45 @@ def make(name: str, render_mode: str | None = None, **overrides: Any) -> gym.Env
         if "box2d" in str(exc).lower():
             raise UserError(f"{spec.name} needs Box2D, an optional extra: {install_hint('box2d')}") from None
         raise UserError(f"{spec.name} needs a package that is not installed: {exc}") from None
+
+
+def step_period(env: gym.Env) -> float:
+    """Seconds of simulated time per env step: Pendulum's dt, CartPole's tau, else 1 / render_fps."""
+    inner = env.unwrapped
+    for name in ("dt", "tau"):
+        value = getattr(inner, name, None)
+        if isinstance(value, (int, float)) and value > 0:
+            return float(value)
+    return 1.0 / float(env.metadata.get("render_fps", 30))
+
+
+@dataclass(frozen=True)
+class Spaces:
+    """What a probe of an env reads: its observation and action spaces and its step period (s)."""
+
+    observation: gym.Space
+    action: gym.Space
+    dt: float
+
+
+def spaces(name: str) -> Spaces:
+    """The spaces and step period of the env called `name` (made once per env, then cached)."""
+    return _spaces(get_spec(name).name)
+
+
+@functools.cache
+def _spaces(name: str) -> Spaces:
+    probe = make(name)
+    try:
+        return Spaces(probe.observation_space, probe.action_space, step_period(probe))
+    finally:
+        probe.close()
+
+
+def close_under_window(env: gym.Env) -> None:
+    """Close an env under a live pygame window: Gymnasium's classic envs call pygame.display.quit()
+    and pygame.quit() on close once they have rendered, which would end the game's window."""
+    inner = env.unwrapped
+    if getattr(inner, "screen", None) is not None:
+        inner.screen = None
+    env.close()

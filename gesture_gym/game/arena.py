@@ -5,20 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 
 from gesture_gym import envs
-
-
-def step_period(env: gym.Env) -> float:
-    """Seconds of simulated time per env step: Pendulum's dt, CartPole's tau, else 1 / render_fps."""
-    inner = env.unwrapped
-    for name in ("dt", "tau"):
-        value = getattr(inner, name, None)
-        if isinstance(value, (int, float)) and value > 0:
-            return float(value)
-    return 1.0 / float(env.metadata.get("render_fps", 30))
 
 
 @dataclass(frozen=True)
@@ -66,7 +55,7 @@ class Arena:
     def __post_init__(self) -> None:
         self.spec = envs.get_spec(self.env_name)
         self.env = envs.make(self.env_name, render_mode=self.render_mode, **self.overrides)
-        self.dt = step_period(self.env)
+        self.dt = envs.step_period(self.env)
         self.episodes: list[Episode] = []
         self._new_episode()
 
@@ -97,14 +86,6 @@ class Arena:
         return self.env.render()
 
     def close(self) -> None:
-        """Close the env without taking a live window down with it (see close_env)."""
-        close_env(self.env)
+        """Close the env without taking a live window down with it."""
+        envs.close_under_window(self.env)
 
-
-def close_env(env: gym.Env) -> None:
-    """Close an env under a live pygame window: Gymnasium's classic envs call pygame.display.quit()
-    and pygame.quit() on close once they have rendered, which would end the game's window."""
-    inner = env.unwrapped
-    if getattr(inner, "screen", None) is not None:
-        inner.screen = None
-    env.close()

@@ -42,11 +42,8 @@ def level_opponent(env_name: str, level: int) -> tuple[Opponent, Level]:
 def delayed(opponent: Opponent, env_name: str, ms: float, augmented_steps: int = 0) -> Opponent:
     """`opponent` acting on what it saw `ms` ago (rounded to env steps); a policy trained under a
     delay of `augmented_steps` is fed its actions in flight."""
-    probe = envs.make(env_name)
-    from gesture_gym.game.arena import step_period
-
-    dt, space = step_period(probe), probe.action_space
-    probe.close()
+    probe = envs.spaces(env_name)
+    dt, space = probe.dt, probe.action
     if not isinstance(space, gym.spaces.Box):
         raise UserError(f"--agent-delay needs a continuous env, not {env_name}")
     steps = delay_steps(ms, dt)

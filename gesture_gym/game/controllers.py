@@ -8,10 +8,10 @@ import gymnasium as gym
 import numpy as np
 
 from gesture_gym.control.calibration import Calibrator
-from gesture_gym.control.discrete import Hysteresis, ThreeWay, chooser
 from gesture_gym.control.mapper import GestureMapper, MapperConfig
 from gesture_gym.control.two_axis import PairCalibrator, TwoAxisConfig, TwoAxisMapper, is_two_axis
 from gesture_gym.envs import EnvSpec
+from gesture_gym.envs.choosers import Hysteresis, ThreeWay, chooser
 from gesture_gym.errors import UserError
 
 

@@ -115,9 +115,8 @@ def policy_opponent(env_name: str, path: str | Path) -> Opponent:
     from gesture_gym.agents.policy import load_policy
 
     policy = load_policy(path, env_name)
-    probe = envs.make(env_name)
-    obs_shape, space = probe.observation_space.shape, probe.action_space
-    probe.close()
+    probe = envs.spaces(env_name)
+    obs_shape, space = probe.observation.shape, probe.action
     low = np.asarray(getattr(policy, "low", space.low))
     high = np.asarray(getattr(policy, "high", space.high))
     if getattr(policy, "obs_dim", obs_shape[0]) != obs_shape[0] or low.shape != space.low.shape \
@@ -141,11 +140,7 @@ def _mismatch(path: str | Path, env_name: str, policy: Any) -> str:
     trained = _policy_env(getattr(policy, "manifest", {}) or {})
     steps = manifest_delay(getattr(policy, "manifest", {}) or {})
     if steps and trained is not None and envs.get_spec(trained).family == envs.get_spec(env_name).family:
-        from gesture_gym.game.arena import step_period
-
-        probe = envs.make(env_name)
-        ms = steps * step_period(probe) * 1000
-        probe.close()
+        ms = steps * envs.spaces(env_name).dt * 1000
         return (f"{path} was trained under a delay of {ms:.0f} ms (it sees its actions in flight), so it "
                 f"plays only with that delay: `gesture-gym play --env {env_name} --policy {path} "
                 f"--agent-delay {ms:.0f}`")
@@ -179,9 +174,7 @@ def default_policy(env_name: str) -> Path | None:
 def load_opponent(env_name: str, policy: str | Path | None = None) -> Opponent:
     """The agent for `env_name`: `policy` if given, else the shipped policy for the env (or for its
     family, off its training conditions), else a classic controller."""
-    probe = envs.make(env_name)
-    continuous = isinstance(probe.action_space, gym.spaces.Box)
-    probe.close()
+    continuous = isinstance(envs.spaces(env_name).action, gym.spaces.Box)
     if not continuous:
         raise UserError(f"no agent can play {env_name} (a choice of moves, not a force): use --mode "
                         f"solo, or the continuous env")

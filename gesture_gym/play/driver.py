@@ -92,9 +92,9 @@ def run_live(opts: LiveOptions, source: FrameSource | None = None,
     import pygame
 
     from gesture_gym.game.scoreboard import Scoreboard
+    from gesture_gym.quiet import quiet_native
     from gesture_gym.ui.sound import Sounds
     from gesture_gym.vision.model import load_model
-    from gesture_gym.vision.quiet import quiet_native
 
     why = ""
     if source is None:

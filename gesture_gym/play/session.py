@@ -97,9 +97,7 @@ class Session(Calibrating, RoundRecord):
                     env_name, Contest(self.agent_level, opts.agent_delay_ms), policy)
         self.round_tracks: dict[int, list[PlayerTrack]] = {}  # each round's lanes, for its plots
         self.round_plots: dict[int, dict] = {}  # each finished round's plot data
-        probe = envs.make(env_name)
-        space = probe.action_space
-        probe.close()
+        space = envs.spaces(env_name).action
         people = HUMANS[: self.config.players] if self.config.game_mode.humans_play else ()
         self.humans = [self._human(h, space) for h in people]
         self.snapshots: dict[str, Any] = {}  # lane views of turns played this round, by owner

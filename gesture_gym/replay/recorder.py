@@ -14,7 +14,7 @@ from gesture_gym import atomic
 from gesture_gym.errors import UserError
 from gesture_gym.game.arena import Arena
 from gesture_gym.game.controllers import Decision
-from gesture_gym.vision.quiet import quiet_native
+from gesture_gym.quiet import quiet_native
 
 VIDEO_SIZE = (960, 540)
 

@@ -14,7 +14,7 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
 import pygame
 
-from gesture_gym.vision.quiet import quiet_native
+from gesture_gym.quiet import quiet_native
 
 NAMES = ("countdown", "go", "swing_up", "fall", "win", "lose")
 FREQUENCY = 22050  # the files' rate: no resampling

@@ -15,7 +15,7 @@ import cv2
 import numpy as np
 
 from gesture_gym.errors import UserError
-from gesture_gym.vision.quiet import quiet_native
+from gesture_gym.quiet import quiet_native
 from gesture_gym.vision.stream import is_stream_url, redact
 
 IMAGE_SUFFIXES = frozenset({".jpg", ".jpeg", ".png", ".bmp", ".webp"})

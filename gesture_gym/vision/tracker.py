@@ -15,9 +15,9 @@ from mediapipe.tasks.python.vision.core.image import Image, ImageFormat
 from mediapipe.tasks.python.vision.core.vision_task_running_mode import VisionTaskRunningMode
 
 from gesture_gym.errors import UserError
+from gesture_gym.quiet import quiet_native
 from gesture_gym.vision.frames import Frame
 from gesture_gym.vision.model import GET_A_MODEL
-from gesture_gym.vision.quiet import quiet_native
 
 
 @dataclass(frozen=True)
