@@ -1,11 +1,12 @@
 """Calibration and fairness of the ratings (#27): simulated students against the ladder and the
 delay-trained agents on Pendulum, each match a real versus round of the game (Match, Turn, limits).
 
-    .venv/bin/python bench/ratings.py [--matches 800] [--warmup 200] [--fair-rounds 40] [--seed 1]
+    .venv/bin/python bench/ratings.py [--matches 1200] [--warmup 300] [--fair-rounds 40] [--seed 1]
 
 Students: gesture_gym.agents.simulated at reaction delays 0-300 ms (every 50 ms), each with a steady
-and a shaky hand (motor noise 0.15 and 0.3 of the full torque). Agents: ladder levels 1-5 and the
-policies trained under a delay (pendulum-fair at 50 ms, pendulum-delay100 at 100 ms). Each match
+and a shaky hand (motor noise 0.15 and 0.3 of the full torque). Agents: ladder levels 1-5, each
+also handicapped to see 100, 200 and 300 ms late, and the policies trained under a delay
+(pendulum-fair at 50 ms, pendulum-delay100 at 100 ms). Each match
 pairs a random student with a random agent; the model's predicted chance that the student wins is
 written down before the round, then both are rated on its outcome (openskill, as the game rates).
 
@@ -21,6 +22,7 @@ import argparse
 import json
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -29,7 +31,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from gesture_gym.agents.simulated import SimulatedPlayer, Style  # noqa: E402
-from gesture_gym.game.contest import Contest, contest_opponent, level_opponent, reset_agent  # noqa: E402
+from gesture_gym.game.contest import Contest, contest_opponent, reset_agent  # noqa: E402
 from gesture_gym.game.controllers import Decision  # noqa: E402
 from gesture_gym.game.match import Match, MatchConfig  # noqa: E402
 from gesture_gym.game.ratings import (  # noqa: E402
@@ -40,6 +42,7 @@ from gesture_gym.game.ratings import (  # noqa: E402
     updated,
     win_chance,
 )
+from gesture_gym.play.rated import HANDICAPS_MS  # noqa: E402
 from gesture_gym.resources import policies_dir  # noqa: E402
 
 ENV = "pendulum"
@@ -68,16 +71,18 @@ def play(student: SimulatedPlayer, act, seed: int) -> float:
 
 
 def agents() -> dict[str, tuple[Competitor, object]]:
-    """The ladder's levels and the delay-trained agents, as the game loads them."""
+    """The ladder's levels, each also seeing HANDICAPS_MS late, and the delay-trained agents, as the
+    game loads them (`--agent-level N --agent-delay MS`, `--policy FILE --agent-delay MS`)."""
     out = {}
     for level in range(1, 6):
-        opp, _ = level_opponent(ENV, level)
-        out[f"level {level}"] = (opp.who, opp.act)
+        for ms in HANDICAPS_MS:
+            opp, _ = contest_opponent(ENV, Contest(level, ms))
+            out[f"level {level}" + (f" @ {ms} ms" if ms else "")] = (replace(opp.who, prior=None), opp.act)
     for name, ms in (("pendulum-fair", 50), ("pendulum-delay100", 100)):
         path = policies_dir() / f"{name}.pt"
         if path.is_file():
             opp, _ = contest_opponent(ENV, Contest(None, ms), str(path))
-            out[f"{name} ({ms} ms)"] = (opp.who, opp.act)
+            out[f"{name} ({ms} ms)"] = (replace(opp.who, prior=None), opp.act)  # rated from nothing here
     return out
 
 
@@ -127,11 +132,14 @@ def calibration(rows: list[tuple[float, float]], title: str) -> bool:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--matches", type=int, default=800)
-    ap.add_argument("--warmup", type=int, default=200, help="matches before the settled calibration")
+    ap.add_argument("--matches", type=int, default=1200)
+    ap.add_argument("--warmup", type=int, default=300, help="matches before the settled calibration")
     ap.add_argument("--fair-rounds", type=int, default=40)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--log", type=Path, default=None, metavar="JSON", help="write the matches played here")
+    ap.add_argument("--prior", type=Path, default=None, metavar="JSON",
+                    help="write the agents' ratings here (policies/ladder/pendulum-ratings.json: the game's "
+                         "starting ratings for them)")
     args = ap.parse_args()
     if args.matches < 1 or not 0 <= args.warmup < args.matches or args.fair_rounds < 1:
         sys.exit("bench/ratings.py: --matches >= 1, 0 <= --warmup < --matches, --fair-rounds >= 1")
@@ -155,13 +163,27 @@ def main() -> None:
     print("\n| competitor | rating (mu - 3 sigma) | mu | sigma | matches |\n|---|---|---|---|---|")
     for r in sorted(ratings.values(), key=lambda r: -r.ordinal):
         print(f"| {r.label} | {r.ordinal:.1f} | {r.mu:.1f} | {r.sigma:.2f} | {r.matches} |")
+    if args.prior is not None:
+        from gesture_gym.atomic import write_json
+
+        where = args.prior.resolve()
+        shown = where.relative_to(REPO) if where.is_relative_to(REPO) else where.name
+        command = (f"bench/ratings.py --matches {args.matches} --warmup {args.warmup} --fair-rounds "
+                   f"{args.fair_rounds} --seed {args.seed} --prior {shown}")
+        mine = {c.id for c, _ in pool.values()}
+        write_json(args.prior, {"env": ENV, "made_by": command, "model": "openskill PlackettLuce (defaults)",
+                                "ratings": [{"id": r.id, "label": r.label, "mu": round(r.mu, 4),
+                                             "sigma": round(r.sigma, 4), "matches": r.matches}
+                                            for r in sorted(ratings.values(), key=lambda r: r.id)
+                                            if r.id in mine]})
     calibration(rows, "calibration, every match (ratings from nothing)")
     calibration(rows[args.warmup:], f"calibration, after the first {args.warmup} matches")
 
     print(f"\nfairness: {args.fair_rounds} new rounds each (seeds from 50000)")
     print("| student | matched agent | predicted it wins | it won | the master won |\n|---|---|---|---|---|")
-    agent_ratings = {ratings[c.id].id: key for key, (c, _) in pool.items() if c.id in ratings}
-    master_act = pool["level 5"][1]
+    # the game's rule: the ladder's levels, at once or handicapped, nearest an even match
+    agent_ratings = {c.id: key for key, (c, _) in pool.items() if c.id in ratings and key.startswith("level")}
+    master_act = pool["level 5"][1]  # the master as the ladder ships it, seeing at once
     for ms in FAIR_DELAYS:
         me = student_id(ms, NOISES[0])
         found = nearest_even(ratings[me.id], [ratings[i] for i in agent_ratings])

@@ -222,10 +222,13 @@ def test_solo_is_not_rated(tmp_path: Path) -> None:
     assert game.session.scoreboard.ratings() == []
 
 
-def test_the_next_level_is_the_one_nearest_an_even_match(tmp_path: Path) -> None:
+def test_the_next_level_is_the_one_nearest_an_even_match(tmp_path: Path, monkeypatch) -> None:
     from gesture_gym.game.ladder import load_ladder
+    from gesture_gym.play import rated
     from gesture_gym.play.inputs import Command
     from gesture_gym.play.rated import matched_level
+
+    monkeypatch.setattr(rated, "ladder_priors", lambda env: {})  # only what this board holds counts
 
     levels = {lv.level: agent(lv.policy, f"level {lv.level} (pendulum)") for lv in load_ladder("pendulum")}
     board = Scoreboard(tmp_path / "scores.sqlite3")
@@ -263,9 +266,12 @@ def test_the_report_shows_the_days_ratings(tmp_path: Path) -> None:
     assert gather("2001-01-01", path).ratings == []  # nothing rated that day
 
 
-def test_no_level_is_matched_until_two_are_rated(tmp_path: Path) -> None:
+def test_no_level_is_matched_until_two_are_rated(tmp_path: Path, monkeypatch) -> None:
     from gesture_gym.game.ladder import load_ladder
+    from gesture_gym.play import rated
     from gesture_gym.play.rated import matched_level
+
+    monkeypatch.setattr(rated, "ladder_priors", lambda env: {})  # no bench figures: the board alone
 
     def results(folder: Path):
         game = make_game(folder, camera=False, mode="versus", rounds=1, round_seconds=1.0, agent_level=2,
@@ -284,3 +290,32 @@ def test_no_level_is_matched_until_two_are_rated(tmp_path: Path) -> None:
     board.close()
     matched = matched_level(results(tmp_path / "b").session)
     assert matched is not None and matched.level in (2, 4)
+
+
+def test_the_bench_priors_match_a_newcomer_with_a_handicapped_level(tmp_path: Path) -> None:
+    """policies/ladder/pendulum-ratings.json (bench/ratings.py --prior): a shipped agent starts from
+    its measured rating, and a newcomer's next match is the level and handicap nearest 50 %."""
+    from gesture_gym.game.contest import Contest, contest_opponent
+    from gesture_gym.game.ladder import ladder_dir, ladder_priors
+    from gesture_gym.play.inputs import Command
+    from gesture_gym.play.rated import HANDICAPS_MS, matched_level
+
+    priors = ladder_priors("pendulum")
+    data = json.loads((ladder_dir() / "pendulum-ratings.json").read_text())
+    assert data["made_by"].startswith("bench/ratings.py") and len(priors) >= 5 * len(HANDICAPS_MS)
+    opp, _ = contest_opponent("pendulum", Contest(5, 100))
+    assert opp.who.id.endswith("@100ms") and opp.who.prior == priors[opp.who.id]
+    board = Scoreboard(tmp_path / "b.sqlite3")
+    assert board.rating("pendulum", opp.who).mu == priors[opp.who.id][0]  # unplayed: its prior
+    board.close()
+
+    game = make_game(tmp_path, camera=False, mode="versus", rounds=1, round_seconds=1.0, names=["Cy"])
+    ticks(game, 1.5)
+    s = game.session
+    matched = matched_level(s)
+    assert matched is not None and matched.delay_ms in HANDICAPS_MS
+    assert s.scoreboard.rating("pendulum", player("Cy")).matches == 0  # counted before it is saved
+    game.command(Command.CONFIRM, 1.6)
+    game.command(Command.LEVEL, 1.7)
+    assert s.level.level == matched.level and s.opts.agent_delay_ms == matched.delay_ms
+    assert s.opponent.who.id.endswith(f"@{matched.delay_ms:.0f}ms") or not matched.delay_ms

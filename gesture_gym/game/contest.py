@@ -5,6 +5,7 @@ A delayed agent keeps a memory of what it saw; `reset()` it when a turn starts.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -13,9 +14,9 @@ import gymnasium as gym
 from gesture_gym import envs
 from gesture_gym.agents.delay import DelayedActor, delay_steps, manifest_delay, neutral_action
 from gesture_gym.errors import UserError
-from gesture_gym.game.ladder import Level, load_ladder, pick_level
+from gesture_gym.game.ladder import Level, ladder_priors, load_ladder, pick_level
 from gesture_gym.game.opponents import Opponent, default_policy, load_opponent, policy_opponent
-from gesture_gym.game.ratings import agent
+from gesture_gym.game.ratings import agent, with_prior
 from gesture_gym.game.ratings import delayed as rated_late
 
 
@@ -87,7 +88,26 @@ def contest_opponent(env_name: str, contest: Contest, policy: str | None = None
         opp = load_opponent(env_name, policy)
     if contest.delay_ms or trained_delay:
         opp = delayed(opp, env_name, contest.delay_ms, trained_delay)
+    if opp.who is not None:  # a shipped agent starts its rating where the bench measured it
+        opp = replace(opp, who=with_prior(opp.who, ladder_priors(env_name)))
     return opp, level
+
+
+def seen_late_ms(env_name: str, ms: float) -> float:
+    """The delay an agent asked to see `ms` late really has: whole env steps, in ms."""
+    dt = _step_period(env_name)
+    return delay_steps(ms, dt) * dt * 1000
+
+
+@functools.cache
+def _step_period(env_name: str) -> float:
+    from gesture_gym.game.arena import step_period
+
+    probe = envs.make(env_name)
+    try:
+        return step_period(probe)
+    finally:
+        probe.close()
 
 
 def policy_delay(path: str, env_name: str | None = None) -> int:

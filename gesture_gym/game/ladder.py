@@ -79,6 +79,14 @@ def load_ladder(env_name: str, folder: Path | None = None) -> list[Level]:
     return sorted(levels, key=lambda lv: lv.level)
 
 
+def ladder_priors(env_name: str, folder: Path | None = None) -> dict[str, tuple[float, float]]:
+    """The starting ratings of the env's agents (levels, handicapped levels, delay-trained agents) as
+    bench/ratings.py measured them against simulated students: policies/ladder/ENV-ratings.json."""
+    from gesture_gym.game.ratings import read_priors
+
+    return read_priors((folder or ladder_dir()) / f"{ladder_env(env_name)}-ratings.json")
+
+
 def pick_level(env_name: str, level: int, folder: Path | None = None) -> Level:
     """Level `level` of the env's ladder, or a one-line UserError naming the choices."""
     levels = load_ladder(env_name, folder)

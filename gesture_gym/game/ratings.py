@@ -14,7 +14,7 @@ import os
 import sqlite3
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from openskill.models import PlackettLuce
@@ -54,6 +54,13 @@ class Competitor:
     id: str
     label: str
     kind: str
+    prior: tuple[float, float] | None = field(default=None, compare=False)  # (mu, sigma) before any match
+
+    def fresh(self, env: str) -> Rating:
+        """The rating it starts from on `env`: its prior, else openskill's newcomer's."""
+        if self.prior is None:
+            return Rating(env, self.id, self.label, self.kind)
+        return Rating(env, self.id, self.label, self.kind, float(self.prior[0]), float(self.prior[1]))
 
 
 @dataclass(frozen=True)
@@ -135,7 +142,7 @@ def delayed(c: Competitor, ms: float) -> Competitor:
     """The same agent seeing `ms` late: another competitor (0 ms: itself)."""
     if ms <= 0:
         return c
-    return Competitor(f"{c.id}@{ms:.0f}ms", f"{c.label} ({ms:.0f} ms late)", c.kind)
+    return Competitor(f"{c.id}@{ms:.0f}ms", f"{c.label} ({ms:.0f} ms late)", c.kind, c.prior)
 
 
 def ranks_by(values: Sequence[float | tuple]) -> tuple[int, ...]:
@@ -149,7 +156,7 @@ def ranks_by(values: Sequence[float | tuple]) -> tuple[int, ...]:
 
 def updated(match: RatedMatch, before: dict[str, Rating], now: float) -> list[Rating]:
     """Every competitor's rating after `match`, from `before` (missing ones start fresh)."""
-    start = [[before.get(c.id) or Rating(match.env, c.id, c.label, c.kind) for c in team]
+    start = [[before.get(c.id) or c.fresh(match.env) for c in team]
              for team in match.teams]
     after = MODEL.rate([[r.of_model() for r in team] for team in start], ranks=list(match.ranks))
     return [Rating(match.env, r.id, c.label, c.kind, float(m.mu), float(m.sigma), r.matches + 1, now)
@@ -184,7 +191,7 @@ class RatingTable:
     def get(self, env: str, c: Competitor) -> Rating:
         row = self.db.execute(f"SELECT {_COLUMNS} FROM ratings WHERE env = ? AND id = ?",
                               (env, c.id)).fetchone()
-        return Rating(*row) if row else Rating(env, c.id, c.label, c.kind)
+        return Rating(*row) if row else c.fresh(env)
 
     def record(self, match: RatedMatch, now: float | None = None) -> list[Rating]:
         """Rate `match` and log it; [] when it cannot be rated (see RatedMatch.rateable)."""
@@ -197,7 +204,7 @@ class RatingTable:
         self.db.executemany(
             f"INSERT OR REPLACE INTO ratings ({_COLUMNS}) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
             [(r.env, r.id, r.label, r.kind, r.mu, r.sigma, r.matches, r.updated) for r in after])
-        teams = [[[c.id, c.label, c.kind] for c in team] for team in match.teams]
+        teams = [[[c.id, c.label, c.kind, c.prior] for c in team] for team in match.teams]
         self.db.execute("INSERT INTO rated_matches (created, env, mode, teams, ranks) VALUES (?, ?, ?, ?, ?)",
                         (now, match.env, match.mode, json.dumps(teams), json.dumps(list(match.ranks))))
         return after
@@ -219,8 +226,28 @@ class RatingTable:
         """The rated matches (of `env`), oldest first: the ratings are these replayed."""
         rows = self.db.execute("SELECT env, mode, teams, ranks FROM rated_matches WHERE (? IS NULL OR env = ?)"
                                " ORDER BY id", (env, env)).fetchall()
-        return [RatedMatch(e, m, tuple(tuple(Competitor(*c) for c in team) for team in json.loads(t)),
+        return [RatedMatch(e, m, tuple(tuple(_competitor(*c) for c in team) for team in json.loads(t)),
                            tuple(json.loads(r))) for e, m, t, r in rows]
+
+
+def _competitor(cid: str, label: str, kind: str, prior: list[float] | None = None) -> Competitor:
+    return Competitor(cid, label, kind, tuple(prior) if prior else None)
+
+
+def with_prior(c: Competitor, priors: dict[str, tuple[float, float]]) -> Competitor:
+    """`c` starting from its prior in `priors` (by id), if it has one there."""
+    prior = priors.get(c.id)
+    return replace(c, prior=prior) if prior is not None else c
+
+
+def read_priors(path: Path) -> dict[str, tuple[float, float]]:
+    """The starting ratings in a priors file (bench/ratings.py --prior) by id; {} when absent or bad."""
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+        return {str(r["id"]): (float(r["mu"]), float(r["sigma"])) for r in data["ratings"]
+                if float(r["sigma"]) > 0}
+    except (OSError, ValueError, KeyError, TypeError):
+        return {}
 
 
 def replayed(matches: Sequence[RatedMatch]) -> dict[tuple[str, str], Rating]:

@@ -106,10 +106,12 @@ class GameApp(SceneStack):
             self.say(f"no agent ladder for {s.spec.name}", now)
             return
         if level is None and s.match.finished and (matched := matched_level(s)) is not None:
-            level = matched.level  # after a match: the level predicted nearest an even match
+            level = matched.level  # after a match: the level predicted nearest an even match,
+            s.opts = replace(s.opts, agent_delay_ms=matched.delay_ms)  # with its handicap
         s.agent_level = cycle_level(s.agent_level, top) if level is None else level
         self.new_match(now)
-        self.say(f"agent {s.level.label}" if s.level else "the shipped agent", now, 4.0)
+        late = f", seeing {s.opts.agent_delay_ms:.0f} ms late" if s.opts.agent_delay_ms else ""
+        self.say(f"agent {s.level.label}{late}" if s.level else "the shipped agent", now, 4.0)
 
     def restart_round(self, now: float) -> None:
         """Play the current turn again from its start."""

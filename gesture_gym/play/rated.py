@@ -3,24 +3,28 @@ level matched to a player next (the one whose predicted chance of beating them i
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 from gesture_gym.errors import UserError
-from gesture_gym.game.ladder import Level, load_ladder
+from gesture_gym.game.ladder import Level, ladder_priors, load_ladder
 from gesture_gym.game.plans import AGENT, HUMANS
 from gesture_gym.game.ratings import (
     Competitor,
     RatedMatch,
     Rating,
     agent,
+    delayed,
     each_alone,
     nearest_even,
     player,
     ranks_by,
     updated,
+    with_prior,
 )
 from gesture_gym.game.scoreboard import clean_name
+
+HANDICAPS_MS = (0, 100, 200, 300)  # how late a ladder level may be offered seeing, to match a player
 
 
 @dataclass(frozen=True)
@@ -30,10 +34,12 @@ class Matched:
     level: int
     chance: float
     player: str
+    delay_ms: float = 0.0  # the handicap: the level sees this late
 
     @property
     def line(self) -> str:
-        return (f"next: agent level {self.level}, predicted to beat {self.player} "
+        late = f" seeing {self.delay_ms:.0f} ms late" if self.delay_ms else ""
+        return (f"next: agent level {self.level}{late}, predicted to beat {self.player} "
                 f"{100 * self.chance:.0f} % of the time (L)")
 
 
@@ -78,20 +84,23 @@ def ratings_now(s: Any, who: list[Competitor]) -> dict[str, Rating]:
     return now
 
 
-def level_competitors(s: Any) -> list[tuple[Level, Competitor]]:
-    """Each ladder level of this env as it would play here (seeing as late as the agent now does)."""
+def level_competitors(s: Any) -> list[tuple[Level, float, Competitor]]:
+    """Each ladder level of this env as it could play here: at once, and handicapped to see each of
+    HANDICAPS_MS (and the delay asked for now) late; with its prior where the bench measured one."""
+    from gesture_gym.game.contest import seen_late_ms
+
     try:
         levels = load_ladder(s.spec.name)
     except UserError:
         return []
-    late = getattr(s.opponent, "who", None)
-    suffix = late.id.partition("@")[2] if late is not None else ""
+    priors = ladder_priors(s.spec.name)
+    delays = sorted({seen_late_ms(s.spec.name, ms) for ms in (*HANDICAPS_MS, s.opts.agent_delay_ms)})
     out = []
     for lv in levels:
         if not lv.policy.is_file():
             continue
         c = agent(lv.policy, f"level {lv.level} ({s.spec.name})")
-        out.append((lv, replace(c, id=f"{c.id}@{suffix}") if suffix else c))
+        out += [(lv, ms, with_prior(delayed(c, ms), priors)) for ms in delays]
     return out
 
 
@@ -112,16 +121,17 @@ def _matched_level(s: Any) -> Matched | None:
     if not levels:
         return None
     me = competitor(s, HUMANS[0])
-    now = ratings_now(s, [me, *(c for _, c in levels)])
-    known = [now[c.id] for _, c in levels if now[c.id].matches]  # an unplayed level says nothing yet
+    now = ratings_now(s, [me, *(c for *_, c in levels)])
+    # a level never played here and never measured by the bench says nothing yet
+    known = [now[c.id] for *_, c in levels if now[c.id].matches or c.prior is not None]
     if len(known) < 2:
         return None  # the ladder's own rule (beat it to climb) until two levels are rated here
     best = nearest_even(now[me.id], known)
     if best is None:
         return None
     rating, chance = best
-    level = next(lv.level for lv, c in levels if c.id == rating.id)
-    return Matched(level, chance, me.label)
+    level, ms = next((lv.level, ms) for lv, ms, c in levels if c.id == rating.id)
+    return Matched(level, chance, me.label, ms)
 
 
 def rating_lines(s: Any, limit: int = 5) -> list[str]:
