@@ -5,7 +5,6 @@ A delayed agent keeps a memory of what it saw; `reset()` it when a turn starts.
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -95,19 +94,8 @@ def contest_opponent(env_name: str, contest: Contest, policy: str | None = None
 
 def seen_late_ms(env_name: str, ms: float) -> float:
     """The delay an agent asked to see `ms` late really has: whole env steps, in ms."""
-    dt = _step_period(env_name)
+    dt = envs.spaces(env_name).dt
     return delay_steps(ms, dt) * dt * 1000
-
-
-@functools.cache
-def _step_period(env_name: str) -> float:
-    from gesture_gym.game.arena import step_period
-
-    probe = envs.make(env_name)
-    try:
-        return step_period(probe)
-    finally:
-        probe.close()
 
 
 def policy_delay(path: str, env_name: str | None = None) -> int:
