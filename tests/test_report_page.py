@@ -35,9 +35,9 @@ def lesson(tmp_path_factory: pytest.TempPathFactory) -> dict:
     """A versus match with a typed name; one where L then Tab change the game; HVAC; a league."""
     tmp = tmp_path_factory.mktemp("page")
     ada = _play(tmp, "ada", "--rounds", "2", "--round-seconds", "2", "--press", "right@0.3-1.5",
-                "--press", f"type:{ADA}@10.5", "--press", "enter@11", "--seconds", "11.5")
+                "--press", f"type:{ADA}@13", "--press", "enter@13.5", "--seconds", "14")  # results at 10.4 s
     _play(tmp, "changes", "--rounds", "3", "--round-seconds", "2", "--press", "l@2.5", "--press", "tab@6.5",
-          "--seconds", "9")
+          "--seconds", "10")
     _play(tmp, "hvac", "--env", "hvac", "--rounds", "1", "--round-seconds", "3", "--seconds", "4")
     assert main(["league", str(policies_dir()), "--episodes", "2", "--scoreboard",
                  str(tmp / "board.sqlite3")]) == 0
@@ -66,7 +66,7 @@ def test_each_game_has_its_own_title_when_l_and_tab_change_it(lesson: dict) -> N
     assert len(titles) == 3 and len(set(titles)) == 3, titles  # the shipped agent, level 1, then cartpole
     assert "against DDPG agent" in titles[0] and "against agent level 1" in titles[1]
     assert titles[2].startswith("versus on cartpole") and data["env"] == "cartpole"
-    assert not any("No rounds played" in t for t in titles)
+    assert not any("No rounds played" in t for t in titles), titles
     rounds = sum(len(t["lanes"]) for t in data["turns"])
     assert sum(s.count("<tr>") - 1 for s in _sections(lesson["html"]) if "changes.json" in s) == rounds
 
@@ -109,6 +109,15 @@ def test_the_csv_beside_it_has_the_jsons_figures(lesson: dict) -> None:
 def test_a_print_stylesheet_puts_each_match_on_its_page(lesson: dict) -> None:
     style = re.search(r"@media print\{(.*?)\n\}", lesson["html"], re.S).group(1)
     assert "section.match{break-before:page}" in style and "background:#fff" in style
+
+
+def test_a_game_cut_short_before_its_first_round_says_so() -> None:
+    lanes = [{"owner": "p1", "score": {"return": -1.0}}]
+    cut = "Cut short after 0 of 3 rounds: No rounds played"
+    data = {"env": "pendulum", "mode": "solo", "outcome": {"headline": cut},
+            "turns": [{"round": 1, "turn": 1, "finished": False, "lanes": lanes}]}
+    (g,) = games(data)
+    assert g.headline == "stopped in round 1"
 
 
 def test_games_of_a_results_file_without_the_windows_context() -> None:

@@ -55,6 +55,7 @@ def test_the_results_line_the_table_and_the_scoreboard_give_the_same_figures(tmp
     from gesture_gym.play.report import entries
 
     game = _results(tmp_path, 3)
+    assert game.presenter.frame().time_text == "match over"  # not the last round's "0.0 s left"
     view = game.presenter.results_view([], "")
     rows = {row.name: dict(zip(view.columns[1:], row.cells, strict=True)) for row in view.rows}
     (over,) = [line for line in view.lines if line.startswith("Over all rounds")]

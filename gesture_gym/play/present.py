@@ -69,7 +69,7 @@ class Presenter(ResultsPresenting):
         score = lane.score
         big, label = text.headline(score)
         image = self._env_image(key, lane.arena) if live else self._env_cache.get(key, (0, None))[1]
-        over = live and self.phase == "turn_over"  # the turn has ended: its banner is up
+        over = live and self.phase in ("turn_over", "results", "scoreboard")  # the turn has ended
         badge, badge_colour = ("PLAYING", (25, 27, 34)) if live and not over else ("DONE", DONE)
         if live and self.phase == "countdown":
             badge, badge_colour = ("READY", READY)
@@ -246,6 +246,8 @@ class Presenter(ResultsPresenting):
                 f"budget {self.trainer.time_left:.0f} of {self.trainer.budget:.0f} s"
         if self.s.turn is None:
             return ""
+        if self.phase in ("results", "scoreboard"):
+            return "match over"
         if self.phase == "turn_over":
             return "round over" if self.s.match.plans_of_round(self.s.match.results[-1].plan.round)[-1] \
                 == self.s.match.results[-1].plan else "turn over"

@@ -118,7 +118,7 @@ def games(data: dict[str, Any]) -> list[Game]:
         for lane in last.lanes:
             lane.name = final.get(lane.owner, lane.name)
         unfinished = not all(lane.finished for lane in last.lanes)
-        if headline and headline != "No rounds played":
+        if headline and "No rounds played" not in headline:  # ('Cut short after 0 of 3 rounds: ...')
             last.headline = headline
         elif unfinished:
             last.headline = f"stopped in round {last.lanes[-1].round}"

@@ -141,10 +141,17 @@ def match_section(matches: list[Match]) -> str:
         return ""
     out = ["<h2>Matches played, step by step</h2>"]
     for m in matches:
-        for i, g in enumerate(games(m.data)):
+        played = games(m.data)
+        for i, g in enumerate(played):
             out.append(f'<section class="match"><h3>{escape(g.title)}</h3>'
                        f"<p class='muted'>{escape(m.path.name)}</p>{_game_table(g)}")
-            pictures = "".join(_png(p) for p in m.pictures) if i == len(games(m.data)) - 1 else ""
+            pictures = "".join(_png(p) for p in m.pictures) if i == len(played) - 1 else ""
+            if pictures and len(played) > 1:  # named by round number only: whose they are is unknown
+                out.append(f'<div class="row">{"".join(_game_charts(g))}</div>'
+                           f"<p class='muted'>The round pictures saved beside {escape(m.path.name)} "
+                           "(the last game of each round number):</p>")
+                out.append(f'<div class="row">{pictures}</div></section>')
+                continue
             out.append(f'<div class="row">{"".join(_game_charts(g))}{pictures}</div></section>')
     return "".join(out)
 
