@@ -110,3 +110,21 @@ def test_the_readme_command_plays_the_rounds_the_demo_fills(tmp_path: Path,
     assert report["rounds"] == 1 and "partial" not in report
     assert [t["finished"] for t in report["turns"]] == [True]
     assert not cap.out.startswith("Cut short")
+
+
+def test_headless_on_a_camera_stream_ends_after_its_round(demo_clip: Path, tmp_path: Path,
+                                                          capsys: pytest.CaptureFixture[str]) -> None:
+    """#30 item 8: `play --headless --camera URL --rounds 1` never exited; nobody can press Esc there."""
+    import time
+
+    from mjpeg import MjpegServer
+
+    with MjpegServer(demo_clip, limit=60) as server:
+        t0 = time.monotonic()
+        assert main(["play", "--headless", "--camera", server.url, "--rounds", "1", "--round-seconds", "2",
+                     "--countdown", "0", "--results", str(tmp_path / "r.json"),
+                     "--scoreboard", str(tmp_path / "s.sqlite3")]) == 0
+        took = time.monotonic() - t0
+    assert "ends after the match" in capsys.readouterr().err and took < 60
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert [t["finished"] for t in report["turns"]] == [True] and "partial" not in report

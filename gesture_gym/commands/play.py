@@ -176,6 +176,8 @@ def run(args: argparse.Namespace) -> int:
     )
     if not args.headless and not has_display():
         opts = _no_display(opts, args)
+    elif opts.headless and opts.video is None and opts.seconds is None:
+        opts = _ends_after_the_match(opts)
     report = run_live(opts)
     if opts.headless and (headline := report.get("outcome", {}).get("headline")):
         sys.stdout.write(f"{headline}\n")
@@ -192,6 +194,17 @@ def run(args: argparse.Namespace) -> int:
             raise UserError(f"{said}; pass --allow-partial to accept it, or ask for fewer --rounds")
         sys.stderr.write(f"gesture-gym play: warning: {said}\n")
     return 0
+
+
+def _ends_after_the_match(opts):
+    """Headless on the wall clock (a camera, or the keys) nobody can press Esc or type a name: end a
+    few seconds after the match would, as a clip's end ends it (#30: `--camera URL --rounds 1` ran on)."""
+    from gesture_gym.play.fit import match_seconds
+
+    seconds = match_seconds(opts.game, opts.game.match.rounds) + 5.0
+    sys.stderr.write(f"gesture-gym play: headless: it ends after the match, {seconds:.0f} s from the start "
+                     "(--seconds S to choose)\n")
+    return replace(opts, seconds=seconds)
 
 
 def _video(spec: str | None) -> str | None:
