@@ -18,12 +18,10 @@ from gesture_gym.envs import get_spec
 from gesture_gym.errors import UserError
 from gesture_gym.game.options import HandOptions
 
-CHOICES = (*MAPPINGS, *PAIRS)
-
 
 def add_mapper_args(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("hand mapping (the defaults are explained in docs/how-it-works/hand.md)")
-    g.add_argument("--mapping", choices=CHOICES, default=None,
+    g.add_argument("--mapping", choices=(*MAPPINGS, *PAIRS), default=None,
                    help="roll (turn the hand like a knob), position (palm left/right), height (palm "
                    "up/down), openness (fist..open), or two values at once: roll+height, roll+openness, "
                    "position+height (numbers then take A,B per axis); default: roll for pendulum, "
