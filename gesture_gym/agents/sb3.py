@@ -85,9 +85,9 @@ def _check_spaces(meta: dict[str, Any], path: Path, spec, obs_dim: int, low: np.
                   high: np.ndarray) -> None:
     """Refuse a zip whose JSON-spelled spaces are not the named env's."""
     obs, act = _space(meta, "observation_space", path), _space(meta, "action_space", path)
-    kind = _class_name(act)
-    if kind != "Box":
-        raise UserError(f"{path} is an SB3 agent with {kind or 'unknown'} actions (e.g. DQN): this game "
+    space_class = _class_name(act)
+    if space_class != "Box":
+        raise UserError(f"{path} is an SB3 agent with {space_class or 'unknown'} actions (e.g. DQN): this game "
                         f"plays continuous forces; {supported()}")
     obs_shape = obs.get("_shape")
     if _class_name(obs) != "Box" or not isinstance(obs_shape, list) or len(obs_shape) != 1:
