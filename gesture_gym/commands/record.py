@@ -28,19 +28,31 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                        "or --seconds; the file appears only when the recording is complete.")
     p.add_argument("--camera", type=camera, default="0", metavar="N|URL",
                    help="camera index, or a phone's stream URL (http://PHONE-IP:8080/video) (default 0)")
-    p.add_argument("--out", required=True, metavar="FILE.mp4", help="where to save the clip (.mp4 or .avi)")
+    p.add_argument("--out", required=True, metavar="FILE.mp4",
+                   help="where to save the clip (.mp4 or .avi; with --landmarks-only, .npz)")
     p.add_argument("--seconds", type=SECONDS, default=None, help="stop after this long (default: Ctrl-C)")
     p.add_argument("--countdown", type=integer(0, 60), default=3, help="seconds of countdown first (default 3)")
     p.add_argument("--fps", type=number(0, 240, lo_open=True), default=None,
                    help="frame rate to write (default: the camera's)")
+    p.add_argument("--landmarks-only", action="store_true",
+                   help="keep the tracked hand landmarks and their times (FILE.npz, kilobytes), never the "
+                        "picture: no face is kept; `replay FILE.npz` replays it with no MediaPipe run")
+    p.add_argument("--no-mirror", dest="mirror", action="store_false",
+                   help="with --landmarks-only: track the picture as the camera gives it (default: mirrored, "
+                        "as replay and play see it)")
+    p.add_argument("--model", default=None, help="with --landmarks-only: hand_landmarker.task to use")
     p.set_defaults(run=run)
 
 
-def check_out(path: str | Path) -> Path:
-    """The output path, if its suffix is a video we write and its folder exists; else a UserError."""
+def check_out(path: str | Path, landmarks: bool = False) -> Path:
+    """The output path, if its suffix is a video we write (or .npz, for landmarks) and its folder
+    exists; else a UserError."""
     out = Path(path).expanduser()
-    if out.suffix.lower() not in SUFFIXES:
-        raise UserError(f"--out {out}: name the clip .mp4 or .avi, e.g. --out class.mp4")
+    if landmarks and out.suffix.lower() != ".npz":
+        raise UserError(f"--out {out}: name a landmarks file .npz, e.g. --out class.npz")
+    if not landmarks and out.suffix.lower() not in SUFFIXES:
+        raise UserError(f"--out {out}: name the clip .mp4 or .avi, e.g. --out class.mp4"
+                        + (" (or .npz with --landmarks-only)" if out.suffix.lower() == ".npz" else ""))
     if not out.parent.is_dir():
         raise UserError(f"--out {out}: the folder {out.parent} does not exist: create it or pick another")
     if out.is_dir():
@@ -89,6 +101,34 @@ def write_clip(frames: Iterable[np.ndarray], out: Path, fps: float,
     return count, why
 
 
+def write_landmarks(frames: Iterable[np.ndarray], out: Path, fps: float, mirror: bool, tracker, name: str,
+                    keep_on: tuple[type[BaseException], ...] = (KeyboardInterrupt,)) -> tuple[int, str]:
+    """Track BGR frames (frame k at k / fps, as a clip's) and keep only their landmarks in `out`,
+    atomically; returns (frames kept, why it ended early or ''). Ctrl-C keeps what was tracked."""
+    import cv2
+
+    from gesture_gym.vision.frames import Frame
+    from gesture_gym.vision.landmarks import LandmarksLog
+
+    log: LandmarksLog | None = None
+    why = ""
+    try:
+        for k, bgr in enumerate(frames):
+            rgb = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+            if mirror:
+                rgb = np.ascontiguousarray(rgb[:, ::-1])
+            if log is None:
+                log = LandmarksLog(fps, rgb.shape[1], rgb.shape[0], mirror, name, extra={"num_hands": 1})
+            log.add(tracker.track(Frame(rgb, k / fps, k)))
+    except keep_on as exc:
+        why = str(exc) or type(exc).__name__
+    if log is None or not log.frames:
+        raise UserError("no picture was recorded: check the camera, or record for longer")
+    log.frame_count = len(log.frames)
+    log.save(out)
+    return len(log.frames), why
+
+
 def paced(camera, fps: float, seconds: float | None, stall_after: float = 2.0) -> Iterator[np.ndarray]:
     """The camera's newest picture (BGR) at each 1 / fps tick of the wall clock, for `seconds`."""
     import cv2
@@ -116,9 +156,14 @@ def run(args: argparse.Namespace) -> int:
     from gesture_gym.vision.frames import CameraSource, CameraStalled
     from gesture_gym.vision.stream import camera_spec
 
-    out = check_out(args.out)
+    out = check_out(args.out, landmarks=args.landmarks_only)
     if args.seconds is not None and not args.seconds > 0:
         raise UserError(f"--seconds {args.seconds}: record for more than 0 seconds")
+    if args.landmarks_only:
+        from gesture_gym.vision.model import load_model
+        from gesture_gym.vision.tracker import HandTracker
+
+        model = load_model(args.model)  # a missing or bad model: one line before the camera opens
     camera = CameraSource(camera_spec(args.camera), mirror=False)  # a missing camera: one line, nothing written
     fps = float(args.fps or camera.fps)
     say = sys.stderr.write
@@ -129,9 +174,14 @@ def run(args: argparse.Namespace) -> int:
             time.sleep(1.0)
         say(f"\rREC  {camera.name} -> {out}  ({fps:g} fps; Ctrl-C to stop)\n")
         started = time.monotonic()
-        count, why = write_clip(paced(camera, fps, args.seconds), out, fps,
-                                on_frame=lambda k: k % int(fps) == 0 and say(f"\r{k / fps:6.1f} s"),
-                                keep_on=(KeyboardInterrupt, CameraStalled))
+        if args.landmarks_only:
+            with HandTracker(model, num_hands=1) as tracker:
+                count, why = write_landmarks(paced(camera, fps, args.seconds), out, fps, args.mirror, tracker,
+                                             camera.name, keep_on=(KeyboardInterrupt, CameraStalled))
+        else:
+            count, why = write_clip(paced(camera, fps, args.seconds), out, fps,
+                                    on_frame=lambda k: k % int(fps) == 0 and say(f"\r{k / fps:6.1f} s"),
+                                    keep_on=(KeyboardInterrupt, CameraStalled))
     finally:
         camera.close()
     if why and why != "KeyboardInterrupt":

@@ -5,10 +5,12 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from pathlib import Path
 
 from gesture_gym.commands.checks import SEED
 from gesture_gym.commands.mapper_args import add_mapper_args, hand_options
 from gesture_gym.envs import ENVS, get_spec
+from gesture_gym.errors import UserError
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -17,7 +19,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         description="Replay a recorded clip through the hand pipeline, with no window. Writes "
         "DIR/results.json (per-step actions and rewards) and DIR/replay.mp4 (annotated).",
     )
-    p.add_argument("video", help="a video file (mp4, avi, webm) or a still image")
+    p.add_argument("video", help="a video file (mp4, avi, webm), a still image, or a landmarks file (.npz, "
+                   "from `record --landmarks-only`: replayed with no MediaPipe run)")
     p.add_argument("--env", default="pendulum", help=f"one of {', '.join(ENVS)} (default pendulum)")
     p.add_argument("--seed", type=SEED, default=0, help="seed of the first episode (default 0)")
     p.add_argument("--out", default="out/replay", help="output folder (default out/replay)")
@@ -29,6 +32,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--allow-partial", action="store_true",
                    help="accept a damaged or cut clip: replay what decodes and exit 0 (results.json "
                         "says partial); default: the same results, exit 2")
+    p.add_argument("--keep-landmarks", default=None, metavar="FILE.npz",
+                   help="also keep the tracked landmarks (no picture) in FILE.npz, to replay later")
     add_mapper_args(p)
     p.set_defaults(run=run)
 
@@ -40,7 +45,8 @@ def run(args: argparse.Namespace) -> int:
     spec = get_spec(args.env)
     opts = ReplayOptions(video=args.video, env=spec.name, hand=hand_options(args, spec.name), seed=args.seed,
                          out=args.out, mirror=args.mirror, model=args.model,
-                         write_video=args.write_video, allow_partial=args.allow_partial)
+                         write_video=args.write_video, allow_partial=args.allow_partial,
+                         keep_landmarks=args.keep_landmarks and str(check_landmarks_out(args.keep_landmarks)))
     r = run_replay(opts)
     video = " and replay.mp4" if opts.write_video else ""
     sys.stdout.write(
@@ -48,3 +54,17 @@ def run(args: argparse.Namespace) -> int:
         f"{r['env']}: episode return {r['episode_return']:.1f}; wrote {opts.out}/results.json{video}\n"
     )
     return 0
+
+
+def check_landmarks_out(path: str) -> Path:
+    """Where a landmarks file goes: a .npz name in a folder that exists, or a UserError."""
+    from gesture_gym.vision.landmarks import SUFFIX
+
+    out = Path(path).expanduser()
+    if out.suffix.lower() != SUFFIX:
+        raise UserError(f"{path}: name a landmarks file {SUFFIX}, e.g. class.npz")
+    if not out.parent.is_dir():
+        raise UserError(f"{path}: the folder {out.parent} does not exist: create it or pick another")
+    if out.is_dir():
+        raise UserError(f"{path} is a folder: give a file name such as {out / 'hands.npz'}")
+    return out

@@ -21,11 +21,9 @@ from gesture_gym.game.options import HandOptions
 from gesture_gym.game.plans import HUMANS
 from gesture_gym.outputs import check_output
 from gesture_gym.progress import Progress
+from gesture_gym.replay.inputs import open_input
 from gesture_gym.replay.recorder import VideoRecorder, solo_frame
-from gesture_gym.vision.frames import VideoSource, open_file
-from gesture_gym.vision.model import load_model
-from gesture_gym.vision.tracker import HandTracker
-from gesture_gym.vision.worker import tracked
+from gesture_gym.vision.landmarks import LandmarksLog
 
 PLAYER = HUMANS[0]
 
@@ -41,6 +39,7 @@ class ReplayOptions:
     model: str | None = None
     write_video: bool = True
     allow_partial: bool = False  # a damaged or cut clip: exit 0 all the same (results say partial)
+    keep_landmarks: str | None = None  # also write the tracked landmarks here (.npz)
     progress: bool | None = None  # None: when stderr is a terminal
 
 
@@ -64,62 +63,59 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     for name in ("results.json", "replay.mp4"):  # the clip, a FIFO or a device under either name
         check_output(out / name, "--out", [opts.video, opts.model], folder_made=True)
     check_out_dir(out)
-    try:
-        source = open_file(opts.video, mirror=opts.mirror)  # a file only: "5" is not camera 5
-    except UserError as exc:
-        hint = "; for a camera use `gesture-gym play --camera N`" if opts.video.strip().isdigit() else ""
-        raise UserError(f"{exc}{hint}") from None
+    clip = open_input(opts)
     turn = solo_turn(spec.name, opts.seed)  # the game's own stepping: a replay is what a class saw
     arena = turn.lanes[0].arena
     controller = HandController(spec, arena.env.action_space, opts.hand.mapping, opts.hand.mapper,
-                                aspect=source.width / source.height)
+                                aspect=clip.width / clip.height)
     if opts.hand.calibrate is not None:
         controller.start_calibration(opts.hand.calibrate)
-    model = load_model(opts.model)
-    recorder = VideoRecorder(out / "replay.mp4", source.fps) if opts.write_video else None
+    kept = LandmarksLog(clip.fps, clip.width, clip.height, opts.mirror, Path(opts.video).name,
+                        clip.frame_count) if opts.keep_landmarks else None
+    recorder = VideoRecorder(out / "replay.mp4", clip.fps) if opts.write_video else None
     frames = frames_with_hand = 0
     env_rgb, env_version = None, -1
     ok = False
-    bar = Progress(source.frame_count, "replay", enabled=opts.progress)
+    bar = Progress(clip.frame_count, "replay", enabled=opts.progress)
     try:
-        with HandTracker(model, num_hands=1) as tracker:
-            # a worker thread pays off only when there is drawing and encoding to overlap
-            pairs = tracked(source, tracker) if recorder else ((f, tracker.track(f)) for f in source)
-            # closed before the tracker is: a worker still inside MediaPipe when Ctrl-C tears the
-            # tracker down aborts the process (SIGABRT) instead of exiting 130
-            with contextlib.closing(pairs):
-                for frame, hf in pairs:
-                    hand = hf.hands[0].landmarks if hf.hands else None
-                    decision = controller.decide(hf.t, hand)
-                    turn.observe(hf.t, PLAYER, decision)
-                    frames += 1
-                    frames_with_hand += hand is not None
-                    if recorder is not None:
-                        if arena.version != env_version:
-                            env_rgb, env_version = arena.render(), arena.version
-                        recorder.write(solo_frame(spec, frame.rgb, hf, decision, arena, env_rgb))
-                    bar.update(1, ret=arena.episode.ret)
+        # closed before the tracker is: a worker still inside MediaPipe when Ctrl-C tears the
+        # tracker down aborts the process (SIGABRT) instead of exiting 130
+        with clip, contextlib.closing(clip.pairs(overlap=recorder is not None)) as pairs:
+            for rgb, hf in pairs:
+                hand = hf.hands[0].landmarks if hf.hands else None
+                decision = controller.decide(hf.t, hand)
+                turn.observe(hf.t, PLAYER, decision)
+                frames += 1
+                frames_with_hand += hand is not None
+                if kept is not None:
+                    kept.add(hf)
+                if recorder is not None:
+                    if arena.version != env_version:
+                        env_rgb, env_version = arena.render(), arena.version
+                    recorder.write(solo_frame(spec, rgb, hf, decision, arena, env_rgb))
+                bar.update(1, ret=arena.episode.ret)
         if frames == 0:
             raise UserError(f"{opts.video} has no frames that decode: check the file, or record a new clip")
         ok = True
     finally:
         bar.close()
-        source.close()
         arena.close()
         if recorder is not None:
             recorder.finish(ok)
-    results = _results(opts, spec, source.fps, turn, controller, frames, frames_with_hand)
-    partial = isinstance(source, VideoSource) and source.partial
-    if partial:
-        results["partial"] = {"frames_read": source.frames_read, "frame_count": source.frame_count}
+    results = _results(opts, spec, clip.fps, turn, controller, frames, frames_with_hand)
+    if clip.partial:
+        results["partial"] = {"frames_read": clip.frames_read, "frame_count": clip.frame_count}
+    if kept is not None:
+        kept.frames_read = clip.frames_read if clip.partial else None
+        kept.save(opts.keep_landmarks)
     atomic.write_json(out / "results.json", results)
     if not opts.write_video:
         (out / "replay.mp4").unlink(missing_ok=True)  # an older run's video would not match these results
-    if partial:
+    if clip.partial:
         if not opts.allow_partial:
-            raise UserError(f"{source.damage_line()}: {out / 'results.json'} is marked partial; "
+            raise UserError(f"{clip.damage_line()}: {out / 'results.json'} is marked partial; "
                             "pass --allow-partial to accept it")
-        sys.stderr.write(f"gesture-gym replay: warning: {source.damage_line()}\n")
+        sys.stderr.write(f"gesture-gym replay: warning: {clip.damage_line()}\n")
     return results
 
 
