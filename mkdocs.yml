@@ -47,6 +47,7 @@ nav:
   - Teach with it:
       - The 45-minute lesson: teach/lesson-plan.md
       - After class, the report: teach/report.md
+      - What is kept of a class: data.md
       - The game: play.md
       - Ratings and matchmaking: ratings.md
       - The envs:

@@ -22,7 +22,8 @@ from gesture_gym.vision.model import load_model
 from gesture_gym.vision.tracker import HandTracker
 
 ASSETS = Path(__file__).resolve().parents[1] / "assets"
-SHIPPED = [ASSETS / "demo_open_close.mp4", ASSETS / "truth" / "roll_sweep.mp4", ASSETS / "truth" / "position_sweep.mp4"]
+SHIPPED = [ASSETS / "demo_open_close.mp4", ASSETS / "truth" / "roll_sweep.mp4",
+           ASSETS / "truth" / "position_sweep.mp4"]
 
 
 def _both(tmp_path: Path, clip: Path, **kw) -> tuple[dict, dict, Path]:
@@ -160,7 +161,8 @@ def test_ctrl_c_keeps_the_landmarks_and_an_error_leaves_nothing(tmp_path) -> Non
 
     with HandTracker(load_model(None)) as tracker:
         kept = tmp_path / "kept.npz"
-        assert write_landmarks(stops(KeyboardInterrupt()), kept, 30.0, True, tracker, "cam") == (8, "KeyboardInterrupt")
+        got = write_landmarks(stops(KeyboardInterrupt()), kept, 30.0, True, tracker, "cam")
+        assert got == (8, "KeyboardInterrupt")
     assert len(landmarks.load(kept).frames) == 8
     with HandTracker(load_model(None)) as tracker, pytest.raises(OSError):
         write_landmarks(stops(OSError("camera gone")), tmp_path / "lost.npz", 30.0, True, tracker, "cam")

@@ -57,14 +57,10 @@ def run(args: argparse.Namespace) -> int:
 
 
 def check_landmarks_out(path: str) -> Path:
-    """Where a landmarks file goes: a .npz name in a folder that exists, or a UserError."""
+    """A landmarks file's name: .npz, or a UserError."""
     from gesture_gym.vision.landmarks import SUFFIX
 
     out = Path(path).expanduser()
     if out.suffix.lower() != SUFFIX:
         raise UserError(f"{path}: name a landmarks file {SUFFIX}, e.g. class.npz")
-    if not out.parent.is_dir():
-        raise UserError(f"{path}: the folder {out.parent} does not exist: create it or pick another")
-    if out.is_dir():
-        raise UserError(f"{path} is a folder: give a file name such as {out / 'hands.npz'}")
-    return out
+    return out  # the rest (folder, special files, inputs) is run_replay's check_output

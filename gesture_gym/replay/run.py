@@ -62,6 +62,7 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     out = Path(opts.out)
     for name in ("results.json", "replay.mp4"):  # the clip, a FIFO or a device under either name
         check_output(out / name, "--out", [opts.video, opts.model], folder_made=True)
+    check_output(opts.keep_landmarks, "--keep-landmarks", [opts.video, opts.model, out / "results.json"])
     check_out_dir(out)
     clip = open_input(opts)
     turn = solo_turn(spec.name, opts.seed)  # the game's own stepping: a replay is what a class saw
