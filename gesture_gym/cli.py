@@ -19,7 +19,7 @@ from gesture_gym.errors import UserError, printable
 STAGES = (
     ("before class", ("model", "cameras", "demo", "record")),
     ("in class", ("play",)),
-    ("after class", ("report", "league", "ratings")),
+    ("after class", ("report", "league", "ratings", "dataset")),
     ("agents: train your own, check them, rank them", ("train", "eval", "ladder", "sweep", "replay")),
 )
 COMMANDS = tuple(name for _, names in STAGES for name in names)

@@ -10,7 +10,7 @@ from pathlib import Path
 from gesture_gym.agents import formats
 from gesture_gym.commands.checks import SECONDS, SEED, camera, check_output_file, integer, number
 from gesture_gym.commands.mapper_args import add_mapper_args, hand_options
-from gesture_gym.envs import ENVS
+from gesture_gym.envs import ENVS, get_spec
 from gesture_gym.game import modes as game_modes
 from gesture_gym.ui.keys import keys_text
 
@@ -92,6 +92,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--screenshot", default=None, metavar="PNG", help="save the last frame on quit")
     p.add_argument("--results", default=None, metavar="JSON",
                    help="write what happened (per-step actions and rewards, scores, outcome)")
+    p.add_argument("--dataset", default=None, metavar="NAME",
+                   help="keep the hands' play (observations, actions, rewards) in the Minari dataset NAME "
+                        "in the data folder, on quitting (see `gesture-gym dataset`)")
     p.add_argument("--scoreboard", default=None, metavar="FILE",
                    help="the scoreboard database (default: scoreboard.sqlite3 in the data folder)")
     p.add_argument("--gestures", action=argparse.BooleanOptionalAction, default=None,
@@ -158,6 +161,10 @@ def run(args: argparse.Namespace) -> int:
     inputs = [_video(args.video), args.model, args.scoreboard, *agent_inputs([*args.policy, *league])]
     check_output_file(args.results, "--results", inputs)  # before the match, not after it
     check_output_file(args.screenshot, "--screenshot", [*inputs, args.results])
+    if args.dataset is not None:
+        from gesture_gym.datasets.store import check_dataset
+
+        check_dataset(args.dataset, get_spec(args.env).name)
     if league:
         match = replace(match, agents=len(league))
     from gesture_gym.vision.stream import camera_spec
@@ -167,7 +174,8 @@ def run(args: argparse.Namespace) -> int:
     game = GameOptions(match=match, hand=hand, policy=policy, league=league, countdown=args.countdown,
                        names=tuple(args.names), train_budget=args.train_budget,
                        agent_level=args.agent_level, agent_delay_ms=delay, results=args.results,
-                       gestures=gestures, fit_rounds=args.rounds is None, reaction=args.reaction)
+                       gestures=gestures, fit_rounds=args.rounds is None, reaction=args.reaction,
+                       dataset=args.dataset)
     opts = LiveOptions(
         game=game, camera=camera, video=_video(args.video), mirror=args.mirror, model=args.model,
         fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,

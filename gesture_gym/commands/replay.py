@@ -34,6 +34,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         "says partial); default: the same results, exit 2")
     p.add_argument("--keep-landmarks", default=None, metavar="FILE.npz",
                    help="also keep the tracked landmarks (no picture) in FILE.npz, to replay later")
+    p.add_argument("--dataset", default=None, metavar="NAME",
+                   help="append the hand's episodes to the Minari dataset NAME in the data folder "
+                        "(made if new; see `gesture-gym dataset`)")
+    p.add_argument("--player", default="", metavar="NAME",
+                   help="the player's name in the dataset (default: the clip's name)")
     add_mapper_args(p)
     p.set_defaults(run=run)
 
@@ -46,7 +51,8 @@ def run(args: argparse.Namespace) -> int:
     opts = ReplayOptions(video=args.video, env=spec.name, hand=hand_options(args, spec.name), seed=args.seed,
                          out=args.out, mirror=args.mirror, model=args.model,
                          write_video=args.write_video, allow_partial=args.allow_partial,
-                         keep_landmarks=args.keep_landmarks and str(check_landmarks_out(args.keep_landmarks)))
+                         keep_landmarks=args.keep_landmarks and str(check_landmarks_out(args.keep_landmarks)),
+                         dataset=args.dataset, player=args.player)
     r = run_replay(opts)
     video = " and replay.mp4" if opts.write_video else ""
     sys.stdout.write(

@@ -72,6 +72,7 @@ class Arena:
     def step(self, action: np.ndarray | int) -> tuple[float, bool]:
         """Step once; if the episode ends, start the next one. Returns (reward, episode_ended)."""
         self.obs, reward, terminated, truncated, self.info = self.env.step(action)
+        self.stepped_obs = self.obs  # what the step gave, before a reset replaces self.obs
         ep = self.episode
         ep.ret += float(reward)
         ep.steps += 1

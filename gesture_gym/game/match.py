@@ -25,6 +25,7 @@ from gesture_gym.game.modes import Mode, plan_turns
 from gesture_gym.game.outcome import Outcome, decide
 from gesture_gym.game.plans import AGENT, UNLIMITED_SECONDS, LanePlan, TurnPlan, is_agent
 from gesture_gym.game.scoring import Score
+from gesture_gym.game.transitions import Transitions
 
 
 @dataclass
@@ -76,6 +77,7 @@ class Lane:
         self.records: list[StepRecord] = []
         self.observations: list[list[float]] = []  # per step: the observation acted on (for plots)
         self.driver_actions: list[dict[str, list[float]]] = []  # per step: each driver's own action
+        self.transitions = Transitions()  # every step at full precision, for datasets
         self.applied = limits.centre()  # the action last sent to the env
         # each driver's last (limited) action; the rate limit starts everyone from the centre
         self.last: dict[str, object] = {p: self.applied for p in plan.drivers}
@@ -202,8 +204,11 @@ class Turn:
                 lane.driver_actions.append({p: action_as_list(a) for p, a in actions})
             obs = lane.arena.obs
             episode = len(lane.arena.episodes) - 1
+            seed = lane.arena.episode.seed
             reward, ended = lane.arena.step(action)
             terminated = ended and lane.arena.episodes[-2].terminated
+            truncated = ended and not terminated
+            lane.transitions.add(seed, obs, action, reward, terminated, truncated, lane.arena.stepped_obs)
             lane.score.add(obs, reward, terminated, lane.arena.info)
             lane.observations.append([float(v) for v in np.ravel(obs)])
             human = next((self.decisions[p] for p in lane.plan.drivers if not is_agent(p)), None)

@@ -328,6 +328,8 @@ class GameApp(SceneStack):
             save_results(self.session, now)
         if self.session.turn is not None:
             self.session.turn.close()  # kept: the report holds a turn cut short
+        if self.session.kept_play is not None:
+            self.session.kept_play.write()
         if self.trainer is not None:
             self.trainer.stop()
 

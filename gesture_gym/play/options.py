@@ -28,6 +28,7 @@ class GameOptions:
     agent_level: int | None = None  # the agent ladder's level (None: the shipped agent)
     agent_delay_ms: float = 0.0  # the agent acts on what it saw this long ago
     results: str | None = None  # the results JSON: each round's pictures are saved beside it
+    dataset: str | None = None  # the human lanes' episodes go to this dataset on quitting (datasets/)
     gestures: bool = False  # hands-free commands from held gestures (gesture_gym/control/gestures.py)
     reaction: bool = False  # --reaction: the window opens on the reaction check
     fit_rounds: bool = False  # the rounds were not asked for: on a clip's clock, play those it fills

@@ -30,6 +30,7 @@ from gesture_gym.game.trajectory import PlayerTrack
 from gesture_gym.play import events
 from gesture_gym.play.calibrating import Calibrating
 from gesture_gym.play.events import Event
+from gesture_gym.play.keep_play import PlayKept
 from gesture_gym.play.options import STALL_AFTER, GameOptions
 from gesture_gym.play.players import Human, Metrics
 from gesture_gym.play.round_record import RoundRecord, turn_report
@@ -66,6 +67,8 @@ class Session(Calibrating, RoundRecord):
         self.trained: Opponent | None = None  # the agent trained in this window
         self.calib_start = self.calib_timeout = 0.0
         self.agent_level: int | None = opts.agent_level  # L changes it
+        env = envs.get_spec(opts.match.env).name
+        self.kept_play = PlayKept(opts.dataset, env) if opts.dataset else None  # play --dataset NAME
         self.setup(opts.match.env)
 
     # ---- setting up ---------------------------------------------------------------------------
@@ -206,6 +209,9 @@ class Session(Calibrating, RoundRecord):
         for i, lane in enumerate(turn.lanes):
             self.snapshots[lane.plan.owner] = snapshot(lane, i)
         self.keep_tracks(turn)
+        if self.kept_play is not None and self.spec.name == self.kept_play.env:
+            mappings = {h.id: h.hand.mapping for h in self.humans if h.hand is not None}
+            self.kept_play.add_turn(len(self.turns_played), turn, self.match.names, mappings)
         self.match.finish(turn)
         self.emit(events.TURN_OVER, now, round=turn.plan.round, turn=turn.plan.turn)
         r = turn.plan.round
@@ -220,6 +226,8 @@ class Session(Calibrating, RoundRecord):
         """Forget the turn just finished (R on its banner plays it again)."""
         self.match.index -= 1
         self.match.results.pop()
+        if self.kept_play is not None:
+            self.kept_play.undo(len(self.turns_played))
         self.turns_played.pop()
         self.turns_context.pop()
 

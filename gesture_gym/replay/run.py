@@ -40,6 +40,8 @@ class ReplayOptions:
     write_video: bool = True
     allow_partial: bool = False  # a damaged or cut clip: exit 0 all the same (results say partial)
     keep_landmarks: str | None = None  # also write the tracked landmarks here (.npz)
+    dataset: str | None = None  # append the hand's episodes to this Minari dataset (gesture_gym.datasets)
+    player: str = ""  # the player's name in the dataset (default: the clip's name)
     progress: bool | None = None  # None: when stderr is a terminal
 
 
@@ -64,6 +66,10 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
         check_output(out / name, "--out", [opts.video, opts.model], folder_made=True)
     check_output(opts.keep_landmarks, "--keep-landmarks", [opts.video, opts.model, out / "results.json"])
     check_out_dir(out)
+    if opts.dataset is not None:
+        from gesture_gym.datasets.store import check_dataset
+
+        check_dataset(opts.dataset, spec.name)
     clip = open_input(opts)
     turn = solo_turn(spec.name, opts.seed)  # the game's own stepping: a replay is what a class saw
     arena = turn.lanes[0].arena
@@ -112,6 +118,14 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     atomic.write_json(out / "results.json", results)
     if not opts.write_video:
         (out / "replay.mp4").unlink(missing_ok=True)  # an older run's video would not match these results
+    if opts.dataset is not None and not (clip.partial and not opts.allow_partial):
+        from gesture_gym.datasets import Played, save_lane
+
+        name = Path(opts.video).name
+        played = Played(opts.player or Path(opts.video).stem, controller.mapping, "replay", name)
+        added = save_lane(opts.dataset, spec.name, turn.lanes[0], played)
+        sys.stderr.write(f"gesture-gym replay: {added} episode{'s' if added != 1 else ''} added to dataset "
+                         f"{opts.dataset!r}\n")
     if clip.partial:
         if not opts.allow_partial:
             raise UserError(f"{clip.damage_line()}: {out / 'results.json'} is marked partial; "
