@@ -2,6 +2,8 @@
 delay-trained agents on Pendulum, each match a real versus round of the game (Match, Turn, limits).
 
     .venv/bin/python bench/ratings.py [--matches 1200] [--warmup 300] [--fair-rounds 40] [--seed 1]
+                                      [--log MATCHES.json] [--prior policies/ladder/pendulum-ratings.json]
+    .venv/bin/python bench/ratings.py --replay MATCHES.json [--model pl|bt|tm] [--beta B] [--warmup 300]
 
 Students: gesture_gym.agents.simulated at reaction delays 0-300 ms (every 50 ms), each with a steady
 and a shaky hand (motor noise 0.15 and 0.3 of the full torque). Agents: ladder levels 1-5, each
@@ -26,6 +28,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+from openskill.models import BradleyTerryFull, PlackettLuce, ThurstoneMostellerFull
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
@@ -46,6 +49,7 @@ from gesture_gym.play.rated import HANDICAPS_MS  # noqa: E402
 from gesture_gym.resources import policies_dir  # noqa: E402
 
 ENV = "pendulum"
+MODELS = {"pl": PlackettLuce, "bt": BradleyTerryFull, "tm": ThurstoneMostellerFull}
 DELAYS = (0, 50, 100, 150, 200, 250, 300)
 NOISES = (0.15, 0.3)
 FAIR_DELAYS = (100, 200, 300)
@@ -130,6 +134,20 @@ def calibration(rows: list[tuple[float, float]], title: str) -> bool:
     return ok
 
 
+def replay(args: argparse.Namespace) -> None:
+    """Rate a saved log again with another model: its calibration, nothing played."""
+    import gesture_gym.game.ratings as rating_model
+
+    rows = json.loads(args.replay.read_text())
+    log = [(Competitor(a, al, "player"), Competitor(b, bl, "agent"), float(x)) for a, al, b, bl, x in rows]
+    rating_model.MODEL = MODELS[args.model](**({} if args.beta is None else {"beta": args.beta}))
+    print(f"bench/ratings.py --replay {args.replay.name} --model {args.model} --beta {args.beta}: "
+          f"{len(log)} matches")
+    rated, _ = predicted(log)
+    calibration(rated, "calibration, every match (ratings from nothing)")
+    calibration(rated[args.warmup:], f"calibration, after the first {args.warmup} matches")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--matches", type=int, default=1200)
@@ -137,12 +155,22 @@ def main() -> None:
     ap.add_argument("--fair-rounds", type=int, default=40)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--log", type=Path, default=None, metavar="JSON", help="write the matches played here")
+    ap.add_argument("--replay", type=Path, default=None, metavar="JSON",
+                    help="rate a --log of matches again instead of playing (with --model, --beta)")
+    ap.add_argument("--model", choices=sorted(MODELS), default="pl",
+                    help="with --replay: openskill's Plackett-Luce (the game's), Bradley-Terry, "
+                         "Thurstone-Mosteller")
+    ap.add_argument("--beta", type=float, default=None,
+                    help="with --replay: the model's beta (default its own)")
     ap.add_argument("--prior", type=Path, default=None, metavar="JSON",
                     help="write the agents' ratings here (policies/ladder/pendulum-ratings.json: the game's "
                          "starting ratings for them)")
     args = ap.parse_args()
     if args.matches < 1 or not 0 <= args.warmup < args.matches or args.fair_rounds < 1:
         sys.exit("bench/ratings.py: --matches >= 1, 0 <= --warmup < --matches, --fair-rounds >= 1")
+    if args.replay is not None:
+        replay(args)
+        return
     t0 = time.perf_counter()
     rng = np.random.default_rng(args.seed)
     pool = agents()
