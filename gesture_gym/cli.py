@@ -20,7 +20,8 @@ STAGES = (
     ("before class", ("model", "cameras", "demo", "record")),
     ("in class", ("play",)),
     ("after class", ("report", "league", "ratings", "dataset")),
-    ("agents: train your own, check them, rank them", ("train", "eval", "ladder", "sweep", "replay")),
+    ("agents: train your own, check them, rank them",
+     ("train", "eval", "ladder", "sweep", "replay", "clone")),
 )
 COMMANDS = tuple(name for _, names in STAGES for name in names)
 DESCRIPTION = ("Steer a Gymnasium env with your hand in front of a webcam (or the keys and the mouse)\n"

@@ -7,7 +7,7 @@ import os
 import sys
 from pathlib import Path
 
-from gesture_gym.commands.checks import SEED
+from gesture_gym.commands.checks import SECONDS, SEED
 from gesture_gym.commands.mapper_args import add_mapper_args, hand_options
 from gesture_gym.envs import ENVS, get_spec
 from gesture_gym.errors import UserError
@@ -39,6 +39,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         "(made if new; see `gesture-gym dataset`)")
     p.add_argument("--player", default="", metavar="NAME",
                    help="the player's name in the dataset (default: the clip's name)")
+    p.add_argument("--takeover", type=SECONDS, default=None, metavar="S",
+                   help="'what would it do?': at S seconds an agent takes over from the hand's exact state; "
+                        "results.json and DIR/takeover.png show both futures")
+    p.add_argument("--agent", default=None, metavar="POLICY",
+                   help="with --takeover: the agent (a policy file, a kept agent's name such as a class "
+                        "clone; default: the env's shipped agent)")
     add_mapper_args(p)
     p.set_defaults(run=run)
 
@@ -52,7 +58,10 @@ def run(args: argparse.Namespace) -> int:
                          out=args.out, mirror=args.mirror, model=args.model,
                          write_video=args.write_video, allow_partial=args.allow_partial,
                          keep_landmarks=args.keep_landmarks and str(check_landmarks_out(args.keep_landmarks)),
-                         dataset=args.dataset, player=args.player)
+                         dataset=args.dataset, player=args.player, takeover=args.takeover,
+                         takeover_policy=args.agent)
+    if args.agent is not None and args.takeover is None:
+        raise UserError("--agent is the agent of --takeover S: give --takeover too")
     r = run_replay(opts)
     video = " and replay.mp4" if opts.write_video else ""
     sys.stdout.write(

@@ -115,6 +115,7 @@ def policy_opponent(env_name: str, path: str | Path) -> Opponent:
     from gesture_gym.agents.policy import load_policy
 
     policy = load_policy(path, env_name)
+    path = getattr(policy, "path", None) or path  # a kept agent's bare name, resolved to its file
     probe = envs.spaces(env_name)
     obs_shape, space = probe.observation.shape, probe.action
     low = np.asarray(getattr(policy, "low", space.low))
@@ -130,6 +131,9 @@ def policy_opponent(env_name: str, path: str | Path) -> Opponent:
     note = f"trained on {trained}" if trained else "trained on an unknown env"
     if trained != envs.get_spec(env_name).name:  # `Pendulum-v1` is the pendulum preset
         note += f": off its training conditions on {env_name}"
+    if manifest.get("algorithm") == "behaviour cloning":  # gesture-gym clone: the class's own play
+        return Opponent("the class", policy.act, f"a clone of {manifest.get('clone', {}).get('dataset', '?')}",
+                        trained, agent(path, f"class {Path(path).name}"))
     return Opponent("DDPG agent", policy.act, note, trained, agent(path, f"DDPG {Path(path).name}"))
 
 

@@ -42,6 +42,8 @@ class ReplayOptions:
     keep_landmarks: str | None = None  # also write the tracked landmarks here (.npz)
     dataset: str | None = None  # append the hand's episodes to this Minari dataset (gesture_gym.datasets)
     player: str = ""  # the player's name in the dataset (default: the clip's name)
+    takeover: float | None = None  # seconds: from then on an agent plays too, from the hand's state
+    takeover_policy: str | None = None  # that agent (default: the env's shipped one); a clone's name too
     progress: bool | None = None  # None: when stderr is a terminal
 
 
@@ -70,7 +72,16 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
         from gesture_gym.datasets.store import check_dataset
 
         check_dataset(opts.dataset, spec.name)
+    agent = None
+    if opts.takeover is not None:
+        from gesture_gym.game.opponents import load_opponent
+
+        agent = load_opponent(spec.name, opts.takeover_policy)  # a bad file: one line before the replay
     clip = open_input(opts)
+    if opts.takeover is not None and clip.frame_count and opts.takeover >= clip.frame_count / clip.fps:
+        clip.__exit__(None, None, None)
+        raise UserError(f"--takeover {opts.takeover:g}: the clip lasts {clip.frame_count / clip.fps:.2f} s; "
+                        "choose a time inside it")
     turn = solo_turn(spec.name, opts.seed)  # the game's own stepping: a replay is what a class saw
     arena = turn.lanes[0].arena
     controller = HandController(spec, arena.env.action_space, opts.hand.mapping, opts.hand.mapper,
@@ -112,6 +123,8 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     results = _results(opts, spec, clip.fps, turn, controller, frames, frames_with_hand)
     if clip.partial:
         results["partial"] = {"frames_read": clip.frames_read, "frame_count": clip.frame_count}
+    if agent is not None:
+        results["takeover"] = _takeover(opts, spec, turn.lanes[0], agent, out)
     if kept is not None:
         kept.frames_read = clip.frames_read if clip.partial else None
         kept.save(opts.keep_landmarks)
@@ -132,6 +145,21 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
                             "pass --allow-partial to accept it")
         sys.stderr.write(f"gesture-gym replay: warning: {clip.damage_line()}\n")
     return results
+
+
+def _takeover(opts: ReplayOptions, spec: envs.EnvSpec, lane, agent, out: Path) -> dict[str, Any]:
+    """Both futures from --takeover S, and their picture (DIR/takeover.png) where the env has a plot."""
+    from gesture_gym.game.trajectory import family_of, plot_data
+    from gesture_gym.replay.takeover import takeover
+
+    entry, tracks = takeover(spec.name, opts.seed, lane, float(opts.takeover), agent.act, agent.name)
+    if family_of(spec.name) is not None:
+        from gesture_gym.ui.round_plots import save_round_pictures
+
+        title = f"the hand until {entry['t']:g} s, then the hand (recorded) beside {agent.name}"
+        paths = save_round_pictures(out / "takeover", plot_data(spec.name, tracks, title))
+        entry["picture"] = paths["plot"].name
+    return entry
 
 
 def calibration_dict(calibration) -> dict[str, float] | list[dict[str, float]]:

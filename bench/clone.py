@@ -1,0 +1,72 @@
+"""The class clone on the shipped clips' dataset (#28): held-out action error against a constant action,
+and its return beside the humans' own.
+
+    .venv/bin/python bench/clone.py [--seeds 3] [--splits 5] [--best 1.0]
+
+Replays each shipped clip (assets/: the demo clip, the two ground-truth clips; Pendulum, roll mapping)
+once with MediaPipe keeping its landmarks, then replays the landmarks from `--seeds` env seeds into one
+dataset (in a temporary data folder), and runs `gesture-gym clone` on it for `--splits` split seeds:
+prints each run's held-out RMSE (N m) and the constant action's on the same episodes, and the returns
+of the clone and of the humans from the humans' own starts and lengths.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import os
+import sys
+import tempfile
+from contextlib import redirect_stderr, redirect_stdout
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=3, help="env seeds each clip is replayed from")
+    ap.add_argument("--splits", type=int, default=5, help="split seeds of the clone")
+    ap.add_argument("--best", type=float, default=1.0, help="clone --best SHARE")
+    args = ap.parse_args()
+    tmp = tempfile.mkdtemp(prefix="bench-clone-")
+    os.environ["GESTURE_GYM_DATA"] = tmp
+    from gesture_gym.cli import main as cli
+    from gesture_gym.replay.run import ReplayOptions, run_replay
+
+    clips = [REPO / "assets" / "demo_open_close.mp4", REPO / "assets" / "truth" / "roll_sweep.mp4",
+             REPO / "assets" / "truth" / "position_sweep.mp4"]
+    for clip in clips:
+        marks = Path(tmp) / f"{clip.stem}.npz"
+        run_replay(ReplayOptions(video=str(clip), out=f"{tmp}/r", write_video=False, keep_landmarks=str(marks),
+                                 progress=False))
+        for seed in range(args.seeds):
+            with redirect_stderr(io.StringIO()):
+                run_replay(ReplayOptions(video=str(marks), out=f"{tmp}/r", write_video=False, seed=100 * seed,
+                                         dataset="shipped", player=clip.stem, progress=False))
+    from gesture_gym.datasets import store
+
+    info = store.info("shipped")
+    print(f"dataset: {info.episodes} episodes, {info.steps} steps of {info.env} ({len(clips)} clips x "
+          f"{args.seeds} seeds)")
+    print(f"{'split':>5} {'held out':>8} {'clone RMSE':>10} {'const RMSE':>10} {'epochs':>7} "
+          f"{'clone ret':>9} {'human ret':>9} {'eval (100)':>10}")
+    for split in range(args.splits):
+        out = Path(tmp) / f"clone{split}.pt"
+        with redirect_stdout(io.StringIO()):
+            assert cli(["clone", "--dataset", "shipped", "--env", "pendulum", "--seed", str(split),
+                        "--best", str(args.best), "--out", str(out)]) == 0
+        m = json.loads(out.with_suffix(".json").read_text())
+        c = m["clone"]
+        half = 2.0  # Pendulum: torque in [-2, 2] N m
+        beside = c["on_the_humans_starts"]
+        print(f"{split:5d} {len(c['held_out_episodes']):8d} {c['held_out_mse'] ** 0.5 * half:10.3f} "
+              f"{c['constant_action_mse'] ** 0.5 * half:10.3f} {m['training']['best_epoch']:7d} "
+              f"{beside['clone_mean']:9.1f} {beside['humans_mean']:9.1f} {m['evaluation']['mean']:10.1f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
