@@ -107,6 +107,8 @@ class EnvSpec:
     axis_labels: tuple[str, ...] = ()
     competence: Competence | None = None  # when an agent trained in class may be challenged
     family: str = ""  # the env family, for score rules and the fallback policy ("" : the name's stem)
+    title: str = ""  # how the top bar names it ("": its name)
+    note: str = ""  # what a preset changes, for the info line
 
     def __post_init__(self) -> None:
         if not self.family:  # 'cartpole-gentle' -> 'cartpole', 'acrobot-discrete' -> 'acrobot'
@@ -131,18 +133,20 @@ CARTPOLE_TARGET = Competence(500.0, rule="share", share=0.8, episodes=10, basis=
 
 ENVS: dict[str, EnvSpec] = {
     "pendulum": EnvSpec("pendulum", "Pendulum-v1", {"g": 9.81}, "roll", unit="N·m",
-                        competence=PENDULUM_TARGET),
+                        competence=PENDULUM_TARGET, title="Pendulum  g 9.81"),
     "cartpole": EnvSpec("cartpole", CARTPOLE_CONTINUOUS_ID, {}, "position", unit="N", unit_scale=10.0,
-                        competence=CARTPOLE_TARGET),
+                        competence=CARTPOLE_TARGET, title="CartPole"),
     # gentler presets for the game (a longer pole, lower gravity, wider limits): median untouched
     # fall 2.14 s instead of 0.76 s (bench/presets.py, 200 seeds); Pendulum with g = 4 (about Mars' 3.7)
     "cartpole-gentle": EnvSpec(
         "cartpole-gentle", CARTPOLE_CONTINUOUS_ID,
         {"length": 1.5, "gravity": 4.9, "x_threshold": 3.6, "theta_threshold_deg": 24.0},
-        "position", unit="N", unit_scale=10.0, competence=CARTPOLE_TARGET,
+        "position", unit="N", unit_scale=10.0, competence=CARTPOLE_TARGET, title="CartPole  (gentle)",
+        note="gentle physics: pole 3 m, g 4.9, track 7.2 m, falls at 24 deg",
     ),
     "pendulum-gentle": EnvSpec("pendulum-gentle", "Pendulum-v1", {"g": 4.0}, "roll", unit="N·m",
-                               competence=PENDULUM_TARGET),
+                               competence=PENDULUM_TARGET, title="Pendulum  g 4  (gentle)",
+                               note="gentle physics: g 4.0 instead of 9.81"),
     "cartpole-discrete": EnvSpec(
         "cartpole-discrete", "CartPole-v1", {}, "position", discrete=True, unit="N", unit_scale=10.0,
         choices=("push left", "push right"),

@@ -13,6 +13,7 @@ import gymnasium as gym
 from gesture_gym import envs
 from gesture_gym.agents.delay import DelayedActor, delay_steps, manifest_delay, neutral_action
 from gesture_gym.errors import UserError
+from gesture_gym.game import families
 from gesture_gym.game.ladder import Level, ladder_priors, load_ladder, pick_level
 from gesture_gym.game.opponents import Opponent, default_policy, load_opponent, policy_opponent
 from gesture_gym.game.ratings import agent, with_prior
@@ -118,7 +119,7 @@ def value_source(env_name: str, level: Level | None, policy: str | None = None):
     """The policy file whose critic draws Pendulum's value map: the level's, or the agent's
     (`policy`, else the shipped one the game plays) if it has a critic, else the top of the
     ladder (the master); None off Pendulum or with none."""
-    if not env_name.startswith("pendulum"):
+    if not families.of_env(env_name).value_map:
         return None
     def candidates():  # the agent's file looked up only when the level has no critic
         if level is not None:

@@ -12,10 +12,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from gesture_gym import envs
 from gesture_gym.errors import UserError
-from gesture_gym.game.families.pendulum import PENDULUM_ANCHORS, pendulum_score
-
-CARTPOLE_STEPS = 500  # a full continuous-CartPole episode: 10 s balanced
+from gesture_gym.game import families
 
 
 def ladder_dir() -> Path:
@@ -26,14 +25,14 @@ def ladder_dir() -> Path:
 
 
 def game_score(env_name: str, mean_return: float) -> float:
-    """A mean episode return on the game's 0-100 scale: Pendulum's score (0 doing nothing, 100
-    near the best), CartPole's share of the 10 s episode balanced."""
-    if env_name.startswith("pendulum"):
-        nothing, best = PENDULUM_ANCHORS.get(env_name, PENDULUM_ANCHORS["pendulum"])
-        return pendulum_score(mean_return, 200, nothing, best)
-    if env_name.startswith("cartpole"):
-        return 100.0 * mean_return / CARTPOLE_STEPS
-    raise ValueError(f"no game score for {env_name}")
+    """A mean episode return on the game's 0-100 scale, by the env's family (an env not in the list
+    by its name's stem): Pendulum's score (0 doing nothing, 100 near the best), CartPole's share of
+    the 10 s episode balanced."""
+    family = envs.ENVS[env_name].family if env_name in envs.ENVS else env_name.split("-")[0]
+    score = families.get(family).ladder_score(env_name, mean_return)
+    if score is None:
+        raise ValueError(f"no game score for {env_name}")
+    return score
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ import numpy as np
 
 from gesture_gym import envs
 from gesture_gym.errors import UserError
+from gesture_gym.game import families
 from gesture_gym.game.ratings import Competitor, agent
 
 
@@ -87,11 +88,8 @@ def cartpole_controller(**physics: float) -> Callable[[np.ndarray], np.ndarray]:
 def classic_opponent(env_name: str) -> Opponent | None:
     """The hand-written controller for the env's family, or None when there is none."""
     spec = envs.get_spec(env_name)
-    if spec.env_id == "Pendulum-v1":
-        act = pendulum_controller(g=float(spec.kwargs.get("g", 10.0)))
-    elif spec.env_id == envs.CARTPOLE_CONTINUOUS_ID:
-        act = cartpole_controller(**spec.kwargs)
-    else:
+    act = families.get(spec.family).classic(spec)
+    if act is None:
         return None
     return Opponent("classic controller", act, "no trained policy found: a hand-written one",
                     who=Competitor(f"agent:classic:{spec.family}", "classic controller", "agent"))

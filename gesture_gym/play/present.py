@@ -212,8 +212,8 @@ class Presenter(ResultsPresenting):
         s = self.s
         rate = s.sim.rate
         parts = [f"slow motion {rate:g}x, for everyone" if rate < 1 else "real time"]
-        if s.spec.name in text.PRESET_NOTES:
-            parts.append(text.PRESET_NOTES[s.spec.name])
+        if s.spec.note:
+            parts.append(s.spec.note)
         if self.trainer is not None:
             parts.append(f"a fresh DDPG agent learns until {self.trainer.target.describe()} "
                          f"(at most {self.trainer.budget:.0f} s), then you play it")
@@ -299,9 +299,4 @@ class Presenter(ResultsPresenting):
 def env_title(name: str) -> str:
     """The env's name as the top bar shows it: 'Pendulum  g 9.81', 'CartPole  (gentle)'."""
     spec = envs.get_spec(name)
-    pretty = {"Pendulum-v1": "Pendulum", envs.CARTPOLE_CONTINUOUS_ID: "CartPole"}.get(spec.env_id, name)
-    if spec.env_id == "Pendulum-v1":
-        pretty += f"  g {spec.kwargs.get('g', 10.0):g}"
-    if name.endswith("-gentle"):
-        pretty += "  (gentle)"
-    return pretty
+    return spec.title or spec.name

@@ -5,10 +5,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 NO_CAMERA_NOTE = "No camera found\nSteer with the arrow keys\nor hold the mouse button\nand move left / right"
-PRESET_NOTES = {
-    "cartpole-gentle": "gentle physics: pole 3 m, g 4.9, track 7.2 m, falls at 24 deg",
-    "pendulum-gentle": "gentle physics: g 4.0 instead of 9.81",
-}
+
 
 def headline(score) -> tuple[str, str]:
     """A score's big figure and what it is: '73' 'score / 100', '4.2 s' 'longest balance', a return."""

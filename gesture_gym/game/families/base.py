@@ -81,6 +81,7 @@ class Family:
     shows_fall = False  # a lane reads FELL while its env restarts after a fall (CartPole)
     upright_word = "upright"  # the disturb mode's headline: 'Agent wins: upright 6.1 of 10 s'
     disturb_tip = "Push the agent's pole over!"
+    value_map = False  # V draws the agent's critic over the state space (Pendulum's two dimensions)
     figures = RETURN_FIGURES
 
     def __init__(self, name: str | None = None, **settings: Any) -> None:
@@ -126,6 +127,14 @@ class Family:
     def knocks(self, score: Any) -> int:
         """Under disturbance: how often the agent was knocked over."""
         return score.knockdowns
+
+    def ladder_score(self, env_name: str, mean_return: float) -> float | None:
+        """A mean episode return on the ladder's 0-100 game scale (None: the family has none)."""
+        return None
+
+    def classic(self, spec: Any) -> Any:
+        """A hand-written controller for the env (`spec`, an EnvSpec) as act(obs), or None."""
+        return None
 
     def extra(self, score: Any) -> dict[str, float]:
         """The family's own figures in a score's dict (after the common ones)."""

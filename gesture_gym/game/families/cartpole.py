@@ -9,6 +9,8 @@ import numpy as np
 
 from gesture_gym.game.families.base import Axis, Family, Figures, by, mean_return, mean_upright
 
+EPISODE_STEPS = 500  # a full continuous-CartPole episode: 10 s balanced
+
 
 class CartPole(Family):
     """Scored by the longest balance; under disturbance the agent holds if it never falls."""
@@ -43,6 +45,18 @@ class CartPole(Family):
 
     def knocks(self, score: Any) -> int:
         return score.falls
+
+    def ladder_score(self, env_name: str, mean_return: float) -> float:
+        """The share of the 10 s episode balanced."""
+        return 100.0 * mean_return / EPISODE_STEPS
+
+    def classic(self, spec: Any) -> Any:
+        """The LQR-like balance for the preset's physics (none for the two-way CartPole-v1)."""
+        if spec.discrete:
+            return None
+        from gesture_gym.game.opponents import cartpole_controller
+
+        return cartpole_controller(**spec.kwargs)
 
     def headline(self, score: Any) -> tuple[str, str]:
         return f"{score.upright_s:.1f} s", "longest balance"

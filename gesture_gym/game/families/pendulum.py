@@ -53,6 +53,7 @@ class Pendulum(Family):
             Axis("torque", "N·m", ("torque",), (-2.0, 2.0)))
     counts_crossings = True
     disturb_tip = "Push the agent's pendulum over!"
+    value_map = True
     figures = Figures(("Score", "Upright", "Return"),
                       lambda sc: [f"{mean(sc, lambda s: s.normalised):.0f}", mean_upright(sc), mean_return(sc)],
                       "Score", lambda v: f"{v:.0f}", lambda a, n: f"{a.normalised:.0f} / 100")
@@ -68,6 +69,16 @@ class Pendulum(Family):
 
     def board_score(self, score: Any) -> float:
         return self.normalised(score)
+
+    def ladder_score(self, env_name: str, mean_return: float) -> float:
+        """Pendulum's score of a 200-step episode's mean return."""
+        return pendulum_score(mean_return, PENDULUM_EPISODE_STEPS, *self.anchors(env_name))
+
+    def classic(self, spec: Any) -> Any:
+        """The energy-pump swing-up and PD balance, for the preset's gravity."""
+        from gesture_gym.game.opponents import pendulum_controller
+
+        return pendulum_controller(g=float(spec.kwargs.get("g", 10.0)))
 
     def extra(self, score: Any) -> dict[str, float]:
         return {"score": round(float(self.normalised(score)), 3)}
