@@ -77,3 +77,14 @@ def test_the_round_pictures_leave_the_name_field_free(tmp_path) -> None:
     room = sc.results(surf, view)
     field_bottom = max(y for y in range(720) if tuple(surf.get_at((640, y)))[:3] == theme.WARN)
     assert room.top > field_bottom and room.h > 80  # the pictures go under the field, not over it
+
+
+def test_how_to_play_wraps_a_long_line_instead_of_shrinking_it() -> None:
+    from gesture_gym.ui import panels, theme as th
+
+    line = ("not competent within 60 s (16 episodes; best validation -1427.0, target validation mean >= "
+            "-200 on 20 starts)")
+    parts = panels.wrap(line, 26, 360)
+    assert len(parts) >= 3 and " ".join(parts) == line
+    assert all(th.font(26).size(p)[0] <= 360 for p in parts)
+    assert panels.readable_on(th.WARN) == (15, 15, 15) and panels.readable_on(th.BG) == th.TEXT

@@ -135,11 +135,13 @@ def _tips(surf: pygame.Surface, rect: pygame.Rect, lines: list[str], u: float) -
     if inner.h >= px(u, 30) + len(lines) * (size + px(u, 6)):  # room for a title too
         text(surf, "HOW TO PLAY", px(u, 22), theme.MUTED, inner.topleft, bold=True)
         y += px(u, 30)
-    for line in lines:
-        if y + size > inner.bottom:
-            break
-        text(surf, line, size, theme.TEXT, (inner.x, y), max_w=inner.w)
-        y += size + px(u, 6)
+    for line in lines:  # wrapped at the panel's width, not shrunk to fit it on one line
+        for part in panels.wrap(line, size, inner.w):
+            if y + size > inner.bottom:
+                return
+            text(surf, part, size, theme.TEXT, (inner.x, y), max_w=inner.w)
+            y += size + px(u, 2)
+        y += px(u, 4)
 
 
 def _lane(surf: pygame.Surface, header: pygame.Rect, env: pygame.Rect, score: pygame.Rect,
@@ -150,7 +152,7 @@ def _lane(surf: pygame.Surface, header: pygame.Rect, env: pygame.Rect, score: py
          bold=True, max_w=header.w * 3 // 5)
     if lane.badge:
         chip(surf, lane.badge, lane.badge_colour, (header.right - px(u, 8), header.centery), px(u, 24),
-             "midright", dark_text=False)
+             "midright", dark_text=panels.readable_on(lane.badge_colour) != theme.TEXT)
     pygame.draw.rect(surf, theme.PANEL, env)
     if lane.env_rgb is not None:
         panels.draw_image(surf, env, lane.env_rgb)

@@ -62,6 +62,25 @@ def text(surf: pygame.Surface, s: str, size: int, colour, pos, anchor: str = "to
     return rect
 
 
+def wrap(s: str, size: int, width: int, bold: bool = False) -> list[str]:
+    """`s` cut into lines at word breaks so each fits `width` at `size` (a word longer than the
+    width stands alone on its line)."""
+    f = theme.font(size, bold)
+    lines: list[str] = []
+    for word in s.split():
+        if lines and f.size(f"{lines[-1]} {word}")[0] <= width:
+            lines[-1] = f"{lines[-1]} {word}"
+        else:
+            lines.append(word)
+    return lines
+
+
+def readable_on(colour) -> tuple[int, int, int]:
+    """Dark text on a light fill (yellow, sky blue), light text on a dark one."""
+    r, g, b = colour[:3]
+    return (15, 15, 15) if 0.299 * r + 0.587 * g + 0.114 * b > 140 else theme.TEXT
+
+
 def chip(surf: pygame.Surface, label: str, colour, pos, size: int, anchor: str = "topleft",
          dark_text: bool = True) -> pygame.Rect:
     """A filled rounded box with text in it."""
