@@ -80,11 +80,21 @@ def test_the_round_pictures_leave_the_name_field_free(tmp_path) -> None:
 
 
 def test_how_to_play_wraps_a_long_line_instead_of_shrinking_it() -> None:
-    from gesture_gym.ui import panels, theme as th
+    from gesture_gym.ui import panels
 
     line = ("not competent within 60 s (16 episodes; best validation -1427.0, target validation mean >= "
             "-200 on 20 starts)")
     parts = panels.wrap(line, 26, 360)
     assert len(parts) >= 3 and " ".join(parts) == line
-    assert all(th.font(26).size(p)[0] <= 360 for p in parts)
-    assert panels.readable_on(th.WARN) == (15, 15, 15) and panels.readable_on(th.BG) == th.TEXT
+    assert all(theme.font(26).size(p)[0] <= 360 for p in parts)
+    assert panels.readable_on(theme.WARN) == (15, 15, 15) and panels.readable_on(theme.BG) == theme.TEXT
+
+
+def test_tab_keeps_each_envs_ladder_level(tmp_path) -> None:
+    game = make_game(tmp_path, camera=False, mode="versus", rounds=3, round_seconds=5.0)
+    script = {0.2: [key(pygame.K_l)], 0.5: [key(pygame.K_TAB)], 0.8: [key(pygame.K_TAB)]}
+    seen = {}
+    ticks(game, 1.0, script=script, hook=lambda g, t: seen.setdefault(g.session.spec.name, g.session.level))
+    assert game.session.spec.name == "pendulum-gentle"  # Tab: pendulum -> cartpole -> pendulum-gentle
+    assert seen["cartpole"] is None  # level 1 on Pendulum is not carried to CartPole: its shipped agent
+    assert game.session.level is None

@@ -66,10 +66,19 @@ class Session(Calibrating, RoundRecord):
         self.now = 0.0
         self.trained: Opponent | None = None  # the agent trained in this window
         self.calib_start = self.calib_timeout = 0.0
-        self.agent_level: int | None = opts.agent_level  # L changes it
         env = envs.get_spec(opts.match.env).name
+        self._levels: dict[str, int | None] = {env: opts.agent_level}  # per env: L changes it
         self.kept_play = PlayKept(opts.dataset, env) if opts.dataset else None  # play --dataset NAME
         self.setup(opts.match.env)
+
+    @property
+    def agent_level(self) -> int | None:
+        """The ladder level played on this env (None: the shipped agent); each env keeps its own."""
+        return self._levels.get(self.spec.name)
+
+    @agent_level.setter
+    def agent_level(self, level: int | None) -> None:
+        self._levels[self.spec.name] = level
 
     # ---- setting up ---------------------------------------------------------------------------
 
