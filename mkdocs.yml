@@ -48,6 +48,7 @@ nav:
       - The 45-minute lesson: teach/lesson-plan.md
       - After class, the report: teach/report.md
       - What is kept of a class: data.md
+      - What the screens say: classroom.md
       - The game: play.md
       - Ratings and matchmaking: ratings.md
       - The envs:

@@ -1,6 +1,9 @@
 """Re-shoot the game's screenshots (docs/screens/*.png) in a real window under Xvfb.
 
-    xvfb-run -a -s "-screen 0 1920x1080x24" .venv/bin/python docs/screens/shoot.py [NAME ...]
+    xvfb-run -a -s "-screen 0 1920x1080x24" .venv/bin/python docs/screens/shoot.py [--size 1920x1080] [NAME ...]
+
+At 1280x720 (the default) each picture is docs/screens/NAME.png; with --size WxH it is
+docs/screens/WxH/NAME.png (the same scene, the window at that size).
 
 Each picture is `gesture-gym play` on ../shared/media/one_hand_open_close.mp4 (the one clip whose
 licence lets it ship) on the clip's own clock, with scripted keys, saved with --screenshot when it
@@ -46,12 +49,20 @@ SHOTS: dict[str, list[str]] = {
     "watch": [*CAM, "--mode", "watch", "--seconds", "4"],
     "calibrate": [*CAM, "--mode", "versus", "--press", "c@3", "--seconds", "4.5"],
     "paused": [*CAM, "--mode", "versus", "--press", "space@4", "--seconds", "5"],
+    # a round's banner: under its own round, its lanes DONE
+    "round_over": [*CAM, "--mode", "versus", "--rounds", "2", "--round-seconds", "3", "--seconds", "4.5"],
+    # --mode league with no --policy: the env's ladder, levels 1-5, and the hand
+    "league": [*CAM, "--mode", "league", "--seconds", "5"],
 }
 
 
-def shoot(name: str, board: Path) -> None:
+def shoot(name: str, board: Path, size: str = "1280x720") -> None:
     args = SHOTS[name]
     out = HERE / f"{name}.png"
+    if size != "1280x720" and "--size" not in args:
+        out = HERE / size / f"{name}.png"
+        out.parent.mkdir(exist_ok=True)
+        args = [*args, "--size", size]
     no_camera = "--camera-none" in args
     args = [a for a in args if a != "--camera-none"]
     base = ["play", *args, "--screenshot", str(out), "--scoreboard", str(board / f"{name}.sqlite3")]
@@ -108,10 +119,14 @@ def main() -> int:
         sys.stderr.write("run under Xvfb: xvfb-run -a -s \"-screen 0 1920x1080x24\" python "
                          "docs/screens/shoot.py\n")
         return 2
-    names = sys.argv[1:] or list(SHOTS)
+    argv = sys.argv[1:]
+    size = "1280x720"
+    if argv[:1] == ["--size"] and len(argv) > 1:
+        size, argv = argv[1], argv[2:]
+    names = argv or list(SHOTS)
     with tempfile.TemporaryDirectory() as tmp:
         for name in names:
-            shoot(name, Path(tmp))
+            shoot(name, Path(tmp), size)
             time.sleep(0.2)
     return 0
 
