@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TypeVar
 
+from gesture_gym.game import modes as game_modes
 from gesture_gym.game.ratings import SCHEMA as RATINGS_SCHEMA
 from gesture_gym.game.ratings import Competitor, RatedMatch, Rating, RatingTable
 from gesture_gym.paths import data_dir
@@ -215,9 +216,12 @@ class Scoreboard:
 
     def top(self, env: str, limit: int = 10, modes: tuple[str, ...] | None = None) -> list[Entry]:
         """The best entries for `env` (and `modes`) by score (else return) per round, best first;
-        under 'disturb' the lowest (the agent's: the best disturbers first). Ties: earliest first."""
+        lowest first where every mode asks so (disturb: the agent's, the best disturbers first).
+        Ties: earliest first."""
         modes = modes or tuple({m for (m,) in self._db.execute("SELECT DISTINCT mode FROM scores")})
-        order = "ASC" if modes == ("disturb",) else "DESC"
+        lowest = bool(modes) and all(getattr(game_modes.MODES.get(m), "board_lowest_first", False)
+                                     for m in modes)
+        order = "ASC" if lowest else "DESC"
         marks = ", ".join("?" * len(modes)) or "''"
         rows = self._db.execute(
             "SELECT name, env, mode, rounds, seed, slowmo, ret, score, upright_s, result, created, level"

@@ -26,6 +26,7 @@ class Mode:
     board_group: tuple[str, ...] = ()  # the modes whose scores share a scoreboard (empty: this one)
     board_title = "best hands"
     board_owner: str | None = None  # whose score a human's board entry is (None: their own)
+    board_lowest_first = False  # the board ranks the lowest figure first (disturb: the agent's)
     team_winner: str | None = None  # a winner that counts as every human's win (disturb: 'humans')
     draws_count = False  # a match with no winner is a draw on the board even without rounds won
     compares_agent = True  # the board notes the agent's figure this match

@@ -16,6 +16,7 @@ class Disturb(Mode):
     turn_line = "knock the agent over!"
     board_title = "disturbers (lowest agent return first)"
     board_owner = AGENT
+    board_lowest_first = True
     team_winner = "humans"
     compares_agent = False
     rated_as_team = True
