@@ -210,7 +210,8 @@ def _our_pair(tmp_path: Path, change_manifest=None, change_state=None) -> Path:
 
 @pytest.mark.parametrize("field,value", [("observation_dim", 3.7), ("observation_dim", "3"),
                                          ("action_low", ["nan"]), ("action_low", [float("nan")]),
-                                         ("action_high", [True])])
+                                         ("action_high", [True]), ("action_high", [10**400]),
+                                         ("action_low", [float("inf")])])
 def test_our_manifest_with_bad_numbers_is_refused(tmp_path: Path, field: str, value) -> None:
     pt = _our_pair(tmp_path, lambda m: m.__setitem__(field, value))
     _refused(pt, "incomplete")

@@ -109,7 +109,8 @@ def dimension(value: Any) -> int | None:
 def finite_numbers(values: Any) -> bool:
     """Every entry of a flat list is a finite number (not a bool, a string or NaN)."""
     return isinstance(values, list) and all(
-        isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) for v in values)
+        isinstance(v, int | float) and not isinstance(v, bool) and -1e300 < v < 1e300  # no float(10**400)
+        and not (isinstance(v, float) and math.isnan(v)) for v in values)
 
 
 def _mb(n: int) -> str:

@@ -86,7 +86,7 @@ def _read_manifest(path: Path) -> dict[str, Any]:
                         " use a policy trained by `gesture-gym train`") from None
     try:
         _check_fields(manifest)
-    except (KeyError, TypeError, ValueError) as exc:
+    except (KeyError, TypeError, ValueError, OverflowError) as exc:
         raise UserError(f"policy manifest {mpath} is incomplete ({exc}): retrain the policy") \
             from None
     return manifest
