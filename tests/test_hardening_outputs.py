@@ -131,3 +131,13 @@ def test_a_hard_link_to_an_input_is_the_input(tmp_path: Path) -> None:
     with pytest.raises(UserError, match="input"):
         check_output(tmp_path / "b.json", "--out", [tmp_path / "a.json"])
     assert check_output(tmp_path / "c.json", "--out", [tmp_path / "a.json"]) == tmp_path / "c.json"
+
+
+def test_train_refuses_to_write_over_its_init_policy(tmp_path: Path, capsys: Cap) -> None:
+    for suffix in (".pt", ".json"):
+        shutil.copy(REPO / "policies" / f"pendulum{suffix}", tmp_path / f"p{suffix}")
+    before = (tmp_path / "p.pt").read_bytes()
+    assert main(["train", "--env", "pendulum", "--init", str(tmp_path / "p.pt"), "--out", str(tmp_path),
+                 "--name", "p", "--episodes", "1", "--force"]) == 2
+    assert "input" in _one_line(capsys.readouterr().err)
+    assert (tmp_path / "p.pt").read_bytes() == before

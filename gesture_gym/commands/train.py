@@ -87,6 +87,12 @@ def run(args: argparse.Namespace) -> int:
     chosen = {k: v for k, v in given(args, TrainConfig).items() if k != "seed"}
     config = TrainConfig(seed=seed, init=args.init, **chosen)
     _check(args, spec, config)
+    if args.init is not None:  # the run writes NAME.pt and NAME.json in --out: never over its --init
+        from gesture_gym.outputs import agent_inputs, check_output
+
+        paths = RunPaths(out, name)
+        for written in (paths.policy, paths.file(".json")):
+            check_output(written, "--out", agent_inputs([args.init]), folder_made=True)
     with RunFolder(out):
         return _train(args, spec, config, RunPaths(out, name), competent)
 
