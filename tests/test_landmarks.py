@@ -169,3 +169,18 @@ def test_ctrl_c_keeps_the_landmarks_and_an_error_leaves_nothing(tmp_path) -> Non
     with HandTracker(load_model(None)) as tracker, pytest.raises(UserError, match="no picture"):
         write_landmarks(iter(()), tmp_path / "none.npz", 30.0, True, tracker, "cam")
     assert [p.name for p in tmp_path.iterdir()] == ["kept.npz"]
+
+
+def test_play_keep_landmarks_keeps_the_game_s_hand_and_replays_it(tmp_path, capsys) -> None:
+    """The teacher's setting: a headless game on the demo clip keeps its hands (no picture), and
+    replaying that file steps the env as replaying the clip does."""
+    out = tmp_path / "class.npz"
+    assert main(["play", "--headless", "--video", "demo", "--mode", "solo", "--keep-landmarks", str(out),
+                 "--results", str(tmp_path / "play.json")]) == 0
+    assert "no picture" in capsys.readouterr().err
+    log = landmarks.load(out)
+    assert log.source == "play" and log.mirror and len(log.frames) == 443 and log.frames[0].t == 0.0
+    a = run_replay(ReplayOptions(video=str(out), out=str(tmp_path / "a"), write_video=False, progress=False))
+    b = run_replay(ReplayOptions(video=str(SHIPPED[0]), out=str(tmp_path / "b"), write_video=False,
+                                 progress=False))
+    assert a["steps"] == b["steps"] and a["episodes"] == b["episodes"]

@@ -92,6 +92,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--screenshot", default=None, metavar="PNG", help="save the last frame on quit")
     p.add_argument("--results", default=None, metavar="JSON",
                    help="write what happened (per-step actions and rewards, scores, outcome)")
+    p.add_argument("--keep-landmarks", default=None, metavar="FILE.npz",
+                   help="keep the hands' tracked landmarks and times (no picture, no face) in FILE.npz on "
+                        "quitting; `replay FILE.npz` replays that hand")
     p.add_argument("--dataset", default=None, metavar="NAME",
                    help="keep the hands' play (observations, actions, rewards) in the Minari dataset NAME "
                         "in the data folder, on quitting (see `gesture-gym dataset`)")
@@ -161,6 +164,11 @@ def run(args: argparse.Namespace) -> int:
     inputs = [_video(args.video), args.model, args.scoreboard, *agent_inputs([*args.policy, *league])]
     check_output_file(args.results, "--results", inputs)  # before the match, not after it
     check_output_file(args.screenshot, "--screenshot", [*inputs, args.results])
+    if args.keep_landmarks is not None:
+        from gesture_gym.commands.replay import check_landmarks_out
+
+        check_output_file(str(check_landmarks_out(args.keep_landmarks)), "--keep-landmarks",
+                          [*inputs, args.results, args.screenshot])
     if args.dataset is not None:
         from gesture_gym.datasets.store import check_dataset
 
@@ -175,7 +183,7 @@ def run(args: argparse.Namespace) -> int:
                        names=tuple(args.names), train_budget=args.train_budget,
                        agent_level=args.agent_level, agent_delay_ms=delay, results=args.results,
                        gestures=gestures, fit_rounds=args.rounds is None, reaction=args.reaction,
-                       dataset=args.dataset)
+                       dataset=args.dataset, keep_landmarks=args.keep_landmarks, mirror=args.mirror)
     opts = LiveOptions(
         game=game, camera=camera, video=_video(args.video), mirror=args.mirror, model=args.model,
         fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,

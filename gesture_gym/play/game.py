@@ -330,6 +330,8 @@ class GameApp(SceneStack):
             self.session.turn.close()  # kept: the report holds a turn cut short
         if self.session.kept_play is not None:
             self.session.kept_play.write()
+        if self.session.kept_marks is not None:
+            self.session.kept_marks.write()
         if self.trainer is not None:
             self.trainer.stop()
 

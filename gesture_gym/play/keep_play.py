@@ -39,3 +39,39 @@ class PlayKept:
             sys.stderr.write(f"gesture-gym play: {added} episode{'s' if added != 1 else ''} added to "
                              f"dataset {self.name!r}\n")
         return added
+
+
+class MarksKept:
+    """`play --keep-landmarks FILE.npz`: every tracked frame's hands (never the picture), on the
+    loop clock from the first frame, written on quitting; `replay FILE.npz` replays the hand."""
+
+    def __init__(self, path: str, mirror: bool) -> None:
+        self.path, self.mirror = path, mirror
+        self.log = None
+        self.t0 = 0.0
+
+    def add(self, rgb, hf, captured: float) -> None:
+        from gesture_gym.vision.landmarks import LandmarksLog
+        from gesture_gym.vision.tracker import HandFrame
+
+        if self.log is None:
+            h, w = (rgb.shape[:2] if rgb is not None else (360, 640))
+            self.log, self.t0 = LandmarksLog(30.0, int(w), int(h), self.mirror, "play"), captured
+        t = captured - self.t0  # unrounded: the filters see the same intervals in a replay
+        if self.log.frames and t <= self.log.frames[-1].t:
+            return  # the same frame again (the loop draws faster than the camera sends)
+        self.log.add(HandFrame(t, hf.hands, len(self.log.frames)))
+
+    def write(self) -> int:
+        """Write the file (its frame rate: the frames' own mean rate); returns the frames kept."""
+        log = self.log
+        if log is None or not log.frames:
+            return 0
+        span = log.frames[-1].t - log.frames[0].t
+        if len(log.frames) > 1 and span > 0:
+            log.fps = round((len(log.frames) - 1) / span, 3)
+        log.frame_count = len(log.frames)
+        log.save(self.path)
+        sys.stderr.write(f"gesture-gym play: kept the hands' landmarks of {len(log.frames)} frames in "
+                         f"{self.path} (no picture)\n")
+        return len(log.frames)

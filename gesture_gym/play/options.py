@@ -29,6 +29,8 @@ class GameOptions:
     agent_delay_ms: float = 0.0  # the agent acts on what it saw this long ago
     results: str | None = None  # the results JSON: each round's pictures are saved beside it
     dataset: str | None = None  # the human lanes' episodes go to this dataset on quitting (datasets/)
+    keep_landmarks: str | None = None  # a teacher's setting: keep the hands' landmarks (no picture) here
+    mirror: bool = True  # whether the camera picture is mirrored (what a landmarks file records)
     gestures: bool = False  # hands-free commands from held gestures (gesture_gym/control/gestures.py)
     reaction: bool = False  # --reaction: the window opens on the reaction check
     fit_rounds: bool = False  # the rounds were not asked for: on a clip's clock, play those it fills

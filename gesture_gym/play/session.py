@@ -30,7 +30,7 @@ from gesture_gym.game.trajectory import PlayerTrack
 from gesture_gym.play import events
 from gesture_gym.play.calibrating import Calibrating
 from gesture_gym.play.events import Event
-from gesture_gym.play.keep_play import PlayKept
+from gesture_gym.play.keep_play import MarksKept, PlayKept
 from gesture_gym.play.options import STALL_AFTER, GameOptions
 from gesture_gym.play.players import Human, Metrics
 from gesture_gym.play.round_record import RoundRecord, turn_report
@@ -69,6 +69,7 @@ class Session(Calibrating, RoundRecord):
         env = envs.get_spec(opts.match.env).name
         self._levels: dict[str, int | None] = {env: opts.agent_level}  # per env: L changes it
         self.kept_play = PlayKept(opts.dataset, env) if opts.dataset else None  # play --dataset NAME
+        self.kept_marks = MarksKept(opts.keep_landmarks, opts.mirror) if opts.keep_landmarks else None
         self.setup(opts.match.env)
 
     @property
@@ -250,6 +251,8 @@ class Session(Calibrating, RoundRecord):
         self.last_frame_at = now
         self.metrics.frames.append(now)
         self.metrics.frames_total += 1
+        if self.kept_marks is not None:
+            self.kept_marks.add(rgb, hf, captured)
         sim_t = self.sim.sim(captured)
         driving: dict[str, Decision] = {}
         for i, h in enumerate(self.humans):
