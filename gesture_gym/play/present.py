@@ -68,6 +68,10 @@ class Presenter(ResultsPresenting):
             title += f"  LEVEL {s.level.level}"
         score = lane.score
         big, label = text.headline(score)
+        if live and self.phase == "playing" and score.normalised is not None and s.turn is not None:
+            from gesture_gym.game.lead import round_points
+
+            big, label = f"{round_points(score, s.turn.total_steps):.0f}", "score so far / 100"
         image = self._env_image(key, lane.arena) if live else self._env_cache.get(key, (0, None))[1]
         over = live and self.phase in ("turn_over", "results", "scoreboard")  # the turn has ended
         badge, badge_colour = ("PLAYING", (25, 27, 34)) if live and not over else ("DONE", DONE)
@@ -97,8 +101,14 @@ class Presenter(ResultsPresenting):
         if not s.config.game_mode.from_files or s.turn is None:
             return []
         ranks = self._ranks()
+        from gesture_gym.game.lead import round_points
+
+        def shown(score) -> str:  # a 0-100 score as it builds up over the round, not as it swings
+            return f"{round_points(score, s.turn.total_steps):.0f}" if score.normalised is not None \
+                else text.headline(score)[0]
+
         rows = [(str(ranks[la.plan.owner]), s.match.names.get(la.plan.owner, la.plan.owner),
-                 COLOURS.get(la.plan.owner, theme.TEXT), text.headline(la.score)[0]) for la in s.turn.lanes]
+                 COLOURS.get(la.plan.owner, theme.TEXT), shown(la.score)) for la in s.turn.lanes]
         return sorted(rows, key=lambda r: int(r[0]))
 
     def frame(self) -> GameFrame:
@@ -255,6 +265,11 @@ class Presenter(ResultsPresenting):
 
     def turn_text(self) -> str:
         s = self.s
+        if self.phase == "playing" and s.turn is not None and len(s.turn.lanes) > 1 and s.turn.clock.k:
+            from gesture_gym.game.lead import lead, lead_text
+
+            scores = {lane.plan.owner: lane.score for lane in s.turn.lanes}
+            return lead_text(lead(scores, s.turn.total_steps), s.name_of)
         if self.phase == "training":
             return "not competent in time" if self.trainer.out_of_budget else "the agent is learning"
         return s.config.game_mode.turn_text(s.match.plan.players[0], s.config.players, s.match.names)

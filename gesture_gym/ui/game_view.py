@@ -130,13 +130,18 @@ def top_bar(surf: pygame.Surface, lay: Layout, f: GameFrame) -> None:
 def _tips(surf: pygame.Surface, rect: pygame.Rect, lines: list[str], u: float) -> None:
     pygame.draw.rect(surf, theme.PANEL, rect, border_radius=px(u, 10))
     inner = rect.inflate(-px(u, 24), -px(u, 16))
-    size = px(u, 26)
     y = inner.y
-    if inner.h >= px(u, 30) + len(lines) * (size + px(u, 6)):  # room for a title too
+    if inner.h >= px(u, 30) + len(lines) * (px(u, 26) + px(u, 6)):  # room for a title too
         text(surf, "HOW TO PLAY", px(u, 22), theme.MUTED, inner.topleft, bold=True)
         y += px(u, 30)
-    for line in lines:  # wrapped at the panel's width, not shrunk to fit it on one line
-        for part in panels.wrap(line, size, inner.w):
+    # wrapped at the panel's width, not shrunk onto one line; a size down (to 22 at 1280x720) if it
+    # would not all fit, so the last instruction is not cut off
+    for size in (px(u, 26), px(u, 24), px(u, 22)):
+        wrapped = [panels.wrap(line, size, inner.w) for line in lines]
+        if y + sum(len(w) * (size + px(u, 2)) + px(u, 4) for w in wrapped) <= inner.bottom + px(u, 4):
+            break
+    for parts in wrapped:
+        for part in parts:
             if y + size > inner.bottom:
                 return
             text(surf, part, size, theme.TEXT, (inner.x, y), max_w=inner.w)
