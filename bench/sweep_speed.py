@@ -49,7 +49,7 @@ def main() -> None:
         import ray
 
         t0 = time.perf_counter()
-        ray.init(num_cpus=args.cpus, include_dashboard=False, log_to_driver=False)
+        ray.init(address="local", num_cpus=args.cpus, include_dashboard=False, log_to_driver=False)
         ray.shutdown()
         ray_s = time.perf_counter() - t0
         t0 = time.perf_counter()
