@@ -18,12 +18,13 @@ from gesture_gym.errors import UserError, printable
 # In the order a teacher meets them: getting ready, the lesson, after it, then the agents' workshop.
 STAGES = (
     ("before class", ("model", "cameras", "demo", "record")),
-    ("in class", ("play",)),
+    ("in class", ("play", "class")),
     ("after class", ("report", "league", "ratings", "dataset")),
     ("agents: train your own, check them, rank them",
      ("train", "eval", "ladder", "sweep", "replay", "clone")),
 )
 COMMANDS = tuple(name for _, names in STAGES for name in names)
+MODULES = {"class": "classroom"}  # a command whose module cannot bear its name (`class` is a keyword)
 DESCRIPTION = ("Steer a Gymnasium env with your hand in front of a webcam (or the keys and the mouse)\n"
                "and race an agent trained by this app. Most lessons need only `gesture-gym play`.")
 EPILOG = ("Start with `gesture-gym demo` (no camera needed), then `gesture-gym play`.\n"
@@ -59,7 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"gesture-gym {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser, title="commands")
     for name in COMMANDS:
-        module = importlib.import_module(f"gesture_gym.commands.{name}")
+        module = importlib.import_module(f"gesture_gym.commands.{MODULES.get(name, name)}")
         module.add_parser(sub)
     parser._action_groups.insert(0, parser._action_groups.pop())  # the commands before the options
     return parser
