@@ -50,6 +50,7 @@ nav:
       - What is kept of a class: data.md
       - What the screens say: classroom.md
       - The game: play.md
+      - The whole class at once: classroom-server.md
       - Ratings and matchmaking: ratings.md
       - The envs:
           - All envs: envs/index.md
