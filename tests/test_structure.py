@@ -11,8 +11,9 @@ from pathlib import Path
 PACKAGE = Path(__file__).resolve().parents[1] / "gesture_gym"
 REGISTRIES = ("game/families/", "game/modes/", "control/mappings.py", "agents/formats.py")
 SWITCHED = {"family", "kind", "mode", "mapping", "feature", "format"}  # names a rule is looked up by
-# the same names for other things: a path's file type, a rating's competitor (a player or an agent)
-OTHER_MEANINGS = {("outputs.py", "kind"), ("commands/ratings.py", "kind")}
+# the same names for other things: a path's file type, a rating's competitor (a player or an agent),
+# a class server message's type
+OTHER_MEANINGS = {("outputs.py", "kind"), ("commands/ratings.py", "kind"), ("classroom/app.py", "kind")}
 
 
 def _modules() -> list[tuple[str, ast.Module]]:

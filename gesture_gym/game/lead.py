@@ -31,7 +31,7 @@ def lead(scores: Mapping[str, Any], total_steps: int) -> Lead:
     if len(scores) < 2:
         return Lead(None, 0.0, "")
     any_score = next(iter(scores.values()))
-    unit = "points" if any_score.normalised is not None else ("s" if any_score.kind == "cartpole" else "")
+    unit = any_score.rules.lead_unit
     ranked = sorted(scores, key=lambda o: round_points(scores[o], total_steps), reverse=True)
     gap = round_points(scores[ranked[0]], total_steps) - round_points(scores[ranked[1]], total_steps)
     return Lead(None if gap < TIE else ranked[0], gap, unit)

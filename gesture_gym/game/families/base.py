@@ -81,6 +81,7 @@ class Family:
     shows_fall = False  # a lane reads FELL while its env restarts after a fall (CartPole)
     upright_word = "upright"  # the disturb mode's headline: 'Agent wins: upright 6.1 of 10 s'
     disturb_tip = "Push the agent's pole over!"
+    lead_unit = ""  # the unit of the running lead ('points' for a 0-100 score, 's' for a balance)
     value_map = False  # V draws the agent's critic over the state space (Pendulum's two dimensions)
     figures = RETURN_FIGURES
 

@@ -25,6 +25,7 @@ class CartPole(Family):
             Axis("force", "N", ("force",), (-10.0, 10.0)))
     shows_fall = True
     upright_word = "balanced"
+    lead_unit = "s"
     figures = Figures(("Longest balance", "Falls", "Return"),
                       lambda sc: [mean_upright(sc), str(sum(s.falls for s in sc)), mean_return(sc)],
                       "Longest", lambda v: f"{v:.1f} s", lambda a, n: f"{a.upright_s / n:.1f} s")

@@ -54,6 +54,7 @@ class Pendulum(Family):
     counts_crossings = True
     disturb_tip = "Push the agent's pendulum over!"
     value_map = True
+    lead_unit = "points"
     figures = Figures(("Score", "Upright", "Return"),
                       lambda sc: [f"{mean(sc, lambda s: s.normalised):.0f}", mean_upright(sc), mean_return(sc)],
                       "Score", lambda v: f"{v:.0f}", lambda a, n: f"{a.normalised:.0f} / 100")
