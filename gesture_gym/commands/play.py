@@ -77,6 +77,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="do not mirror the picture (default: mirrored selfie view)")
     p.add_argument("--model", default=None, help="hand_landmarker.task to use")
     p.add_argument("--fullscreen", action="store_true", help="start in desktop fullscreen (F11)")
+    p.add_argument("--classroom", action="store_true",
+                   help="for a projector: larger type, no settings line, the raw return only on the "
+                        "results and the report")
     p.add_argument("--mute", action="store_true", help="start with the sounds off (M turns them on)")
     p.add_argument("--size", default="1280x720", help="window size WxH (default 1280x720)")
     p.add_argument("--countdown", type=number(0, 60), default=3.0,
@@ -183,7 +186,8 @@ def run(args: argparse.Namespace) -> int:
                        names=tuple(args.names), train_budget=args.train_budget,
                        agent_level=args.agent_level, agent_delay_ms=delay, results=args.results,
                        gestures=gestures, fit_rounds=args.rounds is None, reaction=args.reaction,
-                       dataset=args.dataset, keep_landmarks=args.keep_landmarks, mirror=args.mirror)
+                       dataset=args.dataset, keep_landmarks=args.keep_landmarks, mirror=args.mirror,
+                       classroom=args.classroom)
     opts = LiveOptions(
         game=game, camera=camera, video=_video(args.video), mirror=args.mirror, model=args.model,
         fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,

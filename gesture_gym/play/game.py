@@ -27,7 +27,7 @@ from gesture_gym.play.scenes import SCENES
 from gesture_gym.play.scenes.stack import SceneStack
 from gesture_gym.play.session import Session
 from gesture_gym.play.sounds import SoundCues
-from gesture_gym.ui import panels
+from gesture_gym.ui import panels, theme
 from gesture_gym.ui.game_view import draw_game
 from gesture_gym.ui.hands_free import RingView, draw_ring
 from gesture_gym.ui.sound import Sounds
@@ -40,6 +40,7 @@ class GameApp(SceneStack):
     def __init__(self, opts: GameOptions, has_camera: bool, aspect: float = 16 / 9,
                  scoreboard: Scoreboard | None = None, camera_note: str = NO_CAMERA_NOTE,
                  render: bool = True, sounds: Sounds | None = None) -> None:
+        theme.set_type_scale(theme.CLASSROOM_SCALE if opts.classroom else 1.0)  # one window at a time
         self.session = Session(opts, has_camera, aspect, scoreboard, render)
         self.sounds = sounds  # None: a game with no sound at all (tests, benchmarks)
         if sounds is not None:

@@ -33,4 +33,5 @@ class GameOptions:
     mirror: bool = True  # whether the camera picture is mirrored (what a landmarks file records)
     gestures: bool = False  # hands-free commands from held gestures (gesture_gym/control/gestures.py)
     reaction: bool = False  # --reaction: the window opens on the reaction check
+    classroom: bool = False  # --classroom: larger type, no info line, the raw return tucked away
     fit_rounds: bool = False  # the rounds were not asked for: on a clip's clock, play those it fills

@@ -82,6 +82,8 @@ class Presenter(ResultsPresenting):
         if live and score.rules.shows_fall and lane.arena.episode.steps == 0 and score.falls:
             badge, badge_colour = ("FELL", theme.BAD)
         rows = text.score_rows(score, headline=False)
+        if s.opts.classroom:  # the raw return tucked away (the results and the report keep it)
+            rows = [row for row in rows if row[0] != "Return"]
         view = LaneView(title, colour, image, big, label, rows, badge, badge_colour)
         if s.config.game_mode.from_files:
             agent = s.league.get(owner)
@@ -220,6 +222,8 @@ class Presenter(ResultsPresenting):
 
     def info(self) -> str:
         s = self.s
+        if s.opts.classroom:  # on a projector: the settings line is for the teacher, not the class
+            return ""
         rate = s.sim.rate
         parts = [f"slow motion {rate:g}x, for everyone" if rate < 1 else "real time"]
         if s.spec.note:

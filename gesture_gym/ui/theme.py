@@ -20,6 +20,16 @@ JOINT = (240, 228, 66)
 GRID = (58, 66, 80)  # chart grid lines
 
 
+TYPE_SCALE = 1.0  # every font's size multiplies by this: --classroom sets CLASSROOM_SCALE
+CLASSROOM_SCALE = 1.15
+
+
+def set_type_scale(scale: float) -> None:
+    """Scale every font from now on (the cache holds each scaled size apart)."""
+    global TYPE_SCALE
+    TYPE_SCALE = float(scale)
+
+
 def font(size: int, bold: bool = False) -> pygame.font.Font:
     """pygame's bundled font at `size` px (cached: building a font is slow).
 
@@ -32,7 +42,7 @@ def font(size: int, bold: bool = False) -> pygame.font.Font:
         _font.cache_clear()
         pygame.register_quit(_forget_fonts)  # pygame forgets its quit hooks once they have run
         _fonts_valid = True
-    return _font(size, bold)
+    return _font(max(1, round(size * TYPE_SCALE)), bold)
 
 
 _fonts_valid = False
