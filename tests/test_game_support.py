@@ -1,8 +1,10 @@
-"""Helpers for the game tests (no tests here): drive a GameApp headless from tracked clips or keys."""
+"""The game kit for the tests (no tests here): a GameApp made from flat options, driven headless by
+the real driver loop (gesture_gym.play.driver.run) on a scripted clock, with pygame events posted at
+their times."""
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import fields
 
 import pygame
@@ -10,8 +12,10 @@ import pygame
 from gesture_gym.game.match import MatchConfig
 from gesture_gym.game.options import HandOptions
 from gesture_gym.game.scoreboard import Scoreboard
+from gesture_gym.play.driver import LiveOptions, run
 from gesture_gym.play.game import GameApp as Game
 from gesture_gym.play.options import GameOptions
+from gesture_gym.vision.frames import Frame
 from gesture_gym.vision.tracker import HandFrame
 
 
@@ -40,40 +44,58 @@ def make_game(tmp_path, camera: bool = True, render: bool = False, aspect: float
     return Game(options(**opts), has_camera=camera, aspect=aspect, scoreboard=board, render=render)
 
 
+class ScriptedClock:
+    """The driver's clock from a list of hand frames: each frame's time is the loop time, and it comes
+    tracked at that moment (`frames=False`: only the times tick, no camera)."""
+
+    stalled = False
+
+    def __init__(self, hand_frames: Iterable[HandFrame], frames: bool = True, draw: bool = False) -> None:
+        self.hand_frames, self.frames, self.draw = hand_frames, frames, draw
+
+    def __iter__(self) -> Iterator[tuple[float, tuple[Frame, HandFrame] | None]]:
+        for k, hf in enumerate(self.hand_frames):
+            yield hf.t, ((Frame(None, hf.t, k), hf) if self.frames else None)
+
+    def latency_ms(self, captured: float) -> None:
+        return None
+
+    def draw_due(self, now: float, fps: float) -> bool:
+        return self.draw
+
+    def wait(self, fps: float) -> None:
+        pass
+
+
+class Posting:
+    """Scripted events: at loop time t, `script[t]`'s events go onto pygame's queue (as --press does)."""
+
+    def __init__(self, script: dict[float, list] | None) -> None:
+        self.pending = sorted((script or {}).items(), key=lambda item: item[0])
+
+    def post_due(self, now: float) -> None:
+        while self.pending and self.pending[0][0] <= now:
+            for event in self.pending.pop(0)[1]:
+                pygame.event.post(event)
+
+
+def _run(game: Game, clock: ScriptedClock, script, hook) -> Game:
+    if not pygame.display.get_init():
+        pygame.display.init()
+    pygame.event.clear()
+    run(game, clock, Posting(script), LiveOptions(draw=clock.draw), hook)
+    return game
+
+
 def drive(game: Game, frames: Iterable[HandFrame], script: dict[float, list] | None = None,
           hook: Callable[[Game, float], None] | None = None, draw: pygame.Surface | None = None) -> Game:
-    """Play `frames` on their own clock: `script` posts events at times, `hook(game, t)` each tick."""
-    pending = sorted((script or {}).items())
-    game.start(0.0)
-    for hf in frames:
-        now = hf.t
-        due = []
-        while pending and pending[0][0] <= now:
-            due += pending.pop(0)[1]
-        if hook is not None:
-            hook(game, now)
-        game.on_frame(now, None, hf)
-        game.tick(now, due)
-        if draw is not None:
-            game.draw(draw, now)
-        if game.quit:
-            break
-    return game
+    """Play `frames` on their own clock through the driver: `script` posts events at times,
+    `hook(game, t)` runs each loop, `draw` (the display surface) is drawn every loop."""
+    return _run(game, ScriptedClock(frames, draw=draw is not None), script, hook)
 
 
 def ticks(game: Game, seconds: float, fps: float = 30.0, script: dict[float, list] | None = None,
           hook: Callable[[Game, float], None] | None = None) -> Game:
-    """Keys only (no camera): tick the game at `fps` for `seconds`, posting `script`'s events."""
+    """Keys only (no camera): the driver's loop at `fps` for `seconds`, posting `script`'s events."""
     empty = (HandFrame(k / fps, ()) for k in range(int(seconds * fps) + 1))
-    pending = sorted((script or {}).items())
-    game.start(0.0)
-    for hf in empty:
-        due = []
-        while pending and pending[0][0] <= hf.t:
-            due += pending.pop(0)[1]
-        if hook is not None:
-            hook(game, hf.t)
-        game.tick(hf.t, due)
-        if game.quit:
-            break
-    return game
+    return _run(game, ScriptedClock(empty, frames=False), script, hook)

@@ -15,6 +15,7 @@ from tracks import track_clip
 
 from gesture_gym.cli import main
 from gesture_gym.game.plans import AGENT
+from gesture_gym.play.inputs import Command
 from gesture_gym.replay.run import ReplayOptions, run_replay
 from gesture_gym.ui import theme
 from gesture_gym.ui.text import outcome_headline
@@ -221,7 +222,8 @@ def test_help_pauses_f3_shows_debug_esc_quits(tmp_path):
     game = make_game(tmp_path, camera=False, mode="versus", rounds=1, round_seconds=10.0)
     ticks(game, 3.0, script={1.0: [key(pygame.K_h)], 2.0: [key(pygame.K_h), key(pygame.K_F3)],
                              2.5: [key(pygame.K_ESCAPE)]})
-    assert game.quit and game.has("debug") and not game.has("help")
+    assert game.session.now == 2.5  # Esc ended the loop
+    assert game.has("debug") and not game.has("help")
     assert game.session.turn.clock.k == 21 + 10  # 1 s before help, 0.5 s after
     assert any("capture->action" in line for line in game.presenter.debug_lines())
 
@@ -237,7 +239,7 @@ def test_names_are_typed_on_the_results_screen(tmp_path):
     assert row.name == "Ada" and row.mode == "solo"
     assert game.session.board_highlight == {0}
     ticks_before = len(game.session.turns_played)
-    game.restart(game.session.now)  # R on the scoreboard: a new match
+    game.command(Command.RESTART, game.session.now)  # R on the scoreboard: a new match
     assert game.phase == "playing" and game.session.match.results == [] and ticks_before == 1
 
 

@@ -165,9 +165,9 @@ def test_a_fist_cancels_calibration_help_and_pause(tmp_path) -> None:
     game.start(0.0)
     assert game.hands_free is not None
     game.command(Command.CALIBRATE, 0.1)
-    assert game.session.calibrating
+    assert game.session.calibration.active
     game.command(Command.CANCEL, 0.2)
-    assert not game.session.calibrating
+    assert not game.session.calibration.active
     game.command(Command.HELP, 0.3)
     game.command(Command.CANCEL, 0.4)
     assert not game.has("help")

@@ -16,6 +16,7 @@ from tracks import clip_path, track_clip
 from gesture_gym.cli import main
 from gesture_gym.game.plans import AGENT
 from gesture_gym.play.driver import _toggle_fullscreen
+from gesture_gym.play.ticks import Tracked
 from gesture_gym.ui import theme
 from gesture_gym.ui.game_view import layout
 from gesture_gym.vision.frames import VideoSource
@@ -46,8 +47,7 @@ def test_the_camera_panel_badges_a_lost_hand_and_the_chip_says_hand(tmp_path, ro
     game = make_game(tmp_path, render=True, mode="solo", rounds=1, round_seconds=20.0, aspect=352 / 640)
     game.start(0.0)
     for rgb, hf in roll[:30]:
-        game.on_frame(hf.t, rgb, hf)
-        game.tick(hf.t)
+        game.tick(hf.t, frame=Tracked(rgb, hf, hf.t))
     lay = layout((1280, 720), len(game.presenter.frame().lanes), len(game.presenter.frame().gauges))
     corner = pygame.Rect(lay.camera.x, lay.camera.y, lay.camera.w, lay.camera.h // 3)
     surf = draw(game)
@@ -58,8 +58,7 @@ def test_the_camera_panel_badges_a_lost_hand_and_the_chip_says_hand(tmp_path, ro
     last_rgb, t = roll[29][0], roll[29][1].t
     badges = {}
     for dt in (0.15, 0.6):  # inside the 0.3 s grace: holding; after it: lost
-        game.on_frame(t + dt, last_rgb, HandFrame(t + dt, ()))
-        game.tick(t + dt)
+        game.tick(t + dt, frame=Tracked(last_rgb, HandFrame(t + dt, ()), t + dt))
         badges[game.session.hand_state] = draw(game)
     assert set(badges) == {"holding", "lost"}
     assert count(badges["holding"], theme.WARN, corner) > tracked[0] + 1500  # "HAND LOST - holding"
@@ -73,8 +72,7 @@ def test_a_stopped_camera_is_drawn_as_camera_stopped(tmp_path):
     game.start(0.0)
     picture = np.full((360, 640, 3), 90, np.uint8)
     for k in range(10):
-        game.on_frame(k / 10, picture, HandFrame(k / 10, ()))
-        game.tick(k / 10)
+        game.tick(k / 10, frame=Tracked(picture, HandFrame(k / 10, ()), k / 10))
     before = draw(game)
     whole = before.get_rect()
     for t in np.arange(1.0, 2.5, 0.1):
@@ -83,8 +81,7 @@ def test_a_stopped_camera_is_drawn_as_camera_stopped(tmp_path):
     stalled = draw(game)
     # the banner: a wide band of the alarm colour across the middle of the screen
     assert count(stalled, theme.BAD, whole) > count(before, theme.BAD, whole) + 10_000
-    game.on_frame(2.5, picture, HandFrame(2.5, ()))
-    game.tick(2.5)
+    game.tick(2.5, frame=Tracked(picture, HandFrame(2.5, ()), 2.5))
     assert not game.has("stalled")
     assert count(draw(game), theme.BAD, whole) < count(before, theme.BAD, whole) + 2_000
 
@@ -115,7 +112,7 @@ def test_f11_toggles_desktop_fullscreen_and_back_to_the_window(tmp_path):
     game = make_game(tmp_path, camera=False, mode="solo")
     game.start(0.0)
     game.handle(key(pygame.K_F11), 0.1)
-    assert game.fullscreen_request
+    assert game.tick(0.1).fullscreen and not game.tick(0.2).fullscreen  # asked for once
     windowed: list = []
     _toggle_fullscreen(pygame, windowed)
     assert pygame.display.get_surface().get_flags() & pygame.FULLSCREEN

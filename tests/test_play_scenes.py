@@ -8,6 +8,8 @@ from test_game_support import make_game
 from gesture_gym.play import events
 from gesture_gym.play.inputs import Command, Text
 from gesture_gym.play.scenes import SCENES, Scene, register
+from gesture_gym.play.scenes.base import Go
+from gesture_gym.play.ticks import SourceState, Tracked
 from gesture_gym.vision.tracker import HandFrame
 
 
@@ -54,14 +56,21 @@ def test_a_quiet_camera_stalls_the_round_and_frames_bring_it_back(tmp_path):
     app = make_game(tmp_path, mode="solo", rounds=1, round_seconds=10.0)
     app.start(0.0)
     for k in range(10):
-        app.on_frame(k / 10, None, HandFrame(k / 10, ()))
-        app.tick(k / 10)
+        app.tick(k / 10, frame=Tracked(None, HandFrame(k / 10, ()), k / 10))
     run(app, 1.0, 2.0)  # no pictures for a second
     assert app.has("stalled") and not app.session.sim.running
-    app.on_frame(2.0, None, HandFrame(2.0, ()))
-    app.tick(2.0)
+    app.tick(2.0, frame=Tracked(None, HandFrame(2.0, ()), 2.0))
     assert not app.has("stalled") and app.session.sim.running
     assert [e for _, e in app.session.log if e in ("stalled", "camera back")] == ["stalled", "camera back"]
+
+
+def test_the_source_saying_it_stalled_stalls_the_round_though_a_frame_just_came(tmp_path):
+    app = make_game(tmp_path, mode="solo", rounds=1, round_seconds=10.0)
+    app.start(0.0)
+    app.tick(0.1, frame=Tracked(None, HandFrame(0.1, ()), 0.1))
+    assert not app.has("stalled")
+    app.tick(0.2, source=SourceState(stalled=True))
+    assert app.has("stalled") and not app.session.sim.running
 
 
 def test_calibrating_holds_the_clock_until_it_is_done(tmp_path):
@@ -107,17 +116,14 @@ def test_a_new_scene_slots_in_by_name(tmp_path):
         name = "test-picker"
 
         def command(self, app, cmd, now):
-            if cmd is Command.CONFIRM:
-                app.begin_turn(now)
-                return True
-            return False
+            return app.begin_turn(now) if cmd is Command.CONFIRM else False
 
     try:
         app = make_game(tmp_path, camera=False, mode="solo", rounds=1)
         app.start(0.0)
-        app.go("test-picker", 0.5)
+        app.apply(Go(SCENES["test-picker"]()), 0.5)
         app.sync_clock(0.5)
-        assert app.phase == "test-picker"
+        assert app.phase == "test-picker" and app.session.log[-1] == (0.5, "test-picker")
         assert not app.session.sim.running  # only a scene that steps the sim lets the clock run
         app.command(Command.CONFIRM, 0.6)
         assert app.phase == "playing"

@@ -243,11 +243,11 @@ def test_the_next_level_is_the_one_nearest_an_even_match(tmp_path: Path, monkeyp
     assert game.phase == "results" and not s.results_saved
     matched = matched_level(s)
     assert matched is not None and matched.level == 3 and 0.3 < matched.chance < 0.7
-    lines = game.presenter.results_view(["p1"], "").lines
+    lines = game.presenter.results.results_view(["p1"], "").lines
     assert matched.line in lines and "predicted to beat Ann" in matched.line
     game.command(Command.CONFIRM, 1.6)  # the name as given: saved, then the scoreboard
     assert game.phase == "scoreboard" and s.scoreboard.rating("pendulum", ANN).matches == 6 * 5 + 1
-    view = game.presenter.board_view()
+    view = game.presenter.results.board_view()
     assert view.ratings[0].startswith("ratings (mu - 3 sigma):") and "Ann" in view.ratings[1]
     assert "predicted to beat Ann" in view.note
     game.command(Command.LEVEL, 1.7)
@@ -282,7 +282,7 @@ def test_no_level_is_matched_until_two_are_rated(tmp_path: Path, monkeypatch) ->
 
     alone = results(tmp_path / "a")  # only level 2 has a rating (this match's)
     assert matched_level(alone.session) is None
-    assert any("climb" in line for line in alone.presenter.results_view(["p1"], "").lines)
+    assert any("climb" in line for line in alone.presenter.results.results_view(["p1"], "").lines)
     (tmp_path / "b").mkdir()
     board = Scoreboard(tmp_path / "b" / "scores.sqlite3")
     four = agent(load_ladder("pendulum")[3].policy, "level 4 (pendulum)")

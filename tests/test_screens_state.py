@@ -56,7 +56,7 @@ def test_the_results_line_the_table_and_the_scoreboard_give_the_same_figures(tmp
 
     game = _results(tmp_path, 3)
     assert game.presenter.frame().time_text == "match over"  # not the last round's "0.0 s left"
-    view = game.presenter.results_view([], "")
+    view = game.presenter.results.results_view([], "")
     rows = {row.name: dict(zip(view.columns[1:], row.cells, strict=True)) for row in view.rows}
     (over,) = [line for line in view.lines if line.startswith("Over all rounds")]
     gap, a, b = re.match(r"Over all rounds, per round: by (\d+) points? \((-?\d+) vs (-?\d+)\)", over).groups()
@@ -72,7 +72,7 @@ def test_the_round_pictures_leave_the_name_field_free(tmp_path) -> None:
     from gesture_gym.ui import screens as sc
 
     game = _results(tmp_path, 1)
-    view = game.presenter.results_view(["p1"], "Ada")
+    view = game.presenter.results.results_view(["p1"], "Ada")
     surf = pygame.Surface((1280, 720))
     room = sc.results(surf, view)
     field_bottom = max(y for y in range(720) if tuple(surf.get_at((640, y)))[:3] == theme.WARN)

@@ -9,6 +9,7 @@ import pytest
 from test_game_support import key, make_game, screen
 from tracks import clip_path, track_clip
 
+from gesture_gym.play.ticks import Tracked
 from gesture_gym.ui import screens
 from gesture_gym.ui.game_view import layout
 from gesture_gym.vision.frames import VideoSource
@@ -35,8 +36,7 @@ def played(tmp_path, clip, **opts):
     game = make_game(tmp_path, render=True, aspect=352 / 640, **opts)
     game.start(0.0)
     for rgb, hf in clip[:45]:
-        game.on_frame(hf.t, rgb, hf)
-        game.tick(hf.t)
+        game.tick(hf.t, frame=Tracked(rgb, hf, hf.t))
     return game
 
 
@@ -73,8 +73,7 @@ def test_three_lanes_for_two_players_and_the_camera_split(tmp_path, size, media,
         (picture,) = [f.rgb for f in src]
     game.start(0.0)
     for k in range(20):
-        game.on_frame(k / 30, picture, type(still)(k / 30, still.hands, k))
-        game.tick(k / 30)
+        game.tick(k / 30, frame=Tracked(picture, type(still)(k / 30, still.hands, k), k / 30))
     surf = pygame.Surface(size)
     game.draw(surf, game.session.now)
     frame = game.presenter.frame()

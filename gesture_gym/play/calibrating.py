@@ -3,9 +3,12 @@ player's neutral and range, as replay's --calibrate does; the session says what 
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from gesture_gym.control import mappings
 from gesture_gym.control.calibration import Calibration
 from gesture_gym.play.options import CALIBRATE_SECONDS, CALIBRATE_TIMEOUT
+from gesture_gym.play.players import Human
 
 
 def _calibrated(feature: str, cal: Calibration) -> str:
@@ -13,39 +16,40 @@ def _calibrated(feature: str, cal: Calibration) -> str:
     return mappings.get(feature).describe(cal.neutral, cal.span)
 
 
-class Calibrating:
-    """The session's calibration (a base of Session: it uses its humans and its log)."""
+class Calibrations:
+    """The calibration of one match's players (the session holds one, made afresh with its humans)."""
 
-    humans: list
-    calib_start = calib_timeout = 0.0
+    def __init__(self, humans: list[Human], note: Callable[[float, str], None]) -> None:
+        self.humans, self.note = humans, note
+        self.start = self.timeout = 0.0
 
     @property
-    def calibrating(self) -> bool:
+    def active(self) -> bool:
         return any(h.calibrating for h in self.humans)
 
-    def start_calibration(self, now: float, seconds: float = CALIBRATE_SECONDS) -> None:
+    def begin(self, now: float, seconds: float = CALIBRATE_SECONDS) -> None:
         """Each player's hand controller measures their neutral and range (as replay's --calibrate)."""
         for h in self.humans:
             h.hand.start_calibration(seconds)
             h.calibrating = True
-        self.calib_start = now
-        self.calib_timeout = CALIBRATE_TIMEOUT - CALIBRATE_SECONDS + seconds  # the hand may come late
+        self.start = now
+        self.timeout = CALIBRATE_TIMEOUT - CALIBRATE_SECONDS + seconds  # the hand may come late
         self.note(now, "calibrating")
 
-    def cancel_calibration(self) -> None:
+    def cancel(self) -> None:
         for h in self.humans:
             h.calibrating = False
             h.hand.calibrator = None
 
-    def calibration_due(self, now: float) -> bool:
+    def due(self, now: float) -> bool:
         return (all(not h.calibrating or h.hand.calibrator is None for h in self.humans)
-                or now - self.calib_start > self.calib_timeout)
+                or now - self.start > self.timeout)
 
-    def calibration_progress(self) -> float:
+    def progress(self) -> float:
         cal = [h.hand.calibrator for h in self.humans if h.calibrating and h.hand.calibrator is not None]
         return min(c.progress for c in cal) if cal else 1.0
 
-    def finish_calibration(self, now: float) -> list[str]:
+    def finish(self, now: float) -> list[str]:
         """Apply each player's measured neutral and span; returns what to tell them."""
         msgs = []
         for h in self.humans:

@@ -23,6 +23,7 @@ from gesture_gym.play.fit import fit_to_clip
 from gesture_gym.play.game import GameApp
 from gesture_gym.play.options import GameOptions
 from gesture_gym.play.script import Script
+from gesture_gym.play.ticks import SourceState, Tracked
 from gesture_gym.ui.text import NO_CAMERA_NOTE
 from gesture_gym.vision.frames import Frame, FrameSource, ImageSource, VideoSource, open_source
 from gesture_gym.vision.tracker import HandFrame, HandTracker
@@ -283,7 +284,8 @@ class WallClock:
 
 def run(app: GameApp, clock: VideoClock | WallClock, script: Script, opts: LiveOptions,
         hook: Callable[[GameApp, float], None] | None = None) -> bool:
-    """The one loop: times and tracked frames from `clock`, events from pygame, the screen drawn.
+    """The one loop: times and tracked frames from `clock`, events from pygame, the screen drawn; the
+    app's effects (quit, fullscreen, text input) carried out.
 
     True when the clock ran out (a clip's end), False when the game quit or --seconds passed."""
     import pygame
@@ -295,25 +297,22 @@ def run(app: GameApp, clock: VideoClock | WallClock, script: Script, opts: LiveO
         script.post_due(now)
         if hook is not None:
             hook(app, now)
+        tracked = None
         if pair is not None:
             frame, hf = pair
-            app.on_frame(now, frame.rgb, hf, captured=frame.t)
-            if (ms := clock.latency_ms(frame.t)) is not None:
-                app.session.metrics.latency(frame.t, ms)
-        app.source_stalled = clock.stalled
+            tracked = Tracked(frame.rgb, hf, frame.t, clock.latency_ms(frame.t))
         surf = pygame.display.get_surface()
-        app.inputs.width = surf.get_width() if surf is not None else 1280
-        app.tick(now, pygame.event.get())
-        if app.wants_text != text_on:  # letters type a name on the results screen
-            text_on = app.wants_text
+        effects = app.tick(now, pygame.event.get(), tracked, SourceState(clock.stalled),
+                           surf.get_width() if surf is not None else 1280)
+        if effects.text_input != text_on:  # letters type a name on the results screen
+            text_on = effects.text_input
             (pygame.key.start_text_input if text_on else pygame.key.stop_text_input)()
-        if app.fullscreen_request:
-            app.fullscreen_request = False
+        if effects.fullscreen:
             _toggle_fullscreen(pygame, windowed)
         if clock.draw_due(now, app.session.render_fps) and opts.draw:
             app.draw(pygame.display.get_surface(), now)
             pygame.display.flip()
-        if app.quit or (opts.seconds is not None and now >= opts.seconds):
+        if effects.quit or (opts.seconds is not None and now >= opts.seconds):
             return False
         clock.wait(app.session.render_fps)
     return True  # the clock ran out: the clip ended

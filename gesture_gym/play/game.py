@@ -1,41 +1,50 @@
 """The game window's app: global keys, then the scene stack over the session; fed by the driver.
 
-`GameApp.on_frame(now, rgb, hand_frame)` and `GameApp.tick(now, events)` are called by the driver
-(gesture_gym/play/driver.py): live on the wall clock, or headless on a video's clock. Base scenes: countdown
--> playing -> turn over -> ... -> results (names typed) -> scoreboard, and training. Overlays (paused,
-stalled, help, calibrating, debug, toast) each say whether they hold the sim clock; it runs only while
-the base scene steps the sim and no overlay holds it. Slow motion slows it, for every player alike.
+The driver (gesture_gym/play/driver.py) calls `GameApp.tick(now, events, frame, source)` once a loop,
+live on the wall clock or headless on a video's clock, and carries out the `Effects` it returns.
+Base scenes: countdown -> playing -> turn over -> ... -> results (names typed) -> scoreboard, and
+training. Overlays (paused, stalled, help, calibrating, debug, toast) each say whether they hold the
+sim clock; it runs only while the base scene steps the sim and no overlay holds it. Slow motion
+slows it, for every player alike.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import replace
 
-import numpy as np
 import pygame
 
-from gesture_gym.control.gestures import COMMANDS, DOES, LABELS, HandsFree
-from gesture_gym.errors import UserError
 from gesture_gym.game import families
 from gesture_gym.game.scoreboard import Scoreboard
-from gesture_gym.play import events
+from gesture_gym.play.gesturing import GestureCommands
 from gesture_gym.play.inputs import Command, Inputs, Text
 from gesture_gym.play.options import CALIBRATE_SECONDS, SLOWMO_STEPS, GameOptions
 from gesture_gym.play.present import Presenter
 from gesture_gym.play.report import lesson_context, report, save_results
-from gesture_gym.play.scenes import SCENES
+from gesture_gym.play.scenes.base import Go, Pop, Push, Say, Transition
+from gesture_gym.play.scenes.overlays import Calibrating
+from gesture_gym.play.scenes.reaction import Reaction
+from gesture_gym.play.scenes.round import Countdown, Playing, TurnOver
 from gesture_gym.play.scenes.stack import SceneStack
+from gesture_gym.play.scenes.training import train_fresh
 from gesture_gym.play.session import Session
 from gesture_gym.play.sounds import SoundCues
+from gesture_gym.play.ticks import Effects, SourceState, Tracked
 from gesture_gym.ui import panels, theme
 from gesture_gym.ui.game_view import draw_game
-from gesture_gym.ui.hands_free import RingView, draw_ring
+from gesture_gym.ui.hands_free import draw_ring
 from gesture_gym.ui.sound import Sounds
 from gesture_gym.ui.text import NO_CAMERA_NOTE
 
+QUIET = SourceState()  # no word from a source (tests, keys only)
 
-class GameApp(SceneStack):
-    """One window's game: the session, the scene stack, the inputs and the presenter."""
+
+class GameApp:
+    """One window's game: the session, the scene stack, the inputs and the presenter.
+
+    Its verbs that move the game to another scene (`begin_turn`, `end_turn`, `new_match`, ...) return
+    the transition; what the app itself starts, it applies at once (`apply`)."""
 
     def __init__(self, opts: GameOptions, has_camera: bool, aspect: float = 16 / 9,
                  scoreboard: Scoreboard | None = None, camera_note: str = NO_CAMERA_NOTE,
@@ -47,53 +56,83 @@ class GameApp(SceneStack):
             self.session.listeners.append(SoundCues(sounds))
         self.inputs = Inputs()
         self.presenter = Presenter(self.session, camera_note)
-        self.base = SCENES["countdown"]()
-        self.overlays = []
-        self.quit = False
-        self.fullscreen_request = False
-        self.source_stalled = False  # the driver's word: the source says the camera stopped
-        self.hands_free = HandsFree() if opts.gestures and has_camera else None
-        self.ring: RingView | None = None  # a gesture being held, drawn over the camera picture
+        self.stack = SceneStack(self.session, self.presenter, Countdown())
+        self._quit = self._fullscreen = False  # asked for since the last tick's effects
+        self.hands_free = GestureCommands() if opts.gestures and has_camera else None  # --gestures
+
+    # ---- the stack ----------------------------------------------------------------------------
+
+    @property
+    def base(self):
+        return self.stack.base
+
+    @property
+    def phase(self) -> str:
+        return self.stack.phase
+
+    def has(self, name: str) -> bool:
+        return self.stack.has(name)
+
+    def holds(self, what: str = "clock") -> bool:
+        return self.stack.holds(what)
+
+    def apply(self, change: Transition, now: float) -> None:
+        self.stack.apply(change, self, now)
+
+    def toggle(self, name: str, now: float) -> bool:
+        return self.stack.toggle(name, self, now)
+
+    def sync_clock(self, now: float) -> None:
+        self.session.set_clock(now, self.stack.clock_runs())
+
+    @property
+    def stepping(self) -> bool:
+        """Whether hand decisions step the turn now (else they are held for when it runs)."""
+        return self.base.steps_sim and self.session.sim.running
+
+    @property
+    def trainer(self):
+        return getattr(self.base, "run", None)
 
     # ---- turns --------------------------------------------------------------------------------
 
     def start(self, now: float) -> None:
         """Begin the match at loop time `now`."""
+        self.apply(self.opening(now), now)
+
+    def opening(self, now: float) -> Transition:
+        """A match's first turn (and the calibration --calibrate asks for)."""
         self.session.now = now
-        self.begin_turn(now)
+        first = self.begin_turn(now)
         opts = self.session.opts
         if opts.hand.calibrate and self.session.has_camera:
-            self.calibrate(now, opts.hand.calibrate)
+            changes = (first, self.calibrate(now, opts.hand.calibrate))
+        else:
+            changes = (first,)
         if opts.reaction:  # --reaction: the check first (once; its Enter starts the match)
             self.session.opts = replace(opts, reaction=False)
-            self.session.close_turn()
-            self.go("reaction", now)
+            changes = (*changes, Go(Reaction()))  # entering it closes the turn just begun
+        return changes
 
-    def begin_turn(self, now: float) -> None:
-        self.session.new_turn(now)
-        self.presenter.forget_images()
+    def begin_turn(self, now: float) -> Transition:
+        turn = self.session.new_turn(now)
+        self.presenter.new_turn(turn.plan.turn)
         if self.session.opts.countdown > 0:
-            self.go("countdown", now, now + self.session.opts.countdown)
-        else:
-            self.start_playing(now)
+            return Go(Countdown(now + self.session.opts.countdown))
+        return Go(Playing())
 
-    def start_playing(self, now: float) -> None:
-        self.go("playing", now)
-        self.sync_clock(now)
-        self.session.turn.clock.t0 = self.session.sim.sim(now)
-        self.session.emit(events.PLAY_STARTED, now)
-
-    def end_turn(self, now: float) -> None:
-        self.session.end_turn(now, lambda lane, i: self.presenter.lane_view(lane, live=False, key=i))
+    def end_turn(self, now: float) -> Transition:
+        self.presenter.keep_lanes(self.session.turn.lanes)
+        self.session.end_turn(now)
         self.save_pictures(self.session.match.results[-1].plan.round)
-        self.go("turn_over", now, now + self.session.opts.banner_seconds)
+        return Go(TurnOver(now + self.session.opts.banner_seconds))
 
     def save_pictures(self, r: int) -> None:
         """Round r's plots beside the results JSON (RESULTS-roundR.png, -phase.png, .json, .csv)."""
         from gesture_gym.play.pictures import save_round
 
         s = self.session
-        if s.opts.results and r in s.round_plots:
+        if s.opts.results and r in s.rounds.plots:
             save_round(s, r, s.opts.results)
 
     def change_level(self, now: float, level: int | None = None) -> None:
@@ -110,20 +149,19 @@ class GameApp(SceneStack):
             level = matched.level  # after a match: the level predicted nearest an even match,
             s.opts = replace(s.opts, agent_delay_ms=matched.delay_ms)  # with its handicap
         s.agent_level = cycle_level(s.agent_level, top) if level is None else level
-        self.new_match(now)
+        self.apply(self.new_match(now), now)
         late = f", seeing {s.opts.agent_delay_ms:.0f} ms late" if s.opts.agent_delay_ms else ""
         self.say(f"agent {s.level.label}{late}" if s.level else "the shipped agent", now, 4.0)
 
-    def restart_round(self, now: float) -> None:
+    def restart_round(self, now: float) -> Transition:
         """Play the current turn again from its start."""
-        self.pop("paused")
         self.say("round restarted", now)
-        self.begin_turn(now)
+        return Pop("paused"), self.begin_turn(now)
 
-    def new_match(self, now: float) -> None:
+    def new_match(self, now: float) -> Transition:
         self.session.close_turn()
         self.session.setup(self.session.spec.name, keep_names=True)
-        self.start(now)
+        return self.opening(now)
 
     def change_env(self, name: str, now: float) -> None:
         self.cancel_training(now)
@@ -142,40 +180,22 @@ class GameApp(SceneStack):
 
     def cancel_training(self, now: float) -> None:
         if self.trainer is not None:
-            self.trainer.stop()
-            self.base.run = None
+            self.base.stop()
             self.say("training stopped", now)
 
     def start_training(self, now: float) -> None:
         """T: train a fresh agent for this env in the background, then play against it."""
-        if self.trainer is not None:
-            self.say("already training", now)
-            return
-        if self.session.config.game_mode.from_files:
-            self.say("a league plays the agents from their files: train with `gesture-gym train`", now)
-            return
-        from gesture_gym.play.training import TrainingRun
-
-        s = self.session
-        try:
-            run = TrainingRun(s.spec.name, s.opts.train_budget, seed=s.config.seed)
-        except UserError as exc:
-            self.say(str(exc), now, 5.0)
-            return
-        s.close_turn()
-        self.go("training", now, run)
-        self.sync_clock(now)
+        self.apply(train_fresh(self, now), now)
 
     # ---- actions ------------------------------------------------------------------------------
 
     def say(self, message: str, now: float, seconds: float = 2.5) -> None:
-        self.pop("toast")
-        self.push(SCENES["toast"](message, now + seconds), now)
-        self.session.note(now, f"say: {message}")
+        """A passing message at the bottom of the screen (and in the log)."""
+        self.apply(Say(message, seconds), now)
 
     @property
     def toast(self) -> tuple[str, float] | None:
-        t = next((o for o in self.overlays if o.name == "toast"), None)
+        t = self.stack.find("toast")
         return None if t is None else (t.message, t.end)
 
     def toggle_sound(self, now: float) -> None:
@@ -190,47 +210,36 @@ class GameApp(SceneStack):
         self.session.set_slowmo(now, rate)
         self.say(f"slow motion {rate:g}x for everyone" if rate < 1 else "real time", now)
 
-    def restart(self, now: float) -> None:
-        """R: play the current round again from its start (or a new match from the results)."""
-        self.command(Command.RESTART, now)
-
-    def calibrate(self, now: float, seconds: float = CALIBRATE_SECONDS) -> None:
-        """C: measure each player's neutral and range over the next few seconds of hand frames."""
+    def calibrate(self, now: float, seconds: float = CALIBRATE_SECONDS) -> Transition:
+        """C: measure each player's neutral and range over the next few seconds of hand frames (a
+        second C cancels)."""
         s = self.session
         if not s.has_camera or not s.humans:
             self.say("no camera: nothing to calibrate" if s.humans else "nobody plays: nothing to "
                      "calibrate", now)
-            return
-        if s.calibrating:
-            s.cancel_calibration()
-            self.pop("calibrating")
+            return None
+        if s.calibration.active:
+            s.calibration.cancel()
+            self.apply(Pop("calibrating"), now)
             self.say("calibration cancelled", now)
-            return
-        s.start_calibration(now, seconds)
-        self.push(SCENES["calibrating"](s), now)
+            return None
+        return Push(Calibrating(s, seconds))
 
     # ---- input --------------------------------------------------------------------------------
 
-    def on_frame(self, now: float, rgb: np.ndarray | None, hf, captured: float | None = None) -> None:
-        """A tracked camera picture; `captured` is its capture time on the loop clock."""
-        self.session.track(now, rgb, hf, now if captured is None else captured, self.stepping)
+    def _frame(self, now: float, frame: Tracked) -> None:
+        """A tracked camera picture (its capture time and latency measured by the driver)."""
+        hf = frame.hands
+        self.session.track(now, frame.rgb, hf, frame.captured, self.stepping)
+        if frame.latency_ms is not None:
+            self.session.metrics.latency(frame.captured, frame.latency_ms)
         if self.hands_free is not None and hf is not None:
-            self._gesture(now, hf)
-
-    def _gesture(self, now: float, hf) -> None:
-        """Held gestures -> the commands keys give; while a round plays only a hand that does not steer."""
-        s = self.session
-        playing = self.phase == "playing" and not self.has("paused")
-        steers = sum(h.hand is not None for h in s.humans)
-        state = self.hands_free.update(now, [h.landmarks for h in hf.hands], playing, s.aspect, steers)
-        hold = state.hold
-        self.ring = None
-        if hold.gesture is not None and state.palm is not None and hold.progress >= 0.1:
-            label = f"{LABELS[hold.gesture]}: {DOES[COMMANDS[hold.gesture]]}"
-            self.ring = RingView(*state.palm, hold.progress, label, hold.progress >= 1.0)
-        if hold.fired:
-            s.note(now, f"gesture: {hold.fired}")
-            self.command(Command(hold.command), now)
+            s = self.session
+            playing = self.phase == "playing" and not self.has("paused")
+            steers = sum(h.hand is not None for h in s.humans)
+            if (fired := self.hands_free.feed(now, hf, playing, s.aspect, steers)) is not None:
+                s.note(now, f"gesture: {fired[0]}")
+                self.command(fired[1], now)
 
     def handle(self, event: pygame.event.Event, now: float) -> None:
         """One pygame event."""
@@ -241,13 +250,13 @@ class GameApp(SceneStack):
     def command(self, cmd: Command | Text, now: float) -> None:
         """Global commands first, then the base scene's, then the game's own."""
         if cmd is Command.QUIT:
-            self.quit = True
+            self._quit = True
         elif cmd is Command.DEBUG:
             self.toggle("debug", now)
         elif cmd is Command.FULLSCREEN:
-            self.fullscreen_request = True
-        elif self.base.command(self, cmd, now):
-            pass
+            self._fullscreen = True
+        elif (used := self.base.command(self, cmd, now)) is not False:
+            self.apply(used, now)
         elif cmd is Command.HELP:
             self.toggle("help", now)
         elif cmd is Command.NEXT_ENV:
@@ -263,7 +272,7 @@ class GameApp(SceneStack):
             s.set_share(s.assist_share + (0.1 if cmd is Command.SHARE_UP else -0.1))
             self.say(f"your share: {s.assist_share:.0%}", now)
         elif cmd is Command.CALIBRATE:
-            self.calibrate(now)
+            self.apply(self.calibrate(now), now)
         elif cmd is Command.MUTE:
             self.toggle_sound(now)
         elif cmd is Command.LEVEL:
@@ -276,14 +285,13 @@ class GameApp(SceneStack):
         elif cmd is Command.CANCEL:
             self.cancel(now)
         elif cmd is Command.REACTION:
-            self.session.close_turn()
-            self.go("reaction", now)
+            self.apply(Go(Reaction()), now)
         elif cmd is Command.RESTART:
-            self.restart_round(now)
+            self.apply(self.restart_round(now), now)
 
     def cancel(self, now: float) -> None:
         """A held fist: stop calibrating, else close the help, else resume a paused round."""
-        if self.session.calibrating:
+        if self.session.calibration.active:
             self.calibrate(now)  # a second C cancels
         elif self.has("help"):
             self.toggle("help", now)
@@ -292,21 +300,30 @@ class GameApp(SceneStack):
 
     # ---- the clock ----------------------------------------------------------------------------
 
-    def tick(self, now: float, events: list | tuple = ()) -> None:
-        """Handle events, then move the scenes and the simulation on to loop time `now`."""
+    def tick(self, now: float, events: Iterable = (), frame: Tracked | None = None,
+             source: SourceState = QUIET, width: int | None = None) -> Effects:
+        """One loop at loop time `now`: a newly tracked `frame` if one came, then the `events`, then
+        the scenes and the simulation move on; returns what the driver is to do."""
         s = self.session
+        if frame is not None:
+            self._frame(now, frame)
+        if width is not None:
+            self.inputs.width = width
         s.now = now
         for event in events:
             self.handle(event, now)
         s.steer(now, self.inputs.steering([h.id for h in s.humans]), self.stepping)
-        stalled = s.camera_stalled(now, self.source_stalled)
+        stalled = s.camera_stalled(now, source.stalled)
         if stalled != self.has("stalled"):
             self.toggle("stalled", now)
             s.note(now, "stalled" if stalled else "camera back")
-        for overlay in list(self.overlays):
-            overlay.update(self, now)
+        for overlay in list(self.stack.overlays):
+            self.apply(overlay.update(self, now), now)
         self.sync_clock(now)
-        self.base.update(self, now)
+        self.apply(self.base.update(self, now), now)
+        effects = Effects(self._quit, self._fullscreen, self.base.wants_text)
+        self._quit = self._fullscreen = False
+        return effects
 
     def draw(self, surf: pygame.Surface, now: float) -> None:
         """The game screen, then the base scene and the overlays in their layers."""
@@ -314,12 +331,13 @@ class GameApp(SceneStack):
         m.draws.append(now)
         m.draws_total += 1
         lay = draw_game(surf, self.presenter.frame())
-        for scene in sorted([self.base, *self.overlays], key=lambda sc: sc.layer):
+        for scene in self.stack.layers():
             scene.draw(self, surf, lay, now)
         camera = self.session.camera
-        if self.ring is not None and camera is not None:
+        ring = self.hands_free.ring if self.hands_free is not None else None
+        if ring is not None and camera is not None:
             picture = panels.fit((camera.shape[1], camera.shape[0]), lay.camera)
-            draw_ring(surf, picture, self.ring, lay.unit)
+            draw_ring(surf, picture, ring, lay.unit)
 
     # ---- the end ------------------------------------------------------------------------------
 

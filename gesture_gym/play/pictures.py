@@ -20,7 +20,7 @@ def round_stem(results: str | Path, r: int) -> Path:
 
 def save_round(s: Session, r: int, results: str | Path) -> dict[str, Path]:
     """Write round r's plot data (JSON, CSV) and pictures (PNG) beside `results`."""
-    data = s.round_plots[r]
+    data = s.rounds.plots[r]
     stem = round_stem(results, r)
     write_plot_data(data, stem.with_name(f"{stem.name}.json"), stem.with_name(f"{stem.name}.csv"))
     model = s.value_map()
@@ -35,12 +35,12 @@ class RoundPictures:
         self.surfaces: list[pygame.Surface] = []
 
     def of(self, s: Session) -> list[pygame.Surface]:
-        if not s.round_plots:
+        if not s.rounds.plots:
             return []
-        r = max(s.round_plots)
+        r = max(s.rounds.plots)
         key = (id(s.match), r)
         if key != self._key:
-            data = s.round_plots[r]
+            data = s.rounds.plots[r]
             model = s.value_map()
             self.surfaces = [trajectory_surface(data)]
             if model is not None:

@@ -15,7 +15,7 @@ from gesture_gym.game import families
 from gesture_gym.game.controllers import Decision
 from gesture_gym.game.plans import AGENT
 from gesture_gym.play.pictures import RoundPictures
-from gesture_gym.play.present_results import COLOURS, ResultsPresenting
+from gesture_gym.play.present_results import COLOURS, ResultsPresenter
 from gesture_gym.play.session import Session
 from gesture_gym.ui import text, theme
 from gesture_gym.ui.game_view import TEAM, GameFrame, GaugeView, LaneView
@@ -24,8 +24,9 @@ from gesture_gym.ui.plots import learning_curve
 DONE, READY = (90, 95, 110), (90, 95, 110)
 
 
-class Presenter(ResultsPresenting):
-    """Builds what the screen shows from the session and the scene being played."""
+class Presenter:
+    """Builds what the screen shows from the session and the scene being played; the ends of turns
+    and matches are its `results` presenter's."""
 
     def __init__(self, session: Session, camera_note: str = text.NO_CAMERA_NOTE) -> None:
         self.s = session
@@ -33,6 +34,8 @@ class Presenter(ResultsPresenting):
         self.scene: Any = None  # the base scene (the app keeps it current)
         self._env_cache: dict[int, tuple[int, Any]] = {}
         self.pictures = RoundPictures()  # the last round's plots, drawn once
+        self.results = ResultsPresenter(session)
+        self.snapshots: dict[str, LaneView] = {}  # how each lane played this round looked at its end
 
     @property
     def phase(self) -> str:
@@ -42,8 +45,17 @@ class Presenter(ResultsPresenting):
     def trainer(self):
         return getattr(self.scene, "run", None)
 
-    def forget_images(self) -> None:
+    def new_turn(self, turn: int) -> None:
+        """A turn begins: the env pictures are made afresh; a round's first turn forgets the last
+        round's lanes."""
         self._env_cache.clear()
+        if turn == 1:
+            self.snapshots = {}
+
+    def keep_lanes(self, lanes) -> None:
+        """A turn ended: keep how each of its lanes looks now, shown while the round's next turns play."""
+        for i, lane in enumerate(lanes):
+            self.snapshots[lane.plan.owner] = self.lane_view(lane, live=False, key=i)
 
     def _env_image(self, key: int, arena) -> Any:
         cached = self._env_cache.get(key)
@@ -124,8 +136,8 @@ class Presenter(ResultsPresenting):
                 if owner in live:
                     i, lane = live[owner]
                     lanes.append(self.lane_view(lane, key=i))
-                elif owner in s.snapshots:
-                    lanes.append(s.snapshots[owner])
+                elif owner in self.snapshots:
+                    lanes.append(self.snapshots[owner])
                 else:
                     lanes.append(LaneView(s.name_of(owner), COLOURS[owner], None, "-",
                                           "waits for its turn", [], "NEXT", DONE,

@@ -4,13 +4,13 @@ the ladder's lines) and the scoreboard."""
 from __future__ import annotations
 
 import time
-from typing import Any
 
 from gesture_gym.game import families
 from gesture_gym.game.plans import AGENT, HUMANS, is_agent
 from gesture_gym.game.scoring import Score
 from gesture_gym.play.rated import matched_level, rating_lines
 from gesture_gym.play.report import board_modes
+from gesture_gym.play.session import Session
 from gesture_gym.ui import screens, text, theme
 from gesture_gym.ui.game_view import PLAYER2, TEAM
 from gesture_gym.ui.league_view import LEAGUE_COLOURS
@@ -19,10 +19,12 @@ COLOURS = {"p1": theme.HUMAN, "p2": PLAYER2, AGENT: theme.AGENT, "team": TEAM}
 COLOURS.update({f"{AGENT}:{i + 1}": c for i, c in enumerate(LEAGUE_COLOURS)})
 
 
-class ResultsPresenting:
-    """A base of Presenter: `s` is the session."""
+class ResultsPresenter:
+    """The round banner, the results table and the scoreboard, from the session (the presenter's part
+    for the ends of turns and matches)."""
 
-    s: Any
+    def __init__(self, session: Session) -> None:
+        self.s = session
 
     def round_banner(self) -> tuple[str, str, tuple[int, int, int]]:
         """The banner after a turn: its title, the line under it, its colour."""
@@ -77,7 +79,7 @@ class ResultsPresenting:
                                    lines, prompt, typed)
         if naming:
             view.footer = "Enter: save the name   Backspace: correct   Esc: quit"
-        elif s.round_plots:
+        elif s.rounds.plots:
             view.footer = "Enter: the scoreboard   P: the round's pictures   R: play again   Esc: quit"
         return view
 
@@ -120,6 +122,6 @@ class ResultsPresenting:
             note = f"{matched.line}   |   {note}" if note else matched.line
         view = screens.BoardView(title, ["", "Return", fig.board_column, "Mode", "Speed", "Beat", "Date"],
                                  rows, s.board_highlight, note=note, ratings=rating_lines(s))
-        if s.round_plots:
+        if s.rounds.plots:
             view.footer = "Enter or R: play again   P: the last round's pictures   Tab: switch env   Esc: quit"
         return view

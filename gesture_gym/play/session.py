@@ -18,22 +18,22 @@ from gesture_gym.control import mappings
 from gesture_gym.control.calibration import Calibration
 from gesture_gym.control.geometry import palm_centre
 from gesture_gym.control.two_axis import is_two_axis
+from gesture_gym.errors import UserError
 from gesture_gym.game.contest import Contest, contest_opponent, reset_agent
 from gesture_gym.game.controllers import Decision, HandController, KeyController, config_for
-from gesture_gym.game.ladder import Level
+from gesture_gym.game.ladder import Level, load_ladder
 from gesture_gym.game.match import Match, MatchConfig, Turn
 from gesture_gym.game.opponents import Opponent, load_opponent
 from gesture_gym.game.plans import AGENT, HUMANS, league_agent
 from gesture_gym.game.scoreboard import Scoreboard, clean_name
 from gesture_gym.game.timeline import SimClock
-from gesture_gym.game.trajectory import PlayerTrack
 from gesture_gym.play import events
-from gesture_gym.play.calibrating import Calibrating
+from gesture_gym.play.calibrating import Calibrations
 from gesture_gym.play.events import Event
 from gesture_gym.play.keep_play import MarksKept, PlayKept
 from gesture_gym.play.options import STALL_AFTER, GameOptions
 from gesture_gym.play.players import Human, Metrics
-from gesture_gym.play.round_record import RoundRecord, turn_report
+from gesture_gym.play.round_record import RoundRecord, ValueMaps, turn_report
 
 
 def env_switched(session: Session, space) -> bool:
@@ -41,8 +41,9 @@ def env_switched(session: Session, space) -> bool:
     return session.spec.name != session.opts.match.env and getattr(space, "shape", None) != (2,)
 
 
-class Session(Calibrating, RoundRecord):
-    """One window's match: its players, the turn being played, the sim clock and what happened."""
+class Session:
+    """One window's match: its players, the turn being played, the sim clock and what happened;
+    its calibration (`calibration`) and its rounds' pictures (`rounds`) are collaborators it holds."""
 
     def __init__(self, opts: GameOptions, has_camera: bool, aspect: float = 16 / 9,
                  scoreboard: Scoreboard | None = None, render: bool = True) -> None:
@@ -65,7 +66,7 @@ class Session(Calibrating, RoundRecord):
         self.last_frame_at: float | None = None
         self.now = 0.0
         self.trained: Opponent | None = None  # the agent trained in this window
-        self.calib_start = self.calib_timeout = 0.0
+        self.values = ValueMaps()  # the agent's value map (V, the phase portraits)
         env = envs.get_spec(opts.match.env).name
         self._levels: dict[str, int | None] = {env: opts.agent_level}  # per env: L changes it
         self.kept_play = PlayKept(opts.dataset, env) if opts.dataset else None  # play --dataset NAME
@@ -108,12 +109,11 @@ class Session(Calibrating, RoundRecord):
             else:
                 self.opponent, self.level = contest_opponent(
                     env_name, Contest(self.agent_level, opts.agent_delay_ms), policy)
-        self.round_tracks: dict[int, list[PlayerTrack]] = {}  # each round's lanes, for its plots
-        self.round_plots: dict[int, dict] = {}  # each finished round's plot data
+        self.rounds = RoundRecord(env_name)  # each round's tracks and plot data
         space = envs.spaces(env_name).action
         people = HUMANS[: self.config.players] if self.config.game_mode.humans_play else ()
         self.humans = [self._human(h, space) for h in people]
-        self.snapshots: dict[str, Any] = {}  # lane views of turns played this round, by owner
+        self.calibration = Calibrations(self.humans, self.note)
         self.results_saved = False
         self.ratings_after: list = []  # the ratings this match gave, once saved (gesture_gym.game.ratings)
         self.league_file: str | None = None  # --mode league: the standings kept in the day's session
@@ -161,8 +161,6 @@ class Session(Calibrating, RoundRecord):
     def new_turn(self, now: float) -> Turn:
         """Close the turn being played and set up the match's current one (its clock not started)."""
         self.close_turn()
-        if self.match.plan.turn == 1:
-            self.snapshots = {}
         agent = self.opponent.act if self.opponent is not None else None
         reset_agent(agent)  # a delayed agent forgets what it saw last turn
         if self.league:
@@ -211,14 +209,12 @@ class Session(Calibrating, RoundRecord):
                 if grew:
                     self.emit(kind, now, owner=owner)
 
-    def end_turn(self, now: float, snapshot: Callable[[Any, int], Any]) -> None:
-        """Record the finished turn; `snapshot(lane, i)` keeps how each lane looked at its end."""
+    def end_turn(self, now: float) -> None:
+        """Record the finished turn (its report, its round's tracks) and say what it decided."""
         turn = self.turn
         self.turns_played.append(turn_report(turn))
         self.turns_context.append(self.turn_context())
-        for i, lane in enumerate(turn.lanes):
-            self.snapshots[lane.plan.owner] = snapshot(lane, i)
-        self.keep_tracks(turn)
+        self.rounds.keep(turn, self.match)
         if self.kept_play is not None and self.spec.name == self.kept_play.env:
             mappings = {h.id: h.hand.mapping for h in self.humans if h.hand is not None}
             self.kept_play.add_turn(len(self.turns_played), turn, self.match.names, mappings)
@@ -317,7 +313,7 @@ class Session(Calibrating, RoundRecord):
         quiet = self.last_frame_at is None or now - self.last_frame_at > STALL_AFTER
         return source_stalled or (quiet and self.last_frame_at is not None)
 
-    # ---- knobs and calibration ----------------------------------------------------------------
+    # ---- knobs and the agent ------------------------------------------------------------------
 
     def set_slowmo(self, now: float, rate: float) -> None:
         self.sim.set_rate(now, rate)
@@ -327,6 +323,18 @@ class Session(Calibrating, RoundRecord):
         self.assist_share = round(float(np.clip(share, 0, 1)), 2)
         if self.turn is not None:
             self.turn.assist_share = self.assist_share
+
+    @property
+    def ladder_top(self) -> int | None:
+        """The highest level of this env's agent ladder (None: it has none)."""
+        try:
+            return load_ladder(self.spec.name)[-1].level
+        except UserError:
+            return None
+
+    def value_map(self):
+        """(batched act, critic, the grid) of the agent's value map on Pendulum, else None."""
+        return self.values.get(self.spec.name, self.level, self.opts.policy)
 
     @property
     def render_fps(self) -> float:

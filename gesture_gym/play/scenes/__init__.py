@@ -1,10 +1,11 @@
 """One class per screen (enter, command, update, draw) and the overlays stacked above them.
 
-A scene registers under its name (`@register`); the app switches to one with `app.go(name, now, ...)`,
-so a new screen (a level picker, a league table) is a new module here and a `go` where it starts.
+A scene returns its transition (`Go`, `Push`, `Pop`, `Toggle`: gesture_gym.play.scenes.base) and the
+app applies it, so a new screen (a level picker, a league table) is a new module here and a `Go` where
+it starts. Scenes register under their names, for `Toggle(name)` and the tests.
 """
 
 from gesture_gym.play.scenes import overlays, reaction, results, round, training  # noqa: F401  (they register)
-from gesture_gym.play.scenes.base import SCENES, Overlay, Scene, register
+from gesture_gym.play.scenes.base import SCENES, Go, Host, Overlay, Pop, Push, Scene, Toggle, register
 
-__all__ = ["SCENES", "Overlay", "Scene", "register"]
+__all__ = ["SCENES", "Go", "Host", "Overlay", "Pop", "Push", "Scene", "Toggle", "register"]

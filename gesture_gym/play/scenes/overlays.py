@@ -5,7 +5,8 @@ from __future__ import annotations
 from typing import ClassVar
 
 from gesture_gym.control import mappings
-from gesture_gym.play.scenes.base import Overlay, register
+from gesture_gym.play.options import CALIBRATE_SECONDS
+from gesture_gym.play.scenes.base import Host, Overlay, Pop, Transition, register
 from gesture_gym.ui import screens, theme
 from gesture_gym.ui.round_plots import draw_pictures
 from gesture_gym.ui.value_overlay import draw_value_overlay
@@ -18,10 +19,10 @@ class Banner(Overlay):
     sub: ClassVar[str] = ""
     colour: ClassVar[tuple[int, int, int]] = theme.WARN
 
-    def shows(self, app) -> bool:
+    def shows(self, app: Host) -> bool:
         return app.phase == "playing"
 
-    def draw(self, app, surf, lay, now: float) -> None:
+    def draw(self, app: Host, surf, lay, now: float) -> None:
         if self.shows(app):
             screens.banner(surf, lay, self.title, self.sub, self.colour)
 
@@ -35,7 +36,7 @@ class Paused(Banner):
     holds_clock = True
     title, sub = "PAUSED", "Space to go on"
 
-    def shows(self, app) -> bool:  # a stalled camera's banner says more
+    def shows(self, app: Host) -> bool:  # a stalled camera's banner says more
         return super().shows(app) and not app.has("stalled")
 
 
@@ -51,32 +52,36 @@ class Stalled(Banner):
 
 @register
 class Calibrating(Overlay):
-    """C: each player's neutral and range measured from the next seconds of hand frames."""
+    """C: each player's neutral and range measured from the next `seconds` of hand frames (from
+    entering: pushing it starts the calibration)."""
 
     name = "calibrating"
     layer = 2
 
-    def __init__(self, session) -> None:
-        self.session = session
+    def __init__(self, session, seconds: float = CALIBRATE_SECONDS) -> None:
+        self.session, self.seconds = session, seconds
+
+    def enter(self, app: Host, now: float) -> Transition:
+        self.session.calibration.begin(now, self.seconds)
+        return None
 
     @property
     def holds_clock(self) -> bool:  # a new match forgets its calibrators: then this holds nothing
-        return self.session.calibrating
+        return self.session.calibration.active
 
-    def update(self, app, now: float) -> None:
-        s = self.session
-        if s.calibrating and s.calibration_due(now):
-            app.say("calibrated " + "; ".join(s.finish_calibration(now)), now, 4.0)
-        if not s.calibrating:
-            app.pop(self)
+    def update(self, app: Host, now: float) -> Transition:
+        cal = self.session.calibration
+        if cal.active and cal.due(now):
+            app.say("calibrated " + "; ".join(cal.finish(now)), now, 4.0)
+        return None if cal.active else Pop(self)
 
-    def draw(self, app, surf, lay, now: float) -> None:
+    def draw(self, app: Host, surf, lay, now: float) -> None:
         s = app.session
-        if not s.calibrating:
+        if not s.calibration.active:
             return
         mapping = s.humans[0].hand.mapping if s.humans[0].hand else "roll"
         how = mappings.MAPPINGS.get(mapping, mappings.get("position")).how
-        screens.progress(surf, lay, "CALIBRATING", how, s.calibration_progress())
+        screens.progress(surf, lay, "CALIBRATING", how, s.calibration.progress())
 
 
 @register
@@ -87,7 +92,7 @@ class Help(Overlay):
     layer = 4
     holds_clock = holds_countdown = True
 
-    def draw(self, app, surf, lay, now: float) -> None:
+    def draw(self, app: Host, surf, lay, now: float) -> None:
         hands_free = "   Hands-free, held 1 s: open palm = Space, thumbs up = Enter, fist = cancel, " \
             "pointing up = C" if app.hands_free is not None else ""
         screens.help_screen(surf, "the round is paused while this shows" + hands_free)
@@ -100,7 +105,7 @@ class Debug(Overlay):
     name = "debug"
     layer = 5
 
-    def draw(self, app, surf, lay, now: float) -> None:
+    def draw(self, app: Host, surf, lay, now: float) -> None:
         screens.debug(surf, app.presenter.debug_lines())
 
 
@@ -114,11 +119,10 @@ class Toast(Overlay):
     def __init__(self, message: str = "", end: float = 0.0) -> None:
         self.message, self.end = message, end
 
-    def update(self, app, now: float) -> None:
-        if now >= self.end:
-            app.pop(self)
+    def update(self, app: Host, now: float) -> Transition:
+        return Pop(self) if now >= self.end else None
 
-    def draw(self, app, surf, lay, now: float) -> None:
+    def draw(self, app: Host, surf, lay, now: float) -> None:
         screens.toast(surf, self.message)
 
 
@@ -129,7 +133,7 @@ class Value(Overlay):
     name = "value"
     layer = 2
 
-    def draw(self, app, surf, lay, now: float) -> None:
+    def draw(self, app: Host, surf, lay, now: float) -> None:
         view = app.presenter.value_view()
         if view is not None:
             draw_value_overlay(surf, lay.camera, view, max(14, round(24 * lay.unit)))
@@ -142,7 +146,7 @@ class Pictures(Overlay):
     name = "pictures"
     layer = 4
 
-    def draw(self, app, surf, lay, now: float) -> None:
+    def draw(self, app: Host, surf, lay, now: float) -> None:
         pics = app.presenter.pictures.of(app.session)
         surf.fill(theme.BG)
         draw_pictures(surf, surf.get_rect().inflate(-40, -40), pics, "P: back")

@@ -13,7 +13,7 @@ from gesture_gym.errors import UserError
 from gesture_gym.game import reactions
 from gesture_gym.game.scoreboard import clean_name
 from gesture_gym.play.inputs import Command
-from gesture_gym.play.scenes.base import Scene, register
+from gesture_gym.play.scenes.base import USED, Go, Host, Say, Scene, Transition, register
 from gesture_gym.ui import theme
 from gesture_gym.ui.reaction_view import ReactionView, draw_reaction
 
@@ -29,30 +29,29 @@ class Reaction(Scene):
         self.kept: dict | None = None
         self.error = ""
 
-    def enter(self, app, now: float) -> None:
+    def enter(self, app: Host, now: float) -> Transition:
+        app.session.close_turn()  # the check comes before (or between) the rounds
         app.session.note(now, "reaction check")
+        return None
 
-    def command(self, app, cmd, now: float) -> bool:
+    def command(self, app: Host, cmd, now: float) -> Transition | bool:
         if cmd is Command.REACTION:  # K again: measure afresh
-            app.go("reaction", now, self.check.seed + 1)
-            return True
+            return Go(Reaction(self.check.seed + 1))
         if cmd is Command.CONFIRM and self.check.done:
             s = app.session
-            if self.kept is not None:
-                s.opts = replace(s.opts, agent_delay_ms=self.kept["median_ms"])
-            app.new_match(now)
-            if self.kept is not None:
-                app.say(f"the agent sees {self.kept['median_ms']:.0f} ms late, as you do", now, 4.0)
-            return True
+            if self.kept is None:
+                return app.new_match(now)
+            s.opts = replace(s.opts, agent_delay_ms=self.kept["median_ms"])
+            late = f"the agent sees {self.kept['median_ms']:.0f} ms late, as you do"
+            return app.new_match(now), Say(late, 4.0)
         if cmd is Command.RESTART:  # R: back to the game as it was set
-            app.new_match(now)
-            return True
-        return cmd is not Command.HELP  # the game's other keys wait until the check is over
+            return app.new_match(now)
+        return USED if cmd is not Command.HELP else False  # the game's other keys wait until it is over
 
-    def update(self, app, now: float) -> None:
+    def update(self, app: Host, now: float) -> Transition:
         s = app.session
         if self.check.done or not s.humans:
-            return
+            return None
         decision = s.humans[0].decision
         self.check.update(now, 0.0 if decision is None else float(decision.value))
         if self.check.done and self.check.times_ms:
@@ -63,8 +62,9 @@ class Reaction(Scene):
             except (OSError, UserError) as exc:
                 self.error = f"could not keep it: {exc}"
             s.note(now, f"reaction {name}: {self.check.median_ms:.0f} ms")
+        return None
 
-    def view(self, app) -> ReactionView:
+    def view(self, app: Host) -> ReactionView:
         c, s = self.check, app.session
         decision = s.humans[0].decision if s.humans else None
         value = 0.0 if decision is None else float(decision.value)
@@ -96,5 +96,5 @@ class Reaction(Scene):
                 lines.append(self.error)
         return ReactionView(title, sub, colour, value, rest, c.threshold, lines, footer)
 
-    def draw(self, app, surf, lay, now: float) -> None:
+    def draw(self, app: Host, surf, lay, now: float) -> None:
         draw_reaction(surf, self.view(app))

@@ -5,9 +5,16 @@ from __future__ import annotations
 from gesture_gym.game.scoreboard import clean_name
 from gesture_gym.play.inputs import Command, Text
 from gesture_gym.play.report import save_results
-from gesture_gym.play.scenes.base import Scene, register
+from gesture_gym.play.scenes.base import USED, Go, Host, Scene, Toggle, Transition, register
 from gesture_gym.ui import screens
 from gesture_gym.ui.round_plots import draw_pictures
+
+
+def _pictures(app: Host, cmd) -> Transition | bool:
+    """P (or Enter over them): the round's pictures full size, if there are any; False: not P."""
+    if cmd is Command.PICTURES or (cmd is Command.CONFIRM and app.has("pictures")):
+        return Toggle("pictures") if app.presenter.pictures.of(app.session) else USED
+    return False
 
 
 @register
@@ -21,20 +28,19 @@ class Results(Scene):
         self.naming: list[str] = []
         self.typed = ""
 
-    def enter(self, app, now: float) -> None:
+    def enter(self, app: Host, now: float) -> Transition:
         s = app.session
         played = {p for res in s.match.results for p in res.plan.humans}
         self.naming = [h.id for h in s.humans if h.id in played and s.config.game_mode.humans_play]
+        return None
 
     @property
     def wants_text(self) -> bool:
         return bool(self.naming)
 
-    def command(self, app, cmd, now: float) -> bool:
-        if cmd is Command.PICTURES or (cmd is Command.CONFIRM and app.has("pictures")):
-            if app.presenter.pictures.of(app.session):
-                app.toggle("pictures", now)
-            return True
+    def command(self, app: Host, cmd, now: float) -> Transition | bool:
+        if (shown := _pictures(app, cmd)) is not False:
+            return shown
         if self.naming:  # letters type the name, so they are no commands here
             if isinstance(cmd, Text):
                 self.typed = (self.typed + cmd.text)[:24]
@@ -47,19 +53,17 @@ class Results(Scene):
                 self.typed = ""
                 if not self.naming:
                     save_results(app.session, now)
-                    app.go("scoreboard", now)
-            return True
+                    return Go(Scoreboard())
+            return USED
         if cmd is Command.CONFIRM:
             save_results(app.session, now)
-            app.go("scoreboard", now)
-            return True
+            return Go(Scoreboard())
         if cmd is Command.RESTART:
-            app.new_match(now)
-            return True
+            return app.new_match(now)
         return False
 
-    def draw(self, app, surf, lay, now: float) -> None:
-        area = screens.results(surf, app.presenter.results_view(self.naming, self.typed))
+    def draw(self, app: Host, surf, lay, now: float) -> None:
+        area = screens.results(surf, app.presenter.results.results_view(self.naming, self.typed))
         pics = app.presenter.pictures.of(app.session)
         if pics and area.h >= 40:  # the last round's pictures in the room left (P: full size)
             draw_pictures(surf, area, pics, "")
@@ -72,15 +76,12 @@ class Scoreboard(Scene):
     name = "scoreboard"
     layer = 3
 
-    def command(self, app, cmd, now: float) -> bool:
-        if cmd is Command.PICTURES or (cmd is Command.CONFIRM and app.has("pictures")):
-            if app.presenter.pictures.of(app.session):
-                app.toggle("pictures", now)
-            return True
+    def command(self, app: Host, cmd, now: float) -> Transition | bool:
+        if (shown := _pictures(app, cmd)) is not False:
+            return shown
         if cmd in (Command.CONFIRM, Command.RESTART):
-            app.new_match(now)
-            return True
+            return app.new_match(now)
         return False
 
-    def draw(self, app, surf, lay, now: float) -> None:
-        screens.scoreboard(surf, app.presenter.board_view())
+    def draw(self, app: Host, surf, lay, now: float) -> None:
+        screens.scoreboard(surf, app.presenter.results.board_view())

@@ -6,8 +6,9 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from gesture_gym.errors import UserError
 from gesture_gym.play.inputs import Command
-from gesture_gym.play.scenes.base import Scene, register
+from gesture_gym.play.scenes.base import USED, Go, Host, Scene, Transition, register
 from gesture_gym.play.training import TrainingRun
 
 
@@ -18,49 +19,78 @@ class Training(Scene):
     name = "training"
 
     def __init__(self, run: TrainingRun) -> None:
-        self.run = run
+        self.run: TrainingRun | None = run
         self.started = 0.0
 
-    def enter(self, app, now: float) -> None:
+    def enter(self, app: Host, now: float) -> Transition:
         self.started = now
+        app.sync_clock(now)
+        return None
 
-    def command(self, app, cmd, now: float) -> bool:
+    def command(self, app: Host, cmd, now: float) -> Transition | bool:
+        run = self.run
+        if run is None:
+            return False
         if cmd is Command.RESTART:  # R stops the training and plays the round
             app.cancel_training(now)
-            app.begin_turn(now)
-            return True
+            return app.begin_turn(now)
         if cmd is Command.TRAIN:  # T again: train on after a spent budget
-            if self.run.out_of_budget:
-                self.run.train_on()
-                app.say(f"training on for {self.run.budget:.0f} s more", now)
+            if run.out_of_budget:
+                run.train_on()
+                app.say(f"training on for {run.budget:.0f} s more", now)
             else:
                 app.say("already training", now)
-            return True
-        if cmd is Command.CONFIRM and self.run.out_of_budget:  # Enter: the shipped agent instead
-            name = self.run.keep()
-            self.run.stop()
-            app.base.run = None
+            return USED
+        if cmd is Command.CONFIRM and run.out_of_budget:  # Enter: the shipped agent instead
+            name = run.keep()
+            self.stop()
             challenge(app, None)
             app.say(f"playing the shipped agent (the one trained here is kept as {name})", now, 5.0)
-            app.start(now)
-            return True
+            return app.opening(now)
         return False
 
-    def update(self, app, now: float) -> None:
+    def stop(self) -> None:
+        """Stop the training and forget it (R, Tab, Enter after a spent budget)."""
+        if self.run is not None:
+            self.run.stop()
+            self.run = None
+
+    def update(self, app: Host, now: float) -> Transition:
         run = self.run
+        if run is None:
+            return None
         if run.error is not None:
             app.say(f"training failed: {run.error}", now, 6.0)
             run.stop()
-            app.begin_turn(now)
-        elif run.finished:
+            return app.begin_turn(now)
+        if run.finished:
             opponent = run.opponent()
             run.stop()
             challenge(app, opponent)
             app.say(f"{run.run.outcome.line(run.target)}: your turn to beat it", now, 5.0)
-            app.start(now)
+            return app.opening(now)
+        return None
 
 
-def challenge(app, trained) -> None:
+def train_fresh(app: Host, now: float) -> Transition:
+    """T: a fresh agent for this env learns in the background (the Training scene), then is played."""
+    if app.trainer is not None:
+        app.say("already training", now)
+        return None
+    if app.session.config.game_mode.from_files:
+        app.say("a league plays the agents from their files: train with `gesture-gym train`", now)
+        return None
+    s = app.session
+    try:
+        run = TrainingRun(s.spec.name, s.opts.train_budget, seed=s.config.seed)
+    except UserError as exc:
+        app.say(str(exc), now, 5.0)
+        return None
+    s.close_turn()
+    return Go(Training(run))
+
+
+def challenge(app: Host, trained) -> None:
     """Set up a versus match on this env against `trained` (None: the shipped agent)."""
     s = app.session
     s.trained = trained
