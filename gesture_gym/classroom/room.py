@@ -42,6 +42,8 @@ class Student:
     turn: Turn | None = None
     rounds: list[dict[str, Any]] = field(default_factory=list)
     last_t: float = -math.inf  # the page's last frame time (must not go back)
+    frames: int = 0  # hand frames received (with a hand or not)
+    hand_frames: int = 0  # of them, those with a hand
 
 
 class Room:
@@ -158,6 +160,8 @@ class Room:
         if msg.t < student.last_t:
             raise Refused("hand frame times must not go back")
         student.last_t = msg.t
+        student.frames += 1
+        student.hand_frames += msg.landmarks is not None
         decision = student.controller.decide(msg.t, msg.landmarks)
         if student.turn is not None and not self.paused:
             student.turn.observe(self.now, PLAYER, decision)
@@ -170,6 +174,7 @@ class Room:
         """A lane as the pages draw it: the env's state, the round's time left and the score so far."""
         turn = student.turn
         view: dict[str, Any] = {"name": student.name, "lane": student.lane, "online": student.online,
+                                "frames": student.frames, "hand_frames": student.hand_frames,
                                 "round": self.round, "playing": turn is not None, "paused": self.paused}
         if turn is not None:
             mine = turn.lanes[0]

@@ -28,6 +28,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seconds", type=float, default=None, help="a round's length (default: the env's)")
     p.add_argument("--policy", default=None, metavar="FILE", help="the agent (default: the shipped one)")
     p.add_argument("--code", default=None, help="the join code (default: a new one)")
+    p.add_argument("--certfile", type=Path, default=None, metavar="PEM",
+                   help="serve HTTPS with this certificate (browsers open a camera only on https:// or "
+                        "localhost), with --keyfile")
+    p.add_argument("--keyfile", type=Path, default=None, metavar="PEM", help="the certificate's private key")
     p.add_argument("--out", type=Path, default=Path("out/class"),
                    help="where every finished round is kept (class-rounds.json; default out/class)")
     p.set_defaults(run=run)
@@ -59,6 +63,11 @@ def run(args: argparse.Namespace) -> int:
         raise UserError(f"--seconds must be between 1 and 600, not {args.seconds}")
     if args.code is not None and not (args.code.isalnum() and 3 <= len(args.code) <= 12):
         raise UserError("--code must be 3 to 12 letters or digits")
+    if (args.certfile is None) != (args.keyfile is None):
+        raise UserError("--certfile and --keyfile go together: give both, or neither")
+    for given in (args.certfile, args.keyfile):
+        if given is not None and not given.is_file():
+            raise UserError(f"{given} is not a file: give the certificate's PEM files")
     check_output(args.out / "class-rounds.json", "--out", [], folder_made=True)
     args.out.mkdir(parents=True, exist_ok=True)
     host = args.host or lan_address()
@@ -72,10 +81,11 @@ def run(args: argparse.Namespace) -> int:
     room = Room(args.env, args.seconds, policy=args.policy, out=args.out,
                 code=args.code.upper() if args.code else None)
     server = ClassServer(room)
-    url = f"http://{host}:{args.port}"
+    url = f"{'https' if args.certfile else 'http'}://{host}:{args.port}"
     sys.stdout.write(f"Join code: {room.code}\nStudents open: {url}/\n"
                      f"Teacher's page: {url}/teacher?key={server.teacher_key}\n"
                      f"Rounds are kept in {args.out / 'class-rounds.json'}\n")
     sys.stdout.flush()
-    uvicorn.run(server.app, host=host, port=args.port, log_level="warning", ws_max_size=65536)
+    uvicorn.run(server.app, host=host, port=args.port, log_level="warning", ws_max_size=65536,
+                ssl_certfile=args.certfile, ssl_keyfile=args.keyfile)
     return 0

@@ -49,6 +49,8 @@ function connect(code, name) {
       inFlight = false; window.gestureGym.last = msg;
       drawLane($("lane"), family, msg.obs, msg.agent_obs);
       $("score").textContent = msg.headline || "";
+      if (msg.playing) say(`Lane ${msg.lane}, round ${msg.round}: push with your hand, keep it upright.`);
+      else if (msg.round) say(`Lane ${msg.lane}: round ${msg.round} is over; wait for the next one.`);
       $("clock").textContent = msg.playing ? `${msg.time_left.toFixed(1)} s left${msg.paused ? " (paused)" : ""}`
                                            : "waiting for the next round";
       $("torque").textContent = `your push ${msg.value.toFixed(2)} (${msg.state})`;
@@ -61,8 +63,8 @@ function connect(code, name) {
 
 $("join").addEventListener("submit", ev => {
   ev.preventDefault();
-  connect($("code").value.trim().toUpperCase(), $("name").value.trim());
+  connect($("joincode").value.trim().toUpperCase(), $("name").value.trim());
 });
-if (params.get("code")) $("code").value = params.get("code");
+if (params.get("code")) $("joincode").value = params.get("code");
 if (params.get("name")) $("name").value = params.get("name");
 if (params.get("code") && params.get("name")) connect(params.get("code").toUpperCase(), params.get("name"));
