@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import fcntl
 import json
 import os
 import re
@@ -86,7 +85,12 @@ def locked() -> Iterator[Path]:
         return
     base.mkdir(parents=True, exist_ok=True)
     with open(base / ".lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            import fcntl
+        except ImportError:  # Windows: no advisory lock; one writer at a time is the user's to keep
+            fcntl = None
+        if fcntl is not None:
+            fcntl.flock(lock, fcntl.LOCK_EX)
         _held.append(base)
         try:
             _recover(base)
