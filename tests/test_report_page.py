@@ -197,3 +197,18 @@ def test_even_small_matches_print_a_page_each(tmp_path: Path) -> None:
     for name in ("first", "second", "third"):
         (where,) = [i for i, text in enumerate(pages) if f"versus on pendulum: {name}" in text]
         assert pages[where].startswith(f"versus on pendulum: {name}")
+
+
+def test_the_match_row_per_round_is_the_scoreboards(lesson: dict) -> None:
+    from gesture_gym.game.scoreboard import Scoreboard
+
+    (ada,) = [s for s in _sections(lesson["html"]) if ADA in s]
+    (row,) = re.findall(r'<tr class="total"><td class="n"><b>per round</b></td><td>.*?<b>' + ADA +
+                        r'</b></td>(.*?)</tr>', ada)
+    score, _upright, ret = (float(v) for v in re.findall(r"<b>(-?[\d.]+)</b>", row))
+    board = Scoreboard(lesson["tmp"] / "board.sqlite3")
+    try:
+        (entry,) = [e for e in board.since(0) if e.name == ADA]
+    finally:
+        board.close()
+    assert ret == pytest.approx(entry.ret, abs=0.05) and score == pytest.approx(entry.score, abs=0.05)

@@ -76,6 +76,22 @@ class Game:
                 for lane in self.lanes]
 
 
+    def per_round(self) -> list[list[Any]]:
+        """Each player's figures per round over the finished rounds (their mean), as the results screen
+        and the scoreboard give them: 'per round', player, then the family's figures."""
+        out = []
+        for owner in dict.fromkeys(lane.owner for lane in self.lanes):
+            mine = [lane for lane in self.lanes if lane.owner == owner and lane.finished]
+            if len(mine) < 2:
+                continue
+            cells = []
+            for c in self.columns:
+                values = [v for lane in mine if (v := CELLS.get(c, lambda d: None)(lane.score)) is not None]
+                cells.append(sum(values) / len(values) if len(values) == len(mine) else None)
+            out.append(["per round", mine[0].name, *cells])
+        return out
+
+
 def names_of(data: dict[str, Any], context: dict[str, Any] | None = None) -> dict[str, str]:
     """Owner -> the name a class knows: typed names, league agents' names, else 'Player 1', 'Agent'."""
     names = dict(DEFAULT_NAMES)

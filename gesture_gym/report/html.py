@@ -117,6 +117,12 @@ def _game_table(g: Game) -> str:
                  f"<td>{_swatch(lane.owner)}{escape(lane.name)}</td>"]
         cells += [f'<td class="n">{escape(_text(v))}</td>' for v in row[2:]]
         body.append(f"<tr>{''.join(cells)}</tr>")
+    owners = {lane.name: lane.owner for lane in g.lanes}
+    for row in g.per_round():  # the match's figures, as the results screen showed them
+        cells = [f'<td class="n"><b>{row[0]}</b></td>',
+                 f"<td>{_swatch(owners[row[1]])}<b>{escape(row[1])}</b></td>"]
+        cells += [f'<td class="n"><b>{escape(_text(v))}</b></td>' for v in row[2:]]
+        body.append(f'<tr class="total">{"".join(cells)}</tr>')
     return f"<table><tr>{th}</tr>{''.join(body)}</table>"
 
 
