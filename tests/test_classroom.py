@@ -202,3 +202,22 @@ def test_the_command_refuses_bad_settings_in_one_line(argv, says, capsys, tmp_pa
     assert main(["class", "--out", str(tmp_path), *argv]) == 2
     err = capsys.readouterr().err
     assert says in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_every_lane_races_the_same_agent_and_a_finished_round_is_kept(tmp_path, frames):
+    from gesture_gym.classroom.protocol import HandMsg, Join
+
+    room = Room("pendulum", round_seconds=2.0, out=tmp_path, code="ACDEF")
+    ana, bob = (room.join(Join("ACDEF", name, None, ASPECT)) for name in ("Ana", "Bob"))
+    room.start_round()
+    hands = [hf.hands[0].landmarks if hf.hands else None for hf in frames]
+    for k in range(80):  # 2.7 s of the round clock, Bob's hand still
+        room.hand(ana, HandMsg(k / 30, hands[k]))
+        room.hand(bob, HandMsg(k / 30, None))
+        room.tick(1 / 30)
+    a, b = room.results
+    assert a["agent"] == b["agent"] and a["seed"] == b["seed"] == 0  # one agent, from the same start
+    assert a["score"] != b["score"] and a["score"]["steps"] == b["score"]["steps"] == 40
+    assert len(room._agent_moves) == 40  # the agent's action computed once a step, not once a lane
+    assert json.loads((tmp_path / "class-rounds.json").read_text())["rounds"] == [a, b]
+    assert not room.playing and room.start_round() == 2

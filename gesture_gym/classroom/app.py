@@ -7,6 +7,7 @@ something wrong is told why and closed, and the others play on.
 from __future__ import annotations
 
 import asyncio
+import collections
 import contextlib
 import json
 import secrets
@@ -53,6 +54,7 @@ class ClassServer:
         self.sockets: dict[str, WebSocket] = {}  # student token -> the open socket
         self.refusals = 0
         self.rate = RATE_PER_S  # hand frames a second each page may send on average
+        self.tick_ms: collections.deque[float] = collections.deque(maxlen=2000)  # the last ticks' cost
         routes = [
             Route("/", self.student_page),
             Route("/teacher", self.teacher_page),
@@ -80,6 +82,16 @@ class ClassServer:
             now = time.monotonic()
             self.room.tick(now - last)
             last = now
+            if self.room.playing:
+                self.tick_ms.append((time.monotonic() - now) * 1000.0)
+
+    def load(self) -> dict[str, float | int]:
+        """What stepping every lane costs: the last ticks' median and 95th percentile, in ms."""
+        ticks = sorted(self.tick_ms)
+        if not ticks:
+            return {"ticks": 0}
+        return {"ticks": len(ticks), "tick_p50_ms": _quantile(ticks, 0.5),
+                "tick_p95_ms": _quantile(ticks, 0.95), "tick_max_ms": round(ticks[-1], 3)}
 
     # --- pages ---------------------------------------------------------------------------------
     async def student_page(self, request) -> Response:
@@ -154,6 +166,10 @@ class ClassServer:
     async def _send_class(self, ws: WebSocket) -> None:
         with contextlib.suppress(Exception):
             while True:
-                await ws.send_text(json.dumps(self.room.snapshot()))
+                await ws.send_text(json.dumps({**self.room.snapshot(), "server": self.load()}))
                 await asyncio.sleep(TEACHER_EVERY_S)
 
+
+
+def _quantile(ordered: list[float], q: float) -> float:
+    return round(ordered[min(len(ordered) - 1, int(q * len(ordered)))], 3)

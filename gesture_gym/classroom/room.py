@@ -63,6 +63,7 @@ class Room:
         self.paused = False
         self.now = 0.0
         self.results: list[dict[str, Any]] = []  # every finished lane-round, in order
+        self._agent_moves: dict[bytes, Any] = {}  # this round's agent actions by state
 
     # --- joining -------------------------------------------------------------------------------
     def join(self, msg: Join) -> Student:
@@ -94,6 +95,7 @@ class Room:
             raise Refused("a round is already running")
         self.round += 1
         self.playing, self.paused = True, False
+        self._agent_moves.clear()
         for student in self.students.values():
             self._start_lane(student)
         return self.round
@@ -103,8 +105,18 @@ class Room:
         config = MatchConfig(env=self.spec.name, mode="versus", rounds=1, seed=seed,
                              round_seconds=self.round_seconds)
         student.match = Match(config, names={PLAYER: student.name})
-        student.turn = student.match.start(self.opponent.act, t0=self.now, render_mode=None)
+        student.turn = student.match.start(self._agent, t0=self.now, render_mode=None)
         student.controller.mapper.reset()
+
+    def _agent(self, obs: np.ndarray) -> Any:
+        """The agent's action; every lane's agent starts from the same seed and the agent is
+        deterministic, so one state's action is computed once a round, not once a lane."""
+        key = np.asarray(obs).tobytes()
+        if key not in self._agent_moves:
+            if len(self._agent_moves) > 100_000:
+                self._agent_moves.clear()
+            self._agent_moves[key] = self.opponent.act(obs)
+        return self._agent_moves[key]
 
     def pause(self, paused: bool) -> None:
         self.paused = paused and self.playing
