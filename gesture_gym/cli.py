@@ -9,10 +9,13 @@ import os
 import signal
 import sys
 import threading
+import time
 from collections.abc import Sequence
 
 from gesture_gym import __version__
 from gesture_gym.errors import UserError, printable
+
+LAUNCHED = time.monotonic()  # the command's start: `play` counts its first frame from here
 
 # Each module in gesture_gym/commands/ defines `add_parser(subparsers)` and `run(args) -> int`.
 # In the order a teacher meets them: getting ready, the lesson, after it, then the agents' workshop.

@@ -15,6 +15,7 @@ from gesture_gym.game.scoreboard import Scoreboard
 from gesture_gym.play.driver import LiveOptions, run
 from gesture_gym.play.game import GameApp as Game
 from gesture_gym.play.options import GameOptions
+from gesture_gym.play.ticks import SourceState
 from gesture_gym.vision.frames import Frame
 from gesture_gym.vision.tracker import HandFrame
 
@@ -57,13 +58,19 @@ class ScriptedClock:
         for k, hf in enumerate(self.hand_frames):
             yield hf.t, ((Frame(None, hf.t, k), hf) if self.frames else None)
 
+    def state(self) -> SourceState:
+        return SourceState()  # no word from the source: a quiet spell of frames counts as stopped
+
     def latency_ms(self, captured: float) -> None:
         return None
 
     def draw_due(self, now: float, fps: float) -> bool:
         return self.draw
 
-    def wait(self, fps: float) -> None:
+    def wait(self, fps: float, idle: bool = False) -> None:
+        pass
+
+    def track(self, on: bool) -> None:
         pass
 
 

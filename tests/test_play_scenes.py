@@ -129,3 +129,23 @@ def test_a_new_scene_slots_in_by_name(tmp_path):
         assert app.phase == "playing"
     finally:
         SCENES.pop("test-picker")
+
+
+def test_while_t_trains_the_driver_is_told_to_pause_tracking_and_redraw_slowly(tmp_path):
+    app = make_game(tmp_path, mode="versus", rounds=1, round_seconds=10.0)
+    app.start(0.0)
+    playing = app.tick(0.1)
+    assert playing.track and playing.draw_fps is None  # the env's own render rate
+    app.command(Command.TRAIN, 0.2)
+    try:
+        assert app.phase == "training"
+        training = app.tick(0.3)
+        assert not training.track and training.draw_fps == 4.0
+        assert not training.stalled  # no frames while training is no stopped camera
+        assert app.trainings == [app.trainer]  # kept for the results' machine record
+    finally:
+        app.command(Command.RESTART, 0.4)  # R: stop training, play the round
+    back = app.tick(0.5)
+    assert app.phase == "playing" and back.track and back.draw_fps is None
+    (record,) = [run.record() for run in app.trainings]
+    assert record["env"] == "pendulum" and record["budget_s"] == 60.0 and record["competent"] is False

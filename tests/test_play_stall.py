@@ -1,7 +1,9 @@
-"""A camera that stops mid-round: the round pauses and says so, and goes on when frames return.
+"""A camera that stops mid-round: the round pauses and says so, and goes on when frames return; a
+tracker that cannot keep up while the frames keep coming: the round goes on and says tracking is slow.
 
-The one fake in these tests: a camera-like source replaying real frames of a shared clip at 30 fps
-on the wall clock, that goes quiet for a while (raising CameraStalled as CameraSource does).
+The fakes in these tests: a camera-like source replaying real frames of a shared clip at 30 fps on
+the wall clock, that goes quiet for a while (raising CameraStalled as CameraSource does); and a real
+MediaPipe tracker made slow by a sleep before each frame (a slow machine on demand).
 """
 
 from __future__ import annotations
@@ -15,6 +17,8 @@ from tracks import clip_path
 
 from gesture_gym.play.driver import LiveOptions, run_live
 from gesture_gym.vision.frames import CameraStalled, Frame, VideoSource
+from gesture_gym.vision.model import load_model
+from gesture_gym.vision.tracker import HandTracker
 
 
 class StallingCamera:
@@ -81,6 +85,51 @@ def test_a_stalled_camera_pauses_the_round_and_it_resumes(media, model_path, tmp
     assert before[-1] > before[0]
     assert all(phase == "playing" for *_, phase in seen)  # paused inside the round, never ended it
     assert (tmp_path / "stall.png").is_file()
+    stalls = [s for s in report["machine"]["stalls"] if s["reason"] == "no frames"]
+    assert len(stalls) == 1  # (a busy machine may also have tracked slowly: that is said apart)
+    assert 0.8 <= stalls[0]["seconds"] <= 2.0  # the quiet spell was 1.5 s, seen after 0.4-0.6 s
+
+
+class SlowTracker:
+    """A real tracker that takes `delay` s more for every frame, as on a starved machine."""
+
+    def __init__(self, tracker: HandTracker, delay: float) -> None:
+        self.tracker, self.delay = tracker, delay
+
+    def track(self, frame):
+        time.sleep(self.delay)
+        return self.tracker.track(frame)
+
+    def close(self) -> None:
+        self.tracker.close()
+
+
+def test_slow_tracking_while_frames_come_says_so_and_the_round_goes_on(media, model_path, tmp_path):
+    with VideoSource(clip_path("one_hand_roll.mp4")) as clip:
+        frames = [f.rgb for _, f in zip(range(30), clip, strict=False)]
+    source = StallingCamera(frames, quiet=(99.0, 99.0))  # the frames never stop
+    tracker = SlowTracker(HandTracker(load_model(str(model_path))), delay=0.8)  # about 1 fps
+    seen: list[tuple[float, bool, bool, int]] = []
+    report = run_live(
+        LiveOptions(game=options(mode="versus", rounds=1, round_seconds=30.0, countdown=0.0),
+                    headless=True, seconds=5.0, scoreboard=str(tmp_path / "s.sqlite3"),
+                    screenshot=str(tmp_path / "slow.png")),
+        source=source, tracker=tracker,
+        hook=lambda g, now: seen.append((now, g.has("stalled"), g.has("tracking_slow"),
+                                         g.session.turn.clock.k)),
+    )
+    events = [e for _, e in report["log"]]
+    assert "tracking slow" in events and "stalled" not in events  # never "camera stopped"
+    assert not any(stalled for _, stalled, _, _ in seen)
+    late = [(slow, k) for now, _, slow, k in seen if now >= 2.5]
+    assert late and all(slow for slow, _ in late)
+    assert late[-1][1] - late[0][1] >= 40  # the round went on: 2.5 s of 0.05 s steps
+    machine = report["machine"]
+    assert [s["reason"] for s in machine["stalls"]] == ["tracking slow"]
+    assert machine["tracking_fps"]["median"] < 2.0 and machine["first_frame_s"] is not None
+    assert machine["first_frame_s"] >= machine["loop_started_s"] > 0
+    shot = pygame.image.load(str(tmp_path / "slow.png"))
+    assert shot.get_size() == (1280, 720)
 
 
 @pytest.fixture(autouse=True)

@@ -27,7 +27,8 @@ class ClassTraining:
 
     def __init__(self, env_name: str, budget: float = DEFAULT_BUDGET, seed: int = 0,
                  render: bool = True, target: Competence | None = None,
-                 clock: Callable[[], float] = time.perf_counter, **overrides: Any) -> None:
+                 clock: Callable[[], float] = time.perf_counter, picture_period: float = PICTURE_PERIOD,
+                 **overrides: Any) -> None:
         self.env_name = env_name
         self.target = target if target is not None else target_of(env_name)
         self.trainer = Trainer(env_name, class_config(env_name, **overrides), seed=seed,
@@ -37,6 +38,7 @@ class ClassTraining:
         self.error: BaseException | None = None
         self.kept: Path | None = None
         self._render = render
+        self._picture_period = picture_period  # the window's redraw period (it shows no more of them)
         self._picture: np.ndarray | None = None
         self._last_picture = 0.0
         self._thread: threading.Thread | None = None
@@ -55,7 +57,7 @@ class ClassTraining:
 
     def _on_step(self, trainer: Trainer) -> None:
         now = time.monotonic()
-        if now - self._last_picture >= PICTURE_PERIOD:
+        if now - self._last_picture >= self._picture_period:
             self._last_picture = now
             self._picture = trainer.env.render()
 

@@ -132,6 +132,7 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def run(args: argparse.Namespace) -> int:
+    from gesture_gym.cli import LAUNCHED
     from gesture_gym.errors import UserError
     from gesture_gym.game.fair import agent_delay_ms
     from gesture_gym.game.match import MatchConfig
@@ -192,7 +193,7 @@ def run(args: argparse.Namespace) -> int:
         game=game, camera=camera, video=_video(args.video), mirror=args.mirror, model=args.model,
         fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,
         seconds=args.seconds, screenshot=args.screenshot, results=args.results,
-        scoreboard=args.scoreboard, press=tuple(args.press), mute=args.mute,
+        scoreboard=args.scoreboard, press=tuple(args.press), mute=args.mute, launched=LAUNCHED,
     )
     if not args.headless and not has_display():
         opts = _no_display(opts, args)

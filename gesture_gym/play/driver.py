@@ -10,26 +10,28 @@ reads the wall clock, polls pygame's events and asks for the display surface."""
 from __future__ import annotations
 
 import contextlib
-import gc
 import os
 import sys
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
 
 from gesture_gym import atomic
 from gesture_gym.errors import UserError
-from gesture_gym.play.fit import fit_to_clip
-from gesture_gym.play.game import GameApp
 from gesture_gym.play.options import GameOptions
 from gesture_gym.play.script import Script
-from gesture_gym.play.ticks import SourceState, Tracked
-from gesture_gym.ui.text import NO_CAMERA_NOTE
-from gesture_gym.vision.frames import Frame, FrameSource, ImageSource, VideoSource, open_source
-from gesture_gym.vision.tracker import HandFrame, HandTracker
-from gesture_gym.vision.worker import TrackingWorker
+from gesture_gym.play.ticks import Tracked
 
-FPS_CAP = 60
+if TYPE_CHECKING:  # the heavy parts (torch, MediaPipe) load behind the loading screen
+    from gesture_gym.game.scoreboard import Scoreboard
+    from gesture_gym.play.clocks import VideoClock, WallClock
+    from gesture_gym.play.game import GameApp
+    from gesture_gym.play.machine import MachineLog
+    from gesture_gym.vision.frames import FrameSource
+    from gesture_gym.vision.tracker import HandTracker
+
+HAND_MODEL, GAME_PARTS = "the hand model", "the envs and the agent"
 
 
 @dataclass(frozen=True)
@@ -52,6 +54,7 @@ class LiveOptions:
     press: tuple[str, ...] = ()  # scripted keys: "h@2", "right@1-3" (held), "type:Ada@9"
     draw: bool = True
     mute: bool = False  # start with the sounds off (M toggles them)
+    launched: float | None = None  # time.monotonic() at the command's start (default: run_live's)
 
 
 def _open_source(opts: LiveOptions) -> tuple[FrameSource | None, str]:
@@ -59,6 +62,8 @@ def _open_source(opts: LiveOptions) -> tuple[FrameSource | None, str]:
 
     A camera asked for by number (--camera N) that does not open is an error, not a fallback.
     """
+    from gesture_gym.vision.frames import open_source
+
     if opts.video is not None:
         return open_source(opts.video, mirror=opts.mirror), ""
     if opts.camera is not None:
@@ -80,28 +85,59 @@ def has_display() -> bool:
 
 
 def run_live(opts: LiveOptions, source: FrameSource | None = None,
-             hook: Callable[[GameApp, float], None] | None = None) -> dict:
-    """Open the window (or a headless one) and play until Esc, `opts.seconds` or the clip's end.
+             hook: Callable[[GameApp, float], None] | None = None,
+             tracker: HandTracker | None = None) -> dict:
+    """Open the window (or a headless one) at once, load with a loading screen, then play until Esc,
+    `opts.seconds` or the clip's end.
 
-    Returns the game's report. `source` replaces the camera or clip (tests, benchmarks); `hook(app,
-    now)` runs before every tick.
+    Returns the game's report. `source` replaces the camera or clip and `tracker` the hand tracker
+    (tests, benchmarks); `hook(app, now)` runs before every tick.
     """
+    launched = opts.launched if opts.launched is not None else time.monotonic()
     if opts.headless:
         os.environ["SDL_VIDEODRIVER"] = "dummy"
         os.environ.setdefault("SDL_AUDIODRIVER", "dummy")  # nobody listens: skip the sound device
     os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
     import pygame
 
-    from gesture_gym.game.scoreboard import Scoreboard
+    from gesture_gym.play.loading import Loading
     from gesture_gym.quiet import quiet_native
-    from gesture_gym.ui.sound import Sounds
-    from gesture_gym.vision.model import load_model
 
+    with quiet_native():  # with no sound card, SDL's audio prints its complaints on stderr
+        pygame.init()
     why = ""
-    if source is None:
-        source, why = _open_source(opts)
-        if why:
-            sys.stderr.write(f"gesture-gym play: {why.split(':')[0]}: steer with the arrow keys or the mouse\n")
+    try:
+        _set_icon(pygame)
+        _open_window(pygame, opts)
+        pygame.display.set_caption("gesture-gym")
+        camera = "the clip" if opts.video is not None else "the camera"
+        loading = Loading([camera, HAND_MODEL, GAME_PARTS], "the game starts when these are ready")
+        loading.show()
+        with loading.step(camera):
+            if source is None:
+                source, why = _open_source(opts)
+                if why:
+                    sys.stderr.write(f"gesture-gym play: {why.split(':')[0]}: steer with the arrow keys or "
+                                     "the mouse\n")
+        clock, game_opts = _clock_and_options(opts, source)
+        with loading.step(HAND_MODEL):
+            tracker = _tracker(opts, game_opts, source, tracker, warm=clock == "wall")
+        with loading.step(GAME_PARTS):
+            app, scoreboard = _game(opts, game_opts, source, why)
+        return _play(app, scoreboard, opts, clock, source, tracker, hook, launched, loading)
+    finally:
+        if source is not None:
+            source.close()
+        if tracker is not None:
+            tracker.close()
+        pygame.quit()
+
+
+def _clock_and_options(opts: LiveOptions, source: FrameSource | None) -> tuple[str, GameOptions]:
+    """Which clock runs the game, and the game's options for it (a clip's rounds fitted to the clip)."""
+    from gesture_gym.play.fit import fit_to_clip
+    from gesture_gym.vision.frames import ImageSource, VideoSource
+
     clock = opts.clock
     if clock == "auto":
         clock = "video" if opts.headless and isinstance(source, VideoSource) else "wall"
@@ -114,50 +150,87 @@ def run_live(opts: LiveOptions, source: FrameSource | None = None,
         game_opts, said = fit_to_clip(game_opts, clip_seconds(source))
         if said:
             sys.stderr.write(f"gesture-gym play: {said}\n")
-    tracker = None
+    return clock, game_opts
+
+
+def _tracker(opts: LiveOptions, game_opts: GameOptions, source: FrameSource | None,
+             tracker: HandTracker | None, warm: bool) -> HandTracker | None:
+    """The hand tracker for `source` (None without one); `warm`: its first, slow inference is done
+    now, on a blank picture, not on the first frame a player sees."""
+    if source is None:
+        return tracker
+    if tracker is None:
+        from gesture_gym.vision.model import load_model
+        from gesture_gym.vision.tracker import HandTracker
+
+        # a second hand is looked for when two play, or to make gestures while one steers
+        two = game_opts.match.players == 2 or game_opts.gestures
+        tracker = HandTracker(load_model(opts.model), num_hands=2 if two else 1)
+    if warm:
+        import numpy as np
+
+        from gesture_gym.vision.frames import Frame
+
+        tracker.track(Frame(np.zeros((source.height, source.width, 3), np.uint8), 0.0, -1))
+    return tracker
+
+
+def _game(opts: LiveOptions, game_opts: GameOptions, source: FrameSource | None,
+          why: str) -> tuple[GameApp, Scoreboard]:
+    """The game: its envs and agent (the session), the scoreboard, the sounds."""
+    from gesture_gym.game.scoreboard import Scoreboard
+    from gesture_gym.play.game import GameApp
+    from gesture_gym.ui.sound import Sounds
+    from gesture_gym.ui.text import NO_CAMERA_NOTE
+
+    sounds = Sounds(muted=opts.mute)
+    scoreboard = Scoreboard(opts.scoreboard)
+    note = NO_CAMERA_NOTE
+    if why:  # say which camera did not open, then how to steer
+        note = "\n".join([why.split(":")[0], *NO_CAMERA_NOTE.split("\n")[1:]])
+    aspect = source.width / source.height if source is not None else 16 / 9
     try:
-        if source is not None:
-            # a second hand is looked for when two play, or to make gestures while one steers
-            two = game_opts.match.players == 2 or game_opts.gestures
-            tracker = HandTracker(load_model(opts.model), num_hands=2 if two else 1)
-        with quiet_native():  # with no sound card, SDL's audio prints its complaints on stderr
-            pygame.init()
-        _set_icon(pygame)
-        _open_window(pygame, opts)
-        pygame.display.set_caption("gesture-gym")
-        sounds = Sounds(muted=opts.mute)
-        scoreboard = Scoreboard(opts.scoreboard)
-        note = NO_CAMERA_NOTE
-        if why:  # say which camera did not open, then how to steer
-            note = "\n".join([why.split(":")[0], *NO_CAMERA_NOTE.split("\n")[1:]])
-        aspect = source.width / source.height if source is not None else 16 / 9
-        app = GameApp(game_opts, source is not None, aspect, scoreboard, camera_note=note, sounds=sounds)
-        ticking = VideoClock(source, tracker) if clock == "video" else WallClock(source, tracker)
-        try:
-            ran_out = run(app, ticking, Script(opts.press), opts, hook)
-        finally:
-            ticking.close()
-            app.finish(app.session.now)
-            scoreboard.close()
-        if opts.screenshot:
-            with atomic.atomic_path(opts.screenshot) as tmp:
-                pygame.image.save(pygame.display.get_surface(), str(tmp))
-                atomic.check_image(tmp, opts.screenshot)
-        report = app.report()
-        report["clock"] = clock
-        report["source"] = getattr(source, "name", None)
-        if "partial" in report:
-            report["partial"]["why"] = "the clip ended" if ran_out and clock == "video" else "stopped"
-        if opts.results:
-            atomic.write_json(opts.results, report)
-        report["lesson"] = app.lesson_context()  # for the day's report, not the results file
-        return report
+        return GameApp(game_opts, source is not None, aspect, scoreboard, camera_note=note,
+                       sounds=sounds), scoreboard
+    except BaseException:
+        scoreboard.close()
+        raise
+
+
+def _play(app: GameApp, scoreboard: Scoreboard, opts: LiveOptions, clock: str, source, tracker, hook,
+          launched: float, loading) -> dict:
+    """Run the loop, then keep what the run leaves: the screenshot, the report (with what happened
+    to the machine, on the wall clock)."""
+    import pygame
+
+    from gesture_gym.play.clocks import VideoClock, WallClock
+    from gesture_gym.play.machine import MachineLog
+
+    ticking = VideoClock(source, tracker) if clock == "video" else WallClock(source, tracker)
+    machine = MachineLog()
+    try:
+        ran_out = run(app, ticking, Script(opts.press), opts, hook, machine)
     finally:
-        if source is not None:
-            source.close()
-        if tracker is not None:
-            tracker.close()
-        pygame.quit()
+        ticking.close()
+        app.finish(app.session.now)
+        scoreboard.close()
+    if opts.screenshot:
+        with atomic.atomic_path(opts.screenshot) as tmp:
+            pygame.image.save(pygame.display.get_surface(), str(tmp))
+            atomic.check_image(tmp, opts.screenshot)
+    report = app.report()
+    report["clock"] = clock
+    report["source"] = getattr(source, "name", None)
+    if "partial" in report:
+        report["partial"]["why"] = "the clip ended" if ran_out and clock == "video" else "stopped"
+    if clock == "wall":  # a clip's clock is the clip's: these are the machine's, so live only
+        shown = None if loading.shown_at is None else loading.shown_at - launched
+        report["machine"] = machine.report(ticking.t0 - launched, shown,
+                                           [run.record() for run in app.trainings])
+    if opts.results:
+        atomic.write_json(opts.results, report)
+    report["lesson"] = app.lesson_context()  # for the day's report, not the results file
+    return report
 
 
 def clip_seconds(source: FrameSource | None) -> float | None:
@@ -194,98 +267,11 @@ def _toggle_fullscreen(pygame, windowed: list) -> None:
         pygame.display.set_mode((0, 0), pygame.FULLSCREEN)
 
 
-Tick = tuple[float, "tuple[Frame, HandFrame] | None"]  # loop time, and a newly tracked frame or None
-
-
-class VideoClock:
-    """Headless from a clip: every frame is tracked (a frame or two ahead), the clip's time is the clock."""
-
-    stalled = False
-
-    def __init__(self, source: FrameSource, tracker: HandTracker) -> None:
-        self.worker = TrackingWorker(source, tracker, every=True)
-
-    def __iter__(self) -> Iterator[Tick]:
-        for frame, hf in self.worker:
-            yield frame.t, (frame, hf)
-
-    def latency_ms(self, captured: float) -> float | None:
-        return None  # nothing waits on a clip
-
-    def draw_due(self, now: float, fps: float) -> bool:
-        return True  # every frame is drawn
-
-    def wait(self, fps: float) -> None:
-        pass
-
-    def close(self) -> None:
-        self.worker.close()
-
-
-class WallClock:
-    """Live: the wall clock; tracking of the newest frame on its own thread; redraws at `fps`."""
-
-    def __init__(self, source: FrameSource | None, tracker: HandTracker | None) -> None:
-        self.t0 = time.monotonic()
-        self.worker = None
-        if source is not None:
-            pace = isinstance(source, (VideoSource, ImageSource))
-            offset = getattr(source, "t0", self.t0) - self.t0 if not pace else 0.0  # a camera's clock
-            self.worker = TrackingWorker(source, tracker, pace=pace, loop=pace, t0=self.t0, offset=offset)
-            self.worker.start()
-        self.next_draw = 0.0
-
-    def now(self) -> float:
-        return time.monotonic() - self.t0
-
-    @property
-    def stalled(self) -> bool:
-        return self.worker is not None and self.worker.stalled
-
-    def __iter__(self) -> Iterator[Tick]:
-        gc.collect()
-        gc.freeze()  # the libraries' objects stay out of later collections: shorter pauses mid-round
-        seen = 0
-        while True:
-            now = self.now()
-            pair = None
-            if self.worker is not None:
-                if self.worker.error is not None:
-                    raise self.worker.error
-                seq, latest = self.worker.newest()
-                if seq != seen and latest is not None:
-                    seen, pair = seq, latest
-            yield now, pair
-
-    def latency_ms(self, captured: float) -> float:
-        """How long since the camera took the picture (capture to action)."""
-        return (self.now() - captured) * 1000
-
-    def draw_due(self, now: float, fps: float) -> bool:
-        due = now >= self.next_draw
-        if due:
-            self.next_draw = max(self.next_draw + 1.0 / fps, now)
-        return due
-
-    def wait(self, fps: float) -> None:
-        """Sleep until the next redraw, but wake as soon as a tracked frame is ready (keys: >= 60 Hz)."""
-        wait = max(0.0, min(self.next_draw - self.now(), 1.0 / FPS_CAP))
-        if self.worker is not None:
-            if self.worker.fresh.wait(wait):
-                self.worker.fresh.clear()
-        else:
-            time.sleep(wait)
-
-    def close(self) -> None:
-        if self.worker is not None:
-            self.worker.stop.set()
-            self.worker.join(timeout=2.0)
-
-
 def run(app: GameApp, clock: VideoClock | WallClock, script: Script, opts: LiveOptions,
-        hook: Callable[[GameApp, float], None] | None = None) -> bool:
+        hook: Callable[[GameApp, float], None] | None = None, machine: MachineLog | None = None) -> bool:
     """The one loop: times and tracked frames from `clock`, events from pygame, the screen drawn; the
-    app's effects (quit, fullscreen, text input) carried out.
+    app's effects (quit, fullscreen, text input, the redraw rate, tracking on or off) carried out, and
+    what the machine did kept in `machine`.
 
     True when the clock ran out (a clip's end), False when the game quit or --seconds passed."""
     import pygame
@@ -302,17 +288,23 @@ def run(app: GameApp, clock: VideoClock | WallClock, script: Script, opts: LiveO
             frame, hf = pair
             tracked = Tracked(frame.rgb, hf, frame.t, clock.latency_ms(frame.t))
         surf = pygame.display.get_surface()
-        effects = app.tick(now, pygame.event.get(), tracked, SourceState(clock.stalled),
+        source = clock.state()
+        effects = app.tick(now, pygame.event.get(), tracked, source,
                            surf.get_width() if surf is not None else 1280)
         if effects.text_input != text_on:  # letters type a name on the results screen
             text_on = effects.text_input
             (pygame.key.start_text_input if text_on else pygame.key.stop_text_input)()
         if effects.fullscreen:
             _toggle_fullscreen(pygame, windowed)
-        if clock.draw_due(now, app.session.render_fps) and opts.draw:
+        clock.track(effects.track)
+        fps = effects.draw_fps or app.session.render_fps
+        drew = clock.draw_due(now, fps) and opts.draw
+        if drew:
             app.draw(pygame.display.get_surface(), now)
             pygame.display.flip()
+        if machine is not None:
+            machine.loop(now, effects, source, drew, app.session.metrics)
         if effects.quit or (opts.seconds is not None and now >= opts.seconds):
             return False
-        clock.wait(app.session.render_fps)
+        clock.wait(fps, idle=not effects.track)
     return True  # the clock ran out: the clip ended

@@ -19,7 +19,9 @@ from gesture_gym.game import families
 from gesture_gym.game.scoreboard import Scoreboard
 from gesture_gym.play.gesturing import GestureCommands
 from gesture_gym.play.inputs import Command, Inputs, Text
+from gesture_gym.play.machine import SourceWatch
 from gesture_gym.play.options import CALIBRATE_SECONDS, SLOWMO_STEPS, GameOptions
+from gesture_gym.play.pictures import save_kept_round
 from gesture_gym.play.present import Presenter
 from gesture_gym.play.report import lesson_context, report, save_results
 from gesture_gym.play.scenes.base import Go, Pop, Push, Say, Transition
@@ -29,7 +31,7 @@ from gesture_gym.play.scenes.round import Countdown, Playing, TurnOver
 from gesture_gym.play.scenes.stack import SceneStack
 from gesture_gym.play.scenes.training import train_fresh
 from gesture_gym.play.session import Session
-from gesture_gym.play.sounds import SoundCues
+from gesture_gym.play.sounds import SoundCues, toggle_mute
 from gesture_gym.play.ticks import Effects, SourceState, Tracked
 from gesture_gym.ui import panels, theme
 from gesture_gym.ui.game_view import draw_game
@@ -58,6 +60,9 @@ class GameApp:
         self.presenter = Presenter(self.session, camera_note)
         self.stack = SceneStack(self.session, self.presenter, Countdown())
         self._quit = self._fullscreen = False  # asked for since the last tick's effects
+        self.source = QUIET  # the source's state at the last tick (the tracking-slow notice reads it)
+        self.watch = SourceWatch(self.session.note)
+        self.trainings: list = []  # each T's TrainingRun (the results' machine record)
         self.hands_free = GestureCommands() if opts.gestures and has_camera else None  # --gestures
 
     # ---- the stack ----------------------------------------------------------------------------
@@ -124,16 +129,8 @@ class GameApp:
     def end_turn(self, now: float) -> Transition:
         self.presenter.keep_lanes(self.session.turn.lanes)
         self.session.end_turn(now)
-        self.save_pictures(self.session.match.results[-1].plan.round)
+        save_kept_round(self.session, self.session.match.results[-1].plan.round)
         return Go(TurnOver(now + self.session.opts.banner_seconds))
-
-    def save_pictures(self, r: int) -> None:
-        """Round r's plots beside the results JSON (RESULTS-roundR.png, -phase.png, .json, .csv)."""
-        from gesture_gym.play.pictures import save_round
-
-        s = self.session
-        if s.opts.results and r in s.rounds.plots:
-            save_round(s, r, s.opts.results)
 
     def change_level(self, now: float, level: int | None = None) -> None:
         """L: play the agent ladder's next level (or `level`), from a new match."""
@@ -185,7 +182,10 @@ class GameApp:
 
     def start_training(self, now: float) -> None:
         """T: train a fresh agent for this env in the background, then play against it."""
-        self.apply(train_fresh(self, now), now)
+        change = train_fresh(self, now)
+        if isinstance(change, Go):
+            self.trainings.append(change.scene.run)
+        self.apply(change, now)
 
     # ---- actions ------------------------------------------------------------------------------
 
@@ -197,14 +197,6 @@ class GameApp:
     def toast(self) -> tuple[str, float] | None:
         t = self.stack.find("toast")
         return None if t is None else (t.message, t.end)
-
-    def toggle_sound(self, now: float) -> None:
-        """M: sound off or on (a word on screen either way, and why there is none if so)."""
-        if self.sounds is None or not self.sounds.available:
-            why = self.sounds.reason if self.sounds is not None else "sound is off in this run"
-            self.say(f"no sound: {why}", now)
-            return
-        self.say("sound off (M)" if self.sounds.toggle_mute() else "sound on", now)
 
     def set_slowmo(self, now: float, rate: float) -> None:
         self.session.set_slowmo(now, rate)
@@ -274,7 +266,7 @@ class GameApp:
         elif cmd is Command.CALIBRATE:
             self.apply(self.calibrate(now), now)
         elif cmd is Command.MUTE:
-            self.toggle_sound(now)
+            self.say(toggle_mute(self.sounds), now)
         elif cmd is Command.LEVEL:
             self.change_level(now)
         elif cmd is Command.VALUE:
@@ -313,15 +305,17 @@ class GameApp:
         for event in events:
             self.handle(event, now)
         s.steer(now, self.inputs.steering([h.id for h in s.humans]), self.stepping)
-        stalled = s.camera_stalled(now, source.stalled)
-        if stalled != self.has("stalled"):
-            self.toggle("stalled", now)
-            s.note(now, "stalled" if stalled else "camera back")
+        if not (s.has_camera and self.base.tracks):  # nothing to say of a camera nobody uses now
+            source = SourceState(arrivals=True)
+        self.source = source
+        self.apply(self.watch.changes(now, s.camera_stalled(now, source), source, self.has), now)
         for overlay in list(self.stack.overlays):
             self.apply(overlay.update(self, now), now)
         self.sync_clock(now)
         self.apply(self.base.update(self, now), now)
-        effects = Effects(self._quit, self._fullscreen, self.base.wants_text)
+        effects = Effects(self._quit, self._fullscreen, self.base.wants_text, self.base.draw_fps,
+                          self.base.tracks, self.has("stalled"), self.has("tracking_slow"),
+                          s.camera is not None or not s.has_camera)
         self._quit = self._fullscreen = False
         return effects
 

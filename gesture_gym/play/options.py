@@ -9,6 +9,7 @@ from gesture_gym.game.options import HandOptions
 
 SLOWMO_STEPS = (1.0, 0.75, 0.5, 0.25)
 STALL_AFTER = 0.6  # seconds without a new camera picture before the round pauses
+SLOW_TRACKING_FPS = 10.0  # tracked frames a second below which the screen says tracking is slow
 CALIBRATE_SECONDS = 3.0
 CALIBRATE_TIMEOUT = 8.0  # with the default seconds: how long to wait for a hand to calibrate from
 

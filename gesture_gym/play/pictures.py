@@ -27,6 +27,13 @@ def save_round(s: Session, r: int, results: str | Path) -> dict[str, Path]:
     return save_round_pictures(stem, data, model[2] if model else None)
 
 
+def save_kept_round(s: Session, r: int) -> None:
+    """Round r's plots beside the results JSON (RESULTS-roundR.png, -phase.png, .json, .csv), if the
+    run keeps results and the round has plot data."""
+    if s.opts.results and r in s.rounds.plots:
+        save_round(s, r, s.opts.results)
+
+
 class RoundPictures:
     """The pictures of the last finished round, drawn once and kept (the results screen's)."""
 

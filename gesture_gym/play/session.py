@@ -34,6 +34,7 @@ from gesture_gym.play.keep_play import MarksKept, PlayKept
 from gesture_gym.play.options import STALL_AFTER, GameOptions
 from gesture_gym.play.players import Human, Metrics
 from gesture_gym.play.round_record import RoundRecord, ValueMaps, turn_report
+from gesture_gym.play.ticks import SourceState
 
 
 def env_switched(session: Session, space) -> bool:
@@ -306,12 +307,15 @@ class Session:
                         h.decision = driving[h.id] = h.hand.last
         self.drive(sim_t, driving, stepping)
 
-    def camera_stalled(self, now: float, source_stalled: bool) -> bool:
-        """Whether the camera counts as stopped: the source says so, or no picture for STALL_AFTER s."""
+    def camera_stalled(self, now: float, source: SourceState) -> bool:
+        """Whether the camera counts as stopped: the source says no frames arrive or, where the driver
+        cannot see frames arrive, no tracked picture came for STALL_AFTER s."""
         if not self.has_camera:
             return False
+        if source.arrivals or source.stalled:
+            return source.stalled
         quiet = self.last_frame_at is None or now - self.last_frame_at > STALL_AFTER
-        return source_stalled or (quiet and self.last_frame_at is not None)
+        return quiet and self.last_frame_at is not None
 
     # ---- knobs and the agent ------------------------------------------------------------------
 

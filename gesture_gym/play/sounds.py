@@ -38,3 +38,11 @@ class SoundCues:
     def __call__(self, event: Event) -> None:
         if (name := cue(event)) is not None:
             self.sounds.play(name)
+
+
+def toggle_mute(sounds: Sounds | None) -> str:
+    """M: sound off or on; what to say (and why there is no sound, if so)."""
+    if sounds is None or not sounds.available:
+        why = sounds.reason if sounds is not None else "sound is off in this run"
+        return f"no sound: {why}"
+    return "sound off (M)" if sounds.toggle_mute() else "sound on"

@@ -13,6 +13,7 @@ from gesture_gym.game.opponents import Opponent
 from gesture_gym.game.ratings import Competitor, agent
 
 DEFAULT_BUDGET = 60.0  # seconds: the lesson-sized wait (gesture_gym.agents.competence.DEFAULT_BUDGET)
+PICTURE_PERIOD = 0.25  # the learning view is redrawn 4 times a second (scenes/training.py)
 
 
 class TrainingRun:
@@ -28,7 +29,7 @@ class TrainingRun:
             raise UserError(f"the training budget must be a positive number of seconds, not {budget}: "
                             "use --train-budget 60")
         self.env_name, self.budget = env_name, float(budget)
-        self.run = ClassTraining(env_name, budget, seed=seed)
+        self.run = ClassTraining(env_name, budget, seed=seed, picture_period=PICTURE_PERIOD)
         self.target = self.run.target
         self.kept_name: str | None = None
         self.kept_who: Competitor | None = None  # the kept file's identity for the ratings
@@ -97,6 +98,13 @@ class TrainingRun:
         policy = self.run.policy()
         note = f"{self.run.outcome.line(self.target)}; kept as {self.keep()}"
         return Opponent("fresh DDPG agent", policy.act, note, self.env_name, self.kept_who)
+
+    def record(self) -> dict:
+        """This T as the results JSON's machine record keeps it: episodes, wall seconds, budget,
+        whether it became competent."""
+        ct = self.run
+        return {"env": self.env_name, "episodes": ct.episodes, "wall_s": round(ct.run.elapsed, 2),
+                "budget_s": round(ct.run.budget, 2), "competent": ct.competent}
 
     def stop(self) -> None:
         self.run.stop()  # closes the env without quitting pygame under the window

@@ -2,8 +2,11 @@
 
 Two ways to take its results: every frame in order, tracked up to `ahead` frames early (replay and
 the video clock: `for frame, hand_frame in worker`), or only the newest (the wall clock: `newest()`,
-with `fresh` set when one is ready). MediaPipe and OpenCV release the GIL, so tracking overlaps the
-main thread's stepping and drawing.
+with `fresh` set when one is ready). Newest-only, a reader thread takes the source's frames as they
+come and the worker tracks the newest of them when it is free: a slow tracker tracks fewer frames,
+while the frames still arrive (`arrived_at`), so a late tracker is not taken for a dead camera.
+`paused` stops tracking (the frames still arrive). MediaPipe and OpenCV release the GIL, so
+tracking overlaps the main thread's stepping and drawing.
 """
 
 from __future__ import annotations
@@ -12,6 +15,7 @@ import contextlib
 import queue
 import threading
 import time
+from collections import deque
 from collections.abc import Iterator
 from dataclasses import replace
 
@@ -26,7 +30,8 @@ class TrackingWorker(threading.Thread):
 
     Newest-only: frame times go on the loop clock (a camera's own clock is shifted by `offset`); with
     `pace`, clips and stills are paced to real time from `t0` (time.monotonic()) and, with `loop`, start
-    again at the end; a clip frame that comes late is dropped, as a camera drops it.
+    again at the end; a clip frame that comes late is counted (`dropped`) and is still the newest: the
+    tracker takes whichever frame is newest when it is free, as with a camera.
     """
 
     def __init__(self, source: FrameSource, tracker: HandTracker, every: bool = False, ahead: int = 2,
@@ -40,20 +45,81 @@ class TrackingWorker(threading.Thread):
         self.error: BaseException | None = None
         self.stalled = False
         self.done = False
-        self.dropped = 0  # clip frames skipped because tracking ran late (a camera drops them too)
+        self.dropped = 0  # clip frames that came late to the reader (decoding behind the clip's pace)
         self.stop = threading.Event()
         self.fresh = threading.Event()  # set when a new result is ready (wakes the main loop)
+        self.paused = threading.Event()  # newest-only: set, nothing is tracked (frames still arrive)
         self.results: queue.Queue = queue.Queue(maxsize=ahead)
+        self.arrived: Frame | None = None  # newest-only: the newest frame from the source
+        self.arrived_at: float | None = None  # its time.monotonic() on arriving
+        self.tracked_at: deque = deque(maxlen=60)  # time.monotonic() of each tracking done
+        self.track_ms: deque = deque(maxlen=60)  # how long each took
+        self.tracking_since: float | None = None  # when the tracking under way began (None: idle)
+        self.resumed_at: float | None = None  # the first arrival after a gap (the rate counts from it)
+        self._arrival = threading.Event()
+        self._reading = False
 
     def run(self) -> None:
         try:
-            self._run()
+            if self.every:
+                self._run()
+            else:
+                self._newest()
         except BaseException as exc:  # handed to the consumer, which reports it
             self.error = exc
             if self.every:
                 self._put(exc)
         if self.every:
             self._put(_DONE)
+
+    def _newest(self) -> None:
+        """Track the newest frame the reader thread has, whenever one newer than the last is there."""
+        reader = threading.Thread(target=self._read, daemon=True, name="frames")
+        self._reading = True
+        reader.start()
+        tracked = None
+        while not self.stop.is_set():
+            if not self._arrival.wait(0.05):
+                if not self._reading and self.arrived is tracked:
+                    break  # the source ended and its last frame is tracked
+                continue
+            self._arrival.clear()
+            if self.paused.is_set():
+                continue
+            with self.lock:
+                frame = self.arrived
+            if frame is None or frame is tracked:
+                continue
+            start = self.tracking_since = time.monotonic()
+            pair = (frame, self.tracker.track(frame))
+            done = time.monotonic()
+            self.tracking_since = None
+            self.track_ms.append((done - start) * 1000)
+            self.tracked_at.append(done)
+            tracked = frame
+            with self.lock:
+                self.latest, self.seq = pair, self.seq + 1
+            self.fresh.set()
+        reader.join(timeout=1.0)
+        if self.error is not None:
+            raise self.error
+
+    def _read(self) -> None:
+        try:
+            self._run()
+        except BaseException as exc:  # the worker raises it
+            self.error = exc
+        finally:
+            self._reading = False
+            self._arrival.set()
+
+    def tracking_fps(self, now: float, window: float = 2.0) -> float | None:
+        """Tracked frames a second over the last `window` s since the frames last resumed (None with
+        under a second of that to count from)."""
+        since = max(now - window, self.resumed_at if self.resumed_at is not None else now)
+        if now - since < 1.0:
+            return None
+        return sum(1 for t in list(self.tracked_at) if t >= since) / (now - since)
 
     def _put(self, item) -> None:
         while not self.stop.is_set():
@@ -74,16 +140,17 @@ class TrackingWorker(threading.Thread):
                         wait = self.t0 + frame.t - time.monotonic()
                         if wait > 0:
                             time.sleep(wait)
-                        elif -wait > 1.0 / self.source.fps:  # late: keep only the newest
+                        elif -wait > 1.0 / self.source.fps:  # late: counted, and still the newest
                             self.dropped += 1
-                            continue
-                    pair = (frame, self.tracker.track(frame))
-                    if self.every:
-                        self._put(pair)
+                    if not self.every:  # newest-only: the worker tracks it when it is free
+                        now = time.monotonic()
+                        if self.arrived_at is None or now - self.arrived_at > 0.5:
+                            self.resumed_at = now  # after a gap: the tracking rate counts afresh
+                        with self.lock:
+                            self.arrived, self.arrived_at, self.stalled = frame, now, False
+                        self._arrival.set()
                         continue
-                    with self.lock:
-                        self.latest, self.seq, self.stalled = pair, self.seq + 1, False
-                    self.fresh.set()
+                    self._put((frame, self.tracker.track(frame)))
             except CameraStalled:
                 self.stalled = True  # iterate again: frames may come back
                 continue

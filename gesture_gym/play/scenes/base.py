@@ -15,6 +15,7 @@ if TYPE_CHECKING:
     from gesture_gym.play.gesturing import GestureCommands
     from gesture_gym.play.present import Presenter
     from gesture_gym.play.session import Session
+    from gesture_gym.play.ticks import SourceState
     from gesture_gym.play.training import TrainingRun
 
 SCENES: dict[str, type[Scene]] = {}
@@ -73,6 +74,7 @@ class Host(Protocol):
     session: Session
     presenter: Presenter
     hands_free: GestureCommands | None
+    source: SourceState  # the source's state at the last tick
 
     @property
     def phase(self) -> str: ...
@@ -96,6 +98,8 @@ class Scene:
     name: ClassVar[str] = ""
     steps_sim: ClassVar[bool] = False
     layer: ClassVar[int] = 0  # drawing order among the scene and the overlays (low first)
+    draw_fps: ClassVar[float | None] = None  # a base scene's redraw rate (None: the env's render rate)
+    tracks: ClassVar[bool] = True  # whether hands are tracked under this base scene
 
     def enter(self, app: Host, now: float) -> Transition:
         """Became the base scene (or was stacked) at loop time `now`; a transition if it moves on at once."""

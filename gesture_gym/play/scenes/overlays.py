@@ -8,6 +8,7 @@ from gesture_gym.control import mappings
 from gesture_gym.play.options import CALIBRATE_SECONDS
 from gesture_gym.play.scenes.base import Host, Overlay, Pop, Transition, register
 from gesture_gym.ui import screens, theme
+from gesture_gym.ui.panels import chip, px
 from gesture_gym.ui.round_plots import draw_pictures
 from gesture_gym.ui.value_overlay import draw_value_overlay
 
@@ -48,6 +49,21 @@ class Stalled(Banner):
     layer = 1
     holds_clock = holds_countdown = True
     title, sub, colour = "CAMERA STOPPED", "round paused: it goes on when pictures come back", theme.BAD
+
+
+@register
+class TrackingSlow(Overlay):
+    """Frames arrive but the tracker keeps up with few of them: the round goes on (the hand lags), and
+    the top of the camera picture says so."""
+
+    name = "tracking_slow"
+    layer = 1
+
+    def draw(self, app: Host, surf, lay, now: float) -> None:
+        fps = app.source.tracking_fps
+        said = "tracking slow" if fps is None else f"tracking slow: {fps:.{0 if fps >= 3 else 1}f} fps"
+        chip(surf, said, theme.WARN, (lay.camera.centerx, lay.camera.y + px(lay.unit, 10)),
+             px(lay.unit, 26), "midtop")
 
 
 @register
