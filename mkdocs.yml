@@ -46,6 +46,7 @@ nav:
   - Install: install.md
   - Teach with it:
       - The 45-minute lesson: teach/lesson-plan.md
+      - Before class, the doctor: doctor.md
       - After class, the report: teach/report.md
       - What is kept of a class: data.md
       - What the screens say: classroom.md

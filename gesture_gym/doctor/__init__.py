@@ -1,0 +1,1 @@
+"""`gesture-gym doctor`: the pre-flight measurements (probes.py) and what they mean for a class (verdict.py)."""
