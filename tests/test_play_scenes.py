@@ -140,7 +140,7 @@ def test_while_t_trains_the_driver_is_told_to_pause_tracking_and_redraw_slowly(t
     try:
         assert app.phase == "training"
         training = app.tick(0.3)
-        assert not training.track and training.draw_fps == 4.0
+        assert not training.track and training.draw_fps == 2.0
         assert not training.stalled  # no frames while training is no stopped camera
         assert app.trainings == [app.trainer]  # kept for the results' machine record
     finally:

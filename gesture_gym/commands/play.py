@@ -240,7 +240,6 @@ def _video(spec: str | None) -> str | None:
 def _agents(args: argparse.Namespace) -> tuple[str | None, tuple[str, ...]]:
     """(the one --policy, or None; the league's files): several files only in league mode."""
     from gesture_gym.errors import UserError
-    from gesture_gym.game.league import agent_files
     from gesture_gym.game.plans import LEAGUE_MAX
 
     if not game_modes.get(args.mode).from_files:
@@ -258,6 +257,8 @@ def _agents(args: argparse.Namespace) -> tuple[str | None, tuple[str, ...]]:
             raise UserError(f"--mode league without --policy races the env's agent ladder, and {args.env} "
                             f"has none (ladders: {', '.join(have) or 'none'}): give --policy FILE (repeat) "
                             "or --policy FOLDER") from None
+    from gesture_gym.game.league import agent_files  # torch: only for a league, behind this check
+
     files = agent_files(args.policy)
     if len(files) > LEAGUE_MAX:
         raise UserError(f"{len(files)} agents: the window races at most {LEAGUE_MAX}; rank them all with "

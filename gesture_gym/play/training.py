@@ -13,7 +13,7 @@ from gesture_gym.game.opponents import Opponent
 from gesture_gym.game.ratings import Competitor, agent
 
 DEFAULT_BUDGET = 60.0  # seconds: the lesson-sized wait (gesture_gym.agents.competence.DEFAULT_BUDGET)
-PICTURE_PERIOD = 0.25  # the learning view is redrawn 4 times a second (scenes/training.py)
+PICTURE_PERIOD = 0.5  # the learning view is redrawn twice a second (scenes/training.py)
 
 
 class TrainingRun:

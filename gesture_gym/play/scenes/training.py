@@ -17,7 +17,7 @@ class Training(Scene):
     """A fresh DDPG agent learns in the background; when competent, a versus match against it begins."""
 
     name = "training"
-    draw_fps = 4.0  # the learning view, a few times a second: training comes first
+    draw_fps = 2.0  # the learning view, twice a second: training comes first
     tracks = False  # nobody steers while the agent learns: the tracker gives way too
 
     def __init__(self, run: TrainingRun) -> None:

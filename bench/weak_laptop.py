@@ -1,0 +1,98 @@
+"""The game on a busy laptop (#25): T in the window against `train --until-competent` beside the same load.
+
+    .venv/bin/python bench/weak_laptop.py [--envs pendulum cartpole] [--busy 2] [--budget 60]
+
+Starts ../shared/tools/busy.sh (N spinning processes: a stand-in for a browser and a video call) and
+../shared/tools/loopback_camera.py (a clip served as a 30 fps MJPEG camera on loopback), then per env:
+- `gesture-gym play --headless --clock wall --camera URL --press t@3 --results R`: T in the game,
+  camera and tracking running; prints the machine record: loading screen and first frame (s after
+  launch), T's episodes, wall seconds and competence, the stalls by reason, tracking and drawing fps;
+- `gesture-gym train --until-competent --env ENV` beside the same load: its wall seconds.
+Prints the load average beside each. Everything it starts is stopped at the end.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+SHARED = REPO.parent / "shared"
+PY = sys.executable
+
+
+def _load() -> str:
+    return " ".join(f"{x:.1f}" for x in os.getloadavg())
+
+
+def _start_camera(clip: Path, seconds: float) -> tuple[subprocess.Popen, str]:
+    proc = subprocess.Popen([PY, str(SHARED / "tools" / "loopback_camera.py"), str(clip), "--fps", "30",
+                             "--seconds", str(seconds)], stdout=subprocess.PIPE, text=True)
+    url = proc.stdout.readline().strip()
+    return proc, url
+
+
+def play(env: str, url: str, budget: float, out: Path) -> dict:
+    results = out / f"play-{env}.json"
+    argv = [PY, "-m", "gesture_gym", "play", "--headless", "--clock", "wall", "--camera", url, "--env", env,
+            "--mode", "versus", "--rounds", "1", "--round-seconds", "30", "--train-budget", str(budget),
+            "--press", "t@3", "--seconds", str(budget + 25), "--results", str(results),
+            "--scoreboard", str(out / "s.sqlite3")]
+    subprocess.run(argv, cwd=REPO, capture_output=True, text=True, timeout=budget + 300)
+    return json.loads(results.read_text())["machine"]
+
+
+def train(env: str, budget: float, out: Path) -> tuple[float, str]:
+    start = time.monotonic()
+    p = subprocess.run([PY, "-m", "gesture_gym", "train", "--until-competent", "--env", env, "--budget",
+                        str(budget * 3), "--out", str(out / f"train-{env}")],
+                       cwd=REPO, capture_output=True, text=True, timeout=budget * 3 + 300)
+    line = next((x for x in p.stdout.splitlines() if "competent" in x), p.stdout.strip()[-200:])
+    return time.monotonic() - start, line
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--envs", nargs="+", default=["pendulum", "cartpole"])
+    ap.add_argument("--busy", type=int, default=2)
+    ap.add_argument("--budget", type=float, default=60.0)
+    ap.add_argument("--clip", default=str(SHARED / "media" / "one_hand_roll.mp4"))
+    args = ap.parse_args()
+    out = Path(tempfile.mkdtemp(prefix="weak-laptop-"))
+    os.environ["GESTURE_GYM_DATA"] = str(out / "data")  # kept agents and sessions stay out of the user's
+    seconds = 600.0 * len(args.envs)
+    busy = subprocess.Popen(["bash", str(SHARED / "tools" / "busy.sh"), str(args.busy), str(int(seconds))],
+                            stdout=subprocess.DEVNULL, start_new_session=True)
+    camera, url = _start_camera(Path(args.clip), seconds)
+    try:
+        print(f"busy: {args.busy} spinning processes; camera: {url} at 30 fps; load now {_load()}")
+        for env in args.envs:
+            m = play(env, url, args.budget, out)
+            t = m["training"][0] if m["training"] else {}
+            reasons = [s["reason"] for s in m["stalls"]]
+            print(f"{env}: play (load {_load()}): loading screen {m['loading_screen_s']} s, first frame "
+                  f"{m['first_frame_s']} s; T: {t.get('episodes')} episodes in {t.get('wall_s')} s of "
+                  f"{t.get('budget_s')}, competent {t.get('competent')}; stalls: "
+                  f"{reasons.count('no frames')} no frames, {reasons.count('tracking slow')} tracking slow; "
+                  f"tracking fps {m['tracking_fps']}; draw fps {m['draw_fps']}")
+            wall, line = train(env, args.budget, out)
+            took = re.search(r"in (\d+) s", line)
+            ratio = t.get("wall_s", float("nan")) / float(took.group(1)) if took else float("nan")
+            print(f"{env}: train --until-competent (load {_load()}): {line} ({wall:.0f} s with start-up); "
+                  f"T / train: {ratio:.2f}")
+    finally:
+        camera.terminate()
+        os.killpg(busy.pid, signal.SIGTERM)
+        camera.wait(timeout=10)
+
+
+if __name__ == "__main__":
+    main()
