@@ -34,6 +34,12 @@ def _play(tmp: Path, name: str, *argv: str) -> dict:
 def lesson(tmp_path_factory: pytest.TempPathFactory) -> dict:
     """A versus match with a typed name; one where L then Tab change the game; HVAC; a league."""
     tmp = tmp_path_factory.mktemp("page")
+    with pytest.MonkeyPatch.context() as mp:  # the day's report reads the data folder: this lesson's alone
+        mp.setenv("GESTURE_GYM_DATA", str(tmp / "data"))
+        return _lesson(tmp)
+
+
+def _lesson(tmp: Path) -> dict:
     ada = _play(tmp, "ada", "--rounds", "2", "--round-seconds", "2", "--press", "right@0.3-1.5",
                 "--press", f"type:{ADA}@13", "--press", "enter@13.5", "--seconds", "14")  # results at 10.4 s
     _play(tmp, "changes", "--rounds", "3", "--round-seconds", "2", "--press", "l@2.5", "--press", "tab@6.5",
