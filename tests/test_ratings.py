@@ -319,3 +319,31 @@ def test_the_bench_priors_match_a_newcomer_with_a_handicapped_level(tmp_path: Pa
     game.command(Command.LEVEL, 1.7)
     assert s.level.level == matched.level and s.opts.agent_delay_ms == matched.delay_ms
     assert s.opponent.who.id.endswith(f"@{matched.delay_ms:.0f}ms") or not matched.delay_ms
+
+
+def test_without_a_level_the_results_name_one_thing_for_l(tmp_path: Path, monkeypatch) -> None:
+    """The shipped agent played: L plays the matched level, so no 'ladder from level 1' line beside it."""
+    from gesture_gym.game.ladder import load_ladder
+    from gesture_gym.play import rated
+    from gesture_gym.play.inputs import Command
+    from gesture_gym.play.rated import matched_level
+
+    monkeypatch.setattr(rated, "ladder_priors", lambda env: {})
+    levels = {lv.level: agent(lv.policy, f"level {lv.level} (pendulum)") for lv in load_ladder("pendulum")}
+    board = Scoreboard(tmp_path / "scores.sqlite3")
+    for _ in range(6):
+        for n, c in levels.items():
+            board.add_many([], duel(ANN, c, None if n == 3 else n < 3))
+    board.close()
+    game = make_game(tmp_path, camera=False, mode="versus", rounds=1, round_seconds=1.0, names=["Ann"])
+    ticks(game, 1.5)
+    s = game.session
+    assert game.phase == "results" and s.level is None
+    matched = matched_level(s)
+    assert matched is not None
+    lines = game.presenter.results.results_view(["p1"], "").lines
+    assert matched.line in lines
+    assert not any(line.startswith("L: play the agent ladder") for line in lines), lines
+    game.command(Command.CONFIRM, 1.6)
+    game.command(Command.LEVEL, 1.7)
+    assert s.level is not None and s.level.level == matched.level

@@ -88,8 +88,10 @@ class ResultsPresenter:
         from gesture_gym.game.ladder import next_level
 
         s = self.s
-        if s.level is None:
-            return [] if s.ladder_top is None else ["L: play the agent ladder from level 1"]
+        if s.level is None:  # with a matched level, its own line says what L plays
+            if s.ladder_top is None or matched_level(s) is not None:
+                return []
+            return ["L: play the agent ladder from level 1"]
         nxt = next_level(s.level.level, s.ladder_top or s.level.level, winner in HUMANS)
         if nxt is not None and matched_level(s) is not None:  # L plays the matched level
             return [f"You beat agent level {s.level.level}!"]
