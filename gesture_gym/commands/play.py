@@ -32,6 +32,17 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         f"Modes: {modes}.", epilog=f"keys in the window (H shows them too):\n{keys_text()}",
         formatter_class=_KeysFormatter,
     )
+    _add_match_args(p)
+    _add_agent_args(p)
+    _add_input_args(p)
+    _add_window_args(p)
+    _add_output_args(p)
+    add_mapper_args(p)
+    p.set_defaults(run=run)
+
+
+def _add_match_args(p: argparse.ArgumentParser) -> None:
+    """The env, the mode, the players and the rules of a match."""
     p.add_argument("--env", default="pendulum", help=f"one of {', '.join(ENVS)} (default pendulum)")
     p.add_argument("--mode", choices=list(game_modes.MODES), default="versus", help="default versus")
     p.add_argument("--players", type=int, choices=(0, 1, 2), default=1,
@@ -50,6 +61,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="assist mode: your share of the blended action, 0..1 (default 0.5)")
     p.add_argument("--max-rate", type=number(0, None, lo_open=True), default=None,
                    help="one rate limit for human and agent, in action ranges a second (default none)")
+
+
+def _add_agent_args(p: argparse.ArgumentParser) -> None:
+    """The agent: its policy, its level, its delay, and the reaction check."""
     p.add_argument("--policy", action="append", default=[], metavar="FILE",
                    help=f"the agent: {formats.short_text()} (default: the shipped one for "
                         "the env); --mode league: repeat it, or give a folder (up to six agents; "
@@ -64,6 +79,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--reaction", action="store_true",
                    help="open on the reaction check: cues, the hand's response timed, the median kept "
                         "by --name (K in the window)")
+
+
+def _add_input_args(p: argparse.ArgumentParser) -> None:
+    """Where the hands come from: the camera or a clip, the seed, the names, the picture, the model."""
     src = p.add_mutually_exclusive_group()
     src.add_argument("--camera", type=camera, default=None, metavar="N|URL",
                      help="camera index, or a phone's stream: an MJPEG URL (http://PHONE-IP:8080/video) or "
@@ -76,6 +95,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-mirror", dest="mirror", action="store_false",
                    help="do not mirror the picture (default: mirrored selfie view)")
     p.add_argument("--model", default=None, help="hand_landmarker.task to use")
+
+
+def _add_window_args(p: argparse.ArgumentParser) -> None:
+    """The window: fullscreen, classroom, sound, size, countdown, training, headless and its clock."""
     p.add_argument("--fullscreen", action="store_true", help="start in desktop fullscreen (F11)")
     p.add_argument("--classroom", action="store_true",
                    help="for a projector: larger type, no settings line, the raw return only on the "
@@ -93,6 +116,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="auto: the video's clock for --headless --video, else the wall clock")
     p.add_argument("--seconds", type=SECONDS, default=None, help="quit after this many seconds")
     p.add_argument("--screenshot", default=None, metavar="PNG", help="save the last frame on quit")
+
+
+def _add_output_args(p: argparse.ArgumentParser) -> None:
+    """What is kept (results, landmarks, dataset, scoreboard), gestures and scripted keys."""
     p.add_argument("--results", default=None, metavar="JSON",
                    help="write what happened (per-step actions and rewards, scores, outcome)")
     p.add_argument("--keep-landmarks", default=None, metavar="FILE.npz",
@@ -109,8 +136,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    "(default: on with a camera, off with --video)")
     p.add_argument("--press", action="append", default=[], metavar="KEY@S",
                    help="scripted keys for demos: h@2 taps H at 2 s, right@1-3 holds Right, type:Ada@9")
-    add_mapper_args(p)
-    p.set_defaults(run=run)
 
 
 SIZE_MOST = (7680, 4320)
@@ -132,26 +157,13 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from gesture_gym.cli import LAUNCHED
-    from gesture_gym.errors import UserError
-    from gesture_gym.game.fair import agent_delay_ms
     from gesture_gym.game.match import MatchConfig
-    from gesture_gym.play.driver import LiveOptions, has_display, run_live
-    from gesture_gym.play.options import GameOptions
+    from gesture_gym.play.driver import has_display, run_live
     from gesture_gym.play.script import parse_press
 
     for item in args.press:
         parse_press(item)  # a time that is not finite, or a hold ending first: refused before the window
-    if args.agent_delay.strip().lower() == "me":
-        from gesture_gym.game.reactions import median_ms
-        from gesture_gym.game.scoreboard import clean_name
-
-        delay = min(2000.0, median_ms(clean_name(args.names[0] if args.names else "", "Player 1")))
-    else:
-        try:
-            delay = agent_delay_ms(args.agent_delay)
-        except ValueError as exc:
-            raise UserError(str(exc)) from None
+    delay = _agent_delay(args)
     if args.agent_level is not None:
         from gesture_gym.game.ladder import pick_level
 
@@ -163,6 +175,38 @@ def run(args: argparse.Namespace) -> int:
                         max_rate=args.max_rate)
     hand = hand_options(args, args.env)
     policy, league = _agents(args)
+    _check_outputs(args, league)
+    if league:
+        match = replace(match, agents=len(league))
+    opts = _live_options(args, match, hand, policy, league, delay)
+    if not args.headless and not has_display():
+        opts = _no_display(opts, args)
+    elif opts.headless and opts.video is None and opts.seconds is None:
+        opts = _ends_after_the_match(opts)
+    report = run_live(opts)
+    _after_match(args, opts, report)
+    return 0
+
+
+def _agent_delay(args: argparse.Namespace) -> float:
+    """The agent's delay in ms from --agent-delay (a number, 'fair', or 'me')."""
+    from gesture_gym.errors import UserError
+    from gesture_gym.game.fair import agent_delay_ms
+
+    if args.agent_delay.strip().lower() == "me":
+        from gesture_gym.game.reactions import median_ms
+        from gesture_gym.game.scoreboard import clean_name
+
+        return min(2000.0, median_ms(clean_name(args.names[0] if args.names else "", "Player 1")))
+    else:
+        try:
+            return agent_delay_ms(args.agent_delay)
+        except ValueError as exc:
+            raise UserError(str(exc)) from None
+
+
+def _check_outputs(args: argparse.Namespace, league: tuple[str, ...]) -> None:
+    """Refuse, before the match, output files that would overwrite an input, and a wrong dataset."""
     from gesture_gym.outputs import agent_inputs
 
     inputs = [_video(args.video), args.model, args.scoreboard, *agent_inputs([*args.policy, *league])]
@@ -177,8 +221,14 @@ def run(args: argparse.Namespace) -> int:
         from gesture_gym.datasets.store import check_dataset
 
         check_dataset(args.dataset, get_spec(args.env).name)
-    if league:
-        match = replace(match, agents=len(league))
+
+
+def _live_options(args: argparse.Namespace, match, hand, policy: str | None, league: tuple[str, ...],
+                  delay: float):
+    """The window's options (LiveOptions) from the command line."""
+    from gesture_gym.cli import LAUNCHED
+    from gesture_gym.play.driver import LiveOptions
+    from gesture_gym.play.options import GameOptions
     from gesture_gym.vision.stream import camera_spec
 
     camera = None if args.camera is None else camera_spec(args.camera)
@@ -195,11 +245,13 @@ def run(args: argparse.Namespace) -> int:
         seconds=args.seconds, screenshot=args.screenshot, results=args.results,
         scoreboard=args.scoreboard, press=tuple(args.press), mute=args.mute, launched=LAUNCHED,
     )
-    if not args.headless and not has_display():
-        opts = _no_display(opts, args)
-    elif opts.headless and opts.video is None and opts.seconds is None:
-        opts = _ends_after_the_match(opts)
-    report = run_live(opts)
+    return opts
+
+
+def _after_match(args: argparse.Namespace, opts, report: dict) -> None:
+    """Print the headline, keep the lesson report, and refuse (or warn about) a partial match."""
+    from gesture_gym.errors import UserError
+
     if opts.headless and (headline := report.get("outcome", {}).get("headline")):
         sys.stdout.write(f"{headline}\n")
     if report.get("turns"):
@@ -214,7 +266,6 @@ def run(args: argparse.Namespace) -> int:
         if not args.allow_partial:
             raise UserError(f"{said}; pass --allow-partial to accept it, or ask for fewer --rounds")
         sys.stderr.write(f"gesture-gym play: warning: {said}\n")
-    return 0
 
 
 def _ends_after_the_match(opts):

@@ -64,24 +64,9 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     os.environ.setdefault("SDL_AUDIODRIVER", "dummy")  # envs call pygame.init(): no sound device
     spec = envs.get_spec(opts.env)
     out = Path(opts.out)
-    for name in ("results.json", "replay.mp4"):  # the clip, a FIFO or a device under either name
-        check_output(out / name, "--out", [opts.video, opts.model], folder_made=True)
-    check_output(opts.keep_landmarks, "--keep-landmarks", [opts.video, opts.model, out / "results.json"])
-    check_out_dir(out)
-    if opts.dataset is not None:
-        from gesture_gym.datasets.store import check_dataset
-
-        check_dataset(opts.dataset, spec.name)
-    agent = None
-    if opts.takeover is not None:
-        from gesture_gym.game.opponents import load_opponent
-
-        agent = load_opponent(spec.name, opts.takeover_policy)  # a bad file: one line before the replay
-    clip = open_input(opts)
-    if opts.takeover is not None and clip.frame_count and opts.takeover >= clip.frame_count / clip.fps:
-        clip.__exit__(None, None, None)
-        raise UserError(f"--takeover {opts.takeover:g}: the clip lasts {clip.frame_count / clip.fps:.2f} s; "
-                        "choose a time inside it")
+    _check_outputs(opts, spec, out)
+    agent = _takeover_agent(opts, spec)
+    clip = _open_clip(opts)
     turn = solo_turn(spec.name, opts.seed)  # the game's own stepping: a replay is what a class saw
     arena = turn.lanes[0].arena
     controller = HandController(spec, arena.env.action_space, opts.hand.mapping, opts.hand.mapper,
@@ -91,6 +76,63 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     kept = LandmarksLog(clip.fps, clip.width, clip.height, opts.mirror, Path(opts.video).name,
                         clip.frame_count) if opts.keep_landmarks else None
     recorder = VideoRecorder(out / "replay.mp4", clip.fps) if opts.write_video else None
+    frames, frames_with_hand = _replay_frames(opts, spec, clip, turn, controller, kept, recorder)
+    results = _results(opts, spec, clip.fps, turn, controller, frames, frames_with_hand)
+    if clip.partial:
+        results["partial"] = {"frames_read": clip.frames_read, "frame_count": clip.frame_count}
+    if agent is not None:
+        results["takeover"] = _takeover(opts, spec, turn.lanes[0], agent, out)
+    if kept is not None:
+        kept.frames_read = clip.frames_read if clip.partial else None
+        kept.save(opts.keep_landmarks)
+    atomic.write_json(out / "results.json", results)
+    if not opts.write_video:
+        (out / "replay.mp4").unlink(missing_ok=True)  # an older run's video would not match these results
+    _save_dataset(opts, spec, clip, turn, controller)
+    if clip.partial:
+        if not opts.allow_partial:
+            raise UserError(f"{clip.damage_line()}: {out / 'results.json'} is marked partial; "
+                            "pass --allow-partial to accept it")
+        sys.stderr.write(f"gesture-gym replay: warning: {clip.damage_line()}\n")
+    return results
+
+
+def _check_outputs(opts: ReplayOptions, spec: envs.EnvSpec, out: Path) -> None:
+    """Refuse, before the replay, an output over an input, an unwritable --out, a wrong dataset."""
+    for name in ("results.json", "replay.mp4"):  # the clip, a FIFO or a device under either name
+        check_output(out / name, "--out", [opts.video, opts.model], folder_made=True)
+    check_output(opts.keep_landmarks, "--keep-landmarks", [opts.video, opts.model, out / "results.json"])
+    check_out_dir(out)
+    if opts.dataset is not None:
+        from gesture_gym.datasets.store import check_dataset
+
+        check_dataset(opts.dataset, spec.name)
+
+
+def _takeover_agent(opts: ReplayOptions, spec: envs.EnvSpec):
+    """The agent for --takeover (a bad file: one line before the replay), or None."""
+    agent = None
+    if opts.takeover is not None:
+        from gesture_gym.game.opponents import load_opponent
+
+        agent = load_opponent(spec.name, opts.takeover_policy)  # a bad file: one line before the replay
+    return agent
+
+
+def _open_clip(opts: ReplayOptions):
+    """Open the clip; refuse a --takeover time past its end."""
+    clip = open_input(opts)
+    if opts.takeover is not None and clip.frame_count and opts.takeover >= clip.frame_count / clip.fps:
+        clip.__exit__(None, None, None)
+        raise UserError(f"--takeover {opts.takeover:g}: the clip lasts {clip.frame_count / clip.fps:.2f} s; "
+                        "choose a time inside it")
+    return clip
+
+
+def _replay_frames(opts: ReplayOptions, spec: envs.EnvSpec, clip, turn: Turn, controller: HandController,
+                   kept: LandmarksLog | None, recorder: VideoRecorder | None) -> tuple[int, int]:
+    """Drive the turn with the clip's hand, frame by frame; return (frames, frames with a hand)."""
+    arena = turn.lanes[0].arena
     frames = frames_with_hand = 0
     env_rgb, env_version = None, -1
     ok = False
@@ -120,17 +162,12 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
         arena.close()
         if recorder is not None:
             recorder.finish(ok)
-    results = _results(opts, spec, clip.fps, turn, controller, frames, frames_with_hand)
-    if clip.partial:
-        results["partial"] = {"frames_read": clip.frames_read, "frame_count": clip.frame_count}
-    if agent is not None:
-        results["takeover"] = _takeover(opts, spec, turn.lanes[0], agent, out)
-    if kept is not None:
-        kept.frames_read = clip.frames_read if clip.partial else None
-        kept.save(opts.keep_landmarks)
-    atomic.write_json(out / "results.json", results)
-    if not opts.write_video:
-        (out / "replay.mp4").unlink(missing_ok=True)  # an older run's video would not match these results
+    return frames, frames_with_hand
+
+
+def _save_dataset(opts: ReplayOptions, spec: envs.EnvSpec, clip, turn: Turn,
+                  controller: HandController) -> None:
+    """Append the hand's episodes to --dataset (not for a partial clip unless --allow-partial)."""
     if opts.dataset is not None and not (clip.partial and not opts.allow_partial):
         from gesture_gym.datasets import Played, save_lane
 
@@ -139,12 +176,6 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
         added = save_lane(opts.dataset, spec.name, turn.lanes[0], played)
         sys.stderr.write(f"gesture-gym replay: {added} episode{'s' if added != 1 else ''} added to dataset "
                          f"{opts.dataset!r}\n")
-    if clip.partial:
-        if not opts.allow_partial:
-            raise UserError(f"{clip.damage_line()}: {out / 'results.json'} is marked partial; "
-                            "pass --allow-partial to accept it")
-        sys.stderr.write(f"gesture-gym replay: warning: {clip.damage_line()}\n")
-    return results
 
 
 def _takeover(opts: ReplayOptions, spec: envs.EnvSpec, lane, agent, out: Path) -> dict[str, Any]:
