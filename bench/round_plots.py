@@ -24,7 +24,7 @@ import numpy as np  # noqa: E402
 from gesture_gym.agents.mlp import MLP  # noqa: E402
 from gesture_gym.agents.value_map import value_map  # noqa: E402
 from gesture_gym.envs import make  # noqa: E402
-from gesture_gym.game.opponents import pendulum_controller  # noqa: E402
+from gesture_gym.game.classic import pendulum_controller  # noqa: E402
 from gesture_gym.game.trajectory import PlayerTrack, plot_data  # noqa: E402
 from gesture_gym.ui.round_plots import phase_surface, trajectory_surface  # noqa: E402
 

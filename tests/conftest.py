@@ -39,6 +39,13 @@ except ImportError:
     pass
 
 
+@pytest.fixture(autouse=True)
+def _own_data_folder(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each test its own data folder: the day's report, kept agents and sessions are one test's alone
+    (with one folder for the run, a report test read the sessions of whichever tests ran before it)."""
+    monkeypatch.setenv("GESTURE_GYM_DATA", str(tmp_path_factory.mktemp("data")))
+
+
 @pytest.fixture(scope="session")
 def media() -> Path:
     """../shared/media (real recorded hands), or skip."""

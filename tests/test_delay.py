@@ -77,7 +77,7 @@ def test_delay_in_steps_rounds_half_up() -> None:
 
 
 def test_a_delay_hurts_a_controller() -> None:
-    from gesture_gym.game.opponents import pendulum_controller
+    from gesture_gym.game.classic import pendulum_controller
 
     act = pendulum_controller()
     prompt = evaluate_delayed(act, lambda: make("pendulum"), 0, episodes=5).mean

@@ -10,11 +10,12 @@ import pytest
 
 from gesture_gym.errors import UserError
 from gesture_gym.game.arena import Arena
+from gesture_gym.game.classic import cartpole_controller, pendulum_controller
 from gesture_gym.game.controllers import Decision
 from gesture_gym.game.families.pendulum import PENDULUM_BEST, PENDULUM_NOTHING, pendulum_score
 from gesture_gym.game.match import Match, MatchConfig, Turn
 from gesture_gym.game.modes import plan_turns
-from gesture_gym.game.opponents import cartpole_controller, classic_opponent, load_opponent, pendulum_controller
+from gesture_gym.game.opponents import classic_opponent, load_opponent
 from gesture_gym.game.plans import AGENT, ROUND_SEED_STRIDE
 from gesture_gym.game.scoring import Score
 from gesture_gym.ui.text import outcome_headline, outcome_lines

@@ -22,16 +22,9 @@ from gesture_gym.control.geometry import synthetic_hand
 from gesture_gym.control.mapper import MapperConfig
 from gesture_gym.control.two_axis import TwoAxisConfig
 from gesture_gym.errors import UserError
+from gesture_gym.game.classic import cartpole_controller, cartpole_gain, pendulum_controller
 from gesture_gym.game.controllers import HandController, KeyController, action_as_list, config_for
-from gesture_gym.game.opponents import (
-    _policy_env,
-    cartpole_controller,
-    cartpole_gain,
-    classic_opponent,
-    load_opponent,
-    pendulum_controller,
-    policy_opponent,
-)
+from gesture_gym.game.opponents import _policy_env, classic_opponent, load_opponent, policy_opponent
 
 Q, R = np.diag([1.0, 1.0, 10.0, 1.0]), 0.05  # the weights cartpole_gain documents
 

@@ -11,9 +11,9 @@ import pytest
 
 from gesture_gym.cli import main
 from gesture_gym.errors import UserError
+from gesture_gym.game.classic import pendulum_controller
 from gesture_gym.game.match import MatchConfig, Turn
 from gesture_gym.game.modes import plan_turns
-from gesture_gym.game.opponents import pendulum_controller
 from gesture_gym.game.plans import league_agent
 from gesture_gym.game.scoreboard import Scoreboard
 from gesture_gym.ui.game_view import GameFrame, LaneView

@@ -13,8 +13,8 @@ import pytest
 
 from gesture_gym.cli import main
 from gesture_gym.game import journal
+from gesture_gym.game.classic import pendulum_controller
 from gesture_gym.game.league import Entrant, run_league
-from gesture_gym.game.opponents import pendulum_controller
 from gesture_gym.game.scoreboard import Entry, Scoreboard
 from gesture_gym.report.lesson import gather
 

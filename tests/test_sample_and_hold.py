@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from gesture_gym.game.arena import Arena
+from gesture_gym.game.classic import pendulum_controller
 from gesture_gym.game.clock import StepClock
 from gesture_gym.game.controllers import Decision
 from gesture_gym.game.match import Match, MatchConfig, Turn
 from gesture_gym.game.modes import plan_turns
-from gesture_gym.game.opponents import pendulum_controller
 from gesture_gym.game.plans import AGENT, ROUND_SEED_STRIDE
 
 

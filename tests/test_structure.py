@@ -120,3 +120,35 @@ def test_no_two_packages_import_each_other():
 
 def test_envs_import_nothing_of_the_rest():
     assert set(imports_between_packages().get("envs", {})) <= {"errors"}
+
+
+def _module_name(rel: str) -> str:
+    parts = ["gesture_gym", *rel.removesuffix(".py").split("/")]
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def imports_between_modules() -> dict[str, dict[str, str]]:
+    """module -> {gesture_gym module it imports: the file}, at module level or inside a function."""
+    known = {_module_name(rel) for rel, _ in _modules()}
+    graph: dict[str, dict[str, str]] = {}
+    for rel, tree in _modules():
+        here = _module_name(rel)
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+                targets = [f"{node.module}.{a.name}" if f"{node.module}.{a.name}" in known else node.module
+                           for a in node.names]
+            else:
+                continue
+            for target in targets:
+                if target in known and target != here and not here.startswith(target + "."):
+                    graph.setdefault(here, {}).setdefault(target, rel)
+    return graph
+
+
+def test_no_two_modules_import_each_other():
+    graph = imports_between_modules()
+    assert "gesture_gym.game.families" in graph["gesture_gym.game.opponents"]  # the walk resolves names
+    found = cycles(graph)
+    assert found == [], "import cycles between modules:\n" + "\n".join(" -> ".join(c) for c in found)

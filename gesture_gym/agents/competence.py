@@ -12,10 +12,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from gesture_gym.agents.ddpg import DDPGConfig
-from gesture_gym.agents.evaluate import EvalResult, evaluate
+from gesture_gym.agents.targets import target_of, validate
 from gesture_gym.agents.train import EpisodeStats, Trainer
 from gesture_gym.agents.training.callbacks import Callback
-from gesture_gym.envs import Competence, get_spec, make
+from gesture_gym.envs import Competence, get_spec
 from gesture_gym.errors import UserError
 
 DEFAULT_BUDGET = 60.0  # seconds: a lesson-sized wait
@@ -31,18 +31,6 @@ CLASS_SETTINGS: dict[str, dict[str, Any]] = {
     "acrobot": {},
     "mountaincar": {"noise": 3.0},
 }
-
-
-def target_of(env_name: str) -> Competence:
-    """The env's competence target, or a UserError naming the envs that have one."""
-    spec = get_spec(env_name)
-    if spec.competence is None:
-        from gesture_gym.envs import ENVS
-
-        have = ", ".join(n for n, s in ENVS.items() if s.competence is not None)
-        raise UserError(f"{spec.name} has no competence target: train it with --episodes, or "
-                        f"choose one of {have}")
-    return spec.competence
 
 
 def class_settings(env_name: str) -> dict[str, Any]:
@@ -103,11 +91,6 @@ class Outcome:
                 "budget_seconds": budget, "result": self.reason, "episodes": self.episodes,
                 "steps": self.steps, "seconds": round(self.seconds, 3),
                 "checks": [c.to_dict() for c in self.checks]}
-
-
-def validate(trainer: Trainer, target: Competence) -> EvalResult:
-    """The current deterministic policy on the target's validation starts (numpy forward pass)."""
-    return evaluate(trainer.agent.act, lambda: make(trainer.spec.name), target.episodes, target.seed)
 
 
 class UntilCompetent(Callback):

@@ -11,6 +11,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from gesture_gym.agents.targets import target_of, validate
 from gesture_gym.atomic import write_bytes
 
 
@@ -158,15 +159,11 @@ class CompetenceRecord(Callback):
     manifest's "competence_record" says when (sweeps use it)."""
 
     def __init__(self, env_name: str) -> None:
-        from gesture_gym.agents.competence import target_of
-
         self.target = target_of(env_name)
         self.first: dict[str, Any] | None = None
         self.checks = 0
 
     def on_episode_end(self, run: Any, stats: Any) -> None:
-        from gesture_gym.agents.competence import validate
-
         trainer = run.trainer
         if self.first is not None or trainer.episode % self.target.check_every:
             return

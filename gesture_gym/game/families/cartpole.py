@@ -55,7 +55,7 @@ class CartPole(Family):
         """The LQR-like balance for the preset's physics (none for the two-way CartPole-v1)."""
         if spec.discrete:
             return None
-        from gesture_gym.game.opponents import cartpole_controller
+        from gesture_gym.game.classic import cartpole_controller
 
         return cartpole_controller(**spec.kwargs)
 

@@ -77,7 +77,7 @@ class Pendulum(Family):
 
     def classic(self, spec: Any) -> Any:
         """The energy-pump swing-up and PD balance, for the preset's gravity."""
-        from gesture_gym.game.opponents import pendulum_controller
+        from gesture_gym.game.classic import pendulum_controller
 
         return pendulum_controller(g=float(spec.kwargs.get("g", 10.0)))
 
