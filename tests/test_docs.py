@@ -131,9 +131,11 @@ def test_the_readme_links_resolve_and_its_test_command_is_cis() -> None:
     assert local, "the README links into docs/"
     missing = [link for link in local if not (REPO / link).exists()]
     assert not missing, f"README links to files that do not exist: {missing}"
-    test_command = next(line for line in readme.splitlines() if line.endswith("python -m pytest -q"))
-    assert test_command in (REPO / ".ci" / "run").read_text(encoding="utf-8"), (
-        "README's test command and .ci/run disagree: make them one command")
+    test_command = next(line for line in readme.splitlines() if "python -m pytest -q" in line)
+    ci = (REPO / ".ci" / "run").read_text(encoding="utf-8").splitlines()
+    steps = [line for line in ci if line.startswith((".venv", "python3", "bash", "NO_MKDOCS"))]
+    assert steps == [test_command], (  # CI runs the README's test command and nothing beside it
+        f"README's test command and .ci/run disagree: make them one command ({steps})")
     assert test_command in (REPO / "docs" / "install.md").read_text(encoding="utf-8")
 
 
