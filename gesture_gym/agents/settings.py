@@ -19,6 +19,20 @@ def _text(v: float) -> str:
     return str(v) if isinstance(v, int) else f"{v:g}"
 
 
+def range_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) -> str:
+    """A range in words: 'from 0 to 1', 'positive', 'at least 1' (flags' and settings' checks)."""
+    if lo == 0 and lo_open:  # "positive" says it plainly
+        return "positive" + (f" and {'below' if hi_open else 'at most'} {_text(hi)}" if hi is not None else "")
+    if lo is not None and hi is not None:
+        return (f"{'above' if lo_open else 'from'} {_text(lo)} "
+                f"{'and below' if hi_open else 'to'} {_text(hi)}")
+    if lo is not None:
+        return f"{'above' if lo_open else 'at least'} {_text(lo)}"
+    if hi is not None:
+        return f"{'below' if hi_open else 'at most'} {_text(hi)}"
+    return "a finite number"
+
+
 @dataclass(frozen=True)
 class Setting:
     """One setting's flag, help and range; `parse(text)` reads a value as its flag does."""
@@ -36,18 +50,7 @@ class Setting:
 
     def want(self) -> str:
         """The range in words: 'from 0 to 1', 'positive', 'at least 1'."""
-        lo, hi = self.lo, self.hi
-        if lo == 0 and self.lo_open:
-            return "positive" + (f" and {'below' if self.hi_open else 'at most'} {_text(hi)}"
-                                 if hi is not None else "")
-        if lo is not None and hi is not None:
-            return (f"{'above' if self.lo_open else 'from'} {_text(lo)} "
-                    f"{'and below' if self.hi_open else 'to'} {_text(hi)}")
-        if lo is not None:
-            return f"{'above' if self.lo_open else 'at least'} {_text(lo)}"
-        if hi is not None:
-            return f"{'below' if self.hi_open else 'at most'} {_text(hi)}"
-        return "a finite number"
+        return range_text(self.lo, self.hi, self.lo_open, self.hi_open)
 
     def parse(self, text: str) -> Any:
         """One value (one item of a `many` setting) from its text; ValueError says what to give."""

@@ -10,29 +10,14 @@ import argparse
 import math
 from collections.abc import Callable
 
+from gesture_gym.agents.settings import range_text
+
 SEED_MAX = 2**31 - 1  # seed + episode index stays a valid seed for numpy, torch and Gymnasium
-
-
-def _text(v: float) -> str:
-    return str(v) if isinstance(v, int) else f"{v:g}"
-
-
-def _range_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool) -> str:
-    if lo == 0 and lo_open:  # "positive" says it plainly
-        return "positive" + (f" and {'below' if hi_open else 'at most'} {_text(hi)}" if hi is not None else "")
-    if lo is not None and hi is not None:
-        return (f"{'above' if lo_open else 'from'} {_text(lo)} "
-                f"{'and below' if hi_open else 'to'} {_text(hi)}")
-    if lo is not None:
-        return f"{'above' if lo_open else 'at least'} {_text(lo)}"
-    if hi is not None:
-        return f"{'below' if hi_open else 'at most'} {_text(hi)}"
-    return "a finite number"
 
 
 def integer(lo: int | None = None, hi: int | None = None) -> Callable[[str], int]:
     """An argparse type: a whole number in [lo, hi]."""
-    want = _range_text(lo, hi, False, False)
+    want = range_text(lo, hi, False, False)
 
     def parse(text: str) -> int:
         try:
@@ -51,7 +36,7 @@ def integer(lo: int | None = None, hi: int | None = None) -> Callable[[str], int
 def number(lo: float | None = None, hi: float | None = None, lo_open: bool = False,
            hi_open: bool = False) -> Callable[[str], float]:
     """An argparse type: a finite float in [lo, hi] (an end excluded when `lo_open`/`hi_open`)."""
-    want = _range_text(lo, hi, lo_open, hi_open)
+    want = range_text(lo, hi, lo_open, hi_open)
 
     def parse(text: str) -> float:
         try:
