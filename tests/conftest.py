@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -39,11 +40,14 @@ except ImportError:
     pass
 
 
-@pytest.fixture(autouse=True)
-def _own_data_folder(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch) -> None:
-    """Each test its own data folder: the day's report, kept agents and sessions are one test's alone
-    (with one folder for the run, a report test read the sessions of whichever tests ran before it)."""
-    monkeypatch.setenv("GESTURE_GYM_DATA", str(tmp_path_factory.mktemp("data")))
+@pytest.fixture(autouse=True, scope="module")
+def _own_data_folder(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    """Each test module its own data folder, set before its module fixtures: the day's report, kept
+    agents and sessions are that module's alone (with one folder for the run, a report test read the
+    sessions of whichever modules ran before it)."""
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("GESTURE_GYM_DATA", str(tmp_path_factory.mktemp("data")))
+        yield
 
 
 @pytest.fixture(scope="session")
