@@ -49,7 +49,7 @@ def race(totals: dict[str, Score], wins: dict[str, int], played: int) -> Outcome
     """A race's outcome: more rounds won, then the better total, win; one score alone is reported."""
     base = {"totals": totals, "rounds_won": wins, "rounds_played": played}
     if len(totals) == 1:  # one player, or a match stopped before a second one played
-        return Outcome("alone", totals=totals)
+        return Outcome("alone", totals=totals, rounds_played=played)
     ranked = sorted(totals.items(), key=lambda kv: (wins.get(kv[0], 0), kv[1].points), reverse=True)
     (first, s1), (second, s2) = ranked[0], ranked[1]
     if wins.get(first, 0) == wins.get(second, 0) and s1.points == s2.points:

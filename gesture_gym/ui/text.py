@@ -33,12 +33,13 @@ def score_summary(s) -> str:
 
 
 def outcome_headline(out, names: dict[str, str], players: int = 1) -> str:
-    """The results screen's headline: 'Agent wins 2-0 in rounds', 'Ada wins by 12 points (...)'."""
+    """The results screen's headline: 'Agent wins 2-0 in rounds', 'Ada wins by 12 points (...)'; every
+    figure per round, as the results table and the scoreboard give them."""
     if out.decided == "nothing":
         return "No rounds played"
     if out.decided == "alone":
-        (owner, s), = out.totals.items()
-        return f"{names.get(owner, owner)}: {score_summary(s)}"
+        owner, = out.totals
+        return f"{names.get(owner, owner)}: {score_summary(per_round(out, owner))}"
     if out.decided == "draw":
         return "A draw"
     if out.decided == "disturb":

@@ -41,7 +41,7 @@ class HVAC(Family):
         return rows
 
     def margin(self, a: Any, b: Any) -> str:
-        return (f"{by(abs(a.ret - b.ret), 2)} ({a.sums['discomfort_kh']:.2f} vs {b.sums['discomfort_kh']:.2f} "
+        return (f"{by(abs(a.ret - b.ret), 2, ' cost + K·h')} ({a.sums['discomfort_kh']:.2f} vs {b.sums['discomfort_kh']:.2f} "
                 f"K·h, {a.sums['energy_kwh']:.1f} vs {b.sums['energy_kwh']:.1f} kWh)")
 
     def summary(self, s: Any) -> str:
