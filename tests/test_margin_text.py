@@ -20,7 +20,8 @@ def test_a_margin_is_the_gap_in_its_unit():
 
 
 @pytest.mark.parametrize(("kind", "a", "b", "said"), [
-    ("hvac", {"ret": -0.001}, {"ret": -0.004}, "by less than 0.01 cost + K·h (0.00 vs 0.00 K·h, 0.0 vs 0.0 kWh)"),
+    ("hvac", {"ret": -0.001}, {"ret": -0.004},
+     "by less than 0.01 cost + K·h (0.00 vs 0.00 K·h, 0.0 vs 0.0 kWh)"),
     ("cstr", {"ret": 5.02}, {"ret": 5.0}, "by less than 0.1 (5.0 vs 5.0)"),
     ("cartpole", {"best_streak": 101}, {"best_streak": 100}, "by less than 0.1 s of balance (2.0 vs 2.0 s)"),
 ])

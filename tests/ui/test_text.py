@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from gesture_gym.game.outcome import decide
 from gesture_gym.game.modes import get as mode_rules
+from gesture_gym.game.outcome import decide
 from gesture_gym.game.scoring import Score
 from gesture_gym.ui.text import outcome_headline
 

@@ -41,8 +41,9 @@ class HVAC(Family):
         return rows
 
     def margin(self, a: Any, b: Any) -> str:
-        return (f"{by(abs(a.ret - b.ret), 2, ' cost + K·h')} ({a.sums['discomfort_kh']:.2f} vs {b.sums['discomfort_kh']:.2f} "
-                f"K·h, {a.sums['energy_kwh']:.1f} vs {b.sums['energy_kwh']:.1f} kWh)")
+        gap = by(abs(a.ret - b.ret), 2, " cost + K·h")
+        return (f"{gap} ({a.sums['discomfort_kh']:.2f} vs {b.sums['discomfort_kh']:.2f} K·h, "
+                f"{a.sums['energy_kwh']:.1f} vs {b.sums['energy_kwh']:.1f} kWh)")
 
     def summary(self, s: Any) -> str:
         return (f"{s.sums['discomfort_kh']:.2f} K·h too hot or cold, {s.sums['energy_kwh']:.2f} kWh, "
