@@ -3,10 +3,14 @@ callbacks and the in-class runs (agents.competence), which read them."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from gesture_gym.agents.evaluate import EvalResult, evaluate
-from gesture_gym.agents.train import Trainer
 from gesture_gym.envs import ENVS, Competence, get_spec, make
 from gesture_gym.errors import UserError
+
+if TYPE_CHECKING:  # torch loads only when something trains
+    from gesture_gym.agents.train import Trainer
 
 
 def target_of(env_name: str) -> Competence:

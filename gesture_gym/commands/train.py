@@ -18,7 +18,6 @@ from gesture_gym.commands.config_flags import add_flags, given
 from gesture_gym.commands.help_groups import group_flags
 from gesture_gym.commands.interrupts import first_ctrl_c_stops
 from gesture_gym.commands.run_folder import RunFolder, check_name, move_aside
-from gesture_gym.commands.train_watch import Watch
 from gesture_gym.errors import UserError
 
 
@@ -202,6 +201,8 @@ def _callbacks(args: argparse.Namespace, config: TrainConfig, trainer: Any, comp
     else:
         out.append(cb.ProgressReport(Progress(total, f"train {trainer.spec.name}"), total))
     if args.watch:
+        from gesture_gym.commands.train_watch import Watch  # the window: only for --watch
+
         out.append(Watch(trainer, total, config.render_every, config.watch_speed))
     if config.record_competence:
         out.append(cb.CompetenceRecord(trainer.spec.name))
