@@ -127,7 +127,7 @@ def _add_output_args(p: argparse.ArgumentParser) -> None:
                         "quitting; `replay FILE.npz` replays that hand")
     p.add_argument("--dataset", default=None, metavar="NAME",
                    help="keep the hands' play (observations, actions, rewards) in the Minari dataset NAME "
-                        "in the data folder, on quitting (see `gesture-gym dataset`)")
+                        "in the data folder, each turn as it ends (see `gesture-gym dataset`)")
     p.add_argument("--scoreboard", default=None, metavar="FILE",
                    help="the scoreboard database (default: scoreboard.sqlite3 in the data folder)")
     p.add_argument("--gestures", action=argparse.BooleanOptionalAction, default=None,

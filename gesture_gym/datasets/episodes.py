@@ -21,11 +21,16 @@ class Played:
     source: str  # "play" (live, or play --video CLIP) or "replay"
     clip: str = ""  # the clip's or landmarks file's name, if any
     when: str = field(default_factory=lambda: datetime.now().astimezone().isoformat(timespec="seconds"))
+    turn: int | None = None  # play: the turn of the session it was played in (R takes that turn back)
+    run: str = ""  # play: the session's own mark, so a turn played again is taken back from it alone
 
     def metadata(self, ep: EpisodeSteps) -> dict[str, Any]:
         """Each episode's own metadata (Minari adds its id, steps and seed)."""
-        return {"player": self.player, "mapping": self.mapping, "source": self.source, "clip": self.clip,
+        meta = {"player": self.player, "mapping": self.mapping, "source": self.source, "clip": self.clip,
                 "when": self.when}
+        if self.turn is not None:
+            meta.update(turn=self.turn, run=self.run)
+        return meta
 
 
 def buffers(transitions: Transitions, space: gym.Space, last_obs) -> list[tuple[Any, EpisodeSteps]]:

@@ -16,7 +16,7 @@ import re
 import shutil
 import tempfile
 import warnings
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -275,10 +275,23 @@ def delete(name: str) -> None:
         shutil.rmtree(old, ignore_errors=True)
 
 
-def merge(sources: Sequence[str], into: str) -> int:
-    """Copy every episode (and its metadata) of `sources` into dataset `into`; returns its episode count."""
+def _copied(name: str, ds, dropped: Callable[[dict[str, Any]], bool] | None = None) -> list:
+    """(EpisodeBuffer, metadata) pairs of dataset NAME's episodes, as append takes them, less `dropped`'s."""
     from minari.data_collector.episode_buffer import EpisodeBuffer
 
+    pairs = []
+    for ep, meta in episodes(name, ds):
+        if dropped is not None and dropped(meta):
+            continue
+        pairs.append((EpisodeBuffer(seed=meta.get("seed"), observations=ep.observations,
+                                    actions=ep.actions, rewards=ep.rewards,
+                                    terminations=ep.terminations, truncations=ep.truncations),
+                      {k: v for k, v in meta.items() if k not in ("id", "total_steps", "seed")}))
+    return pairs
+
+
+def merge(sources: Sequence[str], into: str) -> int:
+    """Copy every episode (and its metadata) of `sources` into dataset `into`; returns its episode count."""
     if into in sources:
         raise UserError(f"merge into {into!r}, which is also a source: give a new name for the merged one")
     loaded = [open_dataset(s) for s in sources]
@@ -286,18 +299,38 @@ def merge(sources: Sequence[str], into: str) -> int:
     if len(envs) > 1:
         raise UserError(f"these datasets hold play of different envs ({', '.join(sorted(envs))}): merge "
                         "those of one env")
-    pairs = []
-    for src, ds in zip(sources, loaded, strict=True):
-        for ep, meta in episodes(src, ds):
-            pairs.append((EpisodeBuffer(seed=meta.get("seed"), observations=ep.observations,
-                                        actions=ep.actions, rewards=ep.rewards,
-                                        terminations=ep.terminations, truncations=ep.truncations),
-                          {k: v for k, v in meta.items() if k not in ("id", "total_steps", "seed")}))
+    pairs = [pair for src, ds in zip(sources, loaded, strict=True) for pair in _copied(src, ds)]
     env = loaded[0].recover_environment()
     try:
         return append(into, envs.pop(), env, pairs, description=f"merged from {', '.join(sources)}")
     finally:
         env.close()
+
+
+def remove(name: str, dropped: Callable[[dict[str, Any]], bool]) -> int:
+    """Take the episodes whose metadata `dropped` picks out of dataset NAME (written anew, staged and
+    swapped in as `append` is; gone when none is left); returns how many were taken."""
+    dsid = dataset_id(name)
+    with locked() as base:
+        ds = open_dataset(name)
+        kept = _copied(name, ds, dropped)
+        gone = ds.total_episodes - len(kept)
+        if not gone:
+            return 0
+        if not kept:
+            delete(name)
+            return gone
+        env_name, env = env_of(ds), ds.recover_environment()
+        staging = Path(tempfile.mkdtemp(dir=base, prefix=".staging-"))
+        try:
+            described = str(ds.storage.metadata.get("description") or "")
+            new = _create(staging, dsid, env_name, env, [b for b, _ in kept], described)
+            new.storage.update_episode_metadata([m for _, m in kept], range(len(kept)))
+            _swap(base, staging / dsid, base / dsid)
+        finally:
+            env.close()
+            shutil.rmtree(staging, ignore_errors=True)
+    return gone
 
 
 def describe(name: str) -> dict[str, Any]:

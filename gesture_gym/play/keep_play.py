@@ -2,39 +2,51 @@
 
 from __future__ import annotations
 
+import secrets
 import sys
 from dataclasses import dataclass, field
-from typing import Any
+from datetime import datetime
 
 from gesture_gym.game.match import is_agent
 
 
 @dataclass
 class PlayKept:
-    """Human lanes of finished turns (an undone turn's taken back), written to the dataset at the end."""
+    """Human lanes of each finished turn, appended to the dataset as the turn ends (so a killed game
+    loses at most the turn in progress); a turn played again (R) is taken back out of it."""
 
     name: str
     env: str
-    lanes: list[tuple[int, Any, str, str]] = field(default_factory=list)  # turn number, lane, player, mapping
+    added: dict[int, int] = field(default_factory=dict)  # turn number -> episodes it added
+    run: str = field(default_factory=lambda: secrets.token_hex(6))
+    when: str = field(default_factory=lambda: datetime.now().astimezone().isoformat(timespec="seconds"))
 
-    def add_turn(self, turn_no: int, turn, names: dict[str, str], mappings: dict[str, str]) -> None:
+    def add_turn(self, turn_no: int, turn, names: dict[str, str], mappings: dict[str, str]) -> int:
+        """Append the turn's human lanes' episodes to the dataset now; returns how many."""
+        from gesture_gym.datasets import Played, save_lane
+
+        added = 0
         for lane in turn.lanes:
             drivers = lane.plan.drivers
             if drivers and not any(is_agent(p) for p in drivers):  # a blend is not a human's play
                 player = " + ".join(names.get(p, p) for p in drivers)
-                self.lanes.append((turn_no, lane, player, mappings.get(drivers[0], "keys")))
+                mapping = mappings.get(drivers[0], "keys")
+                played = Played(player, mapping, "play", "", self.when, turn_no, self.run)
+                added += save_lane(self.name, self.env, lane, played)
+        if added:
+            self.added[turn_no] = self.added.get(turn_no, 0) + added
+        return added
 
     def undo(self, turn_no: int) -> None:
-        self.lanes = [x for x in self.lanes if x[0] != turn_no]
+        """The turn is played again: its episodes leave the dataset."""
+        if self.added.pop(turn_no, 0):
+            from gesture_gym.datasets import store
+
+            store.remove(self.name, lambda m: m.get("run") == self.run and m.get("turn") == turn_no)
 
     def write(self, clip: str = "") -> int:
-        """Append every kept lane's episodes to the dataset; returns the episodes added."""
-        from gesture_gym.datasets import Played, save_lane
-
-        added = 0
-        for _, lane, player, mapping in self.lanes:
-            added += save_lane(self.name, self.env, lane, Played(player, mapping, "play", clip))
-        self.lanes = []
+        """On quitting: say how many episodes this game kept (each was written as its turn ended)."""
+        added = sum(self.added.values())
         if added:
             sys.stderr.write(f"gesture-gym play: {added} episode{'s' if added != 1 else ''} added to "
                              f"dataset {self.name!r}\n")
