@@ -68,10 +68,36 @@ def test_seven_lanes_are_readable_at_1280x720() -> None:
                                                                     for i in range(7)])
     from gesture_gym.ui.game_view import top_bar
 
-    rects = draw_league(surf, frame, top_bar)
+    rects = [header.union(footer) for header, _, footer in draw_league(surf, frame, top_bar).lanes]
     assert all(r.w >= 220 and r.h >= 250 for r in rects)  # a 4 x 2 grid, each lane big enough to read
     assert all(surf.get_at((r.x + 4, r.y + 20))[:3] == c for r, c in zip(rects, colours, strict=True))
     assert not any(a.colliderect(b) for i, a in enumerate(rects) for b in rects[i + 1:])
+
+
+@pytest.mark.parametrize("size", [(1280, 720), (1920, 1080)])
+def test_banners_are_centred_on_the_league_grid_and_the_chip_on_its_camera(size) -> None:
+    from gesture_gym.ui import screens, theme
+    from gesture_gym.ui.game_view import GaugeView, draw_game
+
+    surf = pygame.Surface(size)
+    lanes = [LaneView(f"AGENT {i}", (200, 20 * i, 100), np.zeros((300, 300, 3), np.uint8), "-42", "score")
+             for i in range(5)]
+    gauge = GaugeView("torque", (80, 160, 255), 0.0, "0.0")
+    frame = GameFrame("league", "Pendulum", "info", "Round 1/1", "3.0 s left", "race", [],
+                      np.full((480, 640, 3), 90, np.uint8), (), [], "tracking", "", False, [gauge], lanes,
+                      league=True, standings=[("1", "a", (200, 0, 0), "1")])
+    lay = draw_game(surf, frame)
+    pic_x, pic_y = np.nonzero(np.all(pygame.surfarray.pixels3d(surf) == 90, axis=-1))
+    assert abs((pic_x.min() + pic_x.max()) / 2 - lay.camera.centerx) <= 2  # the camera the chips go on
+    assert abs((pic_y.min() + pic_y.max()) / 2 - lay.camera.centery) <= 2
+    grid_area = lay.lanes[0][0].unionall([r for lane in lay.lanes for r in lane])
+    screens.banner(surf, lay, "CAMERA STOPPED", "round paused", theme.BAD)
+    px = pygame.surfarray.pixels3d(surf)
+    xs, ys = np.nonzero(np.all(px == np.array(theme.BAD, np.uint8), axis=-1))
+    del px
+    assert abs((xs.min() + xs.max()) / 2 - grid_area.centerx) <= 2  # centred on the lanes drawn
+    assert abs((ys.min() + ys.max()) / 2 - grid_area.centery) <= 2
+    assert xs.min() >= grid_area.x  # not over the camera and the standings beside the grid
 
 
 def test_league_in_the_game_from_files(agents: Path, tmp_path: Path,

@@ -74,8 +74,7 @@ def draw_game(surf: pygame.Surface, f: GameFrame) -> Layout:
     if f.league:
         from gesture_gym.ui.league_view import draw_league
 
-        draw_league(surf, f, top_bar)
-        return layout(surf.get_size(), 1, len(f.gauges))
+        return draw_league(surf, f, top_bar)
     size = surf.get_size()
     aspect = f.camera.shape[1] / f.camera.shape[0] if f.camera is not None else 4 / 3
     lay = layout(size, len(f.lanes), len(f.gauges), aspect)

@@ -3,10 +3,12 @@ live standings beside them. Readable at 1280x720 with seven lanes. Drawn from a 
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pygame
 
 from gesture_gym.ui import palette, panels, theme
-from gesture_gym.ui.layout import layout
+from gesture_gym.ui.layout import Layout, layout
 from gesture_gym.ui.panels import chip, px, text
 
 LEAGUE_COLOURS = palette.LEAGUE_COLOURS
@@ -29,9 +31,9 @@ def lane_rects(right: pygame.Rect, n: int, pad: int) -> list[pygame.Rect]:
             for r, c in (divmod(i, cols) for i in range(n))]
 
 
-def draw_league(surf: pygame.Surface, f, top_bar) -> list[pygame.Rect]:
+def draw_league(surf: pygame.Surface, f, top_bar) -> Layout:
     """The league layout of GameFrame `f` over the whole of `surf` (`top_bar` draws the top bar);
-    returns the lanes' rectangles."""
+    returns the layout drawn: its camera and its grid of lanes, where the banners go."""
     w, h = surf.get_size()
     lay = layout((w, h), 1, len(f.gauges), 4 / 3)
     u = lay.unit
@@ -42,6 +44,7 @@ def draw_league(surf: pygame.Surface, f, top_bar) -> list[pygame.Rect]:
     body = pygame.Rect(pad, lay.info.bottom + pad // 2, w - 2 * pad, lay.hint.top - lay.info.bottom - pad)
     left_w = round(w * 0.22)
     y = body.y
+    cam = lay.camera
     if f.gauges:  # hands race too: their camera and gauges first
         cam = pygame.Rect(body.x, y, left_w, round(left_w * 0.75))
         panels.draw_camera(surf, cam, f.camera, f.hands, f.hand_state, colours=list(f.hand_colours),
@@ -53,11 +56,12 @@ def draw_league(surf: pygame.Surface, f, top_bar) -> list[pygame.Rect]:
             y = rect.bottom + pad
     _standings(surf, pygame.Rect(body.x, y, left_w, body.bottom - y), f.standings, u)
     right = pygame.Rect(body.x + left_w + pad, body.y, body.w - left_w - pad, body.h)
-    for rect, lane in zip(lane_rects(right, len(f.lanes), pad), f.lanes, strict=True):
+    rects = lane_rects(right, len(f.lanes), pad)
+    for rect, lane in zip(rects, f.lanes, strict=True):
         _lane(surf, rect, lane, u)
     pygame.draw.rect(surf, theme.PANEL, lay.hint)
     text(surf, HINT, px(u, 22), theme.MUTED, lay.hint.center, "center", max_w=lay.hint.w - 20)
-    return lane_rects(right, len(f.lanes), pad)
+    return replace(lay, camera=cam, lanes=tuple(_parts(r, u) for r in rects))
 
 
 def _standings(surf: pygame.Surface, rect: pygame.Rect, rows, u: float) -> None:
@@ -77,10 +81,16 @@ def _standings(surf: pygame.Surface, rect: pygame.Rect, rows, u: float) -> None:
         y += size + px(u, 6)
 
 
-def _lane(surf: pygame.Surface, rect: pygame.Rect, lane, u: float) -> None:
+def _parts(rect: pygame.Rect, u: float) -> tuple[pygame.Rect, pygame.Rect, pygame.Rect]:
+    """A lane's header, env picture and footer."""
     header = pygame.Rect(rect.x, rect.y, rect.w, px(u, 40))
     footer = pygame.Rect(rect.x, rect.bottom - px(u, 56), rect.w, px(u, 56))
     env = pygame.Rect(rect.x, header.bottom, rect.w, footer.top - header.bottom - px(u, 4))
+    return header, env, footer
+
+
+def _lane(surf: pygame.Surface, rect: pygame.Rect, lane, u: float) -> None:
+    header, env, footer = _parts(rect, u)
     pygame.draw.rect(surf, lane.colour, header, border_top_left_radius=px(u, 10),
                      border_top_right_radius=px(u, 10))
     badge = chip(surf, lane.badge, lane.badge_colour, (header.right - px(u, 6), header.centery), px(u, 26),
