@@ -63,7 +63,7 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
     ], CORE_TESTS),
     "game": ([
         "gesture_gym/game/match.py", "gesture_gym/game/scoring.py", "gesture_gym/game/outcome.py",
-        "gesture_gym/game/plans.py",
+        "gesture_gym/game/figures.py", "gesture_gym/game/plans.py",
     ], GAME_TESTS),
     "envs": (["gesture_gym/envs/cstr.py", "gesture_gym/envs/hvac_model.py"], ENVS_TESTS),
     "more": ([  # the rest of gesture_gym/game and gesture_gym/envs but their pygame renderers

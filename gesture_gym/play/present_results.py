@@ -6,6 +6,7 @@ from __future__ import annotations
 import time
 
 from gesture_gym.game import families
+from gesture_gym.game.figures import match_figures
 from gesture_gym.game.plans import AGENT, HUMANS, is_agent
 from gesture_gym.game.scoring import Score
 from gesture_gym.play.rated import matched_level, rating_lines
@@ -54,17 +55,11 @@ class ResultsPresenter:
         out = s.match.outcome()
         fig = families.of_env(s.spec.name).figures
         columns = ["", *fig.columns, "Rounds won"]
-        totals: dict[str, list[Score]] = {}
-        for res in s.match.results:
-            for owner, sc in res.scores.items():
-                totals.setdefault(owner, []).append(sc)
         rows = []
-        for owner, scores in totals.items():
-            cells = fig.cells(scores)
+        for owner, f in match_figures(s.match.results, s.spec.name, out.rounds_won).items():
             name = s.match.names[owner] if is_agent(owner) else s.name_of(owner, short=True).title()
             rows.append(screens.ResultRow(name, COLOURS.get(owner, theme.TEXT),
-                                          [*cells, str(out.rounds_won.get(owner, 0))],
-                                          sum(x.points for x in scores)))
+                                          [*f.cells.values(), str(f.rounds_won)], f.points))
         if s.config.game_mode.from_files:  # the standings: best first
             rows.sort(key=lambda row: (-int(row.cells[-1]), -row.points))
         prompt = f"Name for {s.match.names[naming[0]]} (type, then Enter):" if naming else ""

@@ -6,7 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from gesture_gym.game import journal, modes
+from gesture_gym.game import families, journal, modes
+from gesture_gym.game.figures import match_figures
 from gesture_gym.game.league import Entrant, LeagueResult
 from gesture_gym.game.plans import ROUND_SEED_STRIDE
 from gesture_gym.game.scoreboard import Entry
@@ -25,23 +26,20 @@ def entries(s: Session) -> list[Entry]:
     """The scoreboard rows of this match: one per human, their return per round."""
     out = s.match.outcome()
     mode, rules = s.config.mode, s.config.game_mode
+    figures = match_figures(s.match.results, s.spec.name, out.rounds_won)
     rows = []
     for hid in dict.fromkeys(p for res in s.match.results for p in res.plan.humans):
-        owner = rules.board_owner or hid
-        owned = [res.scores[owner] for res in s.match.results if owner in res.scores]
-        if not owned:
+        f = figures.get(rules.board_owner or hid)
+        if f is None:
             continue
-        n = len(owned)
         result = "-"
         if out.winner is not None:
             won = out.winner == hid or (rules.team_winner is not None and out.winner == rules.team_winner)
             result = "won" if won else "lost"
         elif len(out.rounds_won) or rules.draws_count:
             result = "draw"
-        board = [sc.board_score for sc in owned if sc.board_score is not None]
-        rows.append(Entry(s.match.names[hid], s.spec.name, mode, n, s.config.seed,
-                          s.config.slowmo, sum(sc.ret for sc in owned) / n,
-                          sum(board) / n if board else None, sum(sc.upright_s for sc in owned) / n,
+        rows.append(Entry(s.match.names[hid], s.spec.name, mode, f.rounds, s.config.seed,
+                          s.config.slowmo, f.ret, f.board_score, f.upright_s,
                           result, level=None if s.level is None else s.level.level))
     return rows
 
@@ -91,6 +89,17 @@ def lesson_context(s: Session, playing: bool) -> dict:
     return {"names": dict(s.match.names), "turns": turns}
 
 
+def match_section(s: Session, out, headline: str) -> dict:
+    """The match's figures as the results screen shows them: its headline and lines, the table's
+    columns and each player's per-round figures (those the scoreboard keeps, under the same names)."""
+    figures = match_figures(s.match.results, s.spec.name, out.rounds_won)
+    return {"headline": headline, "lines": text.outcome_lines(out, s.match.names),
+            "rounds_played": out.rounds_played, "per": "round",
+            "columns": list(families.of_env(s.spec.name).figures.columns),
+            "board_column": families.of_env(s.spec.name).figures.board_column,
+            "players": [f.as_dict(s.match.names.get(o, o)) for o, f in figures.items()]}
+
+
 def report(s: Session, playing: bool) -> dict:
     """What happened: settings, each turn's lanes with their per-step records, and the outcome.
 
@@ -116,6 +125,7 @@ def report(s: Session, playing: bool) -> dict:
         "league_file": s.league_file,
         "turns": turns,
         "outcome": {"headline": headline, "winner": out.winner, "rounds_won": out.rounds_won},
+        "match": match_section(s, out, headline),
         "log": [list(e) for e in s.log],
     }
     if partial is not None:

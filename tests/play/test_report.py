@@ -1,0 +1,40 @@
+"""What a played match leaves: the results JSON carries the match's figures, the same numbers under the
+same names as the results screen's table and the scoreboard's entry."""
+
+from __future__ import annotations
+
+import json
+
+import pygame
+import pytest
+from test_game_support import key, make_game, screen, ticks
+
+from gesture_gym.play.report import entries, report
+
+
+@pytest.fixture(autouse=True)
+def display():
+    screen()
+    yield
+
+
+@pytest.mark.parametrize(("env", "rounds"), [("pendulum", 3), ("cartpole", 2)])
+def test_the_results_json_gives_the_results_screens_and_the_scoreboards_figures(tmp_path, env, rounds):
+    game = make_game(tmp_path, camera=False, mode="versus", env=env, rounds=rounds, round_seconds=1.0)
+    script = {0.1: [key(pygame.K_RIGHT)], 0.6: [key(pygame.K_RIGHT, down=False)]}
+    ticks(game, rounds * 1.2 + 1.0, script=script)
+    assert game.phase == "results"
+    match = json.loads(json.dumps(report(game.session, playing=False), sort_keys=True))["match"]
+    view = game.presenter.results.results_view([], "")
+    assert match["columns"] == view.columns[1:-1] and match["headline"] == view.headline
+    table = {row.name: row.cells for row in view.rows}
+    shown = {"p1": "Player 1", "agent": "Agent"}
+    for p in match["players"]:  # the table's cells, word for word, under its column titles
+        cells = [p["figures"][c] for c in match["columns"]]  # (a file's keys are sorted)
+        assert [*cells, str(p["rounds_won"])] == table[shown[p["owner"]]]
+        assert sorted(p["figures"]) == sorted(match["columns"]) and p["rounds"] == rounds
+    (entry,) = entries(game.session)  # the scoreboard's entry: the same numbers
+    (mine,) = [p for p in match["players"] if p["owner"] == "p1"]
+    assert (mine["return"], mine["board_score"], mine["upright_s"]) == pytest.approx(
+        (entry.ret, entry.score, entry.upright_s), abs=1e-6)
+    assert match["rounds_played"] == rounds and match["per"] == "round"
