@@ -2,12 +2,13 @@
 clip's tracked landmarks at 30 Hz through one round; prints the server's step cost, messages sent and
 answered, and the rounds kept.
 
-    .venv/bin/python bench/class_load.py [--students 30] [--seconds 20] [--port 8766]
+    .venv/bin/python bench/class_load.py [--students 30] [--seconds 20] [--port 8766] [--env pendulum]
 
 The server is the real command (`gesture-gym class --host 127.0.0.1`) in its own process; the
 students are WebSocket clients in this one, each waiting for its reply before its next frame, as the
-page does. The step cost is the server's own measure (every lane stepped per 20 ms tick), read from
-the teacher's socket at the end of the round.
+page does. The step cost is the server's own measure (the lanes due stepped per 10 ms tick; wall clock,
+and of it the time on the CPU, which other programs on a shared machine do not add to), read from the
+teacher's socket at the end of the round; the reply time is each client's, from send to answer.
 """
 
 from __future__ import annotations
@@ -52,7 +53,9 @@ async def student(url: str, i: int, frames: list, until: float, counts: dict) ->
             await ws.send(json.dumps({"type": "hand", "t": time.monotonic() - start,
                                       "hands": [] if hand is None else [hand]}))
             counts["sent"] += 1
+            sent = time.monotonic()
             reply = json.loads(await ws.recv())
+            counts["rtt_ms"].append((time.monotonic() - sent) * 1000.0)
             counts["answered"] += reply["type"] == "lane"
             k += 1
             await asyncio.sleep(max(0.0, start + (k - i * 7) / 30 - time.monotonic()))
@@ -60,7 +63,7 @@ async def student(url: str, i: int, frames: list, until: float, counts: dict) ->
 
 async def run(args: argparse.Namespace, frames: list, key: str) -> dict:
     base = f"ws://127.0.0.1:{args.port}"
-    counts = {"joined": 0, "sent": 0, "answered": 0}
+    counts: dict = {"joined": 0, "sent": 0, "answered": 0, "rtt_ms": []}
     until = time.monotonic() + args.seconds + 4.0
     clients = [asyncio.create_task(student(f"{base}/ws/student", i, frames, until, counts))
                for i in range(args.students)]
@@ -86,11 +89,13 @@ def main() -> int:
     p.add_argument("--students", type=int, default=30)
     p.add_argument("--seconds", type=float, default=20.0)
     p.add_argument("--port", type=int, default=8766)
+    p.add_argument("--env", default="pendulum")
     args = p.parse_args()
     frames = tracked()
+    load_before = os.getloadavg()[0]
     out = Path(tempfile.mkdtemp(prefix="class-load-"))
     command = [sys.executable, "-m", "gesture_gym", "class", "--host", "127.0.0.1", "--port", str(args.port),
-               "--code", CODE, "--seconds", str(args.seconds), "--out", str(out)]
+               "--code", CODE, "--env", args.env, "--seconds", str(args.seconds), "--out", str(out)]
     server = subprocess.Popen(command, stdout=subprocess.PIPE, text=True,
                               env={**os.environ, "PYTHONUNBUFFERED": "1"})
     try:
@@ -108,14 +113,22 @@ def main() -> int:
     counts, snap = result["counts"], result["snapshot"]
     kept = json.loads((out / "class-rounds.json").read_text())["rounds"]
     frames_seen = sum(lane["frames"] for lane in snap["lanes"])
-    print(f"students {args.students}, round {args.seconds:.0f} s, 30 Hz each, server on 127.0.0.1")
+    print(f"env {args.env}, students {args.students}, round {args.seconds:.0f} s, 30 Hz each, "
+          "server on 127.0.0.1")
     print(f"hand frames sent {counts['sent']}, answered {counts['answered']}, "
           f"counted by the server {frames_seen}")
     steps = sorted({r["score"]["steps"] for r in kept})
     print(f"rounds kept {len(kept)} of {args.students} (steps each: {steps})")
     load = snap["server"]
     print(f"server step (all lanes, per tick): {load['ticks']} ticks, p50 {load.get('tick_p50_ms')} ms, "
-          f"p95 {load.get('tick_p95_ms')} ms, max {load.get('tick_max_ms')} ms")
+          f"p95 {load.get('tick_p95_ms')} ms, max {load.get('tick_max_ms')} ms; on the CPU: "
+          f"p50 {load.get('tick_cpu_p50_ms')} ms, p95 {load.get('tick_cpu_p95_ms')} ms")
+    rtt = sorted(counts["rtt_ms"])
+    if rtt:
+        print(f"hand frame to reply (client side): p50 {rtt[len(rtt) // 2]:.1f} ms, "
+              f"p95 {rtt[int(0.95 * len(rtt))]:.1f} ms")
+    print(f"load average (1 min): {load_before:.1f} before, {os.getloadavg()[0]:.1f} after, "
+          f"on {os.cpu_count()} CPUs")
     return 0
 
 

@@ -33,7 +33,7 @@ from gesture_gym.classroom.room import Room
 from gesture_gym.vision.model import bundled_model_path
 
 STATIC = Path(__file__).with_name("static")
-TICK_S = 0.02  # the room's clock steps the lanes this often
+TICK_S = 0.01  # the room's clock steps the lanes due this often (a share of them: Room.PHASES)
 TEACHER_EVERY_S = 0.2  # the teacher's page is sent the class this often
 POLICY_VIOLATION = 1008
 
@@ -54,7 +54,8 @@ class ClassServer:
         self.sockets: dict[str, WebSocket] = {}  # student token -> the open socket
         self.refusals = 0
         self.rate = RATE_PER_S  # hand frames a second each page may send on average
-        self.tick_ms: collections.deque[float] = collections.deque(maxlen=2000)  # the last ticks' cost
+        self.tick_ms: collections.deque[float] = collections.deque(maxlen=4000)  # the last ticks' cost
+        self.tick_cpu_ms: collections.deque[float] = collections.deque(maxlen=4000)  # of it, on the CPU
         routes = [
             Route("/", self.student_page),
             Route("/teacher", self.teacher_page),
@@ -79,19 +80,22 @@ class ClassServer:
         last = time.monotonic()
         while True:
             await asyncio.sleep(TICK_S)
-            now = time.monotonic()
+            now, cpu = time.monotonic(), time.thread_time()
             self.room.tick(now - last)
             last = now
             if self.room.playing:
                 self.tick_ms.append((time.monotonic() - now) * 1000.0)
+                self.tick_cpu_ms.append((time.thread_time() - cpu) * 1000.0)
 
     def load(self) -> dict[str, float | int]:
-        """What stepping every lane costs: the last ticks' median and 95th percentile, in ms."""
-        ticks = sorted(self.tick_ms)
+        """What stepping the lanes costs: the last ticks' median and 95th percentile, in ms (wall
+        clock, and of it the time on the CPU, which other programs on the machine do not add to)."""
+        ticks, cpu = sorted(self.tick_ms), sorted(self.tick_cpu_ms)
         if not ticks:
             return {"ticks": 0}
         return {"ticks": len(ticks), "tick_p50_ms": _quantile(ticks, 0.5),
-                "tick_p95_ms": _quantile(ticks, 0.95), "tick_max_ms": round(ticks[-1], 3)}
+                "tick_p95_ms": _quantile(ticks, 0.95), "tick_max_ms": round(ticks[-1], 3),
+                "tick_cpu_p50_ms": _quantile(cpu, 0.5), "tick_cpu_p95_ms": _quantile(cpu, 0.95)}
 
     # --- pages ---------------------------------------------------------------------------------
     async def student_page(self, request) -> Response:

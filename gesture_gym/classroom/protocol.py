@@ -17,6 +17,7 @@ MAX_HANDS = 2
 POINTS = 21  # MediaPipe's hand landmarks
 RATE_PER_S = 60.0  # hand frames a second a page may send on average (a camera gives 30)
 BURST = 90  # and at most this many at once
+_NUMBERS = {int, float}
 NAME_RE = re.compile(r"^[\w .'-]{1,24}$")
 
 
@@ -89,8 +90,16 @@ def parse_hand(text: str | bytes) -> HandMsg:
     if not (isinstance(first, list) and len(first) == POINTS
             and all(isinstance(p, list) and len(p) == 3 for p in first)):
         raise Refused(f"a hand is {POINTS} points of 3 numbers")
-    points = [[_number(v, "a landmark", -10.0, 10.0) for v in p] for p in first]
-    out = np.array(points, dtype=np.float32)
+    flat = [v for p in first for v in p]
+    if not {type(v) for v in flat} <= _NUMBERS:  # no strings, lists, None or booleans
+        raise Refused("a landmark must be a number")
+    try:
+        out = np.array(first, dtype=np.float64)  # checked as a whole: one by one cost a lot
+    except OverflowError:  # an integer of hundreds of digits
+        out = np.full((POINTS, 3), np.inf)
+    if not (np.all(np.isfinite(out)) and np.all(np.abs(out) <= 10.0)):
+        raise Refused("a landmark must be a number between -10.0 and 10.0")
+    out = out.astype(np.float32)
     out.flags.writeable = False
     return HandMsg(t, out)
 

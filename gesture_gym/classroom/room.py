@@ -22,6 +22,7 @@ from gesture_gym.game.plans import AGENT, HUMANS, ROUND_SEED_STRIDE
 PLAYER = HUMANS[0]
 CODE_LETTERS = "ACDEFHJKMNPRTUVWXY34679"  # none that read alike (0/O, 1/I/L, 5/S, 8/B, 2/Z)
 MAX_STUDENTS = 60
+PHASES = 5  # lanes step at one of this many offsets within a step period
 
 
 def join_code(length: int = 5) -> str:
@@ -105,8 +106,15 @@ class Room:
         config = MatchConfig(env=self.spec.name, mode="versus", rounds=1, seed=seed,
                              round_seconds=self.round_seconds)
         student.match = Match(config, names={PLAYER: student.name})
-        student.turn = student.match.start(self._agent, t0=self.now, render_mode=None)
+        student.turn = student.match.start(self._agent, t0=self.now + self._phase(student),
+                                           render_mode=None)
         student.controller.mapper.reset()
+
+    def _phase(self, student: Student) -> float:
+        """When in the env's step period this lane steps: the lanes are spread over PHASES offsets
+        so that a tick steps a share of them, not every lane at once (a lane starts at most one
+        step period late, its round as long)."""
+        return ((student.lane - 1) % PHASES + 0.5) * envs.spaces(self.spec.name).dt / PHASES
 
     def _agent(self, obs: np.ndarray) -> Any:
         """The agent's action; every lane's agent starts from the same seed and the agent is

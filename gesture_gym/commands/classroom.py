@@ -54,6 +54,8 @@ def run(args: argparse.Namespace) -> int:
         from gesture_gym.classroom.app import ClassServer
     except ImportError:
         raise UserError(f"the class server needs its extra: {install_hint('class')}") from None
+    import torch
+
     from gesture_gym.classroom.room import Room
     from gesture_gym.outputs import check_output
 
@@ -86,6 +88,8 @@ def run(args: argparse.Namespace) -> int:
                      f"Teacher's page: {url}/teacher?key={server.teacher_key}\n"
                      f"Rounds are kept in {args.out / 'class-rounds.json'}\n")
     sys.stdout.flush()
+    torch.set_num_threads(1)  # one lane's agent step is a small MLP: threads would only contend
     uvicorn.run(server.app, host=host, port=args.port, log_level="warning", ws_max_size=65536,
+                ws_per_message_deflate=False,  # hand frames are small: compressing them costs more
                 ssl_certfile=args.certfile, ssl_keyfile=args.keyfile)
     return 0
