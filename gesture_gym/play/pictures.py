@@ -18,9 +18,15 @@ def round_stem(results: str | Path, r: int) -> Path:
     return p.with_name(f"{p.stem}-round{r}")
 
 
+def named(s: Session, data: dict) -> dict:
+    """Round plot data with each player's name: the typed one, the agent's (with its ladder level)."""
+    players = [{**p, "name": s.player_label(p["player"])} for p in data["players"]]
+    return {**data, "players": players}
+
+
 def save_round(s: Session, r: int, results: str | Path) -> dict[str, Path]:
     """Write round r's plot data (JSON, CSV) and pictures (PNG) beside `results`."""
-    data = s.rounds.plots[r]
+    data = named(s, s.rounds.plots[r])
     stem = round_stem(results, r)
     write_plot_data(data, stem.with_name(f"{stem.name}.json"), stem.with_name(f"{stem.name}.csv"))
     model = s.value_map()
@@ -45,9 +51,9 @@ class RoundPictures:
         if not s.rounds.plots:
             return []
         r = max(s.rounds.plots)
-        key = (id(s.match), r)
+        key = (id(s.match), r, tuple(sorted(s.match.names.items())))
         if key != self._key:
-            data = s.rounds.plots[r]
+            data = named(s, s.rounds.plots[r])
             model = s.value_map()
             self.surfaces = [trajectory_surface(data)]
             if model is not None:

@@ -348,6 +348,13 @@ class Session:
             fps = float(self.turn.lanes[0].arena.env.metadata.get("render_fps", 30))
         return min(60.0, max(30.0, fps))
 
+    def player_label(self, owner: str) -> str:
+        """A player as the pictures and the report name them: the typed name, the agent's (its level)."""
+        name = self.match.names.get(owner, owner)
+        if owner == AGENT and self.level is not None:
+            return f"{name} (level {self.level.level})"
+        return name
+
     def name_of(self, owner: str, short: bool = False) -> str:
         if owner == "p1" and self.config.players == 1 and not short:
             return "YOU"

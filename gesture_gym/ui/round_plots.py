@@ -20,7 +20,12 @@ from gesture_gym.ui.plots import nice_step as _nice_step
 
 GRID = (58, 66, 80)
 PLAYER_COLOURS = {"agent": theme.AGENT, "p1": theme.HUMAN, "p2": theme.GOOD}
-NAMES = {"agent": "agent", "p1": "human", "p2": "player 2"}
+NAMES = {"agent": "Agent", "p1": "Player 1", "p2": "Player 2"}  # where the data names no one
+
+
+def name_of(p: dict[str, Any]) -> str:
+    """A plotted player's name: the one the data gives (typed, the agent's), else a default."""
+    return str(p.get("name") or NAMES.get(p["player"], p["player"]))
 
 
 def colour_of(player: str) -> tuple[int, int, int]:
@@ -82,11 +87,15 @@ def _axes(surf: pygame.Surface, rect: pygame.Rect, lo: float, hi: float, x_max: 
     return plot
 
 
-def _legend(surf: pygame.Surface, players: Sequence[str], pos: tuple[int, int], size: int) -> None:
+def _legend(surf: pygame.Surface, players: Sequence[dict[str, Any]], pos: tuple[int, int], size: int,
+            right: bool = False) -> None:
+    """A line in each player's colour and their name, from `pos` (its right end there if `right`)."""
+    labels = [(colour_of(p["player"]), _label(name_of(p), size, theme.TEXT)) for p in players]
     x, y = pos
-    for p in players:
-        pygame.draw.line(surf, colour_of(p), (x, y + size // 3), (x + 36, y + size // 3), 6)
-        t = _label(NAMES.get(p, p), size, theme.TEXT)
+    if right:
+        x -= sum(44 + t.get_width() + 30 for _, t in labels) - 30
+    for colour, t in labels:
+        pygame.draw.line(surf, colour, (x, y + size // 3), (x + 36, y + size // 3), 6)
         surf.blit(t, (x + 44, y - 2))
         x += 44 + t.get_width() + 30
 
@@ -99,7 +108,7 @@ def draw_trajectories(surf: pygame.Surface, rect: pygame.Rect, data: dict[str, A
     x_max = max([p["t"][-1] + (p["t"][1] - p["t"][0] if len(p["t"]) > 1 else 0.0)
                  for p in players if p["t"]] + [1.0])
     top = rect.y
-    _legend(surf, [p["player"] for p in players], (rect.x + 12, top), size)
+    _legend(surf, players, (rect.x + 12, top), size)
     top += size + 10
     h = (rect.bottom - top) // max(1, len(axes))
     for i, ax in enumerate(axes):
@@ -210,7 +219,7 @@ def phase_surface(vmap, data: dict[str, Any] | None = None, size: tuple[int, int
     surf.blit(theme.font(38, True).render(title, True, theme.TEXT), (20, 12))
     tracks = [p for p in (data or {}).get("players", []) if p.get("obs")]
     if tracks:
-        _legend(surf, [p["player"] for p in tracks], (size[0] - 360, 20), text_size)
+        _legend(surf, tracks, (size[0] - 20, 20), text_size, right=True)
     w = (size[0] - 48) // 2
     top = 60
     for k, (grid, stops, name, lo, hi) in enumerate((
