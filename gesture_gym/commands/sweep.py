@@ -118,8 +118,12 @@ def run(args: argparse.Namespace) -> int:
             jobs = [job_of(r, out, spec.name, args.episodes, args.eval_episodes, record)
                     for r in todo]
             complete = _run(cluster, todo, jobs, out, kept, len(runs))
-    seconds = time.perf_counter() - t0
-    finished = _summarise(out, runs, spec.name, args.episodes)
+            seconds = time.perf_counter() - t0
+            cluster.stop_soon()  # Ray stops while the summary is written
+            finished = _summarise(out, runs, spec.name, args.episodes)
+    else:
+        seconds = 0.0
+        finished = _summarise(out, runs, spec.name, args.episodes)
     print(f"{finished} of {len(runs)} runs finished ({len(todo)} to run now, {seconds:.1f} s; "
           f"{kept} kept from before)")
     if finished:

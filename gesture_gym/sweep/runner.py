@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import socket
+import threading
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -55,11 +56,13 @@ def probe(address: str, wait: float = CONNECT_WAIT) -> None:
 
 
 class Cluster:
-    """`with Cluster(address, cpus):` Ray started here (or reached at `address`), shut down after."""
+    """`with Cluster(address, cpus):` Ray started here (or reached at `address`), shut down after;
+    `stop_soon()` starts the shutdown in the background (it is mostly waiting on processes)."""
 
     def __init__(self, address: str | None, cpus: int | None) -> None:
         self.address, self.cpus = address, cpus
         self.ray = require_ray()
+        self._stopping: threading.Thread | None = None
 
     def __enter__(self) -> Cluster:
         if self.address:
@@ -82,10 +85,35 @@ class Cluster:
                 os.environ.pop(GCS_WAIT, None)
             else:
                 os.environ[GCS_WAIT] = wait
+        if not self.address:
+            self._drop_autoscaler()
         return self
 
+    def _drop_autoscaler(self) -> None:
+        """A local Ray of fixed size needs no autoscaler monitor; left running, it costs its CPU
+        and, at shutdown, a full second's wait for a graceful exit that never comes. SIGKILL (its
+        SIGTERM handler reports a failure to the driver); skipped where Ray's layout differs."""
+        try:
+            node = self.ray._private.worker._global_node
+            infos = node.all_processes.pop("monitor", [])
+        except AttributeError:
+            return
+        for info in infos:
+            info.process.kill()
+            info.process.wait()
+
+    def stop_soon(self) -> None:
+        """Shut Ray down in the background; `__exit__` waits for it."""
+        if self._stopping is None:
+            self._stopping = threading.Thread(target=self.ray.shutdown, name="ray-shutdown",
+                                              daemon=True)
+            self._stopping.start()
+
     def __exit__(self, *exc: object) -> None:
-        self.ray.shutdown()
+        if self._stopping is None:
+            self.ray.shutdown()
+        else:
+            self._stopping.join()
 
     def cpus_free(self) -> int:
         return max(1, int(self.ray.cluster_resources().get("CPU", 1)))
