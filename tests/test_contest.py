@@ -62,3 +62,36 @@ def test_fair_is_measured_latency_plus_camera() -> None:
     for bad in ("-5", "soon", "5000"):
         with pytest.raises(ValueError, match="--agent-delay"):
             agent_delay_ms(bad)
+
+
+@pytest.fixture(scope="module")
+def delay_trained_folder(tmp_path_factory) -> Path:
+    """Two tiny policies trained by `gesture-gym train --delay-steps` (100 and 300 ms on Pendulum)."""
+    root = tmp_path_factory.mktemp("delay-trained")
+    for steps in (2, 6):
+        assert main(["train", "--env", "pendulum", "--episodes", "1", "--out", str(root),
+                     "--name", f"pendulum-delay{50 * steps}", "--hidden", "8", "8", "--delay-steps",
+                     str(steps), "--eval-episodes", "1", "--force"]) == 0
+    return root
+
+
+def test_a_delay_picks_the_agent_trained_nearest_it(delay_trained_folder: Path, monkeypatch) -> None:
+    from gesture_gym.agents import policy
+    from gesture_gym.game.contest import delay_trained, trained_nearest
+    from gesture_gym.game.ratings import file_hash
+
+    monkeypatch.setattr(policy, "policies_dir", lambda: delay_trained_folder)
+    fast, slow = (delay_trained_folder / f"pendulum-delay{ms}.pt" for ms in (100, 300))
+    assert delay_trained("pendulum") == {2: fast, 6: slow} and delay_trained("cartpole") == {}
+    # 150 ms is 3 steps (nearer 2), 250 ms 5 (nearer 6), 200 ms 4 (as near both: the shorter)
+    assert [trained_nearest("pendulum", ms) for ms in (100, 150, 200, 250, 300, 900)] == \
+        [fast, fast, fast, slow, slow, slow]
+    for ms, chosen, late in ((120.0, fast, 100), (260.0, slow, 300), (900.0, slow, 300)):
+        opp, level = contest_opponent("pendulum", Contest(None, ms))
+        assert level is None and opp.who.id == f"agent:{file_hash(chosen)}@{late}ms"
+        assert f"sees {late} ms late" in opp.note
+        assert ("the nearest to the 900 ms asked" in opp.note) == (ms == 900.0)
+    shipped, _ = contest_opponent("pendulum", Contest(None, 0.0))  # no delay: the shipped agent
+    assert "sees" not in shipped.note
+    with pytest.raises(UserError, match="--agent-delay 300"):  # a --policy given is not swapped
+        contest_opponent("pendulum", Contest(None, 200.0), str(slow))

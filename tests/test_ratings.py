@@ -317,8 +317,37 @@ def test_the_bench_priors_match_a_newcomer_with_a_handicapped_level(tmp_path: Pa
     assert s.scoreboard.rating("pendulum", player("Cy")).matches == 0  # counted before it is saved
     game.command(Command.CONFIRM, 1.6)
     game.command(Command.LEVEL, 1.7)
-    assert s.level.level == matched.level and s.opts.agent_delay_ms == matched.delay_ms
+    assert (s.level and s.level.level) == matched.level and s.opts.agent_delay_ms == matched.delay_ms
     assert s.opponent.who.id.endswith(f"@{matched.delay_ms:.0f}ms") or not matched.delay_ms
+
+
+def test_an_agent_trained_under_a_delay_can_be_the_match(tmp_path: Path, monkeypatch) -> None:
+    """The delay-trained agents are candidates too: L then plays the one trained for that delay."""
+    from gesture_gym.game.contest import delay_trained
+    from gesture_gym.game.ladder import load_ladder
+    from gesture_gym.game.ratings import delayed
+    from gesture_gym.play import rated
+    from gesture_gym.play.inputs import Command
+    from gesture_gym.play.rated import matched_level
+
+    monkeypatch.setattr(rated, "ladder_priors", lambda env: {})  # only what this board holds counts
+    path = delay_trained("pendulum")[2]  # policies/pendulum-delay100.pt
+    trained = delayed(agent(path, f"fair {path.name}"), 100.0)
+    board = Scoreboard(tmp_path / "scores.sqlite3")
+    for _ in range(6):  # Ann beats the levels at once, draws with the 100 ms agent
+        board.add_many([], duel(ANN, trained, None))
+        for lv in load_ladder("pendulum"):
+            board.add_many([], duel(ANN, agent(lv.policy, f"level {lv.level} (pendulum)"), True))
+    board.close()
+    game = make_game(tmp_path, camera=False, mode="versus", rounds=1, round_seconds=1.0, names=["Ann"])
+    ticks(game, 1.5)
+    s = game.session
+    matched = matched_level(s)
+    assert matched is not None and matched.level is None and matched.delay_ms == 100.0
+    assert "the agent trained to see 100 ms late" in matched.line
+    game.command(Command.CONFIRM, 1.6)
+    game.command(Command.LEVEL, 1.7)
+    assert s.level is None and s.opponent.who.id == trained.id and s.match.results == []
 
 
 def test_without_a_level_the_results_name_one_thing_for_l(tmp_path: Path, monkeypatch) -> None:

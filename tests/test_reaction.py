@@ -187,3 +187,18 @@ def test_a_clip_with_a_known_onset_is_read_back(truth_dir: Path, model_bytes: by
     (read,) = check.times_ms
     print(f"onset read back: {read:.1f} ms, truth {truth_ms:.1f} ms")
     assert truth_ms - 1e-6 <= read <= truth_ms + 1000.0 / fps + CAPTURE_TO_ACTION_MS, (read, truth_ms)
+
+
+def test_e_toggles_the_agent_seeing_as_late_as_the_kept_reaction(tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.setenv("GESTURE_GYM_DATA", str(tmp_path / "data"))
+    game = make_game(tmp_path, camera=False, mode="versus", names=("Ann",))
+    game.start(0.0)
+    game.command(Command.MY_DELAY, 1.0)  # nothing kept for Ann yet: says how to measure it
+    assert game.session.opts.agent_delay_ms == 0.0 and "K measures it" in game.toast[0]
+    reactions.keep("Ann", [95.0, 110.0, 104.0])
+    game.command(Command.MY_DELAY, 2.0)
+    s = game.session
+    assert s.opts.agent_delay_ms == 104.0 and "sees 100 ms late" in s.opponent.note
+    assert s.opponent.who.id.endswith("@100ms") and "100 ms late" in game.toast[0]
+    game.command(Command.MY_DELAY, 3.0)  # E again: the agent sees at once
+    assert game.session.opts.agent_delay_ms == 0.0 and "sees" not in game.session.opponent.note

@@ -75,7 +75,8 @@ def fair_opponent(env_name: str, path: str) -> Opponent:
 
 def contest_opponent(env_name: str, contest: Contest, policy: str | None = None
                      ) -> tuple[Opponent, Level | None]:
-    """The agent for a contest: the level's (or `policy`, or the shipped one), delayed as asked."""
+    """The agent for a contest: the level's (or `policy`, or the shipped one), delayed as asked; with
+    a delay and neither, the shipped agent trained under the delay nearest it, at its own delay."""
     level, trained_delay = None, 0
     if contest.level is not None:
         if policy is not None:
@@ -84,6 +85,13 @@ def contest_opponent(env_name: str, contest: Contest, policy: str | None = None
     elif policy is not None and policy_delay(policy, env_name):
         trained_delay = policy_delay(policy, env_name)
         opp = fair_opponent(env_name, policy)
+    elif policy is None and contest.delay_ms and (nearest := trained_nearest(env_name, contest.delay_ms)):
+        trained_delay = policy_delay(str(nearest), env_name)  # the shipped agent trained nearest the delay
+        opp = fair_opponent(env_name, str(nearest))
+        trained_ms = trained_delay * envs.spaces(env_name).dt * 1000
+        if abs(seen_late_ms(env_name, contest.delay_ms) - trained_ms) > 1e-6:
+            opp = replace(opp, note=f"{opp.note} (the nearest to the {contest.delay_ms:.0f} ms asked)")
+        contest = replace(contest, delay_ms=trained_ms)
     else:
         opp = load_opponent(env_name, policy)
     if contest.delay_ms or trained_delay:
@@ -91,6 +99,36 @@ def contest_opponent(env_name: str, contest: Contest, policy: str | None = None
     if opp.who is not None:  # a shipped agent starts its rating where the bench measured it
         opp = replace(opp, who=with_prior(opp.who, ladder_priors(env_name)))
     return opp, level
+
+
+def delay_trained(env_name: str) -> dict[int, Path]:
+    """The shipped policies trained under a delay on `env_name` (policies/<env>-*.pt with a manifest
+    saying so), by that delay in env steps."""
+    import json
+
+    from gesture_gym.agents.policy import policies_dir
+
+    out: dict[int, Path] = {}
+    for manifest in sorted(policies_dir().glob(f"{env_name}-*.json")):
+        try:
+            m = json.loads(manifest.read_text())
+        except (OSError, ValueError):
+            continue
+        weights = manifest.with_name(str(m.get("weights", "")))
+        steps = manifest_delay(m) if isinstance(m, dict) else 0
+        if steps and (m.get("env") or {}).get("name") == env_name and weights.suffix == ".pt" \
+                and weights.is_file():
+            out.setdefault(steps, weights)
+    return out
+
+
+def trained_nearest(env_name: str, ms: float) -> Path | None:
+    """The shipped policy trained under the delay nearest `ms` (the shorter of two as near), or None."""
+    have = delay_trained(env_name)
+    if not have or not isinstance(envs.spaces(env_name).action, gym.spaces.Box):
+        return None
+    steps = delay_steps(ms, envs.spaces(env_name).dt)
+    return have[min(have, key=lambda d: (abs(d - steps), d))]
 
 
 def seen_late_ms(env_name: str, ms: float) -> float:

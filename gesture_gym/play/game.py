@@ -142,13 +142,43 @@ class GameApp:
         if top is None or s.opponent is None:
             self.say(f"no agent ladder for {s.spec.name}", now)
             return
-        if level is None and s.match.finished and (matched := matched_level(s)) is not None:
-            level = matched.level  # after a match: the level predicted nearest an even match,
+        matched = matched_level(s) if level is None and s.match.finished else None
+        if matched is not None:  # after a match: the agent predicted nearest an even match,
             s.opts = replace(s.opts, agent_delay_ms=matched.delay_ms)  # with its handicap
-        s.agent_level = cycle_level(s.agent_level, top) if level is None else level
+        if matched is not None and matched.level is None:  # the agent trained for that delay
+            s.agent_level, s.opts = None, replace(s.opts, policy=None)
+        else:
+            level = matched.level if matched is not None else level
+            s.agent_level = cycle_level(s.agent_level, top) if level is None else level
         self.apply(self.new_match(now), now)
-        late = f", seeing {s.opts.agent_delay_ms:.0f} ms late" if s.opts.agent_delay_ms else ""
-        self.say(f"agent {s.level.label}{late}" if s.level else "the shipped agent", now, 4.0)
+        self.say_agent(now)
+
+    def say_agent(self, now: float) -> None:
+        """Say who the agent is now and how late it sees."""
+        s = self.session
+        from gesture_gym.game.contest import seen_late_ms
+
+        ms = seen_late_ms(s.spec.name, s.opts.agent_delay_ms) if s.opts.agent_delay_ms else 0.0
+        late = f", seeing {ms:.0f} ms late" if ms else ""
+        who = f"agent {s.level.label}" if s.level else s.opponent.name if s.opponent else "no agent"
+        self.say(f"{who}{late}", now, 4.0)
+
+    def toggle_my_delay(self, now: float) -> None:
+        """E: the agent sees as late as player 1's kept reaction (`--agent-delay me`), or at once again."""
+        from gesture_gym.errors import UserError
+        from gesture_gym.game import reactions
+        from gesture_gym.game.scoreboard import clean_name
+
+        s = self.session
+        name = clean_name(s.match.names.get("p1", ""), "Player 1")
+        try:
+            mine = min(2000.0, reactions.median_ms(name))
+        except UserError:
+            self.say(f"no reaction kept for {name}: K measures it", now, 4.0)
+            return
+        s.opts = replace(s.opts, agent_delay_ms=0.0 if s.opts.agent_delay_ms == mine else mine)
+        self.apply(self.new_match(now), now)
+        self.say_agent(now)
 
     def restart_round(self, now: float) -> Transition:
         """Play the current turn again from its start."""
@@ -278,6 +308,8 @@ class GameApp:
             self.cancel(now)
         elif cmd is Command.REACTION:
             self.apply(Go(Reaction()), now)
+        elif cmd is Command.MY_DELAY:
+            self.toggle_my_delay(now)
         elif cmd is Command.RESTART:
             self.apply(self.restart_round(now), now)
 

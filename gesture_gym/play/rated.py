@@ -31,7 +31,7 @@ HANDICAPS_MS = (0, 100, 200, 300)  # how late a ladder level may be offered seei
 class Matched:
     """The level to play next and the predicted chance that it beats the player."""
 
-    level: int
+    level: int | None  # None: the shipped agent trained under `delay_ms` of delay
     chance: float
     player: str
     delay_ms: float = 0.0  # the handicap: the level sees this late
@@ -39,8 +39,9 @@ class Matched:
     @property
     def line(self) -> str:
         late = f" seeing {self.delay_ms:.0f} ms late" if self.delay_ms else ""
-        return (f"next: agent level {self.level}{late}, predicted to beat {self.player} "
-                f"{100 * self.chance:.0f} % of the time (L)")
+        who = f"agent level {self.level}{late}" if self.level is not None else \
+            f"the agent trained to see {self.delay_ms:.0f} ms late"
+        return f"next: {who}, predicted to beat {self.player} {100 * self.chance:.0f} % of the time (L)"
 
 
 def competitor(s: Any, owner: str) -> Competitor | None:
@@ -84,10 +85,11 @@ def ratings_now(s: Any, who: list[Competitor]) -> dict[str, Rating]:
     return now
 
 
-def level_competitors(s: Any) -> list[tuple[Level, float, Competitor]]:
+def level_competitors(s: Any) -> list[tuple[Level | None, float, Competitor]]:
     """Each ladder level of this env as it could play here: at once, and handicapped to see each of
-    HANDICAPS_MS (and the delay asked for now) late; with its prior where the bench measured one."""
-    from gesture_gym.game.contest import seen_late_ms
+    HANDICAPS_MS (and the delay asked for now) late; and each shipped agent trained under a delay
+    (level None), at that delay; with its prior where the bench measured one."""
+    from gesture_gym.game.contest import delay_trained, seen_late_ms
 
     try:
         levels = load_ladder(s.spec.name)
@@ -95,13 +97,23 @@ def level_competitors(s: Any) -> list[tuple[Level, float, Competitor]]:
         return []
     priors = ladder_priors(s.spec.name)
     delays = sorted({seen_late_ms(s.spec.name, ms) for ms in (*HANDICAPS_MS, s.opts.agent_delay_ms)})
-    out = []
+    out: list[tuple[Level | None, float, Competitor]] = []
     for lv in levels:
         if not lv.policy.is_file():
             continue
         c = agent(lv.policy, f"level {lv.level} ({s.spec.name})")
         out += [(lv, ms, with_prior(delayed(c, ms), priors)) for ms in delays]
+    for steps, path in delay_trained(s.spec.name).items():  # as contest.fair_opponent names them
+        ms = steps * envs_dt(s.spec.name) * 1000
+        out.append((None, ms, with_prior(delayed(agent(path, f"fair {path.name}"), ms), priors)))
     return out
+
+
+def envs_dt(env_name: str) -> float:
+    """The env's step in seconds."""
+    from gesture_gym import envs
+
+    return envs.spaces(env_name).dt
 
 
 def matched_level(s: Any) -> Matched | None:
@@ -130,7 +142,7 @@ def _matched_level(s: Any) -> Matched | None:
     if best is None:
         return None
     rating, chance = best
-    level, ms = next((lv.level, ms) for lv, ms, c in levels if c.id == rating.id)
+    level, ms = next((lv and lv.level, ms) for lv, ms, c in levels if c.id == rating.id)
     return Matched(level, chance, me.label, ms)
 
 

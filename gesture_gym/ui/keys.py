@@ -17,7 +17,7 @@ HELP_KEYS = (
     ("M", "sound off / on"),
     ("L / V", "next agent level (the ladder) / the agent's value map, live (Pendulum)"),
     ("P / Enter", "results: the round pictures / keep the typed name (Backspace erases)"),
-    ("K", "reaction check: time your hand from a cue (Enter: the agent sees that late)"),
+    ("K / E", "reaction check: time your hand / the agent sees as late as you, or at once"),
     ("H", "this help"),
     ("F3 / F11", "debug: fps and measured latency / fullscreen"),
     ("Esc", "quit"),
