@@ -1,6 +1,6 @@
 """What a delay does to each shipped policy: the 100-episode evaluation (seeds 1000-1099) when the
-agent acts on what it saw 0, 50, 100, 150 and 200 ms ago; beside the shipped Pendulum policy the
-master (the ladder's top) and the policies trained under a delay.
+agent acts on what it saw 0-350 ms ago (every 50 ms); beside the shipped Pendulum policy the
+master (the ladder's top) and the policies trained under a delay (each at its own delay).
 
     .venv/bin/python bench/delay.py [--episodes 100] [--other-episodes 20] [--envs pendulum cartpole]
                                     [--seed 1000]
@@ -26,8 +26,9 @@ from gesture_gym.agents.delay import delay_steps, evaluate_delayed, manifest_del
 from gesture_gym.agents.policy import load_policy, policies_dir  # noqa: E402
 from gesture_gym.envs import make, step_period  # noqa: E402
 from gesture_gym.errors import UserError  # noqa: E402
+from gesture_gym.game.contest import delay_trained  # noqa: E402
 
-DELAYS = (0, 50, 100, 150, 200)
+DELAYS = (0, 50, 100, 150, 200, 250, 300, 350)
 GAME = ("pendulum", "cartpole")
 ALL = ("pendulum", "cartpole", "cstr", "mountaincar", "acrobot", "lunarlander", "bipedalwalker")
 
@@ -64,9 +65,8 @@ def main() -> None:
     print("|---|---|" + "---|" * len(DELAYS))
     paths = [policies_dir() / f"{e}.pt" for e in args.envs]
     if "pendulum" in args.envs:  # the master and the policies trained under a delay
-        paths[1:1] = [p for p in (policies_dir() / "ladder" / "pendulum-5.pt",
-                                  policies_dir() / "pendulum-fair.pt",
-                                  policies_dir() / "pendulum-delay100.pt") if p.is_file()]
+        trained = [path for _, path in sorted(delay_trained("pendulum").items())]
+        paths[1:1] = [p for p in (policies_dir() / "ladder" / "pendulum-5.pt", *trained) if p.is_file()]
     for path in paths:
         n = args.episodes if path.stem.split("-")[0] in GAME else args.other_episodes
         t0 = time.perf_counter()
