@@ -71,7 +71,7 @@ def delay_trained_folder(tmp_path_factory) -> Path:
     for steps in (2, 6):
         assert main(["train", "--env", "pendulum", "--episodes", "1", "--out", str(root),
                      "--name", f"pendulum-delay{50 * steps}", "--hidden", "8", "8", "--delay-steps",
-                     str(steps), "--eval-episodes", "1", "--force"]) == 0
+                     str(steps), "--eval-episodes", "1", "--force", "--snapshot-at", "1"]) == 0
     return root
 
 
@@ -82,6 +82,7 @@ def test_a_delay_picks_the_agent_trained_nearest_it(delay_trained_folder: Path, 
 
     monkeypatch.setattr(policy, "policies_dir", lambda: delay_trained_folder)
     fast, slow = (delay_trained_folder / f"pendulum-delay{ms}.pt" for ms in (100, 300))
+    assert (delay_trained_folder / "pendulum-delay100-ep1.pt").is_file()  # a snapshot: not chosen
     assert delay_trained("pendulum") == {2: fast, 6: slow} and delay_trained("cartpole") == {}
     # 150 ms is 3 steps (nearer 2), 250 ms 5 (nearer 6), 200 ms 4 (as near both: the shorter)
     assert [trained_nearest("pendulum", ms) for ms in (100, 150, 200, 250, 300, 900)] == \

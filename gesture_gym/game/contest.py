@@ -116,8 +116,9 @@ def delay_trained(env_name: str) -> dict[int, Path]:
             continue
         weights = manifest.with_name(str(m.get("weights", "")))
         steps = manifest_delay(m) if isinstance(m, dict) else 0
-        if steps and (m.get("env") or {}).get("name") == env_name and weights.suffix == ".pt" \
-                and weights.is_file():
+        snapshot = str((m.get("selection") or {}).get("rule", "")).startswith("snapshot") if steps else True
+        if steps and not snapshot and (m.get("env") or {}).get("name") == env_name \
+                and weights.suffix == ".pt" and weights.is_file():
             out.setdefault(steps, weights)
     return out
 
