@@ -355,8 +355,21 @@ def test_out_of_budget_says_so_and_offers_train_on_or_the_shipped_agent(tmp_path
     run = game.presenter.trainer
     frame = game.presenter.frame()
     assert game.phase == "training" and frame.time_text == "out of time"
-    assert "not competent within" in frame.tips[0] and "T: train on" in frame.tips[1]
+    assert "not competent within" in frame.tips[0] and frame.tips[1] == "T: train 2 s more"
     assert frame.lanes[0].badge == "OUT OF TIME"
+    title, why, keys, footer = run.out_of_time()  # why it did not fit, and the choices, in words
+    assert title.startswith("NOT READY AFTER") and f"trained {run.episodes_done} episodes" in why[0]
+    assert "an average of 1 or better over 1 test runs" in why[0] and "busy" in why[1]
+    assert [k for k, _ in keys] == ["T", "Enter"] and "--until-competent --env pendulum" in footer
+    game.draw(surf, t)
+    from gesture_gym.ui import theme
+
+    lanes = pygame.surfarray.pixels3d(surf)[420:, 100:680]  # right of the camera, below the top bar
+    rows = np.nonzero(np.all(lanes == np.array(theme.TEXT, np.uint8), axis=-1).any(axis=0))[0]
+    del lanes  # the surface stays locked while its pixel array lives
+    runs = np.split(rows, np.nonzero(np.diff(rows) > 1)[0] + 1)
+    tall = [len(r) for r in runs if len(r) >= 16]  # lines of 28 px type (the old label was about 7 px)
+    assert len(tall) >= 5, [len(r) for r in runs]
     spent = run.run.run.elapsed
     game.handle(key(pygame.K_t), t)  # T again: trains on, with a fresh budget
     assert not run.out_of_budget and game.presenter.frame().time_text == "budget 2 of 2 s"

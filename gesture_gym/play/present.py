@@ -171,8 +171,7 @@ class Presenter:
                             status, colour, note=t.line() if t.out_of_budget else "starting...")
         low, high = families.of_env(self.s.spec.name).return_range
         curve = learning_curve(rets, (640, 480), t.episodes, low, high, target=t.target_line)
-        return [learning, LaneView("LEARNING CURVE", theme.WARN, curve, avg,
-                                   f"target: {t.target.describe()}", [])]
+        return [learning, LaneView("LEARNING CURVE", theme.WARN, curve, avg, "last 10 episodes", [])]
 
     def tips(self) -> list[str]:
         """How to play, in a line or three, for this env, mode and input."""
@@ -181,8 +180,8 @@ class Presenter:
         rules = families.get(s.spec.family)
         lines = []
         if self.trainer is not None and self.trainer.out_of_budget:
-            return [self.trainer.line(), "T: train on for another "
-                    f"{self.trainer.budget:.0f} s   Enter: play the shipped agent instead"]
+            return [self.trainer.line(), f"T: train {self.trainer.budget:.0f} s more",
+                    "Enter: play the agent that comes with the game"]
         if self.trainer is not None:
             return [f"The agent trains until {self.trainer.target.describe()}, then you play it",
                     "R: stop training and play the shipped agent"]

@@ -80,6 +80,25 @@ class TrainingRun:
     def picture(self) -> np.ndarray | None:
         return self.run.picture()
 
+    def out_of_time(self) -> tuple[str, list[str], list[tuple[str, str]], str]:
+        """The out-of-budget screen in plain words: a title, why it did not fit, the keys and what
+        each does, and what to do before the next class."""
+        o, t = self.run.outcome, self.target
+        best = max((c.score for c in o.checks), default=None)
+        if t.rule == "share":
+            need = f"{math.ceil(t.share * t.episodes - 1e-9)} of {t.episodes} test runs reaching {t.target:g}"
+            shown = "none yet" if best is None else f"{round(best * t.episodes)} of {t.episodes}"
+        else:
+            need = f"an average of {t.target:g} or better over {t.episodes} test runs"
+            shown = "none yet" if best is None else f"{best:.0f}"
+        why = [f"In {o.seconds:.0f} s it trained {o.episodes} episodes; its best test: {shown}. Before it "
+               f"plays you it needs {need}.",
+               "Training takes longer on a busy or older computer (a browser, a video call)."]
+        keys = [("T", f"train {self.budget:.0f} s more, from where it stopped"),
+                ("Enter", "play the agent that comes with the game instead (it is already trained)")]
+        return (f"NOT READY AFTER {o.seconds:.0f} s", why, keys,
+                f"Before the next class: gesture-gym train --until-competent --env {self.env_name}")
+
     # What the teacher can do -----------------------------------------------------------------
     def train_on(self) -> None:
         """T after a spent budget: another budget's worth, from where it stopped."""

@@ -91,6 +91,42 @@ def banner(surf: pygame.Surface, lay: Layout, title: str, sub: str = "",
              max_w=box.w - 30)
 
 
+def choices(surf: pygame.Surface, lay: Layout, title: str, why: Sequence[str],
+            keys: Sequence[tuple[str, str]], footer: str = "") -> None:
+    """A box over the lanes: what happened, why (wrapped), then each key with what it does, in words."""
+    from gesture_gym.ui.panels import wrap
+
+    area = lanes_area(lay)
+    u = lay.unit
+    size, small, gap = px(u, 28), px(u, 24), px(u, 6)
+    line = theme.font(size).get_linesize()
+    inner_w = area.w - px(u, 40) - px(u, 48)
+    key_w = max(theme.font(size, bold=True).size(k)[0] for k, _ in keys) + px(u, 28)
+    said = [part for s in why for part in wrap(s, size, inner_w)]
+    words = [wrap(w, size, inner_w - key_w - px(u, 16)) for _, w in keys]
+    notes = wrap(footer, small, inner_w) if footer else []
+    height = (px(u, 60) + len(said) * (line + gap) + px(u, 18) + sum(len(w) * (line + gap) + px(u, 16)
+              for w in words) + len(notes) * (theme.font(small).get_linesize() + gap))
+    dim(surf, area, 170)
+    box = pygame.Rect(0, 0, area.w - px(u, 40), min(area.h - px(u, 20), height + px(u, 36)))
+    box.center = area.center
+    pygame.draw.rect(surf, theme.BG, box, border_radius=px(u, 16))
+    pygame.draw.rect(surf, theme.WARN, box, 4, border_radius=px(u, 16))
+    x, y = box.x + px(u, 24), box.y + px(u, 18)
+    y = text(surf, title, px(u, 46), theme.WARN, (x, y), bold=True, max_w=inner_w).bottom + gap
+    for part in said:
+        y = text(surf, part, size, theme.TEXT, (x, y)).bottom + gap
+    y += px(u, 18)
+    for (key, _), parts in zip(keys, words, strict=True):
+        row = chip(surf, key, theme.WARN, (x, y), size)
+        ty = y + max(0, (row.h - line) // 2)
+        for part in parts:
+            ty = text(surf, part, size, theme.TEXT, (x + key_w + px(u, 16), ty)).bottom + gap
+        y = max(ty, row.bottom) + px(u, 16)
+    for part in notes:
+        y = text(surf, part, small, theme.MUTED, (x, y)).bottom + gap
+
+
 def progress(surf: pygame.Surface, lay: Layout, title: str, sub: str, frac: float) -> None:
     banner(surf, lay, title, sub, theme.AGENT)
     area = lanes_area(lay)

@@ -51,6 +51,12 @@ class Training(Scene):
             return app.opening(now)
         return False
 
+    def draw(self, app: Host, surf, lay, now: float) -> None:
+        if self.run is not None and self.run.out_of_budget:  # why, and the choices, readable
+            from gesture_gym.ui import screens
+
+            screens.choices(surf, lay, *self.run.out_of_time())
+
     def stop(self) -> None:
         """Stop the training and forget it (R, Tab, Enter after a spent budget)."""
         if self.run is not None:
