@@ -88,10 +88,11 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
     "files": ([  # what reads and writes a user's files
         "gesture_gym/vision/frames.py", "gesture_gym/report/html.py", "gesture_gym/report/lesson.py",
         "gesture_gym/report/svg.py", "gesture_gym/sweep/grid.py", "gesture_gym/schema.py",
-        "gesture_gym/outputs.py",
+        "gesture_gym/outputs.py", "gesture_gym/kept_settings.py",
     ], [
-        "tests/test_frames.py", "tests/test_report.py", "tests/test_hardening_records.py",
-        "tests/test_hardening_outputs.py", "tests/test_sweep.py", "tests/test_hardening_video.py",
+        "tests/test_frames.py", "tests/test_kept_settings.py", "tests/test_report.py",
+        "tests/test_hardening_records.py", "tests/test_hardening_outputs.py", "tests/test_sweep.py",
+        "tests/test_hardening_video.py",
     ]),
 }
 

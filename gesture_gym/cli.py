@@ -20,7 +20,7 @@ LAUNCHED = time.monotonic()  # the command's start: `play` counts its first fram
 # Each module in gesture_gym/commands/ defines `add_parser(subparsers)` and `run(args) -> int`.
 # In the order a teacher meets them: getting ready, the lesson, after it, then the agents' workshop.
 STAGES = (
-    ("before class", ("model", "cameras", "doctor", "demo", "record")),
+    ("before class", ("model", "cameras", "doctor", "settings", "demo", "record")),
     ("in class", ("play", "class")),
     ("after class", ("report", "league", "ratings", "dataset")),
     ("agents: train your own, check them, rank them",

@@ -33,4 +33,5 @@ def test_classroom_hides_the_settings_line_and_the_raw_return(tmp_path) -> None:
 
 def test_the_flag_reaches_the_game() -> None:
     assert build_parser().parse_args(["play", "--classroom"]).classroom is True
-    assert build_parser().parse_args(["play"]).classroom is False
+    assert build_parser().parse_args(["play", "--no-classroom"]).classroom is False
+    assert build_parser().parse_args(["play"]).classroom is None  # the kept setting (test_kept_settings)

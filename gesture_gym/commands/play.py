@@ -97,12 +97,20 @@ def _add_input_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--model", default=None, help="hand_landmarker.task to use")
 
 
+def _classroom(given: bool | None) -> bool:
+    """--classroom / --no-classroom, else the setting kept in the data folder."""
+    from gesture_gym import kept_settings
+
+    return kept_settings.get("classroom") if given is None else given
+
+
 def _add_window_args(p: argparse.ArgumentParser) -> None:
     """The window: fullscreen, classroom, sound, size, countdown, training, headless and its clock."""
     p.add_argument("--fullscreen", action="store_true", help="start in desktop fullscreen (F11)")
-    p.add_argument("--classroom", action="store_true",
+    p.add_argument("--classroom", action=argparse.BooleanOptionalAction, default=None,
                    help="for a projector: larger type, no settings line, the raw return only on the "
-                        "results and the report")
+                        "results and the report (default: the kept setting, `gesture-gym settings "
+                        "classroom on|off`; --no-classroom: off for this run)")
     p.add_argument("--mute", action="store_true", help="start with the sounds off (M turns them on)")
     p.add_argument("--size", default="1280x720", help="window size WxH (default 1280x720)")
     p.add_argument("--countdown", type=number(0, 60), default=3.0,
@@ -238,7 +246,7 @@ def _live_options(args: argparse.Namespace, match, hand, policy: str | None, lea
                        agent_level=args.agent_level, agent_delay_ms=delay, results=args.results,
                        gestures=gestures, fit_rounds=args.rounds is None, reaction=args.reaction,
                        dataset=args.dataset, keep_landmarks=args.keep_landmarks, mirror=args.mirror,
-                       classroom=args.classroom)
+                       classroom=_classroom(args.classroom))
     opts = LiveOptions(
         game=game, camera=camera, video=_video(args.video), mirror=args.mirror, model=args.model,
         fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,
