@@ -90,7 +90,7 @@ def model_bytes(model_path: Path) -> bytes:
 @pytest.fixture(scope="session")
 def cleanrl(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A student's CleanRL DDPG save for Pendulum, from a short real run (tests/zoo.py)."""
-    import zoo  # tests/ is on sys.path: pytest's default import mode puts a conftest's folder there
+    from tests import zoo
 
     path, _ = zoo.cleanrl_save(tmp_path_factory.mktemp("cleanrl") / "student.cleanrl_model", steps=40)
     return path

@@ -26,7 +26,7 @@ REPO = Path(__file__).resolve().parents[1]
 
 @pytest.fixture(scope="module")
 def sb3(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    import zoo
+    from tests import zoo
 
     return zoo.sb3_zip("TD3", tmp_path_factory.mktemp("sb3") / "td3", steps=120)
 

@@ -117,7 +117,7 @@ def test_headless_on_a_camera_stream_ends_after_its_round(demo_clip: Path, tmp_p
     """#30 item 8: `play --headless --camera URL --rounds 1` never exited; nobody can press Esc there."""
     import time
 
-    from mjpeg import MjpegServer
+    from tests.mjpeg import MjpegServer
 
     with MjpegServer(demo_clip, limit=60) as server:
         t0 = time.monotonic()

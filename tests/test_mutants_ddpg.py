@@ -10,7 +10,7 @@ import torch
 import torch.nn.functional as F
 
 from gesture_gym.agents.ddpg import DDPG, DDPGConfig
-from tests.test_ddpg_update import random_batch, torch_mlp
+from tests.agents.test_ddpg import random_batch, torch_mlp
 
 
 def grads(module: torch.nn.Module) -> np.ndarray:

@@ -1,0 +1,138 @@
+"""The class clone (#28): behaviour cloning on plain arrays, and `gesture-gym clone` on a real dataset of
+replayed hands, kept as an agent that eval, the league and the game play."""
+
+from __future__ import annotations
+
+import io
+import json
+from contextlib import redirect_stderr
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("minari", reason="datasets need Minari: pip install -e '.[dev]'")
+
+from gesture_gym.agents.clone import CloneConfig, best_episodes, fit, split_episodes
+from gesture_gym.cli import main
+
+ASSETS = Path(__file__).resolve().parents[2] / "assets"
+
+
+def test_a_split_holds_whole_episodes_out_and_keeps_some_to_learn_from():
+    for n in (2, 3, 4, 10, 31):
+        for seed in range(5):
+            s = split_episodes(n, 0.25, seed)
+            assert sorted(s.train + s.held_out) == list(range(n)) and s.train and s.held_out
+            assert not set(s.train) & set(s.held_out)
+    assert split_episodes(8, 0.25, 0).held_out != split_episodes(8, 0.25, 1).held_out
+    with pytest.raises(ValueError, match="two episodes"):
+        split_episodes(1, 0.25, 0)
+
+
+def test_the_best_share_keeps_the_best_returns():
+    assert best_episodes([-5.0, -1.0, -9.0, -2.0], [0, 1, 2, 3], 0.5) == [1, 3]
+    assert best_episodes([-5.0, -1.0, -9.0, -2.0], [0, 2], 0.1) == [0]
+    assert best_episodes([-5.0, -1.0], [0, 1], 1.0) == [0, 1]
+
+
+def _episodes(rule, n=8, steps=120, seed=0):
+    rng = np.random.default_rng(seed)
+    obs = [rng.uniform(-1, 1, (steps, 3)).astype(np.float32) for _ in range(n)]
+    return obs, [rule(o, rng).astype(np.float32) for o in obs]
+
+
+def test_a_rule_of_the_observation_is_learnt_far_better_than_a_constant():
+    obs, acts = _episodes(lambda o, _: np.clip(1.5 * o[:, :1] - o[:, 2:3], -2, 2))
+    r = fit(obs, acts, [0.0] * len(obs), np.array([-2.0]), np.array([2.0]), CloneConfig(max_epochs=150))
+    assert r.held_out_mse < 0.1 * r.baseline_mse
+    assert 1 <= r.best_epoch <= r.epochs <= 150 and sorted(r.used_episodes) == r.split.train
+
+
+def test_actions_the_observation_does_not_tell_are_not_learnt():
+    obs, acts = _episodes(lambda o, rng: rng.uniform(-2, 2, (len(o), 1)))
+    r = fit(obs, acts, [0.0] * len(obs), np.array([-2.0]), np.array([2.0]), CloneConfig(max_epochs=150))
+    assert r.held_out_mse > 0.9 * r.baseline_mse  # early stopping keeps it near the constant, no better
+    assert r.best_epoch < r.epochs  # it stopped early
+
+
+@pytest.fixture(scope="module")
+def class_data(tmp_path_factory) -> Path:
+    """A data folder whose dataset 'lesson' is the demo clip's hand replayed from three seeds (6 episodes)."""
+    from gesture_gym.replay.run import ReplayOptions, run_replay
+
+    data = tmp_path_factory.mktemp("clone-data")
+    mp = pytest.MonkeyPatch()
+    mp.setenv("GESTURE_GYM_DATA", str(data))
+    marks = data / "demo.npz"
+    run_replay(ReplayOptions(video=str(ASSETS / "demo_open_close.mp4"), out=str(data / "r"), write_video=False,
+                             keep_landmarks=str(marks), progress=False))
+    with redirect_stderr(io.StringIO()):
+        for seed in (0, 10, 20):
+            run_replay(ReplayOptions(video=str(marks), out=str(data / "r"), write_video=False, seed=seed,
+                                     dataset="lesson", player=f"p{seed}", progress=False))
+    yield data
+    mp.undo()
+
+
+def test_clone_keeps_an_agent_that_eval_the_league_and_the_game_play(class_data, monkeypatch, capsys, tmp_path):
+    import minari
+    import torch
+
+    from gesture_gym.agents.policy import load_policy
+
+    monkeypatch.setenv("GESTURE_GYM_DATA", str(class_data))
+    argv = ["clone", "--dataset", "lesson", "--env", "pendulum", "--episodes", "3", "--max-epochs", "60"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "held-out action error: RMSE" in out and "a constant action" in out and "humans" in out
+    path = class_data / "agents" / "class-lesson.pt"
+    m = json.loads(path.with_suffix(".json").read_text())
+    assert m["algorithm"] == "behaviour cloning" and m["evaluation"]["episodes"] == 3
+    c = m["clone"]
+    assert c["episodes"] == 6 and len(c["held_out_episodes"]) == 2 and set(c["trained_on"]).isdisjoint(
+        c["held_out_episodes"])
+    # the error the manifest states is the saved policy's on the held-out episodes, read back with Minari
+    policy = load_policy("class-lesson")
+    monkeypatch.setenv("MINARI_DATASETS_PATH", str(class_data / "datasets"))
+    ds = minari.load_dataset("lesson-v0")
+    held = [ds[i] for i in c["held_out_episodes"]]
+    obs = np.concatenate([e.observations[:-1] for e in held]).astype(np.float32)
+    acts = np.concatenate([e.actions for e in held])
+    with torch.no_grad():
+        pred = policy.actor(torch.from_numpy(obs)).numpy()
+    assert float((((pred - acts) / 2.0) ** 2).mean()) == pytest.approx(c["held_out_mse"], abs=1e-6)
+    beside = c["on_the_humans_starts"]
+    assert beside["episodes"] == 6 and len(beside["humans"]) == 6
+    assert beside["humans"] == [round(float(np.sum(e.rewards)), 3) for e in ds]
+    # kept with the class's agents: listed, evaluated and played by name
+    assert main(["eval", "--list"]) == 0
+    assert "class-lesson" in capsys.readouterr().out
+    assert main(["eval", "--policy", "class-lesson", "--episodes", "2"]) == 0
+    assert "mean" in capsys.readouterr().out
+    results = tmp_path / "play.json"
+    argv = ["play", "--headless", "--video", "demo", "--policy", "class-lesson", "--results", str(results)]
+    assert main(argv) == 0
+    played = json.loads(results.read_text())
+    lanes = [lane for t in played["turns"] for lane in t["lanes"]]
+    assert played["agent"]["name"] == "the class" and any(lane["owner"] == "agent" for lane in lanes)
+    league = tmp_path / "league"
+    league.mkdir()
+    for suffix in (".pt", ".json"):
+        (league / f"class-lesson{suffix}").write_bytes(path.with_suffix(suffix).read_bytes())
+    assert main(["league", str(league), "--env", "pendulum", "--episodes", "2"]) == 0
+    assert "class-lesson" in capsys.readouterr().out
+
+
+def test_clone_refuses_what_it_cannot_learn_from_in_one_line(class_data, monkeypatch, capsys):
+    monkeypatch.setenv("GESTURE_GYM_DATA", str(class_data))
+
+    def one_line(argv, *words):
+        assert main(argv) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1, err
+        assert all(w in err[0] for w in words), err[0]
+
+    one_line(["clone", "--dataset", "lesson", "--env", "cartpole"], "holds pendulum play", "--env pendulum")
+    one_line(["clone", "--dataset", "nothing", "--env", "pendulum"], "no dataset 'nothing'")
+    one_line(["clone", "--dataset", "lesson", "--env", "pendulum", "--best", "0"], "--best")

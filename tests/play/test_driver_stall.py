@@ -1,0 +1,138 @@
+"""A camera that stops mid-round: the round pauses and says so, and goes on when frames return; a
+tracker that cannot keep up while the frames keep coming: the round goes on and says tracking is slow.
+
+The fakes in these tests: a camera-like source replaying real frames of a shared clip at 30 fps on
+the wall clock, that goes quiet for a while (raising CameraStalled as CameraSource does); and a real
+MediaPipe tracker made slow by a sleep before each frame (a slow machine on demand).
+"""
+
+from __future__ import annotations
+
+import time
+
+import pygame
+import pytest
+
+from gesture_gym.play.driver import LiveOptions, run_live
+from gesture_gym.vision.frames import CameraStalled, Frame, VideoSource
+from gesture_gym.vision.model import load_model
+from gesture_gym.vision.tracker import HandTracker
+from tests.game_kit import options
+from tests.tracks import clip_path
+
+
+class StallingCamera:
+    """Real frames at `fps` on the wall clock; silent from `quiet[0]` to `quiet[1]` seconds."""
+
+    def __init__(self, frames: list, fps: float = 30.0, quiet: tuple[float, float] = (1.0, 2.5),
+                 timeout: float = 0.4) -> None:
+        self.frames, self.fps, self.quiet, self.timeout = frames, fps, quiet, timeout
+        self.height, self.width = frames[0].shape[:2]
+        self.mirror, self.name, self.frame_count = True, "stalling camera", None
+        self.t0 = time.monotonic()  # frame times are on this clock, as CameraSource's are
+        self.index = 0
+        self.closed = False
+        self.started: float | None = None  # the quiet spell is timed from the first frame
+
+    def since_start(self) -> float:
+        if self.started is None:
+            self.started = time.monotonic()
+        return time.monotonic() - self.started
+
+    def __iter__(self):
+        while not self.closed:
+            if self.quiet[0] <= self.since_start() < self.quiet[1]:
+                time.sleep(self.timeout)
+                if self.quiet[0] <= self.since_start() < self.quiet[1]:
+                    raise CameraStalled("no frame")
+                continue
+            time.sleep(1.0 / self.fps)
+            rgb = self.frames[self.index % len(self.frames)]
+            self.index += 1
+            yield Frame(rgb, time.monotonic() - self.t0, self.index)
+
+    def close(self) -> None:
+        self.closed = True
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def test_a_stalled_camera_pauses_the_round_and_it_resumes(media, model_path, tmp_path):
+    with VideoSource(clip_path("one_hand_roll.mp4")) as clip:
+        frames = [f.rgb for _, f in zip(range(30), clip, strict=False)]
+    source = StallingCamera(frames)
+    seen: list[tuple[float, bool, int, str]] = []
+    report = run_live(
+        LiveOptions(game=options(mode="versus", rounds=1, round_seconds=30.0, countdown=0.0),
+                    headless=True, seconds=5.0, model=str(model_path),
+                    scoreboard=str(tmp_path / "s.sqlite3"), screenshot=str(tmp_path / "stall.png")),
+        source=source,
+        hook=lambda g, now: seen.append((source.since_start(), g.has("stalled"), g.session.turn.clock.k,
+                                         g.phase)),
+    )
+    events = [e for _, e in report["log"]]
+    assert "stalled" in events and "camera back" in events
+    during = [k for t, stalled, k, _ in seen if 1.9 <= t <= 2.4]
+    assert during and all(stalled for t, stalled, _, _ in seen if 1.9 <= t <= 2.4)
+    assert max(during) - min(during) <= 1  # the simulation stood still
+    after = [k for t, stalled, k, _ in seen if t >= 3.0]
+    assert after and not seen[-1][1] and after[-1] - after[0] >= 10  # and went on
+    before = [k for t, _, k, _ in seen if 0.2 <= t <= 0.9]
+    assert before[-1] > before[0]
+    assert all(phase == "playing" for *_, phase in seen)  # paused inside the round, never ended it
+    assert (tmp_path / "stall.png").is_file()
+    stalls = [s for s in report["machine"]["stalls"] if s["reason"] == "no frames"]
+    assert len(stalls) == 1  # (a busy machine may also have tracked slowly: that is said apart)
+    assert 0.8 <= stalls[0]["seconds"] <= 2.0  # the quiet spell was 1.5 s, seen after 0.4-0.6 s
+
+
+class SlowTracker:
+    """A real tracker that takes `delay` s more for every frame, as on a starved machine."""
+
+    def __init__(self, tracker: HandTracker, delay: float) -> None:
+        self.tracker, self.delay = tracker, delay
+
+    def track(self, frame):
+        time.sleep(self.delay)
+        return self.tracker.track(frame)
+
+    def close(self) -> None:
+        self.tracker.close()
+
+
+def test_slow_tracking_while_frames_come_says_so_and_the_round_goes_on(media, model_path, tmp_path):
+    with VideoSource(clip_path("one_hand_roll.mp4")) as clip:
+        frames = [f.rgb for _, f in zip(range(30), clip, strict=False)]
+    source = StallingCamera(frames, quiet=(99.0, 99.0))  # the frames never stop
+    tracker = SlowTracker(HandTracker(load_model(str(model_path))), delay=0.8)  # about 1 fps
+    seen: list[tuple[float, bool, bool, int]] = []
+    report = run_live(
+        LiveOptions(game=options(mode="versus", rounds=1, round_seconds=30.0, countdown=0.0),
+                    headless=True, seconds=5.0, scoreboard=str(tmp_path / "s.sqlite3"),
+                    screenshot=str(tmp_path / "slow.png")),
+        source=source, tracker=tracker,
+        hook=lambda g, now: seen.append((now, g.has("stalled"), g.has("tracking_slow"),
+                                         g.session.turn.clock.k)),
+    )
+    events = [e for _, e in report["log"]]
+    assert "tracking slow" in events and "stalled" not in events  # never "camera stopped"
+    assert not any(stalled for _, stalled, _, _ in seen)
+    late = [(slow, k) for now, _, slow, k in seen if now >= 2.5]
+    assert late and all(slow for slow, _ in late)
+    assert late[-1][1] - late[0][1] >= 40  # the round went on: 2.5 s of 0.05 s steps
+    machine = report["machine"]
+    assert [s["reason"] for s in machine["stalls"]] == ["tracking slow"]
+    assert machine["tracking_fps"]["median"] < 2.0 and machine["first_frame_s"] is not None
+    assert machine["first_frame_s"] >= machine["loop_started_s"] > 0
+    shot = pygame.image.load(str(tmp_path / "slow.png"))
+    assert shot.get_size() == (1280, 720)
+
+
+@pytest.fixture(autouse=True)
+def _quit():
+    yield
+    pygame.quit()
