@@ -27,30 +27,38 @@ REPO = Path(__file__).resolve().parents[1]
 # The modules mutated, in groups, each with the fast tests that could kill its mutants (mutmut runs,
 # for each mutant, only those of the group's tests that reach the mutated function).
 CORE_TESTS = [
-    "tests/test_atomic.py", "tests/test_filters.py", "tests/test_mapper.py", "tests/test_geometry.py",
-    "tests/test_discrete3.py", "tests/test_clock.py", "tests/test_arena.py", "tests/test_scoreboard.py",
-    "tests/test_envs.py", "tests/test_ddpg_update.py", "tests/test_match.py",
-    "tests/test_game_support.py", "tests/test_sample_and_hold.py", "tests/test_ddpg_contract.py",
-    "tests/test_control_edges.py", "tests/test_mutants.py", "tests/test_mutants_messages.py",
-    "tests/test_mutants_ddpg.py", "tests/test_mutants_core.py", "tests/test_scoreboard_level.py",
-    "tests/test_hardening_scoreboard.py",
+    "tests/test_atomic.py", "tests/control/test_filters.py", "tests/control/test_mapper.py",
+    "tests/control/test_geometry.py", "tests/envs/test_choosers.py", "tests/game/test_clock.py",
+    "tests/game/test_arena.py", "tests/game/test_scoreboard.py", "tests/envs/test_envs.py",
+    "tests/agents/test_ddpg.py", "tests/game/test_match.py", "tests/game/test_match_sample_and_hold.py",
+    "tests/agents/test_ddpg_contract.py", "tests/control/test_calibration.py",
+    "tests/agents/test_ddpg_config.py", "tests/control/test_mapper_mutants.py",
+    "tests/envs/test_cartpole_continuous.py", "tests/agents/test_ddpg_mutants.py",
+    "tests/game/test_scoreboard_mutants.py", "tests/game/test_scoreboard_level.py",
 ]
 GAME_TESTS = [
-    "tests/test_match.py", "tests/test_sample_and_hold.py", "tests/test_mutants.py",
-    "tests/test_mutants_game.py", "tests/test_hvac.py", "tests/test_discrete3.py",
+    "tests/game/test_match.py", "tests/game/test_match_sample_and_hold.py", "tests/control/test_mapper.py",
+    "tests/control/test_geometry.py", "tests/control/test_calibration.py", "tests/envs/test_choosers.py",
+    "tests/control/test_filters.py", "tests/envs/test_envs.py", "tests/agents/test_ddpg_config.py",
+    "tests/game/test_arena.py", "tests/game/families/test_pendulum.py", "tests/game/test_scoring.py",
+    "tests/game/test_plans.py", "tests/game/test_outcome.py", "tests/game/test_match_mutants.py",
+    "tests/game/modes/test_modes.py", "tests/envs/test_hvac.py",
 ]
 ENVS_TESTS = [
-    "tests/test_cstr.py", "tests/test_hvac.py", "tests/test_more_envs.py", "tests/test_envs.py",
-    "tests/test_mutants_envs.py",
+    "tests/envs/test_cstr.py", "tests/envs/test_hvac.py", "tests/envs/test_envs_more.py",
+    "tests/envs/test_envs.py", "tests/envs/test_hvac_model.py",
 ]
 MORE_TESTS = [
-    "tests/test_timeline.py", "tests/test_contest.py", "tests/test_ladder.py", "tests/test_league.py",
-    "tests/test_round_plots.py", "tests/test_discrete3.py", "tests/test_sample_and_hold.py",
-    "tests/test_match.py", "tests/test_delay.py", "tests/test_envs.py", "tests/test_mutants.py",
-    "tests/test_control_edges.py", "tests/test_more_envs.py", "tests/test_scoreboard_level.py",
-    "tests/test_two_axis.py", "tests/test_cstr.py", "tests/test_hvac.py",
-    "tests/test_mutants_envs.py", "tests/test_mutants_league.py", "tests/test_mutants_registry.py",
-    "tests/test_mutants_trajectory.py", "tests/test_mutants_opponents.py", "tests/test_mutants_contest.py",
+    "tests/game/test_timeline.py", "tests/game/test_contest.py", "tests/game/test_ladder.py",
+    "tests/game/test_league.py", "tests/ui/test_round_plots.py", "tests/envs/test_choosers.py",
+    "tests/game/test_match_sample_and_hold.py", "tests/game/test_match.py", "tests/agents/test_delay.py",
+    "tests/envs/test_envs.py", "tests/control/test_mapper.py", "tests/control/test_geometry.py",
+    "tests/control/test_calibration.py", "tests/control/test_filters.py", "tests/agents/test_ddpg_config.py",
+    "tests/game/test_arena.py", "tests/envs/test_envs_more.py", "tests/game/test_scoreboard_level.py",
+    "tests/control/test_two_axis.py", "tests/envs/test_cstr.py", "tests/envs/test_hvac.py",
+    "tests/envs/test_hvac_model.py", "tests/game/test_journal.py", "tests/envs/test_checked.py",
+    "tests/game/test_trajectory.py", "tests/game/test_classic.py", "tests/game/test_opponents.py",
+    "tests/agents/test_policy.py", "tests/game/test_controllers.py",
 ]
 GROUPS: dict[str, tuple[list[str], list[str]]] = {
     "core": ([
@@ -81,18 +89,24 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
         "gesture_gym/agents/foreign.py", "gesture_gym/agents/external.py", "gesture_gym/agents/sb3.py",
         "gesture_gym/agents/bounded.py", "gesture_gym/agents/competence.py",
     ], [
-        "tests/test_ddpg_update.py", "tests/test_ddpg_contract.py", "tests/test_agents_policy.py",
-        "tests/test_external_agents.py", "tests/test_hardening_agents.py", "tests/test_competence.py",
-        "tests/test_hardening_planted.py", "tests/test_hardening_manifest.py", "tests/test_mutants_ddpg.py",
+        "tests/agents/test_ddpg.py", "tests/agents/test_ddpg_contract.py", "tests/agents/test_policy.py",
+        "tests/agents/test_external.py", "tests/agents/test_policy_hardening.py",
+        "tests/agents/test_bounded.py", "tests/commands/test_eval.py", "tests/commands/test_league.py",
+        "tests/agents/test_competence.py", "tests/agents/test_train.py",
+        "tests/control/test_mapper_hardening.py", "tests/agents/test_mlp.py",
+        "tests/agents/test_ddpg_config.py", "tests/agents/test_ddpg_mutants.py",
     ]),
     "files": ([  # what reads and writes a user's files
         "gesture_gym/vision/frames.py", "gesture_gym/report/html.py", "gesture_gym/report/lesson.py",
         "gesture_gym/report/svg.py", "gesture_gym/sweep/grid.py", "gesture_gym/schema.py",
         "gesture_gym/outputs.py", "gesture_gym/kept_settings.py",
     ], [
-        "tests/test_frames.py", "tests/test_kept_settings.py", "tests/test_report.py",
-        "tests/test_hardening_records.py", "tests/test_hardening_outputs.py", "tests/test_sweep.py",
-        "tests/test_hardening_video.py",
+        "tests/vision/test_frames.py", "tests/report/test_lesson.py", "tests/commands/test_report.py",
+        "tests/commands/test_league.py", "tests/commands/test_eval.py", "tests/test_schema.py",
+        "tests/commands/test_play.py", "tests/commands/test_replay.py", "tests/commands/test_record.py",
+        "tests/test_outputs.py", "tests/test_atomic.py", "tests/test_kept_settings.py",
+        "tests/commands/test_train.py",
+        "tests/commands/test_sweep.py",
     ]),
 }
 
@@ -102,7 +116,7 @@ def _rest() -> dict[str, tuple[list[str], list[str]]]:
     with the test files that name it."""
     taken = {m for modules, _ in GROUPS.values() for m in modules}
     tests = {t.relative_to(REPO).as_posix(): t.read_text(encoding="utf-8")
-             for t in sorted((REPO / "tests").glob("test_*.py"))}
+             for t in sorted((REPO / "tests").rglob("test_*.py"))}
     out: dict[str, tuple[list[str], list[str]]] = {}
     for path in sorted((REPO / "gesture_gym").rglob("*.py")):
         rel = path.relative_to(REPO).as_posix()

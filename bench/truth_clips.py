@@ -4,7 +4,7 @@
 
 MediaPipe (VIDEO mode, one hand) on assets/truth/roll_sweep.mp4 and position_sweep.mp4, the mapper
 in the app's default (mirrored) view; prints the error of the raw feature against truth.json (max,
-p95, rms, mean) and of the smoothed value against the schedule's value. tests/test_truth_clips.py
+p95, rms, mean) and of the smoothed value against the schedule's value. tests/project/test_truth_clips.py
 asserts the tolerances these figures set.
 """
 

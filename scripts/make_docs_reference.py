@@ -1,7 +1,7 @@
 """Write the reference pages that come from the code itself: docs/reference/commands.md from
 `gesture_gym.cli`'s argument parser, docs/reference/keys.md from the game's help screen and gestures.
 
-`.venv/bin/python scripts/make_docs_reference.py [--check]` (tests/test_docs.py runs the check).
+`.venv/bin/python scripts/make_docs_reference.py [--check]` (tests/project/test_docs.py runs the check).
 """
 
 from __future__ import annotations

@@ -2,6 +2,14 @@
 
 The real hand pipeline runs on what the repository ships (assets/), so a fresh clone without
 ../shared still runs it; ../shared's other clips add coverage where they are present.
+
+Layout: tests/<package>/test_<module>.py holds the tests of gesture_gym/<package>/<module>.py (a
+package's own __init__ is tests/<package>/test_<package>.py); a module with many tests adds
+test_<module>_<aspect>.py beside it. Tests written in a campaign carry its mark (`pytest -m mutant`,
+`-m hardening`, `-m property`, pyproject.toml). tests/project/ holds what pins the project as a whole
+rather than one module: packaging, docs, structure, registries, the golden pins, the shipped agents and
+clips, the fuzzer and the mutation bench. Helpers (no tests): zoo.py, tracks.py, bundles.py, mjpeg.py,
+game_kit.py, golden/.
 """
 
 from __future__ import annotations

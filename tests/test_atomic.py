@@ -1,6 +1,7 @@
 import errno
 import json
 import os
+import re
 import shutil
 import signal
 import stat
@@ -9,9 +10,13 @@ import sys
 import textwrap
 from pathlib import Path
 
+import cv2
+import numpy as np
 import pytest
 
 from gesture_gym import atomic
+from gesture_gym.errors import UserError
+from gesture_gym.outputs import special_kind
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -199,3 +204,118 @@ def test_a_writer_killed_mid_write_leaves_the_old_file(tmp_path, sig):
         assert others == []
     else:  # SIGKILL cannot be cleaned up after: the half-written temporary is hidden beside it
         assert len(others) == 1 and others[0].startswith(".checkpoint.ckpt.")
+
+
+# Mutants: What the core group's mutation run left (bench/mutation.py
+# --group core): a picture or a video checked whole before it gets its name, the scoreboard's fallback board,
+# leagues and day, an env closed under a live window, the rate limit's edges, the mapper's refusals and
+# openness on a wide image, an episode cut by its time limit, CartPole drawn in human mode.
+
+
+LOST = ("could not be written completely: the disk may be full or the folder not writable; free some "
+        "space and run it again (nothing was left under that name)")
+
+
+def whole(message: str) -> str:
+    return "^" + re.escape(message) + "$"
+
+
+def _image(ext: str) -> bytes:
+    picture = np.zeros((24, 32, 3), np.uint8)
+    picture[4:20, 6:26] = (40, 180, 250)
+    ok, data = cv2.imencode(ext, picture)
+    assert ok
+    return data.tobytes()
+
+
+def _video(path: Path, frames: int) -> None:
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), 10.0, (32, 24))
+    assert writer.isOpened()
+    for i in range(frames):
+        writer.write(np.full((24, 32, 3), 20 * i, np.uint8))
+    writer.release()
+
+
+@pytest.mark.mutant
+@pytest.mark.parametrize(("name", "ext"), [("shot.png", ".png"), ("SHOT.PNG", ".png"),
+                                           ("photo.jpg", ".jpg"), ("PHOTO.JPG", ".jpg"),
+                                           ("photo.jpeg", ".jpg")])
+def test_a_picture_is_kept_whole_or_not_at_all(tmp_path: Path, name: str, ext: str) -> None:
+    path, data = tmp_path / name, _image(ext)
+    with atomic.atomic_path(path) as tmp:  # the temporary gets the user's suffix, as the game's does
+        tmp.write_bytes(data)
+        atomic.check_image(tmp, path)
+    assert path.read_bytes() == data
+    path.unlink()
+    for cut in (1, len(data) // 2):
+        with pytest.raises(UserError, match=whole(f"{path} {LOST}")), atomic.atomic_path(path) as tmp:
+            tmp.write_bytes(data[:-cut])
+            atomic.check_image(tmp, path)
+        assert list(tmp_path.iterdir()) == []  # neither the picture nor a temporary
+
+
+@pytest.mark.mutant
+def test_a_png_saved_under_another_name_is_checked_by_its_temporary(tmp_path: Path) -> None:
+    """The summary, the curves and the round plots are PNGs whatever the name: suffix=".png"."""
+    data = _image(".png")
+    for name in ("summary", "curve.out"):
+        path = tmp_path / name
+        with atomic.atomic_path(path, suffix=".png") as tmp:
+            tmp.write_bytes(data)
+            atomic.check_image(tmp, path)
+        assert path.read_bytes() == data
+        with pytest.raises(UserError, match=whole(f"{path} {LOST}")), \
+                atomic.atomic_path(path, suffix=".png") as tmp:
+            tmp.write_bytes(data[:-3])
+            atomic.check_image(tmp, path)
+        assert path.read_bytes() == data  # the old one kept
+
+
+@pytest.mark.mutant
+def test_a_format_without_a_known_end_is_not_judged(tmp_path: Path) -> None:
+    path = tmp_path / "shot.bmp"  # a screenshot in another format pygame writes: nothing to check
+    with atomic.atomic_path(path) as tmp:
+        tmp.write_bytes(b"BM" + bytes(100))
+        atomic.check_image(tmp, path)
+    assert path.stat().st_size == 102
+
+
+@pytest.mark.mutant
+def test_a_video_must_decode_every_frame_written(tmp_path: Path) -> None:
+    tmp, path = tmp_path / ".replay.mp4.tmp.mp4", tmp_path / "replay.mp4"
+    _video(tmp, 5)
+    atomic.check_video(tmp, 5, path)  # all five there
+    atomic.check_video(tmp, 4, path)
+    message = (f"{path} could not be written completely (5 of 6 frames readable): the disk may be full "
+               "or the folder not writable; free some space and run it again (nothing was left under "
+               "that name)")
+    with pytest.raises(UserError, match=whole(message)):
+        atomic.check_video(tmp, 6, path)
+    tmp.write_bytes(tmp.read_bytes()[:200])  # cut by a full disk: no frame decodes
+    with pytest.raises(UserError, match=r"\(0 of 5 frames readable\)"):
+        atomic.check_video(tmp, 5, path)
+
+
+@pytest.mark.mutant
+def test_reading_the_umask_leaves_it_as_it_was() -> None:
+    before = os.umask(0o027)
+    try:
+        assert atomic._umask() == 0o027
+        assert os.umask(0o027) == 0o027  # unchanged: files made afterwards keep their permissions
+    finally:
+        os.umask(before)
+
+
+# Hardening: #30 class 1: one output rule for every command. An
+# output that is one of the command's inputs, or a target that exists and is not a regular file (a FIFO, a
+# symlink, a device), is refused before any work, and the file there is left as it was.
+
+
+@pytest.mark.hardening
+def test_atomic_writes_hold_the_rule_for_default_paths(tmp_path: Path) -> None:
+    """A default output (no flag was checked) goes through atomic_path, which refuses the same targets."""
+    fifo = tmp_path / "results.json"
+    os.mkfifo(fifo)
+    with pytest.raises(UserError, match="FIFO"):
+        atomic.write_json(fifo, {"a": 1})
+    assert special_kind(fifo) is not None and not list(tmp_path.glob(".results.json.*"))

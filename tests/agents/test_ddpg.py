@@ -170,3 +170,47 @@ def test_buffer_wraps_and_samples_only_filled_rows() -> None:
     fresh.load_state_dict(buf.state_dict())
     np.testing.assert_array_equal(fresh.data, buf.data)
     assert (fresh.pos, fresh.size) == (buf.pos, buf.size)
+
+
+# Hardening: #30's planted bugs the suite missed or caught only by
+# accident, each pinned here by a test that fails on it: the in-class budget in wall time (not CPU time), the
+# position mapping on the palm centre (not the wrist), the DDPG soft update's direction and the actor's sign
+# (each by a second assertion, independent of the autograd comparison in test_ddpg_update). The report's
+# escaping: test_hardening_records.
+
+
+def _batch(rng: np.random.Generator, n: int = 64) -> Batch:
+    f = np.float32
+    return Batch(rng.standard_normal((n, 3)).astype(f), rng.uniform(-2, 2, (n, 1)).astype(f),
+                 rng.standard_normal((n, 1)).astype(f), rng.standard_normal((n, 3)).astype(f),
+                 np.zeros((n, 1), f))
+
+
+@pytest.mark.hardening
+def test_an_update_leaves_targets_near_their_old_weights() -> None:
+    """target' = (1 - tau) target + tau online', for the critic and the actor, after a real update."""
+    agent = DDPG(3, np.array([-2.0]), np.array([2.0]), DDPGConfig(hidden=(16, 16), tau=0.01),
+                 np.random.default_rng(0))
+    before = {n: getattr(agent, n).flat.copy() for n in ("actor_target", "critic_target")}
+    agent.updates = agent.config.critic_warmup  # the actor moves too
+    agent.update(_batch(np.random.default_rng(1)))
+    for online, target in (("actor", "actor_target"), ("critic", "critic_target")):
+        expected = 0.99 * before[target] + 0.01 * getattr(agent, online).flat
+        np.testing.assert_allclose(getattr(agent, target).flat, expected, rtol=1e-5, atol=1e-7)
+
+
+@pytest.mark.hardening
+def test_the_actor_step_raises_the_critics_value() -> None:
+    """With the critic held still, one actor step makes mean Q(s, mu(s)) larger (a flipped sign lowers it)."""
+    agent = DDPG(3, np.array([-2.0]), np.array([2.0]), DDPGConfig(hidden=(32, 32)), np.random.default_rng(4))
+    agent.set_learning_rates(1e-3, 0.0)
+    agent.updates = agent.config.critic_warmup
+    batch = _batch(np.random.default_rng(5), 256)
+
+    def value() -> float:
+        x = np.concatenate([batch.obs, agent.act(batch.obs)], axis=1).astype(np.float32)
+        return float(agent.critic(x).mean())
+
+    before = value()
+    agent.update(batch)
+    assert value() > before + 1e-6

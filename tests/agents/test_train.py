@@ -7,16 +7,19 @@ import json
 import os
 import signal
 import threading
+import time
 from pathlib import Path
 
 import numpy as np
 import pygame
 import pytest
 
+from gesture_gym.agents.competence import CompetenceRun, class_config
 from gesture_gym.agents.ddpg import DDPGConfig
 from gesture_gym.agents.evaluate import evaluate
 from gesture_gym.agents.train import Trainer
 from gesture_gym.cli import main
+from gesture_gym.envs import Competence
 from gesture_gym.errors import UserError
 
 TINY = {"hidden": (32, 32), "buffer_size": 5000}
@@ -216,3 +219,25 @@ def test_checkpoint_every_n_episodes_and_at_the_end(tmp_path: Path, monkeypatch:
     assert [e for e, _ in seen] == saved_at
     assert all(e == on_disk for e, on_disk in seen)  # what was written is that episode's state
     assert main(["train", "--out", str(tmp_path / "x"), "--checkpoint-every", "0"]) == 2
+
+
+# Hardening: #30's planted bugs the suite missed or caught only by
+# accident, each pinned here by a test that fails on it: the in-class budget in wall time (not CPU time), the
+# position mapping on the palm centre (not the wrist), the DDPG soft update's direction and the actor's sign
+# (each by a second assertion, independent of the autograd comparison in test_ddpg_update). The report's
+# escaping: test_hardening_records.
+
+
+@pytest.mark.hardening
+def test_the_class_budget_is_wall_time_not_cpu_time() -> None:
+    """A run that waits (a window drawing, a busy machine) spends its budget all the same: 20 ms asleep
+    a step and a 0.3 s budget is about 15 steps; on CPU time it would be hundreds."""
+    trainer = Trainer("pendulum", class_config("pendulum", warmup_steps=0, hidden=(8, 8)), seed=0)
+    run = CompetenceRun(trainer, budget=0.3, target=Competence(1.0, episodes=1, check_every=100))
+    t0 = time.perf_counter()
+    list(run.run(on_step=lambda t: time.sleep(0.02)))
+    wall = time.perf_counter() - t0
+    trainer.close()
+    assert run.outcome.reason == "budget"
+    assert trainer.steps <= 16 and wall < 3.0, (trainer.steps, wall)
+    assert run.outcome.seconds == pytest.approx(wall, abs=0.25)

@@ -53,3 +53,33 @@ def test_demo_refuses_an_unwritable_out_in_one_line(tmp_path: Path, capsys: pyte
     assert main(["demo", "--out", str(blocker / "sub")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "choose another --out DIR" in err
+
+
+# Hardening: #30 class 2: a match the clip cuts short is said before
+# it starts, marked partial in the results JSON and the lesson report, and exits 2 unless --allow-partial;
+# with no --rounds a clip plays the rounds it fills. Real MediaPipe on the shipped demo clip (cut short here).
+
+
+def _play(clip: Path, tmp_path: Path, *argv: str) -> int:
+    return main(["play", "--headless", "--video", str(clip), "--results", str(tmp_path / "r.json"),
+                 "--scoreboard", str(tmp_path / "s.sqlite3"), *argv])
+
+
+@pytest.fixture
+def _model(model_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("GESTURE_GYM_MODEL", str(model_path))
+
+
+@pytest.mark.hardening
+@pytest.mark.usefixtures("_model")
+def test_the_readme_command_plays_the_rounds_the_demo_fills(tmp_path: Path,
+                                                            capsys: pytest.CaptureFixture[str]) -> None:
+    """`play --headless --video demo` (what `play` does with neither camera nor display): 15 s, 3 x 10 s
+    asked by default, so one round, said on stderr, a finished match and rc 0."""
+    assert _play(Path("demo"), tmp_path) == 0
+    cap = capsys.readouterr()
+    assert "fills 1 of the default 3 rounds" in cap.err
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert report["rounds"] == 1 and "partial" not in report
+    assert [t["finished"] for t in report["turns"]] == [True]
+    assert not cap.out.startswith("Cut short")

@@ -68,3 +68,27 @@ def test_a_bad_top_is_refused_in_one_line_and_the_ladder_kept(
     err = capsys.readouterr().err.strip()
     assert says in err and len(err.splitlines()) == 1, err
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+# Hardening: #30 class 9: numbers refused in one line before any
+# work: --press at nan, inf or 1e999 seconds, a held key let go before it is pressed, ladder --pick levels
+# that do not rise, a --budget too short to train anything (and no 'best validation nan' when nothing was
+# validated).
+
+
+Cap = pytest.CaptureFixture[str]
+
+
+def _one_line(err: str) -> str:
+    lines = [ln for ln in err.strip().splitlines() if ln.strip()]
+    assert len(lines) == 1 and "Traceback" not in err, err
+    return lines[0]
+
+
+@pytest.mark.hardening
+@pytest.mark.parametrize("picks", [["2", "2"], ["3", "1"], ["final", "2"], ["0"], ["x"]])
+def test_ladder_levels_must_rise(picks: list[str], tmp_path: Path, capsys: Cap) -> None:
+    assert main(["ladder", "--env", "pendulum", "--build", str(tmp_path), "--pick", *picks,
+                 "--out", str(tmp_path / "ladder")]) == 2
+    assert "--pick" in _one_line(capsys.readouterr().err)
+    assert not (tmp_path / "ladder").exists()

@@ -3,6 +3,8 @@ all, and what is written plays back (replay reads it)."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import cv2
 import pytest
 
@@ -58,3 +60,55 @@ def test_ctrl_c_keeps_the_clip_and_an_error_leaves_nothing(tmp_path, media):
     with pytest.raises(OSError):
         write_clip(stops(OSError("disk full")), lost, 30.0)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["kept.mp4"]
+
+
+# Hardening: #30 class 11: what reaches the terminal. OpenCV's
+# warnings (a stream's "Stream timeout triggered") stay off it, a 100 kB URL is not echoed whole, folder
+# entries that are not plain files are listed as skipped, and names with terminal escape codes are printed
+# escaped.
+
+
+Cap = pytest.CaptureFixture[str]
+
+
+@pytest.mark.hardening
+def test_a_100_kb_url_is_not_echoed_whole(capsys: Cap, tmp_path: Path) -> None:
+    url = "http://127.0.0.1:9/" + "a" * 100_000  # port 9: refused at once
+    assert main(["record", "--camera", url, "--seconds", "1", "--countdown", "0",
+                 "--out", str(tmp_path / "x.mp4")]) == 2
+    err = capsys.readouterr().err
+    assert len(err) < 1000 and "characters" in err and "check the phone app" in err
+
+
+# Hardening: #30 class 1: one output rule for every command. An
+# output that is one of the command's inputs, or a target that exists and is not a regular file (a FIFO, a
+# symlink, a device), is refused before any work, and the file there is left as it was.
+
+
+def _one_line(err: str) -> str:
+    lines = [ln for ln in err.strip().splitlines() if ln.strip()]
+    assert len(lines) == 1 and "Traceback" not in err, err
+    return lines[0]
+
+
+@pytest.mark.hardening
+def test_record_refuses_a_symlink(tmp_path: Path, capsys: Cap) -> None:
+    (tmp_path / "kept.mp4").write_bytes(b"a clip")
+    (tmp_path / "new.mp4").symlink_to(tmp_path / "kept.mp4")
+    assert main(["record", "--out", str(tmp_path / "new.mp4"), "--camera", "99"]) == 2
+    assert "symbolic link" in _one_line(capsys.readouterr().err)
+    assert (tmp_path / "kept.mp4").read_bytes() == b"a clip"
+
+
+# Hardening: #10's faults in `play` and `record`: numbers refused at
+# parse time, output paths checked before the match, SIGTERM under pygame, a folder given as the scoreboard.
+
+
+@pytest.mark.hardening
+@pytest.mark.parametrize("argv", [["record", "--out", "x.mp4", "--fps", "0"],
+                                  ["record", "--out", "x.mp4", "--seconds", "nan"],
+                                  ["replay", "clip.mp4", "--seed", "-2"]])
+def test_record_and_replay_numbers_are_refused_at_parse_time(argv: list[str],
+                                                             capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(argv) == 2
+    _one_line(capsys.readouterr().err)

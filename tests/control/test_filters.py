@@ -4,14 +4,19 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
+from gesture_gym.agents.ddpg import DDPG, DDPGConfig
 from gesture_gym.control import mappings
-from gesture_gym.control.calibration import default_calibration
+from gesture_gym.control.calibration import Calibrator, default_calibration
 from gesture_gym.control.filters import OneEuroFilter
+from gesture_gym.game.clock import StepClock
 
 FPS = 30.0
 
@@ -193,3 +198,66 @@ def _hand_with(mapping: str, feature: float) -> np.ndarray:
     hand = synthetic_hand(wrist=(0.5, 0.75), roll_rad=0.0, scale=0.15)
     hand[:, 0] += feature - palm_centre(hand)[0]
     return hand
+
+
+# Mutants: Tests written to kill the survivors of the mutation bench
+# (bench/mutation.py; the README lists the ones left, with why each is equivalent): settings' edges, defaults
+# a user relies on, shapes and clamps of the mapper, the choosers' lines, the continuous CartPole's spaces,
+# DDPG's refusals.
+
+
+@pytest.mark.mutant
+def test_one_euro_refuses_a_zero_speed_cutoff():
+    with pytest.raises(ValueError, match="d_cutoff > 0"):
+        OneEuroFilter(1.0, 0.0, d_cutoff=0.0)
+
+
+# Mutants: The refusals' words (killing the mutation bench's "error
+# message text" survivors): a user's flag error names the setting and its limit and ends "fix the mapper
+# setting"; a programmer's ValueError names what was given wrong. Each whole message is matched, case and all.
+
+
+def whole(message: str) -> str:
+    return "^" + re.escape(message) + "$"
+
+
+@pytest.mark.mutant
+def test_filter_calibrator_clock_and_ddpg_refusals_say_what_is_wrong():
+    with pytest.raises(ValueError, match=whole("One Euro needs min_cutoff > 0, d_cutoff > 0 and beta >= 0")):
+        OneEuroFilter(min_cutoff=0.0)
+    for kwargs in ({"seconds": 0.0}, {"min_span": 0.0}):
+        with pytest.raises(ValueError, match=whole("Calibrator needs seconds > 0 and min_span > 0")):
+            Calibrator(**kwargs)
+    with pytest.raises(ValueError, match=whole("no hand was seen while calibrating")):
+        Calibrator(1.0).result()
+    with pytest.raises(ValueError, match=whole("dt must be a positive number, got 0.0")):
+        StepClock(0.0)
+    with pytest.raises(ValueError, match=whole("DDPG needs a bounded continuous (Box) action space")):
+        DDPG(3, np.array([-np.inf]), np.array([1.0]), DDPGConfig(), np.random.default_rng(0))
+
+
+# Properties: #30: property-based tests (Hypothesis) over the pure parts:
+# the mapper, the One Euro filter, calibration, scoring and who won, the custom envs' step contract, the
+# results and session schemas. No exception but the documented ones; outputs finite and inside their spaces;
+# round trips exact.
+
+
+FAST = settings(max_examples=60, deadline=None, database=None,  # no .hypothesis/ folder in the checkout
+                suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+
+
+finite = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
+
+
+@pytest.mark.property
+@FAST
+@given(xs=st.lists(finite, min_size=1, max_size=60), gaps=st.lists(st.floats(1e-3, 1.0), min_size=60,
+                                                                        max_size=60),
+       cutoff=st.floats(0.01, 30.0), beta=st.floats(0.0, 5.0))
+def test_the_one_euro_filter_never_leaves_the_range_of_its_inputs(xs, gaps, cutoff, beta) -> None:
+    f, t = OneEuroFilter(cutoff, beta), 0.0
+    for x, gap in zip(xs, gaps, strict=False):
+        t += gap
+        y = f(x, t)
+        assert math.isfinite(y)
+        assert min(xs) - 1e-6 * (1 + abs(min(xs))) <= y <= max(xs) + 1e-6 * (1 + abs(max(xs)))

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from gesture_gym.control import geometry
-from gesture_gym.control.geometry import mirror, synthetic_hand
+from gesture_gym.control.geometry import mirror, openness, synthetic_hand
+from gesture_gym.control.mapper import GestureMapper, MapperConfig
 
 
 @pytest.mark.parametrize("degrees", [0, 45, -45, 90, -90, 135, -170])
@@ -90,3 +91,94 @@ def test_openness_fist_below_open_and_scale_and_roll_invariant() -> None:
 def test_bad_shape_is_rejected() -> None:
     with pytest.raises(ValueError, match="21"):
         geometry.roll(np.zeros((20, 3)))
+
+
+# Mutants: Tests written to kill the survivors of the mutation bench
+# (bench/mutation.py; the README lists the ones left, with why each is equivalent): settings' edges, defaults
+# a user relies on, shapes and clamps of the mapper, the choosers' lines, the continuous CartPole's spaces,
+# DDPG's refusals.
+
+
+def hand(x: float = 0.5, roll_deg: float = 0.0) -> np.ndarray:
+    h = geometry.synthetic_hand(wrist=(0.5, 0.75), roll_rad=math.radians(roll_deg), scale=0.15)
+    h[:, 0] += x - geometry.palm_centre(h)[0]
+    return h
+
+
+@pytest.mark.mutant
+@pytest.mark.parametrize("mapping", ["roll", "height", "openness"])
+def test_each_mapping_reads_its_own_feature_with_the_aspect(mapping):
+    h = hand(roll_deg=30.0)
+    m = GestureMapper(-1.0, 1.0, MapperConfig(mapping, aspect=1.7))
+    expected = {"roll": geometry.roll(h, 1.7), "height": geometry.height(h),
+                "openness": geometry.openness(h, 1.7)}[mapping]
+    assert m.feature(h) == pytest.approx(expected)
+    assert m.update(0.0, h).raw == pytest.approx(expected)
+
+
+@pytest.mark.mutant
+def test_geometry_takes_two_columns_and_a_degenerate_hand_has_no_roll():
+    h = hand(roll_deg=25.0)
+    assert geometry.roll(h[:, :2]) == pytest.approx(geometry.roll(h))
+    assert geometry.roll(np.full((21, 3), 0.5)) == 0.0
+
+
+@pytest.mark.mutant
+def test_the_synthetic_hand_is_a_rigid_upright_open_palm_by_default():
+    def dists(h):
+        xy = h[:, :2]
+        return np.linalg.norm(xy[:, None] - xy[None], axis=2)
+
+    upright = geometry.synthetic_hand()
+    assert geometry.roll(upright) == pytest.approx(0.0, abs=1e-9)
+    assert geometry.openness(upright) == 1.0
+    np.testing.assert_allclose(dists(geometry.synthetic_hand(roll_rad=0.7)), dists(upright), atol=1e-12)
+    np.testing.assert_allclose(geometry.synthetic_hand(open_=2.0), upright)
+    np.testing.assert_allclose(geometry.synthetic_hand(open_=-1.0), geometry.synthetic_hand(open_=0.0))
+    palm = np.linalg.norm(upright[9, :2] - upright[0, :2])
+    assert 0.1 < palm < 0.3  # scale 0.2 of the picture, not 1.2
+
+
+# Mutants: What the core group's mutation run left (bench/mutation.py
+# --group core): a picture or a video checked whole before it gets its name, the scoreboard's fallback board,
+# leagues and day, an env closed under a live window, the rate limit's edges, the mapper's refusals and
+# openness on a wide image, an episode cut by its time limit, CartPole drawn in human mode.
+
+
+@pytest.mark.mutant
+def test_openness_follows_the_image_aspect() -> None:
+    hand = geometry.synthetic_hand(roll_rad=0.8, open_=0.6)
+    wide = GestureMapper(-1.0, 1.0, MapperConfig(mapping="openness", aspect=16 / 9))
+    assert wide.feature(hand) == pytest.approx(geometry.openness(hand, 16 / 9))
+    assert abs(geometry.openness(hand, 16 / 9) - geometry.openness(hand, 1.0)) > 0.01
+
+
+# Edges: The edges of the control layer that the mutation bench
+# (bench/mutation.py) found untested: calibration's percentiles and both-sided span, its refusals, the
+# hysteresis lines themselves, the choosers' output type, openness at its ends, and mirroring.
+
+
+def test_openness_runs_from_0_for_a_fist_to_1_for_an_open_hand_and_no_further():
+    assert openness(synthetic_hand(open_=0.0)) == 0.0
+    assert openness(synthetic_hand(open_=1.0)) == 1.0
+    assert 0.3 < openness(synthetic_hand(open_=0.5)) < 0.7
+    from gesture_gym.control.geometry import FINGERTIPS, palm_centre
+
+    stretched, curled = synthetic_hand(open_=1.0), synthetic_hand(open_=0.0)
+    centre = np.array(palm_centre(stretched))
+    tips = list(FINGERTIPS)
+    stretched[tips, :2] = centre + 3.0 * (stretched[tips, :2] - centre)  # past the open pose
+    curled[tips, :2] = np.array(palm_centre(curled))  # tighter than a fist
+    assert openness(stretched) == 1.0 and openness(curled) == 0.0
+    collapsed = np.zeros((21, 3))
+    assert openness(collapsed) == 0.0  # no palm to measure: closed, not open
+
+
+def test_mirror_flips_x_about_the_centre_and_returns_floats():
+    hand = synthetic_hand(wrist=(0.3, 0.6), roll_rad=math.radians(30)).astype(np.float32)
+    m = mirror(hand)
+    assert m.dtype == np.float64
+    np.testing.assert_allclose(m[:, 0], 1.0 - hand[:, 0], atol=1e-7)
+    np.testing.assert_array_equal(m[:, 1:], hand[:, 1:])
+    m[0, 0] = 9.0
+    assert hand[0, 0] != 9.0  # a copy, not a view

@@ -10,7 +10,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from gesture_gym.control import mappings
+from gesture_gym.control import geometry, mappings
 from gesture_gym.control.calibration import Calibration, Calibrator
 from gesture_gym.control.geometry import palm_centre, synthetic_hand
 from gesture_gym.control.mapper import GestureMapper, MapperConfig, clip_action, dead_zone
@@ -325,3 +325,102 @@ def test_hysteresis_does_not_chatter() -> None:
     assert h.centred and not (h(0.5), h.centred)[1]
     with pytest.raises(ValueError):
         Hysteresis(on=0.1, off=0.2)
+
+
+# Mutants: Tests written to kill the survivors of the mutation bench
+# (bench/mutation.py; the README lists the ones left, with why each is equivalent): settings' edges, defaults
+# a user relies on, shapes and clamps of the mapper, the choosers' lines, the continuous CartPole's spaces,
+# DDPG's refusals.
+
+
+def hand(x: float = 0.5, roll_deg: float = 0.0) -> np.ndarray:
+    h = geometry.synthetic_hand(wrist=(0.5, 0.75), roll_rad=math.radians(roll_deg), scale=0.15)
+    h[:, 0] += x - geometry.palm_centre(h)[0]
+    return h
+
+
+@pytest.mark.mutant
+@pytest.mark.parametrize(("kwargs", "ok"), [
+    ({"grace": 0.0}, True), ({"ease": 0.0}, True), ({"grace": -0.1}, False), ({"ease": -0.1}, False),
+    ({"max_rate": 0.5}, True), ({"max_rate": 0.0}, False), ({"min_cutoff": 0.5}, True),
+    ({"min_cutoff": 0.0}, False), ({"beta": 0.0}, True), ({"beta": 0.5}, True), ({"beta": -0.1}, False),
+    ({"aspect": 0.0}, False), ({"aspect": 0.5}, True),
+])
+def test_mapper_settings_edges(kwargs, ok):
+    if ok:
+        MapperConfig(**kwargs)
+    else:
+        with pytest.raises(UserError, match=r": fix the mapper setting$"):
+            MapperConfig(**kwargs)
+
+
+@pytest.mark.mutant
+def test_an_unknown_mapping_lists_the_choices():
+    choices = "choose one of roll, position, height, openness"
+    with pytest.raises(UserError, match=f"unknown mapping 'wave': {choices}"):
+        MapperConfig(mapping="wave")
+
+
+@pytest.mark.mutant
+def test_clip_action_without_time_does_not_move_and_clamps_both_ends():
+    assert clip_action(1.0, -1.0, 1.0, last=0.25, max_rate=2.0)[()] == 0.25  # dt defaults to 0
+    assert clip_action(-5.0, -2.0, 2.0)[()] == -2.0 and clip_action(5.0, -2.0, 2.0)[()] == 2.0
+    assert clip_action(np.array([-3.0, 3.0]), np.array([-1.0, 0.0]), np.array([1.0, 2.0])).tolist() == [-1, 2]
+
+
+@pytest.mark.mutant
+def test_mapper_spaces_broadcast_and_are_checked():
+    assert GestureMapper(np.array([-1.0, -2.0]), 3.0).to_action(0.0).tolist() == [1.0, 0.5]
+    assert GestureMapper(-1.0, np.array([1.0, 3.0])).to_action(1.0).tolist() == [1.0, 3.0]
+    assert GestureMapper(0.5, 0.5).to_action(0.3).tolist() == 0.5  # a fixed action is allowed
+    for low, high in ((-1.0, math.inf), (-math.inf, 1.0), (1.0, -1.0)):
+        with pytest.raises(ValueError):
+            GestureMapper(low, high)
+
+
+@pytest.mark.mutant
+def test_recalibrating_while_tracking_restarts_the_roll_cleanly():
+    m = GestureMapper(-1.0, 1.0, MapperConfig("roll", dead_zone=0.0))
+    for i in range(10):
+        m.update(i / 30, hand(roll_deg=10.0))
+    m.calibrate(Calibration(neutral=math.radians(10.0), span=math.radians(20.0)))
+    assert m.update(10 / 30, hand(roll_deg=20.0)).value == pytest.approx(0.5, abs=1e-6)
+    assert m.calibrator().seconds == 3.0
+
+
+@pytest.mark.mutant
+def test_the_first_frame_is_not_rate_limited_and_late_frames_do_not_widen_the_limit():
+    m = GestureMapper(-1.0, 1.0, MapperConfig("position", Calibration(0.5, 0.25), dead_zone=0.0, max_rate=1.0))
+    assert m.update(1.0, hand(x=0.7)).value == pytest.approx(0.8, abs=1e-6)
+    m.update(0.5, hand(x=0.3))  # a frame from the past: nothing may move
+    out = m.update(1.05, hand(x=0.3))
+    assert out.value >= 0.8 - 1.0 * 0.05 - 1e-9
+
+
+@pytest.mark.mutant
+def test_landmarks_with_two_columns_count_and_a_missing_depth_does_not_lose_the_hand():
+    m = GestureMapper(-1.0, 1.0, MapperConfig("position", Calibration(0.5, 0.25), dead_zone=0.0))
+    assert m.update(0.0, hand(x=0.6)[:, :2]).state == "tracking"
+    h = hand(x=0.6)
+    h[:, 2] = np.nan
+    assert m.update(0.1, h).state == "tracking"
+
+
+@pytest.mark.mutant
+def test_the_filter_input_is_held_just_past_full_output():
+    m = GestureMapper(-1.0, 1.0, MapperConfig("position", Calibration(0.5, 0.25), dead_zone=0.05, gain=2.0))
+    for i in range(30):
+        m.update(i / 30, hand(x=0.99))  # x = 2 spans past neutral
+    bound = 0.05 + (1 - 0.05) / 2.0 + 0.25
+    assert m._filter.value == pytest.approx(bound, abs=1e-3)
+    for i in range(30, 90):
+        m.update(i / 30, hand(x=0.01))
+    assert m._filter.value == pytest.approx(-bound, abs=1e-3)
+
+
+@pytest.mark.mutant
+def test_at_exactly_the_grace_the_hand_is_still_held():
+    m = GestureMapper(-1.0, 1.0, MapperConfig("position", Calibration(0.5, 0.25), dead_zone=0.0, grace=0.25))
+    m.update(1.0, hand(x=0.6))
+    assert m.update(1.25, None).state == "holding"
+    assert m.update(1.26, None).state == "lost"

@@ -84,3 +84,79 @@ def test_hand_controller_uses_three_way_for_acrobot_and_two_way_for_cartpole():
     two = HandController(envs.get_spec("cartpole-discrete"), gym.spaces.Discrete(2))
     assert isinstance(three.hysteresis, ThreeWay) and isinstance(two.hysteresis, Hysteresis)
     assert HandController(envs.get_spec("acrobot"), envs.make("acrobot").action_space).hysteresis is None
+
+
+# Mutants: Tests written to kill the survivors of the mutation bench
+# (bench/mutation.py; the README lists the ones left, with why each is equivalent): settings' edges, defaults
+# a user relies on, shapes and clamps of the mapper, the choosers' lines, the continuous CartPole's spaces,
+# DDPG's refusals.
+
+
+@pytest.mark.mutant
+def test_chooser_bands_may_touch_zero_and_each_other_and_start_centred():
+    Hysteresis(on=0.2, off=0.0)
+    Hysteresis(on=0.2, off=0.2)
+    with pytest.raises(ValueError, match="Hysteresis needs 0 <= off <= on < 1"):
+        Hysteresis(on=0.1, off=0.2)
+    h = Hysteresis()
+    h(0.9)
+    h.reset()
+    assert h.centred is True and h.choice is None
+
+
+@pytest.mark.mutant
+def test_three_way_lines_are_exact():
+    t = ThreeWay()  # on 0.4, off 0.2, first-call boundaries at +/-0.3
+    assert t(0.3) == 1 and ThreeWay()(-0.3) == 1 and ThreeWay()(0.3001) == 2 and ThreeWay()(-0.3001) == 0
+    assert t(0.4) == 1 and t(0.4001) == 2
+    assert t(0.2) == 2 and t(0.1999) == 1
+    assert t(-0.4) == 1 and t(-0.4001) == 0
+    assert t(-0.2) == 0 and t(-0.1999) == 1
+
+
+# Mutants: Tests written for the mutation bench's survivors in
+# gesture_gym/envs (the registry, Competence, EnvSpec, the choosers, the checked env of a policy file,
+# continuous Acrobot): values by hand, refusals word for word, and Gymnasium's own Acrobot-v1 as the reference
+# of the wrapped one.
+
+
+@pytest.mark.mutant
+def test_a_first_value_of_zero_pushes_right() -> None:
+    assert Hysteresis()(0.0) == 1 and Hysteresis()(-1e-9) == 0
+
+
+@pytest.mark.mutant
+def test_a_first_value_on_a_three_way_boundary_is_the_middle() -> None:
+    # on 0.5, off 0.25: the zones meet at +/-0.375 exactly
+    assert ThreeWay(0.5, 0.25)(0.375) == 1 and ThreeWay(0.5, 0.25)(-0.375) == 1
+    assert ThreeWay(0.5, 0.25)(0.376) == 2 and ThreeWay(0.5, 0.25)(-0.376) == 0
+
+
+@pytest.mark.mutant
+def test_choices_over_values_are_int64_even_for_none() -> None:
+    assert Hysteresis().over(np.array([])).dtype == np.int64
+    assert ThreeWay().over([]).dtype == np.int64
+    assert ThreeWay().over(np.array([[0.9], [0.1], [-0.9]])).tolist() == [2, 1, 0]
+
+
+# Edges: The edges of the control layer that the mutation bench
+# (bench/mutation.py) found untested: calibration's percentiles and both-sided span, its refusals, the
+# hysteresis lines themselves, the choosers' output type, openness at its ends, and mirroring.
+
+
+def test_hysteresis_switches_only_past_the_line_not_on_it():
+    h = Hysteresis()  # on 0.2, off 0.1 (README: switching only past +/-0.2)
+    assert h(-0.5) == 0
+    assert h(0.2) == 0  # on the line: kept
+    assert h(0.2001) == 1
+    assert h(-0.2) == 1
+    assert h(-0.2001) == 0
+    h(0.1)
+    assert h.centred  # |value| <= off is the centre band, the line included
+    h(0.1001)
+    assert not h.centred
+
+
+def test_choices_come_out_as_integers():
+    out = Hysteresis().over([0.5, -0.5, 0.0])
+    assert out.dtype == np.int64 and out.tolist() == [1, 0, 0]

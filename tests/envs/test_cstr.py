@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import itertools
 import math
+import re
 import warnings
 
 import numpy as np
@@ -218,3 +220,157 @@ def test_the_arena_paces_it_at_render_fps():
     from gesture_gym.envs import step_period
 
     assert step_period(envs.make("cstr")) == pytest.approx(1.0 / 20.0)
+
+
+# Mutants: Tests written for the mutation bench's survivors in
+# gesture_gym/envs (the CSTR and the HVAC building model): a seed's round is the same round in every version,
+# the coolant's action scale, the steady state with every gain, the renderer's life cycle.
+
+
+def plateaus(sp: np.ndarray, hold: int = 20) -> list[float]:
+    """The setpoint values held for `hold` steps or more, in order."""
+    out: list[float] = []
+    run = 1
+    for k in range(1, len(sp)):
+        run = run + 1 if sp[k] == sp[k - 1] else 1
+        if run == hold and (not out or out[-1] != sp[k]):
+            out.append(float(sp[k]))
+    return out
+
+
+def _draws_in_human_mode(env, size: tuple[int, int] | None = None) -> None:
+    """`env` in human mode opens a window on reset, redraws it on every step, closes it on close."""
+    import pygame
+
+    env.reset(seed=2)
+    screen = pygame.display.get_surface()
+    assert screen is not None and (size is None or screen.get_size() == size)
+    before = pygame.surfarray.array3d(screen).copy()
+    for _ in range(3):  # each one shown at the env's own fps
+        env.step(np.array([1.0], np.float32))
+    assert not np.array_equal(pygame.surfarray.array3d(pygame.display.get_surface()), before)
+    env.close()
+    assert not pygame.display.get_init()
+
+
+@pytest.mark.mutant
+def test_a_seeds_setpoints_are_the_same_in_every_version():
+    # the scoreboard ranks scores by env and seed: a seed must stay the same round
+    sp = setpoint_schedule(np.random.default_rng(0), 800, 0.01)
+    assert [round(float(sp[k]), 6) for k in (0, 150, 300, 450, 799)] == [
+        326.369617, 326.369617, 360.663512, 345.05477, 362.870214]
+    obs, info = CSTREnv().reset(seed=0)
+    assert (round(info["Ca"], 9), round(info["T"], 9)) == (0.885217701, 323.118720283)
+    assert obs == pytest.approx([0.8852177, -0.5376256, -0.5918053])
+
+
+@pytest.mark.mutant
+def test_schedules_hold_plateaus_one_in_the_unstable_band():
+    lengths = set()
+    for seed in range(300):
+        values = plateaus(setpoint_schedule(np.random.default_rng(seed), 800, 0.01))
+        lengths.add(len(values))  # four, or three when the 8 minutes end before the fourth
+        assert 320.0 <= values[0] <= 330.0, seed
+        assert any(345.0 <= v <= 365.0 for v in values[1:]), seed
+        assert all(10.0 - 1e-9 <= abs(b - a) <= 35.0 + 1e-9 for a, b in itertools.pairwise(values)), seed
+    assert lengths == {3, 4}
+
+
+@pytest.mark.mutant
+def test_the_coolant_maps_onto_the_action_box_and_is_clipped_to_it():
+    assert [tc_to_action(tc) for tc in (250.0, 275.0, 300.0, 312.5, 350.0)] == [-1.0, -0.5, 0.0, 0.25, 1.0]
+    assert tc_to_action(100.0) == -1.0 and tc_to_action(500.0) == 1.0
+
+
+@pytest.mark.mutant
+def test_render_without_a_mode_warns_and_a_closed_env_draws_again():
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        assert CSTREnv().render() is None
+    said = 'WARN: render() without a render_mode: make the env with render_mode="rgb_array"'
+    assert any(re.search(re.escape(said) + r"(\x1b\[0m)?$", str(w.message)) for w in seen)
+    env = CSTREnv(render_mode="rgb_array", trend_steps=50)
+    env.reset(seed=1)
+    for _ in range(3):
+        env.step(np.zeros(1, np.float32))
+    snap = env.snapshot()
+    assert snap.capacity == 50 and snap.history.shape == (4, 4) and snap.steps == 3
+    first = env.render()
+    env.close()
+    again = env.render()  # closing frees the window; drawing again makes a new one
+    assert again.shape == first.shape and np.array_equal(again, first)
+    env.close()
+
+
+@pytest.mark.mutant
+def test_a_cstr_start_is_near_the_stable_steady_state():
+    env = CSTREnv()
+    starts = np.array([[i["Ca"], i["T"]] for i in (env.reset(seed=s)[1] for s in range(200))])
+    assert starts[:, 0].min() >= 0.877 - 0.03 and starts[:, 0].max() <= 0.877 + 0.03
+    assert starts[:, 1].min() >= 324.5 - 3.0 and starts[:, 1].max() <= 324.5 + 3.0
+    assert np.ptp(starts[:, 0]) > 0.05 and np.ptp(starts[:, 1]) > 5.0  # spread over the whole range
+
+
+@pytest.mark.mutant
+def test_given_setpoints_one_value_or_one_per_step_and_the_last_one_holds():
+    env = CSTREnv(episode_steps=5)
+    _, info = env.reset(seed=0, options={"setpoints": 340.0})
+    assert info["T_setpoint"] == 340.0 and list(env.setpoints) == [340.0] * 5
+    env.reset(seed=0, options={"setpoints": [330.0, 335.0, 340.0]})
+    seen = [env.step(np.zeros(1, np.float32))[4]["T_setpoint"] for _ in range(5)]
+    assert seen == [335.0, 340.0, 340.0, 340.0, 340.0]  # after the schedule its last value holds
+    env.reset(seed=0, options={"setpoints": 330.0})
+    assert env.snapshot().steps == 0 and env.setpoint == 330.0  # a reset starts the count again
+
+
+@pytest.mark.mutant
+def test_each_step_reports_the_reactor_in_info_and_the_observation():
+    env = CSTREnv()
+    env.reset(seed=3, options={"state": (0.6, 340.0), "setpoints": 355.0})
+    obs, _, _, _, info = env.step(np.array([-0.5], np.float32))
+    assert set(info) == {"Ca", "T", "Tc", "T_setpoint"} and info["Tc"] == 275.0
+    assert info["T_setpoint"] == 355.0
+    assert obs == pytest.approx([info["Ca"], (info["T"] - 350.0) / 50.0, 0.1], rel=1e-6)
+    hot, _ = env.reset(options={"state": (0.1, 460.0), "setpoints": 350.0})
+    cold, _ = env.reset(options={"state": (0.9, 200.0), "setpoints": 350.0})
+    assert hot[1] == 2.0 and cold[1] == -2.0  # clipped to the observation box
+
+
+@pytest.mark.mutant
+def test_a_runaway_step_stops_at_the_first_substep_past_400_k():
+    from gesture_gym.envs.cstr import rk4_step
+
+    env = CSTREnv()
+    env.reset(options={"state": (0.5, 399.0), "setpoints": 350.0})
+    ca0, t0 = env.ca, env.t
+    _, reward, terminated, _, info = env.step(np.array([1.0], np.float32))
+    first = rk4_step(ca0, t0, 350.0, env.step_minutes / env.substeps)
+    assert first[1] >= 400.0 and terminated and reward == 0.0
+    assert info["T"] == first[1]  # not integrated on past the runaway
+
+
+@pytest.mark.mutant
+def test_human_mode_draws_on_reset_and_on_every_step():
+    _draws_in_human_mode(CSTREnv(render_mode="human"), (960, 540))
+
+
+@pytest.mark.mutant
+def test_the_reward_fades_quadratically_from_385_k_to_the_runaway():
+    from gesture_gym.envs.cstr import tracking_reward
+
+    on_target = [tracking_reward(t, t) for t in (385.0, 392.5, 397.0, 400.0)]
+    assert on_target == pytest.approx([1.0, 0.75, 0.36, 0.0])
+    assert tracking_reward(410.0, 400.0) == 0.0  # past the runaway: nothing, never below
+
+
+@pytest.mark.mutant
+def test_the_cstr_spaces_and_its_refusal_of_a_render_mode():
+    import gymnasium as gym
+
+    env = CSTREnv()
+    assert env.action_space == gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+    obs_space = env.observation_space
+    assert obs_space.dtype == np.float32 and obs_space.shape == (3,)
+    assert list(obs_space.low) == [0.0, -2.0, -1.0] and list(obs_space.high) == [1.0, 2.0, 1.0]
+    with pytest.raises(ValueError, match=r"^render_mode must be one of \['human', 'rgb_array'\]$"):
+        CSTREnv(render_mode="ascii")

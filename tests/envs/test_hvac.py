@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import warnings
 
 import numpy as np
@@ -240,3 +241,147 @@ def test_a_recorded_hand_replays_on_hvac(tmp_path, demo_clip, model_path) -> Non
     steps = saved["steps"]
     assert len(steps) > 20 and all(-1.0 <= s["action"][0] <= 1.0 for s in steps)
     assert any(s["hand"] for s in steps) and len({round(s["action"][0], 3) for s in steps}) > 3
+
+
+# Mutants: Tests written for the mutation bench's survivors in
+# gesture_gym/envs (the CSTR and the HVAC building model): a seed's round is the same round in every version,
+# the coolant's action scale, the steady state with every gain, the renderer's life cycle.
+
+
+def _draws_in_human_mode(env, size: tuple[int, int] | None = None) -> None:
+    """`env` in human mode opens a window on reset, redraws it on every step, closes it on close."""
+    import pygame
+
+    env.reset(seed=2)
+    screen = pygame.display.get_surface()
+    assert screen is not None and (size is None or screen.get_size() == size)
+    before = pygame.surfarray.array3d(screen).copy()
+    for _ in range(3):  # each one shown at the env's own fps
+        env.step(np.array([1.0], np.float32))
+    assert not np.array_equal(pygame.surfarray.array3d(pygame.display.get_surface()), before)
+    env.close()
+    assert not pygame.display.get_init()
+
+
+@pytest.mark.mutant
+def test_an_hvac_step_is_its_substeps_each_at_its_own_time():
+    from gesture_gym.envs.hvac import HVACEnv
+
+    whole, halves = HVACEnv(step_minutes=5.0, substeps=2), HVACEnv(step_minutes=2.5, substeps=1)
+    for env in (whole, halves):
+        env.reset(seed=4, options={"state": (14.0, 13.5)})  # under the night band: discomfort
+    for _ in range(3):  # heat pump off: the same RK4 stages at the same times either way
+        _, r, _, _, info = whole.step(np.zeros(1, np.float32))
+        parts = [halves.step(np.zeros(1, np.float32))[4] for _ in range(2)]
+        assert (whole.t_in, whole.t_m) == pytest.approx((halves.t_in, halves.t_m), abs=1e-11)
+        assert info["discomfort_kh"] == pytest.approx(sum(p["discomfort_kh"] for p in parts), abs=1e-12)
+        assert info["discomfort_kh"] > 0.0 and r == pytest.approx(-info["discomfort_kh"])
+        # each substep adds its K below the band times its hours: (16 - T_in) * 150 s / 3600
+        assert parts[1]["discomfort_kh"] == pytest.approx((16.0 - parts[1]["T_in"]) * 150.0 / 3600.0, rel=1e-12)
+
+
+@pytest.mark.mutant
+def test_the_hvac_rk4_converges_to_a_fine_integration():
+    from gesture_gym.envs.hvac import HVACEnv
+
+    def run(substeps: int) -> np.ndarray:
+        env = HVACEnv(substeps=substeps)
+        env.reset(seed=6, options={"state": (14.0, 12.0)})
+        for k in range(36):  # three hours, heating and cooling by turns
+            env.step(np.array([0.6 if k % 7 else -0.4], np.float32))
+        return np.array([env.t_in, env.t_m])
+
+    assert np.abs(run(2) - run(32)).max() < 1e-5  # 1.4e-6 K: fourth order on a 150 s substep
+
+
+@pytest.mark.mutant
+def test_hvac_human_mode_draws_on_reset_and_on_every_step():
+    from gesture_gym.envs.hvac import HVACEnv
+
+    _draws_in_human_mode(HVACEnv(render_mode="human"))
+
+
+@pytest.mark.mutant
+def test_the_hvac_picture_gets_the_days_length_and_trend_span_and_a_closed_env_draws_again():
+    from gesture_gym.envs.hvac import HVACEnv
+
+    for days in (1, 2):
+        env = HVACEnv(days=days)
+        env.reset(seed=0)
+        snap = env.snapshot()
+        assert snap["hours"] == 24.0 * days and snap["trend_capacity"] == 288
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        assert HVACEnv().render() is None
+    said = 'WARN: render() without a render_mode: make the env with render_mode="rgb_array"'
+    assert any(re.search(re.escape(said) + r"(\x1b\[0m)?$", str(w.message)) for w in seen)
+    env = HVACEnv(render_mode="rgb_array")
+    env.reset(seed=1)
+    first = env.render()
+    env.close()
+    assert np.array_equal(env.render(), first)
+    env.close()
+
+
+@pytest.mark.mutant
+def test_the_hvac_settings_and_spaces():
+    import gymnasium as gym
+
+    from gesture_gym.envs.hvac import HVACEnv
+
+    for kwargs in ({"days": 1, "step_minutes": 0.5, "substeps": 1}, {"days": 2, "step_minutes": 30.0}):
+        HVACEnv(**kwargs)
+    HVACEnv(substeps=100)
+    refusal = r"^days must be 1 or 2, step_minutes 0\.5-30, substeps 1-100$"
+    for kwargs in ({"days": 3}, {"days": 0}, {"step_minutes": 0.49}, {"step_minutes": 30.5}, {"substeps": 0},
+                   {"substeps": 101}):
+        with pytest.raises(ValueError, match=refusal):
+            HVACEnv(**kwargs)
+    with pytest.raises(ValueError, match=r"^render_mode must be one of \['human', 'rgb_array'\]$"):
+        HVACEnv(render_mode="ascii")
+    env = HVACEnv()
+    assert env.action_space == gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+    assert list(env.observation_space.high) == [3.0, 3.0, 3.0, 1.0, 1.0, 1.0, 1.0]
+    assert list(env.observation_space.low) == [-3.0, -3.0, -3.0, -1.0, -1.0, 0.0, 0.0]
+
+
+@pytest.mark.mutant
+def test_an_hvac_day_starts_seeded_with_the_heat_pump_idle():
+    from gesture_gym.envs.hvac import HVACEnv
+
+    env = HVACEnv()
+    _, info = env.reset(seed=0)
+    assert (round(info["T_in"], 9), round(info["T_m"], 9)) == (18.923341355, 18.237799371)
+    for key in ("power_kw", "heat_kw", "energy_kwh", "cost", "discomfort_kh"):
+        assert info[key] == 0.0, key
+    first = env.snapshot()["history"]
+    assert first == [(0.0, info["T_in"], info["T_out"], 16.0, 28.0, 0.12, 0.0)]
+    starts = np.array([[i["T_in"], i["T_in"] - i["T_m"]] for i in (env.reset(seed=s)[1] for s in range(200))])
+    assert starts[:, 0].min() >= 15.0 and starts[:, 0].max() <= 19.0 and np.ptp(starts[:, 0]) > 3.5
+    assert starts[:, 1].min() >= 0.0 and starts[:, 1].max() <= 1.0 and np.ptp(starts[:, 1]) > 0.9
+
+
+@pytest.mark.mutant
+def test_the_hvac_observation_on_the_second_day_is_as_the_manual_states():
+    import math
+
+    from gesture_gym.envs.hvac import HVACEnv
+
+    env = HVACEnv(days=2)
+    env.reset(seed=3)
+    for _ in range(30 * 12):  # to 06:00 on the second day
+        obs, _, _, _, info = env.step(np.array([0.2], np.float32))
+    h = info["hour"]
+    assert h == pytest.approx(30.0)
+    expected = [(info["T_in"] - 22) / 10, (info["T_m"] - 22) / 10, (info["T_out"] - 10) / 20,
+                math.sin(2 * math.pi * h / 24), math.cos(2 * math.pi * h / 24), 0.0, 0.12 / 0.36]
+    assert obs == pytest.approx(expected, abs=1e-6)
+
+
+@pytest.mark.mutant
+def test_the_hvac_observation_is_clipped_to_its_box():
+    from gesture_gym.envs.hvac import HVACEnv
+
+    hot, _ = HVACEnv().reset(seed=0, options={"state": (60.0, 60.0)})
+    cold, _ = HVACEnv().reset(seed=0, options={"state": (-20.0, -20.0)})
+    assert list(hot[:2]) == [3.0, 3.0] and list(cold[:2]) == [-3.0, -3.0]

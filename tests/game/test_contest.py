@@ -2,15 +2,23 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from gesture_gym.agents.delay import DelayedActor
 from gesture_gym.cli import main
 from gesture_gym.errors import UserError
 from gesture_gym.game import ladder
-from gesture_gym.game.contest import Contest, contest_opponent, delayed, reset_agent
+from gesture_gym.game.contest import (
+    Contest,
+    contest_opponent,
+    delayed,
+    policy_delay,
+    reset_agent,
+)
 from gesture_gym.game.fair import FAIR_MS, agent_delay_ms, fair_steps
 from gesture_gym.game.opponents import Opponent
 
@@ -96,3 +104,65 @@ def test_a_delay_picks_the_agent_trained_nearest_it(delay_trained_folder: Path, 
     assert "sees" not in shipped.note
     with pytest.raises(UserError, match="--agent-delay 300"):  # a --policy given is not swapped
         contest_opponent("pendulum", Contest(None, 200.0), str(slow))
+
+
+# Mutants: Tests written for the mutation bench's survivors in
+# gesture_gym/game/contest.py: the shipped ladder's levels as the screen names them, a delay in ms and the
+# fair policies trained under one, and the policy whose critic draws Pendulum's value map. The reference is
+# the shipped files' own JSON.
+
+
+OBS = np.array([0.3, 0.95, 0.1], np.float32)
+
+
+def ladder_json(env: str) -> dict:
+    return json.loads((ladder.ladder_dir() / f"{env}.json").read_text())
+
+
+def message(call, *args, **kwargs) -> str:
+    with pytest.raises(UserError) as info:
+        call(*args, **kwargs)
+    return str(info.value)
+
+
+def probe() -> tuple[Opponent, list[np.ndarray]]:
+    seen: list[np.ndarray] = []
+    return Opponent("probe", lambda o: seen.append(np.array(o)) or np.zeros(1, np.float32), "a note"), seen
+
+
+@pytest.mark.mutant
+def test_a_shipped_ladder_level_named_as_its_json_has_it():
+    levels = ladder_json("pendulum")["levels"]
+    first, top = levels[0], max(lv["level"] for lv in levels)
+    assert top == 5
+    opp, lv = contest_opponent("pendulum", Contest(level=1))
+    assert opp.name == "agent level 1" and lv.policy.name == first["policy"]
+    assert opp.note == (f"level 1 of {top}: score {first['score']:.0f}/100, after {first['episode']} "
+                        "training episodes")
+    gentle, _ = contest_opponent("pendulum-gentle", Contest(level=1))
+    assert gentle.note == opp.note + " (trained on pendulum)"
+    assert message(contest_opponent, "pendulum", Contest(level=1), "x.pt") == \
+        "give --policy or --agent-level, not both"
+
+
+@pytest.mark.mutant
+def test_a_policy_trained_under_a_delay_is_given_the_actions_in_flight():
+    base, seen = probe()
+    opp = delayed(base, "pendulum", 50.0, 1)
+    assert isinstance(opp.act, DelayedActor) and opp.act.augmented and opp.act.steps == 1
+    opp.act(OBS)
+    np.testing.assert_array_equal(seen[-1], [*OBS, 0.0])  # the neutral torque in flight at the start
+    opp.act(2 * OBS)
+    np.testing.assert_array_equal(seen[-1], [*OBS, 0.0])  # a step late; the last action was the probe's 0
+    plain, seen = probe()
+    opp = delayed(plain, "pendulum", 50.0)
+    opp.act(OBS)
+    assert seen[-1].shape == (3,) and not opp.act.augmented
+    reset_agent(lambda o: o)  # an agent without a memory: nothing to forget, no error
+
+
+@pytest.mark.mutant
+def test_a_cleanrl_file_in_a_contest_plays_the_env_named(cleanrl):
+    assert policy_delay(str(cleanrl), "pendulum") == 0
+    opp, _ = contest_opponent("pendulum-gentle", Contest(), str(cleanrl))
+    assert (opp.name, opp.trained_env) == ("CleanRL DDPG agent", "pendulum-gentle")

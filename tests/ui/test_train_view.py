@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+import os
+import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pygame
+import pytest
 
 from gesture_gym.agents.ddpg import DDPGConfig
 from gesture_gym.agents.train import Trainer
@@ -50,3 +55,34 @@ def test_watch_trains_the_same_as_without(tmp_path: Path) -> None:
     assert [s.ret for s in a.history] == [s.ret for s in b.history]
     np.testing.assert_array_equal(a.agent.actor.flat, b.agent.actor.flat)
     assert isinstance(a.config, DDPGConfig)
+
+
+# Hardening: #10's faults in `train`, `eval` and `cameras`: each
+# refused with one line and exit 2, before work.
+
+
+def _need_root_tool(tool: str) -> None:
+    if os.geteuid() != 0 or shutil.which(tool) is None:
+        pytest.skip(f"needs root and {tool} to cause the fault (CI runs as root)")
+
+
+
+
+@pytest.mark.hardening
+def test_a_picture_cut_short_by_a_full_disk_is_not_kept(tmp_path: Path) -> None:
+    """Class 2: SDL writes a PNG on a full disk without a word; the curve (and every PNG the app
+    saves) is checked whole before it gets its name."""
+    _need_root_tool("unshare")
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    code = ("import numpy as np; from gesture_gym.ui.train_view import save_curve; "
+            "r = list(np.random.default_rng(0).normal(-500, 300, 400)); "
+            "save_curve('disk/curve.png', r, r, 'noise to fill the picture')")
+    script = (f"mount -t tmpfs -o size=16k tmpfs {disk} && cd {tmp_path} && "
+              f"SDL_VIDEODRIVER=dummy {sys.executable} -c \"{code}\"; echo rc=$?; ls -A disk")
+    r = subprocess.run(["unshare", "-m", "sh", "-c", script], text=True, capture_output=True,
+                       timeout=120)
+    if "rc=" not in r.stdout:
+        pytest.skip(f"cannot mount a tmpfs here: {r.stderr.strip()}")
+    assert "could not be written completely" in r.stderr
+    assert r.stdout.split("rc=", 1)[1].split()[1:] == []  # no curve.png, no temp file
