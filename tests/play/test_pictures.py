@@ -7,9 +7,9 @@ import json
 import numpy as np
 import pygame
 import pytest
-from test_game_support import key, make_game, screen, ticks
 
 from gesture_gym.ui.round_plots import trajectory_surface
+from tests.game_kit import key, make_game, screen, ticks
 
 
 @pytest.fixture(autouse=True)

@@ -7,9 +7,9 @@ import json
 
 import pygame
 import pytest
-from test_game_support import key, make_game, screen, ticks
 
 from gesture_gym.play.report import entries, report
+from tests.game_kit import key, make_game, screen, ticks
 
 
 @pytest.fixture(autouse=True)
