@@ -1,8 +1,7 @@
 """Training until competent (#17): validate every few episodes on seeds apart from the evaluation's
 and stop when the env's target (its EnvSpec's `competence`) is met or the time budget runs out.
 
-`class_config(env)` gives the in-class settings, what each env needs to learn within a lesson: they
-live in the env's registry entry (its EnvSpec's `competence.settings`), beside its target.
+`class_config(env)` holds the in-class settings: what each env needs to learn within a lesson.
 """
 
 from __future__ import annotations
@@ -16,16 +15,28 @@ from gesture_gym.agents.ddpg import DDPGConfig
 from gesture_gym.agents.targets import target_of, validate
 from gesture_gym.agents.train import EpisodeStats, Trainer
 from gesture_gym.agents.training.callbacks import Callback
-from gesture_gym.agents.training.config import DEFAULT_BUDGET
 from gesture_gym.envs import Competence, get_spec
 from gesture_gym.errors import UserError
 
+DEFAULT_BUDGET = 60.0  # seconds: a lesson-sized wait
 MAX_EPISODES = 100_000  # an in-class run ends on its target or its budget, not on a count
 
+# In-class settings by env family (measured with bench/competence.py; README "Train until
+# competent"): the rest are DDPGConfig's defaults, the source page's.
+CLASS_SETTINGS: dict[str, dict[str, Any]] = {
+    "pendulum": {"warmup_steps": 2000},
+    # bench/competence.py: 5 of 5 seeds competent, median 22 s, worst 30 s of CPU
+    "cartpole": {"warmup_steps": 1000, "hidden": (64, 64), "noise": 0.3, "updates_per_step": 2},
+    "cstr": {},
+    "acrobot": {},
+    "mountaincar": {"noise": 3.0},
+}
+
+
 def class_settings(env_name: str) -> dict[str, Any]:
-    """The in-class DDPG settings of an env: its competence target's (presets share their family's)."""
-    target = get_spec(env_name).competence
-    return dict(target.settings) if target is not None else {}
+    """The in-class DDPG settings of an env (its family's: cartpole-gentle uses cartpole's)."""
+    name = get_spec(env_name).name
+    return dict(CLASS_SETTINGS.get(name, CLASS_SETTINGS.get(name.split("-")[0], {})))
 
 
 def class_config(env_name: str, **overrides: Any) -> DDPGConfig:

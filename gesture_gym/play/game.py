@@ -145,8 +145,8 @@ class GameApp:
         matched = matched_level(s) if level is None and s.match.finished else None
         if matched is not None:  # after a match: the agent predicted nearest an even match,
             s.opts = replace(s.opts, agent_delay_ms=matched.delay_ms)  # with its handicap
-        if matched is not None and matched.level is None:  # an agent trained for that delay
-            s.agent_level, s.opts = None, replace(s.opts, policy=matched.policy)
+        if matched is not None and matched.level is None:  # the agent trained for that delay
+            s.agent_level, s.opts = None, replace(s.opts, policy=None)
         else:
             level = matched.level if matched is not None else level
             s.agent_level = cycle_level(s.agent_level, top) if level is None else level
@@ -189,6 +189,18 @@ class GameApp:
         self.session.close_turn()
         self.session.setup(self.session.spec.name, keep_names=True)
         return self.opening(now)
+
+    def next_student(self, now: float) -> Transition:
+        """N: keep a finished match's scores, then a new match with the same settings, the next
+        student's name typed first (over the day's leaderboard)."""
+        from gesture_gym.play.scenes.next_student import NextStudent
+
+        self.cancel_training(now)
+        if self.session.match.finished:
+            save_results(self.session, now)
+        self.session.close_turn()
+        self.session.setup(self.session.spec.name, keep_names=True)
+        return Pop("paused"), Go(NextStudent())
 
     def change_env(self, name: str, now: float) -> None:
         self.cancel_training(now)
@@ -308,6 +320,8 @@ class GameApp:
             self.cancel(now)
         elif cmd is Command.REACTION:
             self.apply(Go(Reaction()), now)
+        elif cmd is Command.NEXT_STUDENT:
+            self.apply(self.next_student(now), now)
         elif cmd is Command.MY_DELAY:
             self.toggle_my_delay(now)
         elif cmd is Command.RESTART:

@@ -30,6 +30,7 @@ class Command(enum.Enum):
     PICTURES = "pictures"  # P on the results: each round's plots, full size
     CANCEL = "cancel"  # a held fist (no key): stop calibrating, close help, resume
     REACTION = "reaction check"  # K: time the hand from a cue
+    NEXT_STUDENT = "next student"  # N: a new match, same settings, the next name typed first
     MY_DELAY = "my delay"  # E: the agent sees as late as the player's kept reaction, or at once
 
 
@@ -49,6 +50,7 @@ KEY_COMMANDS = {
     pygame.K_BACKSPACE: Command.ERASE, pygame.K_m: Command.MUTE,
     pygame.K_l: Command.LEVEL, pygame.K_v: Command.VALUE,
     pygame.K_p: Command.PICTURES, pygame.K_k: Command.REACTION, pygame.K_e: Command.MY_DELAY,
+    pygame.K_n: Command.NEXT_STUDENT,
 }
 KEYS_P1 = {pygame.K_LEFT: -1, pygame.K_RIGHT: 1, pygame.K_a: -1, pygame.K_d: 1}
 KEYS_2P = {"p1": {pygame.K_a: -1, pygame.K_d: 1}, "p2": {pygame.K_LEFT: -1, pygame.K_RIGHT: 1}}

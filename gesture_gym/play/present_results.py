@@ -13,6 +13,7 @@ from gesture_gym.play.rated import matched_level, rating_lines
 from gesture_gym.play.report import board_modes
 from gesture_gym.play.session import Session
 from gesture_gym.ui import screens, text, theme
+from gesture_gym.ui.day_view import DayColumn, NextStudentView
 from gesture_gym.ui.game_view import PLAYER2, TEAM
 from gesture_gym.ui.league_view import LEAGUE_COLOURS
 
@@ -75,7 +76,7 @@ class ResultsPresenter:
         if naming:
             view.footer = "Enter: save the name   Backspace: correct   Esc: quit"
         elif s.rounds.plots:
-            view.footer = "Enter: the scoreboard   P: the round's pictures   R: play again   Esc: quit"
+            view.footer = "Enter: the scoreboard   P: pictures   R: again   N: next student   Esc: quit"
         return view
 
     def ladder_lines(self, winner: str | None) -> list[str]:
@@ -95,6 +96,20 @@ class ResultsPresenter:
         if winner in HUMANS:
             return [f"You beat the top level ({s.level.level}): the master"]
         return [f"agent {s.level.label}: beat it to climb (R: again)"]
+
+    def next_student_view(self, hid: str, typed: str) -> NextStudentView:
+        """The next-student screen: the settings kept, the name asked for, today's leaderboard."""
+        from gesture_gym.game.day_board import day_board, midnight
+
+        s = self.s
+        level = f", agent {s.level.label}" if s.level is not None else ""
+        settings = f"{s.spec.name}, {s.config.mode}{level}: the same settings for the next student"
+        who = "Next student" if s.config.players == 1 else f"Next {s.match.names.get(hid, hid)} (P{hid[1:]})"
+        last = s.match.names[hid]
+        entries = s.scoreboard.since(midnight()) if s.scoreboard is not None else []
+        boards = [DayColumn(b.env, b.figure, b.rows) for b in day_board(entries, top=8)]
+        return NextStudentView(settings, f"{who}: type your name, then Enter", f"Enter alone keeps: {last}",
+                               typed, boards, mark=last)
 
     def board_view(self) -> screens.BoardView:
         s = self.s
@@ -120,5 +135,5 @@ class ResultsPresenter:
         view = screens.BoardView(title, ["", "Return", fig.board_column, "Mode", "Speed", "Beat", "Date"],
                                  rows, s.board_highlight, note=note, ratings=rating_lines(s))
         if s.rounds.plots:
-            view.footer = "Enter or R: play again   P: the last round's pictures   Tab: switch env   Esc: quit"
+            view.footer = "Enter or R: play again   N: next student   P: pictures   Tab: switch env   Esc: quit"
         return view

@@ -89,6 +89,7 @@ class Session:
         """A new match on `env_name` (the config made afresh from the options and the knobs)."""
         opts = self.opts
         kept = dict(self.match.names) if keep_names else {}
+        self.named: set[str] = set()  # the players who typed their name before this match
         self.spec = envs.get_spec(env_name)
         names = {h: clean_name(n, f"Player {i + 1}") for i, (h, n) in enumerate(zip(HUMANS, opts.names,
                                                                                    strict=False))}

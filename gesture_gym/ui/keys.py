@@ -8,7 +8,7 @@ HELP_KEYS = (
     ("Left / Right or A / D", "steer without a hand (P1; 2 players: P1 A/D, P2 arrows)"),
     ("Mouse button + move", "steer with the mouse"),
     ("Space", "pause / resume"),
-    ("R", "restart the round"),
+    ("R / N", "restart the round / next student (same settings, today's board)"),
     ("C", "recalibrate the hand (roll or move it fully both ways)"),
     ("Tab", "switch env (and gentler presets)"),
     ("S", "slow motion: 1x, 0.75x, 0.5x, 0.25x"),

@@ -31,7 +31,7 @@ class ResultsView:
     lines: list[str] = field(default_factory=list)
     prompt: str = ""  # "Name for Player 1:"
     typed: str = ""
-    footer: str = "Enter: save and see the scoreboard   R: play again   Esc: quit"
+    footer: str = "Enter: save and see the scoreboard   R: play again   N: next student   Esc: quit"
 
 
 @dataclass
@@ -40,7 +40,7 @@ class BoardView:
     columns: list[str]
     rows: list[list[str]]
     highlight: set[int] = field(default_factory=set)
-    footer: str = "Enter or R: play again   Tab: switch env   Esc: quit"
+    footer: str = "Enter or R: play again   N: next student   Tab: switch env   Esc: quit"
     note: str = ""
     ratings: list[str] = field(default_factory=list)  # lines above the note
 

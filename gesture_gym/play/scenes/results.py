@@ -31,7 +31,8 @@ class Results(Scene):
     def enter(self, app: Host, now: float) -> Transition:
         s = app.session
         played = {p for res in s.match.results for p in res.plan.humans}
-        self.naming = [h.id for h in s.humans if h.id in played and s.config.game_mode.humans_play]
+        self.naming = [h.id for h in s.humans if h.id in played and s.config.game_mode.humans_play
+                       and h.id not in s.named]  # a name typed before the round is not asked again
         return None
 
     @property
