@@ -38,3 +38,19 @@ def test_the_results_json_gives_the_results_screens_and_the_scoreboards_figures(
     assert (mine["return"], mine["board_score"], mine["upright_s"]) == pytest.approx(
         (entry.ret, entry.score, entry.upright_s), abs=1e-6)
     assert match["rounds_played"] == rounds and match["per"] == "round"
+
+
+def test_the_lesson_reports_per_round_row_gives_the_jsons_match_figures(tmp_path):
+    from gesture_gym.play.report import lesson_context
+    from gesture_gym.report.games import games
+
+    game = make_game(tmp_path, camera=False, mode="versus", rounds=2, round_seconds=1.0, names=("Ada",))
+    ticks(game, 2 * 1.2 + 1.0, script={0.1: [key(pygame.K_RIGHT)], 0.6: [key(pygame.K_RIGHT, down=False)]})
+    data = json.loads(json.dumps(report(game.session, playing=False)))
+    data["lesson"] = lesson_context(game.session, playing=False)
+    (played,) = games(data)
+    rows = {row[1]: row[2:] for row in played.per_round()}  # 'per round', the name, Score, Upright, Return
+    assert played.columns == ("Score", "Upright", "Return")
+    for p in data["match"]["players"]:
+        # (a lane's score is kept to 3 decimals, the match's figures to 6)
+        assert rows[p["name"]] == pytest.approx([p["board_score"], p["upright_s"], p["return"]], abs=1e-3)
