@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from gesture_gym.cli import main as cli
 from gesture_gym.sweep.grid import expand, parse_axes
-from gesture_gym.sweep.runner import job_of
+from gesture_gym.sweep.runner import Cluster, job_of
 from gesture_gym.sweep.trial import train_run
 
 
@@ -46,11 +46,9 @@ def main() -> None:
             assert train_run(job, Path(tmp) / "serial" / r.folder)["rc"] == 0
         seq = time.perf_counter() - t0
         print(f"one after another: {seq:.1f} s", flush=True)
-        import ray
-
         t0 = time.perf_counter()
-        ray.init(address="local", num_cpus=args.cpus, include_dashboard=False, log_to_driver=False)
-        ray.shutdown()
+        with Cluster(None, args.cpus):  # Ray started and stopped as the sweep does it
+            up_s = time.perf_counter() - t0
         ray_s = time.perf_counter() - t0
         t0 = time.perf_counter()
         argv = ["sweep", "--env", "pendulum", "--grid", args.grid, "--seeds", str(args.seeds),
@@ -59,7 +57,8 @@ def main() -> None:
         assert cli(argv) == 0
         par = time.perf_counter() - t0
     per_trial = (par - ray_s) * args.cpus / len(runs) - seq / len(runs)
-    print(f"sweep on Ray, {args.cpus} CPUs: {par:.1f} s (Ray start + stop alone: {ray_s:.1f} s)")
+    print(f"sweep on Ray, {args.cpus} CPUs: {par:.1f} s (Ray start + stop alone: {ray_s:.1f} s, "
+          f"of which the start {up_s:.1f} s)")
     print(f"speed-up {seq / par:.2f}x; without Ray's start and stop {seq / max(par - ray_s, 1e-9):.2f}x")
     print(f"per-trial overhead: {per_trial:.1f} s a run (worker seconds beyond the run alone, "
           f"{seq / len(runs):.1f} s); {_load()} at the end")

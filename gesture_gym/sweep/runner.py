@@ -90,17 +90,18 @@ class Cluster:
         return self
 
     def _drop_autoscaler(self) -> None:
-        """A local Ray of fixed size needs no autoscaler monitor; left running, it costs its CPU
-        and, at shutdown, a full second's wait for a graceful exit that never comes. SIGKILL (its
-        SIGTERM handler reports a failure to the driver); skipped where Ray's layout differs."""
+        """A local Ray of fixed size needs no autoscaler monitor, and with log_to_driver=False no
+        log monitor; left running, they cost CPU and, at shutdown, the autoscaler a full second's
+        wait for a graceful exit that never comes. SIGKILL (the autoscaler's SIGTERM handler
+        reports a failure to the driver); skipped where Ray's layout differs."""
         try:
-            node = self.ray._private.worker._global_node
-            infos = node.all_processes.pop("monitor", [])
+            processes = self.ray._private.worker._global_node.all_processes
         except AttributeError:
             return
-        for info in infos:
-            info.process.kill()
-            info.process.wait()
+        for kind in ("monitor", "log_monitor"):
+            for info in processes.pop(kind, []):
+                info.process.kill()
+                info.process.wait()
 
     def stop_soon(self) -> None:
         """Shut Ray down in the background; `__exit__` waits for it."""
@@ -151,8 +152,8 @@ def run_all(cluster: Cluster, runs: list[Run], jobs: list[dict[str, Any]], out: 
             done, _ = ray.wait(list(pending), num_returns=1, timeout=0.5)
             for ref in done:
                 worker, run = pending.pop(ref)
+                submit(worker)  # its next run starts while this one's files are written
                 ok = _deliver(ray, ref, run, out, on_done) and ok
-                submit(worker)
     except KeyboardInterrupt:
         return False
     finally:
