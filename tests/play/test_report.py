@@ -40,17 +40,33 @@ def test_the_results_json_gives_the_results_screens_and_the_scoreboards_figures(
     assert match["rounds_played"] == rounds and match["per"] == "round"
 
 
-def test_the_lesson_reports_per_round_row_gives_the_jsons_match_figures(tmp_path):
+def _lesson(tmp_path, env: str, seconds: float, script: dict):
     from gesture_gym.play.report import lesson_context
     from gesture_gym.report.games import games
 
-    game = make_game(tmp_path, camera=False, mode="versus", rounds=2, round_seconds=1.0, names=("Ada",))
-    ticks(game, 2 * 1.2 + 1.0, script={0.1: [key(pygame.K_RIGHT)], 0.6: [key(pygame.K_RIGHT, down=False)]})
+    game = make_game(tmp_path, camera=False, mode="versus", env=env, rounds=2, round_seconds=seconds,
+                     names=("Ada",))
+    ticks(game, 2 * (seconds + 0.2) + 1.0, script=script)
     data = json.loads(json.dumps(report(game.session, playing=False)))
     data["lesson"] = lesson_context(game.session, playing=False)
     (played,) = games(data)
-    rows = {row[1]: row[2:] for row in played.per_round()}  # 'per round', the name, Score, Upright, Return
+    return data["match"], played, {row[1]: row[2:] for row in played.per_round()}  # 'per round', name, ...
+
+
+def test_the_lesson_reports_per_round_row_gives_the_jsons_match_figures(tmp_path):
+    script = {0.1: [key(pygame.K_RIGHT)], 0.6: [key(pygame.K_RIGHT, down=False)]}
+    match, played, rows = _lesson(tmp_path, "pendulum", 1.0, script)
     assert played.columns == ("Score", "Upright", "Return")
-    for p in data["match"]["players"]:
+    for p in match["players"]:
         # (a lane's score is kept to 3 decimals, the match's figures to 6)
         assert rows[p["name"]] == pytest.approx([p["board_score"], p["upright_s"], p["return"]], abs=1e-3)
+
+
+def test_cartpoles_falls_are_per_round_on_the_table_and_in_the_report(tmp_path):
+    script = {0.1: [key(pygame.K_RIGHT)], 0.2: [key(pygame.K_RIGHT, down=False)],  # round 1: a fall or two
+              2.3: [key(pygame.K_RIGHT)]}  # round 2: held, falls again and again
+    match, played, rows = _lesson(tmp_path, "cartpole", 2.0, script)
+    assert played.columns == ("Longest balance", "Falls", "Return")
+    (ada,) = [p for p in match["players"] if p["name"] == "Ada"]
+    falls = rows["Ada"][1]
+    assert falls > 1 and ada["figures"]["Falls"] == (f"{falls:.0f}" if falls == int(falls) else f"{falls:.1f}")

@@ -9,6 +9,13 @@ import numpy as np
 
 from gesture_gym.game.families.base import Axis, Family, Figures, by, mean_return, mean_upright
 
+
+def mean_falls(scores) -> str:
+    """Falls per round, as every figure of the table ('2', '1.5')."""
+    m = sum(s.falls for s in scores) / len(scores)
+    return f"{m:.0f}" if m == int(m) else f"{m:.1f}"
+
+
 EPISODE_STEPS = 500  # a full continuous-CartPole episode: 10 s balanced
 
 
@@ -27,7 +34,7 @@ class CartPole(Family):
     upright_word = "balanced"
     lead_unit = "s"
     figures = Figures(("Longest balance", "Falls", "Return"),
-                      lambda sc: [mean_upright(sc), str(sum(s.falls for s in sc)), mean_return(sc)],
+                      lambda sc: [mean_upright(sc), mean_falls(sc), mean_return(sc)],
                       "Longest", lambda v: f"{v:.1f} s", lambda a, n: f"{a.upright_s / n:.1f} s")
 
     def upright_s(self, score: Any) -> float:
