@@ -9,6 +9,7 @@ from __future__ import annotations
 import asyncio
 import collections
 import contextlib
+import io
 import json
 import secrets
 import time
@@ -48,8 +49,9 @@ async def _refuse(ws: WebSocket, reason: str) -> None:
 class ClassServer:
     """The app and the room it serves; `teacher_key` guards the teacher's page and controls."""
 
-    def __init__(self, room: Room, teacher_key: str | None = None) -> None:
+    def __init__(self, room: Room, teacher_key: str | None = None, join_url: str | None = None) -> None:
         self.room = room
+        self.join_url = join_url  # what the QR code on the projector opens (None: the page's own address)
         self.teacher_key = teacher_key or secrets.token_urlsafe(8)
         self.sockets: dict[str, WebSocket] = {}  # student token -> the open socket
         self.refusals = 0
@@ -60,6 +62,7 @@ class ClassServer:
             Route("/", self.student_page),
             Route("/teacher", self.teacher_page),
             Route("/model/hand_landmarker.task", self.model),
+            Route("/join-qr.png", self.join_qr),
             WebSocketRoute("/ws/student", self.student_socket),
             WebSocketRoute("/ws/teacher", self.teacher_socket),
             Mount("/static", StaticFiles(directory=STATIC), name="static"),
@@ -107,6 +110,11 @@ class ClassServer:
                                      status_code=403)
         return FileResponse(STATIC / "teacher.html")
 
+    async def join_qr(self, request) -> Response:
+        """The join address with its code as a QR code, for the projector (a phone's camera reads it)."""
+        url = self.join_url or f"{str(request.base_url).rstrip('/')}/?code={self.room.code}"
+        return Response(qr_png(url), media_type="image/png", headers={"Cache-Control": "no-store"})
+
     async def model(self, request) -> Response:
         return FileResponse(bundled_model_path(), media_type="application/octet-stream")
 
@@ -153,8 +161,12 @@ class ClassServer:
                 text = await ws.receive_text()
                 if len(text) > MAX_BYTES:
                     continue
-                with contextlib.suppress(Refused, ValueError, AttributeError):
+                try:
                     self._command(json.loads(text))
+                except Refused as exc:
+                    await ws.send_text(json.dumps({"type": "refused", "reason": str(exc)}))
+                except (ValueError, AttributeError, TypeError):
+                    await ws.send_text(json.dumps({"type": "refused", "reason": "not a command"}))
         except (WebSocketDisconnect, KeyError, RuntimeError):
             pass
         finally:
@@ -166,6 +178,11 @@ class ClassServer:
             self.room.start_round()
         elif kind in ("pause", "resume"):
             self.room.pause(kind == "pause")
+        elif kind == "setup":
+            level = msg.get("level")
+            if not isinstance(msg.get("env"), str) or not (level is None or type(level) is int):
+                raise Refused("a setup names an env and a level (a number, or null for the shipped agent)")
+            self.room.setup(msg["env"], level)
 
     async def _send_class(self, ws: WebSocket) -> None:
         with contextlib.suppress(Exception):
@@ -173,6 +190,15 @@ class ClassServer:
                 await ws.send_text(json.dumps({**self.room.snapshot(), "server": self.load()}))
                 await asyncio.sleep(TEACHER_EVERY_S)
 
+
+
+def qr_png(url: str) -> bytes:
+    """`url` as a QR code, black on white, big enough to read across a classroom."""
+    import segno
+
+    out = io.BytesIO()
+    segno.make(url, error="m").save(out, kind="png", scale=12, border=4)
+    return out.getvalue()
 
 
 def _quantile(ordered: list[float], q: float) -> float:

@@ -3,20 +3,24 @@ own Match, Turn, mapper and scoring. Pure logic on a clock the caller gives (no 
 
 from __future__ import annotations
 
+import functools
 import math
 import secrets
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 
 from gesture_gym import atomic, envs
 from gesture_gym.classroom.protocol import HandMsg, Join, Refused
+from gesture_gym.errors import UserError
 from gesture_gym.game import families
 from gesture_gym.game.controllers import HandController, action_as_list
+from gesture_gym.game.ladder import load_ladder, pick_level
 from gesture_gym.game.match import Match, MatchConfig, Turn
-from gesture_gym.game.opponents import load_opponent
+from gesture_gym.game.opponents import default_policy, load_opponent
 from gesture_gym.game.plans import AGENT, HUMANS, ROUND_SEED_STRIDE
 
 PLAYER = HUMANS[0]
@@ -38,6 +42,7 @@ class Student:
     token: str
     lane: int
     controller: HandController
+    aspect: float = 4 / 3  # the camera picture's width / height, as the page said
     online: bool = True
     match: Match | None = None
     turn: Turn | None = None
@@ -55,7 +60,9 @@ class Room:
         self.spec = envs.get_spec(env)
         self.family = families.of_env(self.spec.name)
         self.opponent = load_opponent(self.spec.name, policy)
+        self.seconds_given = round_seconds
         self.round_seconds = round_seconds or self.family.round_seconds
+        self.level: int | None = None  # the agent ladder's level played (None: `policy` or the shipped agent)
         self.seed, self.out = seed, out
         self.code = code or join_code()
         self.students: dict[str, Student] = {}  # by token
@@ -83,7 +90,7 @@ class Room:
             raise Refused(f"the class is full ({MAX_STUDENTS} lanes)")
         space = envs.spaces(self.spec.name).action
         student = Student(msg.name, secrets.token_urlsafe(16), len(self.students) + 1,
-                          HandController(self.spec, space, aspect=msg.aspect))
+                          HandController(self.spec, space, aspect=msg.aspect), msg.aspect)
         self.students[student.token] = student
         if self.playing:
             self._start_lane(student)
@@ -126,6 +133,23 @@ class Room:
             self._agent_moves[key] = self.opponent.act(obs)
         return self._agent_moves[key]
 
+    def setup(self, env: str, level: int | None = None) -> None:
+        """The next rounds' env and agent: a ladder level, or None for the shipped agent (between
+        rounds only; Refused with the reason otherwise)."""
+        if self.playing:
+            raise Refused("a round is running: change the env or the agent when it is over")
+        try:
+            spec = envs.get_spec(env)
+            policy = None if level is None else pick_level(spec.name, level).policy
+            opponent = load_opponent(spec.name, policy)
+        except UserError as exc:
+            raise Refused(str(exc)) from None
+        self.spec, self.family, self.opponent, self.level = spec, families.of_env(spec.name), opponent, level
+        self.round_seconds = self.seconds_given or self.family.round_seconds
+        space = envs.spaces(spec.name).action
+        for student in self.students.values():
+            student.controller = HandController(spec, space, aspect=student.aspect)
+
     def pause(self, paused: bool) -> None:
         self.paused = paused and self.playing
 
@@ -158,7 +182,8 @@ class Room:
         winner = match.round_winner(1)
         mine, agent = scores[PLAYER], scores[AGENT]
         result = {"round": self.round, "seed": turn.plan.seed, "name": student.name, "lane": student.lane,
-                  "env": self.spec.name, "score": mine.as_dict(), "agent": agent.as_dict(),
+                  "env": self.spec.name, "level": self.level, "agent_name": self.opponent.name,
+                  "score": mine.as_dict(), "agent": agent.as_dict(),
                   "points": round(float(mine.points), 6),
                   "winner": {PLAYER: student.name, AGENT: "agent", None: None}[winner],
                   "headline": " ".join(self.family.headline(mine))}
@@ -194,6 +219,7 @@ class Room:
         """A lane as the pages draw it: the env's state, the round's time left and the score so far."""
         turn = student.turn
         view: dict[str, Any] = {"name": student.name, "lane": student.lane, "online": student.online,
+                                "env": self.spec.name, "family": self.family.name, "goal": self.family.goal,
                                 "frames": student.frames, "hand_frames": student.hand_frames,
                                 "round": self.round, "playing": turn is not None, "paused": self.paused}
         if turn is not None:
@@ -209,8 +235,9 @@ class Room:
         """Students by their mean points over finished rounds (the family's own points), best first."""
         rows = []
         for s in self.students.values():
-            pts = [r["points"] for r in s.rounds]
-            wins = sum(r["winner"] == s.name for r in s.rounds)
+            here = [r for r in s.rounds if r["env"] == self.spec.name]  # points compare within an env
+            pts = [r["points"] for r in here]
+            wins = sum(r["winner"] == s.name for r in here)
             rows.append({"name": s.name, "lane": s.lane, "rounds": len(pts), "wins": wins,
                          "points": round(sum(pts) / len(pts), 3) if pts else None})
         return sorted(rows, key=lambda r: (r["points"] is None, -(r["points"] or 0.0), r["lane"]))
@@ -219,8 +246,23 @@ class Room:
         """The teacher's view: every lane, the leaderboard, the round."""
         return {"type": "class", "code": self.code, "env": self.spec.name, "family": self.family.name,
                 "round": self.round, "playing": self.playing, "paused": self.paused,
-                "agent": self.opponent.name, "lanes": [self.lane_view(s) for s in self.students.values()],
+                "agent": self.opponent.name, "level": self.level, "choices": choices(),
+                "lanes": [self.lane_view(s) for s in self.students.values()],
                 "leaderboard": self.leaderboard()}
+
+
+@functools.cache
+def choices() -> dict[str, list[int]]:
+    """The envs a class can play against an agent (a shipped one), each with its ladder's levels."""
+    out = {}
+    for name in envs.ENVS:
+        if not isinstance(envs.spaces(name).action, gym.spaces.Box) or default_policy(name) is None:
+            continue  # an agent plays a force, not a choice of moves
+        try:
+            out[name] = [lv.level for lv in load_ladder(name)]
+        except UserError:
+            out[name] = []
+    return out
 
 
 def _floats(obs: np.ndarray) -> list[float]:

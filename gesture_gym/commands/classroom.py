@@ -28,6 +28,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seconds", type=float, default=None, help="a round's length (default: the env's)")
     p.add_argument("--policy", default=None, metavar="FILE", help="the agent (default: the shipped one)")
     p.add_argument("--code", default=None, help="the join code (default: a new one)")
+    p.add_argument("--https", action="store_true",
+                   help="serve HTTPS with a self-signed certificate made for this address (browsers open a "
+                        "camera only on https:// or localhost; each student accepts the certificate once)")
     p.add_argument("--certfile", type=Path, default=None, metavar="PEM",
                    help="serve HTTPS with this certificate (browsers open a camera only on https:// or "
                         "localhost), with --keyfile")
@@ -47,16 +50,9 @@ def lan_address() -> str:
             return "127.0.0.1"
 
 
-def run(args: argparse.Namespace) -> int:
-    try:
-        import uvicorn
-
-        from gesture_gym.classroom.app import ClassServer
-    except ImportError:
-        raise UserError(f"the class server needs its extra: {install_hint('class')}") from None
-    import torch
-
-    from gesture_gym.classroom.room import Room
+def _checked_host(args: argparse.Namespace) -> str:
+    """The address to serve on, once every setting is checked (one-line UserErrors), and the
+    certificate for --https made."""
     from gesture_gym.outputs import check_output
 
     if not 1 <= args.port <= 65535:
@@ -80,11 +76,32 @@ def run(args: argparse.Namespace) -> int:
         why = os.strerror(exc.errno) if exc.errno else str(exc)
         raise UserError(f"cannot serve on {host}:{args.port} ({why}): choose another --port or --host"
                         ) from None
+    if args.https and args.certfile is None:
+        from gesture_gym.classroom.tls import self_signed
+
+        args.certfile, args.keyfile = self_signed(host)
+    return host
+
+
+def run(args: argparse.Namespace) -> int:
+    try:
+        import uvicorn
+
+        from gesture_gym.classroom.app import ClassServer
+    except ImportError:
+        raise UserError(f"the class server needs its extra: {install_hint('class')}") from None
+    import torch
+
+    from gesture_gym.classroom.room import Room
+
+    host = _checked_host(args)
     room = Room(args.env, args.seconds, policy=args.policy, out=args.out,
                 code=args.code.upper() if args.code else None)
-    server = ClassServer(room)
     url = f"{'https' if args.certfile else 'http'}://{host}:{args.port}"
-    sys.stdout.write(f"Join code: {room.code}\nStudents open: {url}/\n"
+    server = ClassServer(room, join_url=f"{url}/?code={room.code}")
+    warning = ("Each browser warns once that the certificate is self-signed: choose Advanced, then go on "
+               "to the address\n" if args.https else "")
+    sys.stdout.write(f"Join code: {room.code}\nStudents open: {url}/\n{warning}"
                      f"Teacher's page: {url}/teacher?key={server.teacher_key}\n"
                      f"Rounds are kept in {args.out / 'class-rounds.json'}\n")
     sys.stdout.flush()

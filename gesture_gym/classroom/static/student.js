@@ -47,6 +47,7 @@ function connect(code, name) {
       if (!landmarker) startTracking().catch(err => say(`camera or tracking failed: ${err}`));
     } else if (msg.type === "lane") {
       inFlight = false; window.gestureGym.last = msg;
+      if (msg.family) { family = msg.family; $("goal").textContent = msg.goal; }  // the teacher may change the env
       drawLane($("lane"), family, msg.obs, msg.agent_obs);
       $("score").textContent = msg.headline || "";
       if (msg.playing) say(`Lane ${msg.lane}, round ${msg.round}: push with your hand, keep it upright.`);

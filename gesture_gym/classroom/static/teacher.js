@@ -8,15 +8,32 @@ const canvases = new Map();
 window.gestureGym = { last: null };
 $("address").textContent = `${location.host}`;
 for (const kind of ["start", "pause", "resume"]) $(kind).onclick = () => ws.send(JSON.stringify({ type: kind }));
+$("setup").onclick = () => ws.send(JSON.stringify({
+  type: "setup", env: $("env").value, level: $("level").value === "" ? null : Number($("level").value) }));
+$("env").onchange = () => levels(window.gestureGym.last.choices[$("env").value] || [], null);
+
+function option(value, label) { const o = document.createElement("option"); o.value = value; o.textContent = label; return o; }
+function levels(list, chosen) {  // the shipped agent, then the ladder's levels
+  $("level").replaceChildren(option("", "the shipped agent"), ...list.map(n => option(n, `agent level ${n}`)));
+  $("level").value = chosen === null ? "" : String(chosen);
+}
 
 function text(tag, value) { const e = document.createElement(tag); e.textContent = value; return e; }
 
 ws.onmessage = ev => {
   const c = JSON.parse(ev.data);
+  if (c.type === "refused") { $("said").textContent = c.reason; return; }
   if (c.type !== "class") return;
+  const first = window.gestureGym.last === null, changed = !first && window.gestureGym.last.env + window.gestureGym.last.level !== c.env + c.level;
   window.gestureGym.last = c;
+  if (first || changed) {  // the pickers show what the next round plays
+    $("env").replaceChildren(...Object.keys(c.choices).map(e => option(e, e)));
+    $("env").value = c.env; levels(c.choices[c.env] || [], c.level);
+    if (changed) $("said").textContent = `next round: ${c.env} against ${c.agent}${c.level === null ? "" : ` (level ${c.level})`}`;
+  }
+  for (const id of ["env", "level", "setup"]) $(id).disabled = c.playing;
   $("code").textContent = c.code;
-  $("agent").textContent = `${c.env} against ${c.agent}`;
+  $("agent").textContent = `${c.env} against ${c.agent}${c.level === null ? "" : ` (level ${c.level})`}`;
   $("round").textContent = c.round ? `Round ${c.round}${c.playing ? (c.paused ? " (paused)" : " playing") : " over"}` : "no round yet";
   for (const lane of c.lanes) {
     if (!canvases.has(lane.lane)) {
