@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 pytest.importorskip("uvicorn", reason="the class server's extra is not installed: pip install -e '.[class]'")
-from websockets.sync.client import connect  # noqa: E402
+from websockets.sync.client import connect
 
 
 def _free_port() -> int:
@@ -32,8 +32,8 @@ class Served:
     def __init__(self, tmp: Path, *extra: str) -> None:
         self.port = _free_port()
         self.out = tmp / "class"
-        command = [sys.executable, "-m", "gesture_gym", "class", "--host", "127.0.0.1", "--port", str(self.port),
-                   "--code", "KILL7", "--seconds", "1", "--out", str(self.out), *extra]
+        command = [sys.executable, "-m", "gesture_gym", "class", "--host", "127.0.0.1",
+                   "--port", str(self.port), "--code", "KILL7", "--seconds", "1", "--out", str(self.out), *extra]
         env = {**os.environ, "PYTHONUNBUFFERED": "1", "GESTURE_GYM_DATA": str(tmp / "data")}
         self.proc = subprocess.Popen(command, stdout=subprocess.PIPE, text=True, env=env)
         self.lines = []
