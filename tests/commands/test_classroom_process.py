@@ -33,7 +33,8 @@ class Served:
         self.port = _free_port()
         self.out = tmp / "class"
         command = [sys.executable, "-m", "gesture_gym", "class", "--host", "127.0.0.1",
-                   "--port", str(self.port), "--code", "KILL7", "--seconds", "1", "--out", str(self.out), *extra]
+                   "--port", str(self.port), "--code", "KILL7", "--seconds", "1", "--out", str(self.out),
+                   *extra]
         env = {**os.environ, "PYTHONUNBUFFERED": "1", "GESTURE_GYM_DATA": str(tmp / "data")}
         self.proc = subprocess.Popen(command, stdout=subprocess.PIPE, text=True, env=env)
         self.lines = []
