@@ -97,7 +97,8 @@ def main() -> int:
     command = [sys.executable, "-m", "gesture_gym", "class", "--host", "127.0.0.1", "--port", str(args.port),
                "--code", CODE, "--env", args.env, "--seconds", str(args.seconds), "--out", str(out)]
     server = subprocess.Popen(command, stdout=subprocess.PIPE, text=True,
-                              env={**os.environ, "PYTHONUNBUFFERED": "1"})
+                              env={**os.environ, "PYTHONUNBUFFERED": "1",
+                                   "GESTURE_GYM_DATA": str(out / "data")})  # not the user's scoreboard
     try:
         key = ""
         for line in server.stdout:

@@ -14,14 +14,16 @@ import gymnasium as gym
 import numpy as np
 
 from gesture_gym import atomic, envs
+from gesture_gym.classroom.kept import LaneMatch, keep
 from gesture_gym.classroom.protocol import HandMsg, Join, Refused
 from gesture_gym.errors import UserError
 from gesture_gym.game import families
 from gesture_gym.game.controllers import HandController, action_as_list
-from gesture_gym.game.ladder import load_ladder, pick_level
+from gesture_gym.game.ladder import Level, load_ladder, pick_level
 from gesture_gym.game.match import Match, MatchConfig, Turn
 from gesture_gym.game.opponents import default_policy, load_opponent
 from gesture_gym.game.plans import AGENT, HUMANS, ROUND_SEED_STRIDE
+from gesture_gym.game.scoreboard import Scoreboard
 
 PLAYER = HUMANS[0]
 CODE_LETTERS = "ACDEFHJKMNPRTUVWXY34679"  # none that read alike (0/O, 1/I/L, 5/S, 8/B, 2/Z)
@@ -56,13 +58,15 @@ class Room:
     """The class's lanes, rounds and results; `now` is the round clock (it stops while paused)."""
 
     def __init__(self, env: str = "pendulum", round_seconds: float | None = None, seed: int = 0,
-                 policy: str | None = None, out: Path | None = None, code: str | None = None) -> None:
+                 policy: str | None = None, out: Path | None = None, code: str | None = None,
+                 board: Scoreboard | None = None) -> None:
         self.spec = envs.get_spec(env)
         self.family = families.of_env(self.spec.name)
         self.opponent = load_opponent(self.spec.name, policy)
         self.seconds_given = round_seconds
         self.round_seconds = round_seconds or self.family.round_seconds
-        self.level: int | None = None  # the agent ladder's level played (None: `policy` or the shipped agent)
+        self.level: Level | None = None  # the agent ladder's level played (None: `policy` or the shipped one)
+        self.board = board  # the desktop game's scoreboard: every finished round, rated, goes there too
         self.seed, self.out = seed, out
         self.code = code or join_code()
         self.students: dict[str, Student] = {}  # by token
@@ -140,15 +144,19 @@ class Room:
             raise Refused("a round is running: change the env or the agent when it is over")
         try:
             spec = envs.get_spec(env)
-            policy = None if level is None else pick_level(spec.name, level).policy
-            opponent = load_opponent(spec.name, policy)
+            rung = None if level is None else pick_level(spec.name, level)
+            opponent = load_opponent(spec.name, None if rung is None else rung.policy)
         except UserError as exc:
             raise Refused(str(exc)) from None
-        self.spec, self.family, self.opponent, self.level = spec, families.of_env(spec.name), opponent, level
+        self.spec, self.family, self.opponent, self.level = spec, families.of_env(spec.name), opponent, rung
         self.round_seconds = self.seconds_given or self.family.round_seconds
         space = envs.spaces(spec.name).action
         for student in self.students.values():
             student.controller = HandController(spec, space, aspect=student.aspect)
+
+    @property
+    def level_number(self) -> int | None:
+        return None if self.level is None else self.level.level
 
     def pause(self, paused: bool) -> None:
         self.paused = paused and self.playing
@@ -182,11 +190,15 @@ class Room:
         winner = match.round_winner(1)
         mine, agent = scores[PLAYER], scores[AGENT]
         result = {"round": self.round, "seed": turn.plan.seed, "name": student.name, "lane": student.lane,
-                  "env": self.spec.name, "level": self.level, "agent_name": self.opponent.name,
+                  "env": self.spec.name, "level": self.level_number, "agent_name": self.opponent.name,
                   "score": mine.as_dict(), "agent": agent.as_dict(),
                   "points": round(float(mine.points), 6),
                   "winner": {PLAYER: student.name, AGENT: "agent", None: None}[winner],
                   "headline": " ".join(self.family.headline(mine))}
+        if self.board is not None:
+            ratings = keep(self.board, LaneMatch(match, match.config, self.spec, self.opponent, self.level))
+            mine_now = next((r for r in ratings if r.kind == "player"), None)
+            result["rating"] = None if mine_now is None else round(mine_now.ordinal, 3)
         student.rounds.append(result)
         self.results.append(result)
         return result
@@ -229,6 +241,8 @@ class Room:
                         headline=" ".join(self.family.headline(mine.score)) if mine.score.steps else "")
         elif student.rounds:
             view["headline"] = student.rounds[-1]["headline"]
+        if student.rounds:
+            view["rating"] = student.rounds[-1].get("rating")  # the game's rating after the last round
         return view
 
     def leaderboard(self) -> list[dict[str, Any]]:
@@ -239,6 +253,7 @@ class Room:
             pts = [r["points"] for r in here]
             wins = sum(r["winner"] == s.name for r in here)
             rows.append({"name": s.name, "lane": s.lane, "rounds": len(pts), "wins": wins,
+                         "rating": here[-1].get("rating") if here else None,
                          "points": round(sum(pts) / len(pts), 3) if pts else None})
         return sorted(rows, key=lambda r: (r["points"] is None, -(r["points"] or 0.0), r["lane"]))
 
@@ -246,7 +261,7 @@ class Room:
         """The teacher's view: every lane, the leaderboard, the round."""
         return {"type": "class", "code": self.code, "env": self.spec.name, "family": self.family.name,
                 "round": self.round, "playing": self.playing, "paused": self.paused,
-                "agent": self.opponent.name, "level": self.level, "choices": choices(),
+                "agent": self.opponent.name, "level": self.level_number, "choices": choices(),
                 "lanes": [self.lane_view(s) for s in self.students.values()],
                 "leaderboard": self.leaderboard()}
 

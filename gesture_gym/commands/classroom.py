@@ -93,17 +93,20 @@ def run(args: argparse.Namespace) -> int:
     import torch
 
     from gesture_gym.classroom.room import Room
+    from gesture_gym.game.scoreboard import Scoreboard
 
     host = _checked_host(args)
+    board = Scoreboard()  # the desktop game's own: the ratings and `gesture-gym report` read it
     room = Room(args.env, args.seconds, policy=args.policy, out=args.out,
-                code=args.code.upper() if args.code else None)
+                code=args.code.upper() if args.code else None, board=board)
     url = f"{'https' if args.certfile else 'http'}://{host}:{args.port}"
     server = ClassServer(room, join_url=f"{url}/?code={room.code}")
     warning = ("Each browser warns once that the certificate is self-signed: choose Advanced, then go on "
                "to the address\n" if args.https else "")
     sys.stdout.write(f"Join code: {room.code}\nStudents open: {url}/\n{warning}"
                      f"Teacher's page: {url}/teacher?key={server.teacher_key}\n"
-                     f"Rounds are kept in {args.out / 'class-rounds.json'}\n")
+                     f"Rounds are kept in {args.out / 'class-rounds.json'} and on the scoreboard "
+                     f"{board.path}\n")
     sys.stdout.flush()
     torch.set_num_threads(1)  # one lane's agent step is a small MLP: threads would only contend
     uvicorn.run(server.app, host=host, port=args.port, log_level="warning", ws_max_size=65536,

@@ -101,7 +101,7 @@ def _tab(port: int, url_part: str) -> str:
 @pytest.fixture()
 def live(tmp_path: Path):
     """The class server on loopback (real uvicorn), in this process so the test can read its room."""
-    server = ClassServer(Room("pendulum", round_seconds=5.0, out=tmp_path, code="TEST7"), teacher_key="k3y")
+    server = ClassServer(Room("pendulum", round_seconds=40.0, out=tmp_path, code="TEST7"), teacher_key="k3y")
     port = _free_port()
     config = uvicorn.Config(server.app, host="127.0.0.1", port=port, log_level="warning", ws_max_size=65536)
     web = uvicorn.Server(config)
@@ -151,7 +151,11 @@ def test_a_browser_joins_tracks_the_clips_hand_and_the_server_pushes_its_way(liv
                         break
                     await asyncio.sleep(0.2)
                 await teacher.eval("document.getElementById('start').click()")
-                await asyncio.sleep(3.0)
+                for _ in range(120):  # the page's next reply after the start (slow on a busy machine)
+                    if await student.eval("!!(window.gestureGym.last && window.gestureGym.last.playing)"):
+                        break
+                    await asyncio.sleep(0.25)
+                await asyncio.sleep(2.0)
                 await teacher.shot(shots / "class-teacher.png")
                 await student.shot(shots / "class-student.png")
                 return await student.eval("JSON.stringify(window.gestureGym.last)")

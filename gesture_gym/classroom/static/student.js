@@ -50,6 +50,7 @@ function connect(code, name) {
       if (msg.family) { family = msg.family; $("goal").textContent = msg.goal; }  // the teacher may change the env
       drawLane($("lane"), family, msg.obs, msg.agent_obs);
       $("score").textContent = msg.headline || "";
+      $("rating").textContent = msg.rating == null ? "" : `your rating ${msg.rating.toFixed(1)}`;
       if (msg.playing) say(`Lane ${msg.lane}, round ${msg.round}: push with your hand, keep it upright.`);
       else if (msg.round) say(`Lane ${msg.lane}: round ${msg.round} is over; wait for the next one.`);
       $("clock").textContent = msg.playing ? `${msg.time_left.toFixed(1)} s left${msg.paused ? " (paused)" : ""}`

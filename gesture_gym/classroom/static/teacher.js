@@ -52,7 +52,7 @@ ws.onmessage = ev => {
   c.leaderboard.forEach((row, i) => {
     const tr = document.createElement("tr");
     tr.append(text("td", i + 1), text("td", row.name), text("td", row.points === null ? "-" : row.points.toFixed(1)),
-              text("td", row.rounds), text("td", row.wins));
+              text("td", row.rounds), text("td", row.wins), text("td", row.rating == null ? "-" : row.rating.toFixed(1)));
     body.append(tr);
   });
 };
