@@ -11,8 +11,8 @@ from gesture_gym.envs import EnvSpec
 from gesture_gym.game.ladder import Level
 from gesture_gym.game.match import Match, MatchConfig
 from gesture_gym.game.opponents import Opponent
-from gesture_gym.game.ratings import Rating
-from gesture_gym.game.scoreboard import Scoreboard
+from gesture_gym.game.ratings import Rating, player
+from gesture_gym.game.scoreboard import Scoreboard, clean_name
 
 
 @dataclass
@@ -27,10 +27,12 @@ class LaneMatch:
     league: dict[str, Any] = field(default_factory=dict)  # a class lane races one agent, no league
 
 
-def keep(board: Scoreboard, lane: LaneMatch) -> list[Rating]:
-    """Store the lane's round and rate it, in one transaction; returns the ratings after it."""
+def keep(board: Scoreboard, lane: LaneMatch, name: str) -> Rating | None:
+    """Store the lane's round and rate it, in one transaction; returns `name`'s rating after it."""
     from gesture_gym.play.rated import rated_match
     from gesture_gym.play.report import entries
 
     rows = entries(lane)  # type: ignore[arg-type]  # LaneMatch has what entries reads of a Session
-    return board.add_many(rows, rated_match(lane)) if rows else []
+    ratings = board.add_many(rows, rated_match(lane)) if rows else []
+    me = player(clean_name(name)).id
+    return next((r for r in ratings if r.id == me), None)

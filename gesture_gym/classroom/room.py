@@ -196,9 +196,9 @@ class Room:
                   "winner": {PLAYER: student.name, AGENT: "agent", None: None}[winner],
                   "headline": " ".join(self.family.headline(mine))}
         if self.board is not None:
-            ratings = keep(self.board, LaneMatch(match, match.config, self.spec, self.opponent, self.level))
-            mine_now = next((r for r in ratings if r.kind == "player"), None)
-            result["rating"] = None if mine_now is None else round(mine_now.ordinal, 3)
+            rating = keep(self.board, LaneMatch(match, match.config, self.spec, self.opponent, self.level),
+                          student.name)
+            result["rating"] = None if rating is None else round(rating.ordinal, 3)
         student.rounds.append(result)
         self.results.append(result)
         return result
