@@ -70,28 +70,38 @@ def run(args: argparse.Namespace) -> int:
         board.close()
     out["ratings"] = [{"name": r.label, "id": r.id, "mu": round(r.mu, 3), "sigma": round(r.sigma, 3),
                        "rating": round(r.ordinal, 3), "matches": r.matches} for r in after]
+    by_id = {r.id: r.ordinal for r in after}
+    rating_of = {s["name"]: by_id.get(agent(paths[s["name"]], s["name"]).id) for s in out["standings"]}
     out["session_file"] = str(journal.record("league", out, result.created))
     if args.out is not None:
         write_json(args.out, out)
     if args.json:
         print(json.dumps(out, indent=1))
     else:
-        print(table(out))
+        print(table(out, rating_of))
     return 0
 
 
-def table(out: dict) -> str:
-    """The standings as text, one agent a line, and what points and wins mean."""
+def table(out: dict, ratings: dict[str, float | None] | None = None) -> str:
+    """The standings as text, one agent a line (with its rating after this league, where given), and
+    what points, wins and the rating mean."""
     from gesture_gym.game.league import POINTS, WINS
 
+    ratings = ratings or {}
     lines = [f"league on {out['env']}: {len(out['standings'])} agents, {out['episodes']} episodes "
              f"(seeds {out['seeds'][0]}-{out['seeds'][1]}), {out['seconds']:.1f} s",
-             f"{'#':>3} {'agent':<24} {'kind':<12} {'points':>7} {'wins':>5} {'mean':>9} {'std':>7}"]
+             f"{'#':>3} {'agent':<24} {'kind':<12} {'points':>7} {'wins':>5} {'mean':>9} {'std':>7} "
+             f"{'rating':>7}"]
     for s in out["standings"]:
+        rating = ratings.get(s["name"])
         lines.append(f"{s['rank']:>3} {printable(s['name'])[:24]:<24} {printable(s['label'])[:12]:<12} "
                      f"{s['points']:>7.1f} "
-                     f"{s['wins']:>5} {s['mean']:>9.1f} {s['std']:>7.1f}")
+                     f"{s['wins']:>5} {s['mean']:>9.1f} {s['std']:>7.1f} "
+                     f"{'' if rating is None else f'{rating:.1f}':>7}")
     lines += [f"    {POINTS}", f"    {WINS}"]
+    if ratings:
+        lines.append(f"    rating: mu - 3 sigma on {out['env']} after this league "
+                     f"(`gesture-gym ratings --env {out['env']}`)")
     if out["refused"]:
         lines.append(f"skipped {len(out['refused'])} file(s) that could not play (see above)")
     return "\n".join(lines)

@@ -101,25 +101,33 @@ def contest_opponent(env_name: str, contest: Contest, policy: str | None = None
     return opp, level
 
 
-def delay_trained(env_name: str) -> dict[int, Path]:
+def delay_pool(env_name: str) -> list[tuple[int, Path, bool]]:
     """The shipped policies trained under a delay on `env_name` (policies/<env>-*.pt with a manifest
-    saying so), by that delay in env steps."""
+    saying so): (the delay in env steps, the file, whether it is a run's earlier snapshot)."""
     import json
 
     from gesture_gym.agents.policy import policies_dir
 
-    out: dict[int, Path] = {}
+    out = []
     for manifest in sorted(policies_dir().glob(f"{env_name}-*.json")):
         try:
             m = json.loads(manifest.read_text())
         except (OSError, ValueError):
             continue
+        if not isinstance(m, dict) or not (steps := manifest_delay(m)):
+            continue
         weights = manifest.with_name(str(m.get("weights", "")))
-        steps = manifest_delay(m) if isinstance(m, dict) else 0
-        snapshot = str((m.get("selection") or {}).get("rule", "")).startswith("snapshot") if steps else True
-        if steps and not snapshot and (m.get("env") or {}).get("name") == env_name \
-                and weights.suffix == ".pt" and weights.is_file():
-            out.setdefault(steps, weights)
+        if (m.get("env") or {}).get("name") == env_name and weights.suffix == ".pt" and weights.is_file():
+            out.append((steps, weights, str((m.get("selection") or {}).get("rule", "")).startswith("snapshot")))
+    return out
+
+
+def delay_trained(env_name: str) -> dict[int, Path]:
+    """Each delay's kept policy (not a run's snapshot) on `env_name`, by the delay in env steps."""
+    out: dict[int, Path] = {}
+    for steps, path, snapshot in delay_pool(env_name):
+        if not snapshot:
+            out.setdefault(steps, path)
     return out
 
 

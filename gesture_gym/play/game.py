@@ -145,8 +145,8 @@ class GameApp:
         matched = matched_level(s) if level is None and s.match.finished else None
         if matched is not None:  # after a match: the agent predicted nearest an even match,
             s.opts = replace(s.opts, agent_delay_ms=matched.delay_ms)  # with its handicap
-        if matched is not None and matched.level is None:  # the agent trained for that delay
-            s.agent_level, s.opts = None, replace(s.opts, policy=None)
+        if matched is not None and matched.level is None:  # an agent trained for that delay
+            s.agent_level, s.opts = None, replace(s.opts, policy=matched.policy)
         else:
             level = matched.level if matched is not None else level
             s.agent_level = cycle_level(s.agent_level, top) if level is None else level

@@ -4,6 +4,7 @@ level matched to a player next (the one whose predicted chance of beating them i
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from gesture_gym.errors import UserError
@@ -31,16 +32,17 @@ HANDICAPS_MS = (0, 100, 200, 300)  # how late a ladder level may be offered seei
 class Matched:
     """The level to play next and the predicted chance that it beats the player."""
 
-    level: int | None  # None: the shipped agent trained under `delay_ms` of delay
+    level: int | None  # None: `policy`, a shipped agent trained under `delay_ms` of delay
     chance: float
     player: str
     delay_ms: float = 0.0  # the handicap: the level sees this late
+    policy: str | None = None
 
     @property
     def line(self) -> str:
         late = f" seeing {self.delay_ms:.0f} ms late" if self.delay_ms else ""
         who = f"agent level {self.level}{late}" if self.level is not None else \
-            f"the agent trained to see {self.delay_ms:.0f} ms late"
+            f"the agent {Path(self.policy or '').stem} (trained to see {self.delay_ms:.0f} ms late)"
         return f"next: {who}, predicted to beat {self.player} {100 * self.chance:.0f} % of the time (L)"
 
 
@@ -85,11 +87,11 @@ def ratings_now(s: Any, who: list[Competitor]) -> dict[str, Rating]:
     return now
 
 
-def level_competitors(s: Any) -> list[tuple[Level | None, float, Competitor]]:
+def level_competitors(s: Any) -> list[tuple[Level | Path, float, Competitor]]:
     """Each ladder level of this env as it could play here: at once, and handicapped to see each of
     HANDICAPS_MS (and the delay asked for now) late; and each shipped agent trained under a delay
-    (level None), at that delay; with its prior where the bench measured one."""
-    from gesture_gym.game.contest import delay_trained, seen_late_ms
+    (its file), at that delay; with its prior where the bench measured one."""
+    from gesture_gym.game.contest import delay_pool, seen_late_ms
 
     try:
         levels = load_ladder(s.spec.name)
@@ -97,15 +99,15 @@ def level_competitors(s: Any) -> list[tuple[Level | None, float, Competitor]]:
         return []
     priors = ladder_priors(s.spec.name)
     delays = sorted({seen_late_ms(s.spec.name, ms) for ms in (*HANDICAPS_MS, s.opts.agent_delay_ms)})
-    out: list[tuple[Level | None, float, Competitor]] = []
+    out: list[tuple[Level | Path, float, Competitor]] = []
     for lv in levels:
         if not lv.policy.is_file():
             continue
         c = agent(lv.policy, f"level {lv.level} ({s.spec.name})")
         out += [(lv, ms, with_prior(delayed(c, ms), priors)) for ms in delays]
-    for steps, path in delay_trained(s.spec.name).items():  # as contest.fair_opponent names them
+    for steps, path, _ in delay_pool(s.spec.name):  # as contest.fair_opponent names them
         ms = steps * envs_dt(s.spec.name) * 1000
-        out.append((None, ms, with_prior(delayed(agent(path, f"fair {path.name}"), ms), priors)))
+        out.append((path, ms, with_prior(delayed(agent(path, f"fair {path.name}"), ms), priors)))
     return out
 
 
@@ -142,8 +144,10 @@ def _matched_level(s: Any) -> Matched | None:
     if best is None:
         return None
     rating, chance = best
-    level, ms = next((lv and lv.level, ms) for lv, ms, c in levels if c.id == rating.id)
-    return Matched(level, chance, me.label, ms)
+    who, ms = next((lv, ms) for lv, ms, c in levels if c.id == rating.id)
+    if isinstance(who, Path):
+        return Matched(None, chance, me.label, ms, str(who))
+    return Matched(who.level, chance, me.label, ms)
 
 
 def rating_lines(s: Any, limit: int = 5) -> list[str]:

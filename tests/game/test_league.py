@@ -141,9 +141,13 @@ def test_the_league_table_says_what_points_and_wins_are(folder: Path, tmp_path: 
                                                         capsys: pytest.CaptureFixture[str]) -> None:
     from gesture_gym.game.league import POINTS, WINS
 
-    assert main(["league", str(folder), "--episodes", "1", "--scoreboard", str(tmp_path / "b.sqlite3")]) == 0
+    board = tmp_path / "b.sqlite3"
+    assert main(["league", str(folder), "--episodes", "1", "--scoreboard", str(board)]) == 0
     out = capsys.readouterr().out
-    assert POINTS in out and WINS in out
+    assert POINTS in out and WINS in out and "rating: mu - 3 sigma on pendulum" in out
+    kept = {r.label: r.ordinal for r in Scoreboard(board).ratings("pendulum")}
+    rows = {line.split()[1]: line.split()[-1] for line in out.splitlines()[2:] if line[:3].strip().isdigit()}
+    assert rows and all(rows[name] == f"{kept[name]:.1f}" for name in rows), (rows, kept)
 
 
 def test_play_league_without_policy_races_the_ladder() -> None:

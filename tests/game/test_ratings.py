@@ -344,7 +344,7 @@ def test_an_agent_trained_under_a_delay_can_be_the_match(tmp_path: Path, monkeyp
     s = game.session
     matched = matched_level(s)
     assert matched is not None and matched.level is None and matched.delay_ms == 100.0
-    assert "the agent trained to see 100 ms late" in matched.line
+    assert matched.policy == str(path) and "pendulum-delay100 (trained to see 100 ms late)" in matched.line
     game.command(Command.CONFIRM, 1.6)
     game.command(Command.LEVEL, 1.7)
     assert s.level is None and s.opponent.who.id == trained.id and s.match.results == []
