@@ -7,8 +7,9 @@ delay-trained agents on Pendulum, each match a real versus round of the game (Ma
 
 Students: gesture_gym.agents.simulated at reaction delays 0-300 ms (every 50 ms), each with a steady
 and a shaky hand (motor noise 0.15 and 0.3 of the full torque). Agents: ladder levels 1-5, each
-also handicapped to see 100, 200 and 300 ms late, and the policies trained under a delay
-(pendulum-fair at 50 ms, pendulum-delay100 at 100 ms). Each match
+also handicapped to see 100, 200 and 300 ms late, and every shipped policy trained under a delay
+(policies/pendulum-fair at 50 ms, pendulum-delayMS, and their runs' snapshots: graded strengths),
+each at its own delay. Each match
 pairs a random student with a random agent; the model's predicted chance that the student wins is
 written down before the round, then both are rated on its outcome (openskill, as the game rates).
 
@@ -34,7 +35,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from gesture_gym.agents.simulated import SimulatedPlayer, Style  # noqa: E402
-from gesture_gym.game.contest import Contest, contest_opponent, reset_agent  # noqa: E402
+from gesture_gym.game.contest import Contest, contest_opponent, delay_pool, reset_agent  # noqa: E402
 from gesture_gym.game.controllers import Decision  # noqa: E402
 from gesture_gym.game.match import Match, MatchConfig  # noqa: E402
 from gesture_gym.game.ratings import (  # noqa: E402
@@ -46,9 +47,9 @@ from gesture_gym.game.ratings import (  # noqa: E402
     win_chance,
 )
 from gesture_gym.play.rated import HANDICAPS_MS  # noqa: E402
-from gesture_gym.resources import policies_dir  # noqa: E402
 
 ENV = "pendulum"
+DT = 0.05  # Pendulum's step in s
 MODELS = {"pl": PlackettLuce, "bt": BradleyTerryFull, "tm": ThurstoneMostellerFull}
 DELAYS = (0, 50, 100, 150, 200, 250, 300)
 NOISES = (0.15, 0.3)
@@ -82,11 +83,10 @@ def agents() -> dict[str, tuple[Competitor, object]]:
         for ms in HANDICAPS_MS:
             opp, _ = contest_opponent(ENV, Contest(level, ms))
             out[f"level {level}" + (f" @ {ms} ms" if ms else "")] = (replace(opp.who, prior=None), opp.act)
-    for name, ms in (("pendulum-fair", 50), ("pendulum-delay100", 100)):
-        path = policies_dir() / f"{name}.pt"
-        if path.is_file():
-            opp, _ = contest_opponent(ENV, Contest(None, ms), str(path))
-            out[f"{name} ({ms} ms)"] = (replace(opp.who, prior=None), opp.act)  # rated from nothing here
+    for steps, path, _ in delay_pool(ENV):  # each delay-trained run's kept policy and snapshots
+        ms = steps * DT * 1000
+        opp, _ = contest_opponent(ENV, Contest(None, ms), str(path))
+        out[f"{path.stem} ({ms:.0f} ms)"] = (replace(opp.who, prior=None), opp.act)  # rated from nothing here
     return out
 
 
@@ -209,8 +209,9 @@ def main() -> None:
 
     print(f"\nfairness: {args.fair_rounds} new rounds each (seeds from 50000)")
     print("| student | matched agent | predicted it wins | it won | the master won |\n|---|---|---|---|---|")
-    # the game's rule: the ladder's levels, at once or handicapped, nearest an even match
-    agent_ratings = {c.id: key for key, (c, _) in pool.items() if c.id in ratings and key.startswith("level")}
+    # the game's rule: the ladder's levels (at once or handicapped) and the delay-trained agents,
+    # nearest an even match
+    agent_ratings = {c.id: key for key, (c, _) in pool.items() if c.id in ratings}
     master_act = pool["level 5"][1]  # the master as the ladder ships it, seeing at once
     for ms in FAIR_DELAYS:
         me = student_id(ms, NOISES[0])

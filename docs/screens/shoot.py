@@ -53,6 +53,8 @@ SHOTS: dict[str, list[str]] = {
     "round_over": [*CAM, "--mode", "versus", "--rounds", "2", "--round-seconds", "3", "--seconds", "4.5"],
     # --mode league with no --policy: the env's ladder, levels 1-5, and the hand
     "league": [*CAM, "--mode", "league", "--seconds", "5"],
+    # the reaction check (#27) at its first cue (its own data folder: nothing kept for the user)
+    "reaction": [*CAM, "--reaction", "--name", "Ada", "--seconds", "2.8"],
 }
 
 
@@ -71,7 +73,9 @@ def shoot(name: str, board: Path, size: str = "1280x720") -> None:
     if no_camera or name == "stalled":
         code = _in_process(name, base, no_camera)
     else:
-        code = subprocess.call([sys.executable, "-m", "gesture_gym", *base], cwd=REPO)
+        data = {"GESTURE_GYM_DATA": str(board / "data")} if name.startswith("reaction") else {}
+        code = subprocess.call([sys.executable, "-m", "gesture_gym", *base], cwd=REPO,
+                               env={**os.environ, **data})
     print(f"{name}: {'ok' if code == 0 else f'exit {code}'} -> {out.relative_to(REPO)}")
 
 
