@@ -48,8 +48,8 @@ def test_n_plays_the_next_student_with_the_same_settings_and_the_name_first(tmp_
 
 def test_enter_alone_keeps_the_last_name(tmp_path):
     game = make_game(tmp_path, camera=False, mode="solo", rounds=1, round_seconds=5.0, names=("Cy",))
-    ticks(game, 0.5, script={0.2: [key(pygame.K_n)]})
-    assert game.phase == "next_student"
+    ticks(game, 0.5, script={0.2: [key(pygame.K_n)]})  # mid-round: that match is not scored
+    assert game.phase == "next_student" and game.session.scoreboard.count() == 0
     game.command(key_cmd("return"), 0.6)
     assert game.session.match.names["p1"] == "Cy" and game.phase in ("countdown", "playing")
 
