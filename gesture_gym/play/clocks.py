@@ -14,7 +14,7 @@ from gesture_gym.vision.tracker import HandFrame, HandTracker
 from gesture_gym.vision.worker import TrackingWorker
 
 FPS_CAP = 60
-IDLE_CAP = 20  # the loop's rate while nobody steers (T trains)
+IDLE_CAP = 10  # the loop's rate while nobody steers (T trains): keys answered within 0.1 s
 Tick = tuple[float, "tuple[Frame, HandFrame] | None"]  # loop time, and a newly tracked frame or None
 
 
@@ -116,7 +116,7 @@ class WallClock:
 
     def wait(self, fps: float, idle: bool = False) -> None:
         """Sleep until the next redraw, but wake as soon as a tracked frame is ready (keys: >= 60 Hz;
-        `idle`, nobody steers: >= 20 Hz, so a background training gets the CPU)."""
+        `idle`, nobody steers: >= 10 Hz, so a background training gets the CPU)."""
         wait = max(0.0, min(self.next_draw - self.now(), 1.0 / (IDLE_CAP if idle else FPS_CAP)))
         if self.worker is not None:
             if self.worker.fresh.wait(wait):
@@ -129,11 +129,7 @@ class WallClock:
         w = self.worker
         if w is None or on != w.paused.is_set():
             return
-        if on:
-            w.resumed_at = time.monotonic()  # the tracking rate counts afresh from here
-            w.paused.clear()
-        else:
-            w.paused.set()
+        w.pause(not on)
 
     def close(self) -> None:
         if self.worker is not None:

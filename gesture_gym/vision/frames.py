@@ -226,6 +226,9 @@ def _open_camera(index: int | str, width: int, height: int,
     return cap
 
 
+IDLE_EVERY = 10  # while nobody tracks, a camera hands on one frame in this many (3 a second at 30 fps)
+
+
 class CameraSource(_Source):
     """A webcam, or a network camera (a URL), read on its own daemon thread that keeps only the
     newest frame.
@@ -264,6 +267,7 @@ class CameraSource(_Source):
         self._latest: Frame | None = None
         self._yielded = -1  # index of the last frame iteration handed out
         self._stop = threading.Event()
+        self.idle = threading.Event()  # set: nobody tracks (T trains): 1 frame in IDLE_EVERY is decoded
         self.t0 = time.monotonic()  # frame times are seconds since this time.monotonic()
         self._thread = threading.Thread(target=self._capture, name=self.name, daemon=True)
         self._thread.start()
@@ -280,6 +284,9 @@ class CameraSource(_Source):
         index = 0
         failed_since: float | None = None
         while not self._stop.is_set():
+            if self.idle.is_set() and index % IDLE_EVERY and self._cap.grab():
+                index += 1  # taken off the stream, not converted nor handed on: the CPU (and the
+                continue  # GIL) go to the training
             ok, bgr = self._cap.read()
             t = time.monotonic() - self.t0
             if not ok or bgr is None:
@@ -350,6 +357,10 @@ class _ClosedCapture:
 
     def read(self) -> tuple[bool, None]:
         return False, None
+
+    def grab(self) -> bool:
+        time.sleep(0.01)
+        return False
 
     def release(self) -> None:
         pass

@@ -79,7 +79,7 @@ class TrackingWorker(threading.Thread):
         reader.start()
         tracked = None
         while not self.stop.is_set():
-            if not self._arrival.wait(0.05):
+            if not self._arrival.wait(0.5 if self.paused.is_set() else 0.05):
                 if not self._reading and self.arrived is tracked:
                     break  # the source ended and its last frame is tracked
                 continue
@@ -112,6 +112,17 @@ class TrackingWorker(threading.Thread):
         finally:
             self._reading = False
             self._arrival.set()
+
+    def pause(self, on: bool) -> None:
+        """Tracking paused (T trains) or resumed; a camera hands on few frames while paused."""
+        idle = getattr(self.source, "idle", None)
+        if on:
+            self.paused.set()
+        else:
+            self.resumed_at = time.monotonic()  # the tracking rate counts afresh from here
+            self.paused.clear()
+        if idle is not None:
+            (idle.set if on else idle.clear)()
 
     def tracking_fps(self, now: float, window: float = 2.0) -> float | None:
         """Tracked frames a second over the last `window` s since the frames last resumed (None with

@@ -82,3 +82,42 @@ def test_record_takes_a_stream_url(server: MjpegServer, tmp_path: Path, capsys) 
     with VideoSource(out, mirror=False) as clip:
         assert (clip.width, clip.height) == (640, 360) and 10 <= clip.frame_count <= 16
     assert main(["record", "--camera", "phone", "--out", str(tmp_path / "x.mp4")]) == 2
+
+
+def test_an_idle_stream_is_drained_but_hands_on_one_frame_in_ten(server: MjpegServer) -> None:
+    """While T trains nobody tracks: the camera still takes every frame off the stream (it stays
+    fresh) but converts and hands on only one in IDLE_EVERY, so the training gets the CPU."""
+    from gesture_gym.vision.frames import IDLE_EVERY
+
+    def handed_on(src: CameraSource, seconds: float) -> list[int]:
+        seen, end = [], time.monotonic() + seconds
+        while time.monotonic() < end:
+            frame = src.latest()
+            if frame is not None and (not seen or frame.index != seen[-1]):
+                seen.append(frame.index)
+            time.sleep(0.005)
+        return seen
+
+    with CameraSource(server.url) as src:
+        busy = handed_on(src, 1.0)
+        src.idle.set()
+        time.sleep(0.3)
+        idle = handed_on(src, 2.0)
+        src.idle.clear()
+        back = handed_on(src, 1.0)
+    assert len(busy) >= 10 and len(back) >= 10  # the clip's 30 fps (a loaded machine: 10 or more)
+    assert 1 <= len(idle) <= len(busy) * 2 / IDLE_EVERY + 2  # about 3 a second of 30
+    assert all(i % IDLE_EVERY == 0 for i in idle[1:])
+    assert idle[-1] - idle[0] >= 20  # drained while idle: the stream's 30 a second taken off it
+    assert back[-1] - idle[-1] < 60  # and fresh after: no backlog of old frames to read through
+
+
+def test_pausing_the_tracking_makes_the_camera_idle(server: MjpegServer) -> None:
+    from gesture_gym.vision.worker import TrackingWorker
+
+    with CameraSource(server.url) as src:
+        worker = TrackingWorker(src, tracker=None)  # not started: pausing is the worker's bookkeeping
+        worker.pause(True)
+        assert worker.paused.is_set() and src.idle.is_set()
+        worker.pause(False)
+        assert not worker.paused.is_set() and not src.idle.is_set() and worker.resumed_at is not None
