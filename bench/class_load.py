@@ -124,6 +124,10 @@ def main() -> int:
     print(f"server step (all lanes, per tick): {load['ticks']} ticks, p50 {load.get('tick_p50_ms')} ms, "
           f"p95 {load.get('tick_p95_ms')} ms, max {load.get('tick_max_ms')} ms; on the CPU: "
           f"p50 {load.get('tick_cpu_p50_ms')} ms, p95 {load.get('tick_cpu_p95_ms')} ms")
+    if load.get("lane_steps"):
+        per_step = load["tick_cpu_total_ms"] / load["lane_steps"]
+        print(f"on the CPU per lane step (a student's env and the agent's): {1000 * per_step:.0f} us over "
+              f"{load['lane_steps']} lane steps (the ticks' total / their lane steps)")
     rtt = sorted(counts["rtt_ms"])
     if rtt:
         print(f"hand frame to reply (client side): p50 {rtt[len(rtt) // 2]:.1f} ms, "

@@ -58,6 +58,7 @@ class ClassServer:
         self.rate = RATE_PER_S  # hand frames a second each page may send on average
         self.tick_ms: collections.deque[float] = collections.deque(maxlen=4000)  # the last ticks' cost
         self.tick_cpu_ms: collections.deque[float] = collections.deque(maxlen=4000)  # of it, on the CPU
+        self.lane_steps = 0  # lane steps those ticks took
         routes = [
             Route("/", self.student_page),
             Route("/teacher", self.teacher_page),
@@ -83,10 +84,11 @@ class ClassServer:
         last = time.monotonic()
         while True:
             await asyncio.sleep(TICK_S)
-            now, cpu = time.monotonic(), time.thread_time()
+            now, cpu, steps = time.monotonic(), time.thread_time(), self.room.steps
             self.room.tick(now - last)
             last = now
             if self.room.playing:
+                self.lane_steps += self.room.steps - steps
                 self.tick_ms.append((time.monotonic() - now) * 1000.0)
                 self.tick_cpu_ms.append((time.thread_time() - cpu) * 1000.0)
 
@@ -98,7 +100,8 @@ class ClassServer:
             return {"ticks": 0}
         return {"ticks": len(ticks), "tick_p50_ms": _quantile(ticks, 0.5),
                 "tick_p95_ms": _quantile(ticks, 0.95), "tick_max_ms": round(ticks[-1], 3),
-                "tick_cpu_p50_ms": _quantile(cpu, 0.5), "tick_cpu_p95_ms": _quantile(cpu, 0.95)}
+                "tick_cpu_p50_ms": _quantile(cpu, 0.5), "tick_cpu_p95_ms": _quantile(cpu, 0.95),
+                "lane_steps": self.lane_steps, "tick_cpu_total_ms": round(sum(cpu), 3)}
 
     # --- pages ---------------------------------------------------------------------------------
     async def student_page(self, request) -> Response:

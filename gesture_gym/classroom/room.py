@@ -76,6 +76,7 @@ class Room:
         self.now = 0.0
         self.results: list[dict[str, Any]] = []  # every finished lane-round, in order
         self._agent_moves: dict[bytes, Any] = {}  # this round's agent actions by state
+        self.steps = 0  # lane steps the clock has taken (each steps a student's env and the agent's)
 
     # --- joining -------------------------------------------------------------------------------
     def join(self, msg: Join) -> Student:
@@ -171,7 +172,7 @@ class Room:
             turn = student.turn
             if turn is None:
                 continue
-            turn.advance(self.now)
+            self.steps += turn.advance(self.now)
             if turn.done:
                 finished.append(self._finish(student))
         if all(s.turn is None for s in self.students.values()):

@@ -25,3 +25,4 @@ def test_a_tick_steps_a_share_of_the_lanes_and_every_lane_plays_its_whole_round(
     assert not room.playing
     assert most <= -(-len(students) // PHASES), "a tick stepped more lanes than one phase holds"
     assert sorted(r["score"]["steps"] for r in room.results) == [total] * len(students)
+    assert room.steps == total * len(students)  # what the bench divides the ticks' CPU time by
