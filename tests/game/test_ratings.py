@@ -295,14 +295,17 @@ def test_no_level_is_matched_until_two_are_rated(tmp_path: Path, monkeypatch) ->
 def test_the_bench_priors_match_a_newcomer_with_a_handicapped_level(tmp_path: Path) -> None:
     """policies/ladder/pendulum-ratings.json (bench/ratings.py --prior): a shipped agent starts from
     its measured rating, and a newcomer's next match is the level and handicap nearest 50 %."""
-    from gesture_gym.game.contest import Contest, contest_opponent
+    from gesture_gym.game.contest import Contest, contest_opponent, delay_pool
     from gesture_gym.game.ladder import ladder_dir, ladder_priors
+    from gesture_gym.game.ratings import delayed
     from gesture_gym.play.inputs import Command
     from gesture_gym.play.rated import HANDICAPS_MS, matched_level
 
     priors = ladder_priors("pendulum")
     data = json.loads((ladder_dir() / "pendulum-ratings.json").read_text())
     assert data["made_by"].startswith("bench/ratings.py") and len(priors) >= 5 * len(HANDICAPS_MS)
+    trained = [delayed(agent(path, path.name), steps * 50.0).id for steps, path, _ in delay_pool("pendulum")]
+    assert trained and all(i in priors for i in trained), "bench/ratings.py --prior: re-measure the pool"
     opp, _ = contest_opponent("pendulum", Contest(5, 100))
     assert opp.who.id.endswith("@100ms") and opp.who.prior == priors[opp.who.id]
     board = Scoreboard(tmp_path / "b.sqlite3")
