@@ -15,10 +15,10 @@ from gesture_gym.agents.ddpg import DDPGConfig
 from gesture_gym.agents.targets import target_of, validate
 from gesture_gym.agents.train import EpisodeStats, Trainer
 from gesture_gym.agents.training.callbacks import Callback
+from gesture_gym.agents.training.config import DEFAULT_BUDGET
 from gesture_gym.envs import Competence, get_spec
 from gesture_gym.errors import UserError
 
-DEFAULT_BUDGET = 60.0  # seconds: a lesson-sized wait
 MAX_EPISODES = 100_000  # an in-class run ends on its target or its budget, not on a count
 
 # In-class settings by env family (measured with bench/competence.py; README "Train until

@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 KEY = "setting"
@@ -38,7 +39,7 @@ class Setting:
     """One setting's flag, help and range; `parse(text)` reads a value as its flag does."""
 
     help: str
-    kind: type = float  # int, float or bool; a tuple field's items are of this kind
+    kind: type = float  # int, float, bool or Path; a tuple field's items are of this kind
     lo: float | None = None
     hi: float | None = None
     lo_open: bool = False
@@ -47,6 +48,15 @@ class Setting:
     flag: str | None = None  # default: --field-name
     shown: str | None = None  # the default as the help shows it (default: the field's default)
     metavar: str | None = None
+    whole: bool = False  # a float spelled without ".0" when whole (--budget 60, not 60.0)
+
+    def text(self, value: Any) -> str:
+        """A value as a user types it (the recorded command)."""
+        if isinstance(value, Path):
+            return value.as_posix()
+        if self.whole and isinstance(value, float) and value.is_integer():
+            return str(int(value))
+        return str(value)
 
     def want(self) -> str:
         """The range in words: 'from 0 to 1', 'positive', 'at least 1'."""
@@ -54,6 +64,8 @@ class Setting:
 
     def parse(self, text: str) -> Any:
         """One value (one item of a `many` setting) from its text; ValueError says what to give."""
+        if self.kind is Path:
+            return Path(text)
         if self.kind is int:
             try:
                 value: float = int(text, 10)
@@ -99,7 +111,7 @@ def flag_of(field: dataclasses.Field, s: Setting) -> str:
 
 def help_of(field: dataclasses.Field, s: Setting) -> str:
     """The help with its default, read from the field itself (so it cannot drift)."""
-    if s.kind is bool:
+    if s.kind is bool or (field.default is None and s.shown is None):
         return s.help
     if s.shown is not None:
         shown = s.shown
@@ -120,7 +132,7 @@ def spell(cls: type, values: dict[str, Any]) -> list[str]:
         if s.kind is bool:
             parts += [flag_of(f, s)] if value else []
         elif s.many:
-            parts += [flag_of(f, s), *(str(v) for v in value)]
+            parts += [flag_of(f, s), *(s.text(v) for v in value)]
         else:
-            parts += [flag_of(f, s), str(value)]
+            parts += [flag_of(f, s), s.text(value)]
     return parts

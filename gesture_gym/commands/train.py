@@ -13,7 +13,6 @@ from typing import Any
 from gesture_gym.agents.ddpg_config import DDPGConfig
 from gesture_gym.agents.training.config import TrainConfig
 from gesture_gym.commands import train_polish
-from gesture_gym.commands.checks import number
 from gesture_gym.commands.config_flags import add_flags, given
 from gesture_gym.commands.help_groups import group_flags
 from gesture_gym.commands.interrupts import first_ctrl_c_stops
@@ -37,15 +36,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--watch", action="store_true", help="show training live in a window")
     add_flags(p, TrainConfig)
     add_flags(p, DDPGConfig)
-    p.add_argument("--init", type=Path, default=None, metavar="POLICY",
-                   help="start from this policy's actor (and its critic, if written beside it "
-                        "with --with-critic) instead of fresh networks: to polish a policy")
-    p.add_argument("--until-competent", action="store_true",
-                   help="train with the env's in-class settings until it meets its competence "
-                        "target (validated every few episodes) or --budget runs out; without "
-                        "--out, keep it in the data folder (see `gesture-gym eval --list`)")
-    p.add_argument("--budget", type=number(1, 86_400), default=None, metavar="SECONDS",
-                   help="with --until-competent: the time budget, 1 s to a day (default 60)")
     train_polish.add_arguments(p)
     group_flags(p, FLAG_GROUPS, "the learning algorithm's settings (defaults: CleanRL's DDPG)")
     p.set_defaults(run=run)
@@ -84,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
     if competent is not None:
         out, name = competent.place(args, out, name)
     chosen = {k: v for k, v in given(args, TrainConfig).items() if k != "seed"}
-    config = TrainConfig(seed=seed, init=args.init, **chosen)
+    config = TrainConfig(seed=seed, **chosen)
     _check(args, spec, config)
     if args.init is not None:  # the run writes NAME.pt and NAME.json in --out: never over its --init
         from gesture_gym.outputs import agent_inputs, check_output
@@ -174,17 +164,10 @@ def _command(args: argparse.Namespace, spec: Any, config: TrainConfig, paths: An
              ddpg: dict[str, Any], run_given: dict[str, Any]) -> str:
     from gesture_gym.agents.training.command import train_command
 
-    tail: list[str] = []
-    if args.until_competent:
-        tail.append("--until-competent")
-        if args.budget is not None:
-            tail += ["--budget", f"{args.budget:g}"]
-    if args.resume:
-        tail.append("--resume")
     polish = (args.polish, train_polish.polish_given(args)) if args.polish else None
     return train_command(spec.name, config.seed, config.ddpg.episodes, paths.out, name=args.name,
-                         ddpg=ddpg, run=run_given, init=config.init, polish=polish,
-                         tail=tuple(tail))
+                         ddpg=ddpg, run=run_given, polish=polish,
+                         tail=("--resume",) if args.resume else ())
 
 
 def _callbacks(args: argparse.Namespace, config: TrainConfig, trainer: Any, competent: Any

@@ -19,9 +19,10 @@ class CompetenceMode:
     """What `train --until-competent` adds to a plain `train` run."""
 
     def __init__(self, args: argparse.Namespace, env_name: str) -> None:
-        from gesture_gym.agents.competence import DEFAULT_BUDGET, target_of
+        from gesture_gym.agents.competence import target_of
+        from gesture_gym.agents.training.config import TrainConfig
 
-        self.budget = DEFAULT_BUDGET if args.budget is None else float(args.budget)
+        self.budget = TrainConfig.budget if args.budget is None else float(args.budget)
         if not (math.isfinite(self.budget) and self.budget > 0):
             raise UserError(f"--budget must be a positive number of seconds, not {args.budget:g}")
         if args.keep_best:

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import os
 import socket
+import subprocess
+import sys
 import threading
 from collections.abc import Callable
 from pathlib import Path
@@ -17,6 +19,9 @@ from gesture_gym.sweep.results import write_run
 from gesture_gym.sweep.trial import NAME
 
 CONNECT_WAIT = 3.0  # seconds an --address has to answer as a gRPC server before we give up
+REACH_WAIT = 15.0  # seconds Ray itself has to connect to an --address that speaks gRPC (4.6 s at load 27)
+_REACH = ("import sys, ray; ray.init(address=sys.argv[1], log_to_driver=False, "
+          "include_dashboard=False, logging_level='ERROR'); ray.shutdown()")
 GCS_WAIT, GCS_RETRIES = "RAY_gcs_server_port_wait_time_s", 4  # Ray's tries (~1 s each) at a head
 _H2_PREFACE = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + b"\x00\x00\x00\x04\x00\x00\x00\x00\x00"
 
@@ -55,6 +60,23 @@ def probe(address: str, wait: float = CONNECT_WAIT) -> None:
                         "(ray status on the head shows it)")
 
 
+def reach(address: str, wait: float = REACH_WAIT) -> None:
+    """Ray must connect to `address` within `wait` seconds, tried in a child process: on a gRPC
+    server that is not Ray's head, Ray in this process waits minutes and its C++ client writes
+    warnings straight to the terminal. A one-line UserError otherwise."""
+    try:
+        done = subprocess.run([sys.executable, "-c", _REACH, address], capture_output=True,
+                              timeout=wait, stdin=subprocess.DEVNULL)
+    except subprocess.TimeoutExpired:
+        raise UserError(f"{address} answers, but Ray could not connect to it as a cluster within "
+                        f"{wait:g} s: check --address (ray status on the head shows it)") from None
+    if done.returncode != 0:
+        lines = [ln for ln in done.stderr.decode(errors="replace").splitlines() if ln.strip()]
+        said = lines[-1].strip()[:200] if lines else f"exit {done.returncode}"
+        raise UserError(f"cannot reach the Ray cluster at {address} ({said}): check --address "
+                        "(ray status on the head shows it)")
+
+
 class Cluster:
     """`with Cluster(address, cpus):` Ray started here (or reached at `address`), shut down after;
     `stop_soon()` starts the shutdown in the background (it is mostly waiting on processes)."""
@@ -67,6 +89,7 @@ class Cluster:
     def __enter__(self) -> Cluster:
         if self.address:
             probe(self.address)
+            reach(self.address)
         # Ray retries a head that answers but is not (yet) its GCS once a second, ~20 s by default
         wait = os.environ.get(GCS_WAIT)
         if self.address:

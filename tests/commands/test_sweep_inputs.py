@@ -171,3 +171,43 @@ def test_ctrl_c_keeps_the_finished_runs_and_resume_finishes_the_rest(tmp_path):
                        text=True, capture_output=True, timeout=300)
     assert r.returncode == 0, r.stderr[-500:]
     assert f"{3 - kept} to run now" in r.stdout and len(list(out.glob("*/seed0/done.json"))) == 3
+
+
+def _grpc_like_server() -> tuple[int, socket.socket]:
+    """A TCP server that answers as a gRPC server does at first (an HTTP/2 SETTINGS frame), then
+    says nothing: it passes the address probe, and Ray's own client waits on it for minutes."""
+    srv = socket.socket()
+    srv.bind(("0.0.0.0", 0))  # Ray dials this machine's address, not 127.0.0.1
+    srv.listen()
+
+    def serve() -> None:
+        while True:
+            try:
+                conn, _ = srv.accept()
+                conn.sendall(b"\x00\x00\x00\x04\x00\x00\x00\x00\x00")
+            except OSError:
+                return
+
+    threading.Thread(target=serve, daemon=True).start()
+    return srv.getsockname()[1], srv
+
+
+def test_a_grpc_server_that_is_not_ray_gives_one_line_and_nothing_after_it(tmp_path):
+    pytest.importorskip("ray", reason="the sweep extra is not installed")
+    import subprocess
+    import sys
+
+    port, server = _grpc_like_server()
+    t0 = time.perf_counter()
+    try:
+        done = subprocess.run([sys.executable, "-m", "gesture_gym", "sweep", "--seeds", "1",
+                               "--episodes", "1", "--address", f"127.0.0.1:{port}",
+                               "--out", str(tmp_path / "s")], capture_output=True, text=True,
+                              timeout=300)
+    finally:
+        server.close()
+    assert done.returncode == 2
+    err = done.stderr.strip().splitlines()
+    assert len(err) == 1 and "--address" in err[0], done.stderr  # no Ray C++ warnings around it
+    assert time.perf_counter() - t0 < 60  # Ray alone waited about 170 s here
+    assert not (tmp_path / "s" / "sweep.json").exists()

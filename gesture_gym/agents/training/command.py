@@ -17,18 +17,17 @@ NOT_IN_COMMAND = ("seed", "render_every", "watch_speed")  # the seed leads; the 
 
 def train_command(env: str, seed: int, episodes: int, out: Path, *, name: str | None = None,
                   ddpg: dict[str, Any] | None = None, run: dict[str, Any] | None = None,
-                  init: Path | None = None, polish: tuple[int, dict[str, Any]] | None = None,
-                  tail: tuple[str, ...] = ()) -> str:
+                  polish: tuple[int, dict[str, Any]] | None = None, tail: tuple[str, ...] = ()
+                  ) -> str:
     """`gesture-gym train --env E --episodes N --seed S --out O ...`: `ddpg` and `run` are the
-    DDPGConfig and TrainConfig settings given; `polish` the generations and polish settings."""
+    DDPGConfig and TrainConfig settings given (--init, --until-competent and --budget among
+    them); `polish` the generations and polish settings."""
     parts = ["gesture-gym", "train", "--env", env, "--episodes", str(episodes), "--seed",
              str(seed), "--out", out.as_posix()]
     if name:
         parts += ["--name", name]
     parts += spell(DDPGConfig, {k: v for k, v in (ddpg or {}).items() if k != "episodes"})
     parts += spell(TrainConfig, {k: v for k, v in (run or {}).items() if k not in NOT_IN_COMMAND})
-    if init is not None:
-        parts += ["--init", init.as_posix()]
     if polish is not None:
         parts += ["--polish", str(polish[0]), *spell(PolishConfig, polish[1])]
     return shlex.join([*parts, *tail])

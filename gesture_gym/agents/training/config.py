@@ -1,5 +1,6 @@
 """A training run's settings beyond the algorithm's (DDPGConfig): evaluation, keep-best,
-checkpoints, snapshots, the watch window. Each field carries its help and range (agents.settings),
+checkpoints, snapshots, the watch window, the policy it starts from, training until competent
+within a budget. Each field carries its help and range (agents.settings),
 and `train`'s flags are generated from them."""
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from gesture_gym.agents.settings import setting
 
 SEED_MAX = 2**31 - 1  # seed + episode index stays a valid seed for numpy, torch and Gymnasium
 MANY = 10_000_000
+DEFAULT_BUDGET = 60.0  # seconds: a lesson-sized wait (train --until-competent, T in the window)
 
 
 @dataclass
@@ -43,8 +45,18 @@ class TrainConfig:
                                 hi=MANY)
     watch_speed: float = setting(3.0, "with --watch: drawn episodes run at this multiple of real "
                                  "time", lo=0, hi=1000, lo_open=True)
+    # the last three in this order: the recorded command spells them just before --polish
+    init: Path | None = setting(  # noqa: RUF009 (setting() is a dataclasses.field)
+        None, "start from this policy's actor (and its critic, if written beside it with "
+        "--with-critic) instead of fresh networks: to polish a policy", kind=Path,
+        metavar="POLICY")  # agents.warm_start
+    until_competent: bool = setting(
+        False, "train with the env's in-class settings until it meets its competence target "
+        "(validated every few episodes) or --budget runs out; without --out, keep it in the data "
+        "folder (see `gesture-gym eval --list`)")
+    budget: float = setting(DEFAULT_BUDGET, "with --until-competent: the time budget in seconds, "
+                            "1 s to a day", lo=1, hi=86_400, metavar="SECONDS", whole=True)
     polish: Any = None  # a PolishConfig (agents.polish) to polish the kept actor after DDPG
-    init: Path | None = None  # a policy whose networks the run starts from (agents.warm_start)
 
     def __post_init__(self) -> None:
         self.snapshot_at = tuple(int(e) for e in self.snapshot_at)

@@ -74,7 +74,7 @@ def test_every_setting_is_a_flag_whose_help_shows_the_fields_default():
         for f, s in settings_of(cls):
             action = actions[flag_of(f, s)]
             assert action.help == help_of(f, s), f.name
-            if s.kind is not bool and s.shown is None:
+            if s.kind is not bool and s.shown is None and f.default is not None:
                 shown = (" ".join(map(str, f.default)) if isinstance(f.default, tuple)
                          else f"{f.default:g}" if isinstance(f.default, float) else str(f.default))
                 assert f"(default {shown})" in action.help, f.name
@@ -92,6 +92,28 @@ def test_the_recorded_command_parses_back_to_the_same_settings(tmp_path):
     assert {k: v for k, v in given(args, DDPGConfig).items() if k != "episodes"} == ddpg
     assert {k: v for k, v in given(args, TrainConfig).items() if k != "seed"} == run
     assert args.seed == 3 and args.episodes == 40
+
+
+def test_init_until_competent_and_budget_come_from_the_config_as_the_others_do(tmp_path):
+    actions = {s: a for a in _train_parser()._actions for s in a.option_strings}
+    settings = {f.name: (f, s) for f, s in settings_of(TrainConfig)}
+    for name in ("init", "until_competent", "budget"):
+        f, s = settings[name]
+        action = actions[flag_of(f, s)]
+        assert action.help == help_of(f, s) and action.default is None, name
+    assert "(default 60)" in actions["--budget"].help and TrainConfig.budget == 60
+    from gesture_gym.commands.train_competent import CompetenceMode
+
+    unset = _train_parser().parse_args(["--until-competent"])
+    assert CompetenceMode(unset, "pendulum").budget == TrainConfig.budget  # the help's default
+    policy = tmp_path / "a b.pt"
+    run = {"eval_episodes": 3, "init": policy, "until_competent": True, "budget": 5.0}
+    cmd = train_command("pendulum", 0, 10, tmp_path, run=run, tail=("--resume",))
+    assert cmd.endswith(f"--eval-episodes 3 --init {shlex.quote(policy.as_posix())} "
+                        "--until-competent --budget 5 --resume")  # as the hand-written flags were
+    args = _train_parser().parse_args(shlex.split(cmd)[2:])
+    assert {k: v for k, v in given(args, TrainConfig).items() if k != "seed"} == run
+    assert given(_train_parser().parse_args(["--budget", "2.5"]), TrainConfig) == {"budget": 2.5}
 
 
 def test_flags_refuse_out_of_range_values_in_one_line(capsys):
