@@ -1,18 +1,20 @@
 """The class clone on the shipped clips' dataset (#28): held-out action error against a constant action,
 and its return beside the humans' own.
 
-    .venv/bin/python bench/clone.py [--seeds 3] [--splits 5] [--best 1.0]
+    .venv/bin/python bench/clone.py [--seeds 3] [--splits 5] [--best 1.0] [--no-shared]
 
-Replays each shipped clip (assets/: the demo clip, the two ground-truth clips; Pendulum, roll mapping)
-once with MediaPipe keeping its landmarks, then replays the landmarks from `--seeds` env seeds into one
+Replays each clip (assets/: the demo clip, the two ground-truth clips; and ../shared/media's clips of
+hands where that folder is there, a copy of a clip already taken left out; Pendulum, roll mapping) once
+with MediaPipe keeping its landmarks, then replays the landmarks from `--seeds` env seeds into one
 dataset (in a temporary data folder), and runs `gesture-gym clone` on it for `--splits` split seeds:
-prints each run's held-out RMSE (N m) and the constant action's on the same episodes, and the returns
-of the clone and of the humans from the humans' own starts and lengths.
+prints each run's held-out RMSE (N m) and the constant action's on the same episodes, the returns of
+the clone and of the humans from the humans' own starts and lengths, and the mean over the splits.
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
 import io
 import json
 import os
@@ -30,14 +32,14 @@ def main() -> int:
     ap.add_argument("--seeds", type=int, default=3, help="env seeds each clip is replayed from")
     ap.add_argument("--splits", type=int, default=5, help="split seeds of the clone")
     ap.add_argument("--best", type=float, default=1.0, help="clone --best SHARE")
+    ap.add_argument("--no-shared", action="store_true", help="the three shipped clips only")
     args = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="bench-clone-")
     os.environ["GESTURE_GYM_DATA"] = tmp
     from gesture_gym.cli import main as cli
     from gesture_gym.replay.run import ReplayOptions, run_replay
 
-    clips = [REPO / "assets" / "demo_open_close.mp4", REPO / "assets" / "truth" / "roll_sweep.mp4",
-             REPO / "assets" / "truth" / "position_sweep.mp4"]
+    clips = _clips(not args.no_shared)
     for clip in clips:
         marks = Path(tmp) / f"{clip.stem}.npz"
         run_replay(ReplayOptions(video=str(clip), out=f"{tmp}/r", write_video=False, keep_landmarks=str(marks),
@@ -53,6 +55,7 @@ def main() -> int:
           f"{args.seeds} seeds)")
     print(f"{'split':>5} {'held out':>8} {'clone RMSE':>10} {'const RMSE':>10} {'epochs':>7} "
           f"{'clone ret':>9} {'human ret':>9} {'eval (100)':>10}")
+    rows = []
     for split in range(args.splits):
         out = Path(tmp) / f"clone{split}.pt"
         with redirect_stdout(io.StringIO()):
@@ -62,10 +65,35 @@ def main() -> int:
         c = m["clone"]
         half = 2.0  # Pendulum: torque in [-2, 2] N m
         beside = c["on_the_humans_starts"]
+        rows.append((c["held_out_mse"] ** 0.5 * half, c["constant_action_mse"] ** 0.5 * half,
+                     beside["clone_mean"], beside["humans_mean"], m["evaluation"]["mean"]))
         print(f"{split:5d} {len(c['held_out_episodes']):8d} {c['held_out_mse'] ** 0.5 * half:10.3f} "
               f"{c['constant_action_mse'] ** 0.5 * half:10.3f} {m['training']['best_epoch']:7d} "
               f"{beside['clone_mean']:9.1f} {beside['humans_mean']:9.1f} {m['evaluation']['mean']:10.1f}")
+    clone, const, ret, humans, ev = (sum(r[i] for r in rows) / len(rows) for i in range(5))
+    wins = sum(r[0] < r[1] for r in rows)
+    print(f"mean over {len(rows)} splits: clone RMSE {clone:.3f}, constant {const:.3f} (clone better on "
+          f"{wins} of {len(rows)}, ratio {clone / const:.3f}); return from the humans' starts: clone "
+          f"{ret:.1f}, humans {humans:.1f}; evaluation {ev:.1f}")
     return 0
+
+
+def _clips(shared: bool) -> list[Path]:
+    """The shipped clips, then ../shared/media's clips of hands (if there), each file's content once."""
+    clips = [REPO / "assets" / "demo_open_close.mp4", REPO / "assets" / "truth" / "roll_sweep.mp4",
+             REPO / "assets" / "truth" / "position_sweep.mp4"]
+    media = REPO.parent / "shared" / "media"
+    if shared and not media.is_dir():
+        print(f"../shared/media is not here ({media}): the shipped clips only")
+    elif shared:
+        clips += [p for p in sorted(media.glob("*.mp4")) if "no_hand" not in p.name]
+    seen, out = set(), []
+    for clip in clips:
+        digest = hashlib.sha256(clip.read_bytes()).hexdigest()
+        if digest not in seen:
+            seen.add(digest)
+            out.append(clip)
+    return out
 
 
 if __name__ == "__main__":

@@ -56,6 +56,27 @@ def test_actions_the_observation_does_not_tell_are_not_learnt():
     assert r.best_epoch < r.epochs  # it stopped early
 
 
+def test_where_the_observation_tells_nothing_the_clone_is_no_worse_than_the_constant():
+    # hands that did not watch the env: actions around a mean of their own, whatever the state
+    for seed in range(3):
+        obs, acts = _episodes(lambda o, rng: 0.8 + 0.4 * rng.standard_normal((len(o), 1)), seed=seed)
+        r = fit(obs, acts, [0.0] * len(obs), np.array([-2.0]), np.array([2.0]),
+                CloneConfig(max_epochs=60, seed=seed))
+        assert r.held_out_mse <= 1.02 * r.baseline_mse, (seed, r.held_out_mse, r.baseline_mse)
+
+
+def test_a_rule_of_an_observation_on_a_large_scale_is_learnt_and_the_kept_net_takes_raw_observations():
+    obs, acts = _episodes(lambda o, _: np.clip(1.5 * o[:, :1] - o[:, 2:3], -2, 2))
+    big = [o * np.array([1.0, 1.0, 50.0], np.float32) for o in obs]  # a velocity in tens, beside cos/sin
+    r = fit(big, acts, [0.0] * len(obs), np.array([-2.0]), np.array([2.0]), CloneConfig(max_epochs=150))
+    assert r.held_out_mse < 0.1 * r.baseline_mse
+    import torch
+
+    with torch.no_grad():
+        got = r.actor(torch.from_numpy(big[r.split.held_out[0]])).numpy()
+    assert np.sqrt(np.mean((got - acts[r.split.held_out[0]]) ** 2)) < 0.3 * np.std(acts[r.split.held_out[0]])
+
+
 @pytest.fixture(scope="module")
 def class_data(tmp_path_factory) -> Path:
     """A data folder whose dataset 'lesson' is the demo clip's hand replayed from three seeds (6 episodes)."""
