@@ -17,10 +17,12 @@ import pygame
 
 from gesture_gym.game import families
 from gesture_gym.game.scoreboard import Scoreboard
+from gesture_gym.play.agent_choice import AgentChoice
 from gesture_gym.play.gesturing import GestureCommands
 from gesture_gym.play.inputs import Command, Inputs, Text
 from gesture_gym.play.machine import SourceWatch
-from gesture_gym.play.options import CALIBRATE_SECONDS, SLOWMO_STEPS, GameOptions
+from gesture_gym.play.options import CALIBRATE_SECONDS, GameOptions
+from gesture_gym.play.own_commands import OwnCommands
 from gesture_gym.play.pictures import save_kept_round
 from gesture_gym.play.present import Presenter
 from gesture_gym.play.report import lesson_context, report, save_results
@@ -31,7 +33,7 @@ from gesture_gym.play.scenes.round import Countdown, Playing, TurnOver
 from gesture_gym.play.scenes.stack import SceneStack
 from gesture_gym.play.scenes.training import train_fresh
 from gesture_gym.play.session import Session
-from gesture_gym.play.sounds import SoundCues, toggle_mute
+from gesture_gym.play.sounds import SoundCues
 from gesture_gym.play.ticks import Effects, SourceState, Tracked
 from gesture_gym.ui import panels, theme
 from gesture_gym.ui.game_view import draw_game
@@ -64,6 +66,8 @@ class GameApp:
         self.watch = SourceWatch(self.session.note)
         self.trainings: list = []  # each T's TrainingRun (the results' machine record)
         self.hands_free = GestureCommands() if opts.gestures and has_camera else None  # --gestures
+        self.agents = AgentChoice(self)  # L and E: which agent plays, how late it sees
+        self.own = OwnCommands(self)  # what each of the game's own commands does
 
     # ---- the stack ----------------------------------------------------------------------------
 
@@ -131,54 +135,6 @@ class GameApp:
         self.session.end_turn(now)
         save_kept_round(self.session, self.session.match.results[-1].plan.round)
         return Go(TurnOver(now + self.session.opts.banner_seconds))
-
-    def change_level(self, now: float, level: int | None = None) -> None:
-        """L: play the agent ladder's next level (or `level`), from a new match."""
-        from gesture_gym.game.ladder import cycle_level
-        from gesture_gym.play.rated import matched_level
-
-        s = self.session
-        top = s.ladder_top
-        if top is None or s.opponent is None:
-            self.say(f"no agent ladder for {s.spec.name}", now)
-            return
-        matched = matched_level(s) if level is None and s.match.finished else None
-        if matched is not None:  # after a match: the agent predicted nearest an even match,
-            s.opts = replace(s.opts, agent_delay_ms=matched.delay_ms)  # with its handicap
-        if matched is not None and matched.level is None:  # an agent trained for that delay
-            s.agent_level, s.opts = None, replace(s.opts, policy=matched.policy)
-        else:
-            level = matched.level if matched is not None else level
-            s.agent_level = cycle_level(s.agent_level, top) if level is None else level
-        self.apply(self.new_match(now), now)
-        self.say_agent(now)
-
-    def say_agent(self, now: float) -> None:
-        """Say who the agent is now and how late it sees."""
-        s = self.session
-        from gesture_gym.game.contest import seen_late_ms
-
-        ms = seen_late_ms(s.spec.name, s.opts.agent_delay_ms) if s.opts.agent_delay_ms else 0.0
-        late = f", seeing {ms:.0f} ms late" if ms else ""
-        who = f"agent {s.level.label}" if s.level else s.opponent.name if s.opponent else "no agent"
-        self.say(f"{who}{late}", now, 4.0)
-
-    def toggle_my_delay(self, now: float) -> None:
-        """E: the agent sees as late as player 1's kept reaction (`--agent-delay me`), or at once again."""
-        from gesture_gym.errors import UserError
-        from gesture_gym.game import reactions
-        from gesture_gym.game.scoreboard import clean_name
-
-        s = self.session
-        name = clean_name(s.match.names.get("p1", ""), "Player 1")
-        try:
-            mine = min(2000.0, reactions.median_ms(name))
-        except UserError:
-            self.say(f"no reaction kept for {name}: K measures it", now, 4.0)
-            return
-        s.opts = replace(s.opts, agent_delay_ms=0.0 if s.opts.agent_delay_ms == mine else mine)
-        self.apply(self.new_match(now), now)
-        self.say_agent(now)
 
     def restart_round(self, now: float) -> Transition:
         """Play the current turn again from its start."""
@@ -291,41 +247,8 @@ class GameApp:
             self._fullscreen = True
         elif (used := self.base.command(self, cmd, now)) is not False:
             self.apply(used, now)
-        elif cmd is Command.HELP:
-            self.toggle("help", now)
-        elif cmd is Command.NEXT_ENV:
-            self.switch_env(now)
-        elif cmd is Command.SLOWMO:
-            rate = self.session.sim.rate
-            i = SLOWMO_STEPS.index(rate) if rate in SLOWMO_STEPS else -1
-            self.set_slowmo(now, SLOWMO_STEPS[(i + 1) % len(SLOWMO_STEPS)])
-        elif cmd is Command.TRAIN:
-            self.start_training(now)
-        elif cmd in (Command.SHARE_UP, Command.SHARE_DOWN) and self.session.config.game_mode.shares:
-            s = self.session
-            s.set_share(s.assist_share + (0.1 if cmd is Command.SHARE_UP else -0.1))
-            self.say(f"your share: {s.assist_share:.0%}", now)
-        elif cmd is Command.CALIBRATE:
-            self.apply(self.calibrate(now), now)
-        elif cmd is Command.MUTE:
-            self.say(toggle_mute(self.sounds), now)
-        elif cmd is Command.LEVEL:
-            self.change_level(now)
-        elif cmd is Command.VALUE:
-            if self.session.value_map() is None:
-                self.say("the value map is Pendulum's (an agent with a critic)", now)
-            else:
-                self.toggle("value", now)
-        elif cmd is Command.CANCEL:
-            self.cancel(now)
-        elif cmd is Command.REACTION:
-            self.apply(Go(Reaction()), now)
-        elif cmd is Command.NEXT_STUDENT:
-            self.apply(self.next_student(now), now)
-        elif cmd is Command.MY_DELAY:
-            self.toggle_my_delay(now)
-        elif cmd is Command.RESTART:
-            self.apply(self.restart_round(now), now)
+        elif isinstance(cmd, Command) and (own := self.own.get(cmd)) is not None:
+            self.apply(own(now), now)
 
     def cancel(self, now: float) -> None:
         """A held fist: stop calibrating, else close the help, else resume a paused round."""

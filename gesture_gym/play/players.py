@@ -3,9 +3,14 @@
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
-from gesture_gym.game.controllers import Decision, HandController, KeyController
+from gesture_gym.control import mappings
+from gesture_gym.control.calibration import Calibration
+from gesture_gym.control.two_axis import is_two_axis
+from gesture_gym.envs import EnvSpec
+from gesture_gym.game.controllers import Decision, HandController, KeyController, config_for
+from gesture_gym.play.options import GameOptions
 
 
 @dataclass
@@ -18,6 +23,24 @@ class Human:
     source: str = "KEYS"  # HAND | KEYS | MOUSE
     decision: Decision | None = None
     calibrating: bool = False  # their hand controller measures their range now
+
+    @classmethod
+    def of(cls, hid: str, spec: EnvSpec, space, opts: GameOptions, aspect: float, players: int,
+           has_camera: bool, switched: bool) -> Human:
+        """Player `hid` of `players` on `spec`: a hand controller on the mapping asked (the env's own
+        where the env was `switched` from a two-axis one) if there is a camera, and keys always."""
+        hand = None
+        if has_camera:
+            mapping = opts.hand.mapping or spec.default_mapping
+            if is_two_axis(mapping) and switched:
+                mapping = spec.default_mapping  # Tab from the lander: this env takes one value
+            config = config_for(mapping, opts.hand.mapper, aspect)  # the rate limit is the Turn's
+            one = mappings.MAPPINGS.get(mapping)
+            if players == 2 and one is not None and one.halves:
+                centre = 0.25 if hid == "p1" else 0.75  # each player's own half of the picture
+                config = replace(config, calibration=Calibration(centre, 0.125))
+            hand = HandController(spec, space, mapping, config, aspect=aspect)
+        return cls(hid, hand, KeyController(spec, space), "HAND" if hand else "KEYS")
 
 
 @dataclass

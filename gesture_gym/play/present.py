@@ -12,13 +12,13 @@ import numpy as np
 from gesture_gym import envs
 from gesture_gym.control import mappings
 from gesture_gym.game import families
-from gesture_gym.game.controllers import Decision
 from gesture_gym.game.plans import AGENT
 from gesture_gym.play.pictures import RoundPictures
+from gesture_gym.play.present_gauges import Gauges
 from gesture_gym.play.present_results import COLOURS, ResultsPresenter
 from gesture_gym.play.session import Session
 from gesture_gym.ui import text, theme
-from gesture_gym.ui.game_view import TEAM, GameFrame, GaugeView, LaneView
+from gesture_gym.ui.game_view import GameFrame, LaneView
 from gesture_gym.ui.plots import learning_curve
 
 DONE, READY = (90, 95, 110), (90, 95, 110)
@@ -35,6 +35,7 @@ class Presenter:
         self._env_cache: dict[int, tuple[int, Any]] = {}
         self.pictures = RoundPictures()  # the last round's plots, drawn once
         self.results = ResultsPresenter(session)
+        self.gauges = Gauges(session)  # the players' and the agent's action gauges
         self.snapshots: dict[str, LaneView] = {}  # how each lane played this round looked at its end
 
     @property
@@ -152,7 +153,7 @@ class Presenter:
             camera=s.camera, hands=s.hands if s.has_camera else (),
             hand_colours=[COLOURS["p1"], COLOURS["p2"]] if cfg.players == 2 else [theme.SKELETON],
             hand_state=s.hand_state if s.has_camera and s.humans else "tracking",
-            camera_note=self.camera_note, split=cfg.players == 2, gauges=self.gauges(), lanes=lanes,
+            camera_note=self.camera_note, split=cfg.players == 2, gauges=self.gauges.views(), lanes=lanes,
             tips=self.tips(), standings=self.standings(),
         )
 
@@ -199,37 +200,6 @@ class Presenter:
         else:
             lines.append("No hand? Arrows or mouse steer" if s.has_camera else "Arrows (or A / D) steer")
         return lines
-
-    def gauges(self) -> list[GaugeView]:
-        s = self.s
-        out = []
-        turn = s.turn
-        limits = turn.lanes[0].limits if turn is not None else None
-        for h in s.humans:
-            d = h.decision or Decision(0, 0.0, "lost", False)
-            value = limits.value(d.action) if limits is not None and h.decision is not None else 0.0
-            out.append(self._gauge(f"{s.name_of(h.id, short=True)}  {h.source}", COLOURS[h.id], value,
-                                   d.action if h.decision is not None else None, limits))
-        if s.opponent is not None and turn is not None and not s.config.game_mode.from_files:
-            lane = next((la for la in turn.lanes if AGENT in la.plan.drivers), None)
-            a = lane.last.get(AGENT) if lane is not None else None
-            label = "AGENT" if lane is not None else "AGENT (waits)"
-            out.append(self._gauge(label, theme.AGENT, 0.0 if a is None else lane.limits.value(a), a,
-                                   lane.limits if lane is not None else None))
-            if lane is not None and lane.plan.combine in ("add", "blend"):
-                applied = lane.applied
-                out.append(self._gauge("APPLIED (sum)" if lane.plan.combine == "add" else "APPLIED (blend)",
-                                       TEAM, lane.limits.value(applied), applied, lane.limits))
-        return out
-
-    def _gauge(self, label: str, colour, value: float, action, limits) -> GaugeView:
-        """A gauge of `action` (None: nothing yet); an env with named action parts shows each."""
-        spec = self.s.spec
-        readout = "" if action is None else spec.describe(action)
-        if not spec.axis_labels:
-            return GaugeView(label, colour, value, readout)
-        values = (0.0,) * len(spec.axis_labels) if action is None or limits is None else limits.values(action)
-        return GaugeView(label, colour, value, readout, values, spec.axis_labels)
 
     def info(self) -> str:
         s = self.s

@@ -14,23 +14,21 @@ from typing import Any
 import numpy as np
 
 from gesture_gym import envs
-from gesture_gym.control import mappings
-from gesture_gym.control.calibration import Calibration
 from gesture_gym.control.geometry import palm_centre
-from gesture_gym.control.two_axis import is_two_axis
 from gesture_gym.errors import UserError
-from gesture_gym.game.contest import Contest, contest_opponent, reset_agent
-from gesture_gym.game.controllers import Decision, HandController, KeyController, config_for
+from gesture_gym.game.contest import reset_agent
+from gesture_gym.game.controllers import Decision
 from gesture_gym.game.ladder import Level, load_ladder
 from gesture_gym.game.match import Match, MatchConfig, Turn
-from gesture_gym.game.opponents import Opponent, load_opponent
-from gesture_gym.game.plans import AGENT, HUMANS, league_agent
+from gesture_gym.game.opponents import Opponent
+from gesture_gym.game.plans import AGENT, HUMANS
 from gesture_gym.game.scoreboard import Scoreboard, clean_name
 from gesture_gym.game.timeline import SimClock
 from gesture_gym.play import events
 from gesture_gym.play.calibrating import Calibrations
 from gesture_gym.play.events import Event
 from gesture_gym.play.keep_play import MarksKept, PlayKept
+from gesture_gym.play.lineup import Lineup
 from gesture_gym.play.options import STALL_AFTER, GameOptions
 from gesture_gym.play.players import Human, Metrics
 from gesture_gym.play.round_record import RoundRecord, ValueMaps, turn_report
@@ -97,58 +95,23 @@ class Session:
         self.assist_share = self.config.assist_share
         self.match = Match(self.config, names)
         self.match.names.update(kept)
-        self.opponent: Opponent | None = None
-        self.league: dict[str, Opponent] = {}  # --mode league: the agents by driver id
-        self.level: Level | None = None  # the ladder level played, if one
-        if self.config.game_mode.from_files:
-            self._load_league(env_name)
-        elif self.trained is not None and self.trained.trained_env == env_name:
-            self.opponent = self.trained  # the agent trained in this window, until the env changes
-        elif self.config.game_mode.needs_agent:
-            policy = opts.policy if env_name == opts.match.env and self.agent_level is None else None
-            if self.agent_level is None and not opts.agent_delay_ms and policy is None:
-                self.opponent = load_opponent(env_name, policy)
-            else:
-                self.opponent, self.level = contest_opponent(
-                    env_name, Contest(self.agent_level, opts.agent_delay_ms), policy)
+        lineup = Lineup.choose(opts, self.config, self.trained, self.agent_level)
+        self.opponent: Opponent | None = lineup.opponent
+        self.league: dict[str, Opponent] = lineup.league  # --mode league: the agents by driver id
+        self.level: Level | None = lineup.level  # the ladder level played, if one
+        self.match.names.update(lineup.names)
         self.rounds = RoundRecord(env_name)  # each round's tracks and plot data
         space = envs.spaces(env_name).action
         people = HUMANS[: self.config.players] if self.config.game_mode.humans_play else ()
-        self.humans = [self._human(h, space) for h in people]
+        switched = env_switched(self, space)
+        self.humans = [Human.of(h, self.spec, space, opts, self.aspect, self.config.players, self.has_camera,
+                                switched) for h in people]
         self.calibration = Calibrations(self.humans, self.note)
         self.results_saved = False
         self.ratings_after: list = []  # the ratings this match gave, once saved (gesture_gym.game.ratings)
         self.league_file: str | None = None  # --mode league: the standings kept in the day's session
         self.board_highlight: set[int] = set()
         self.turn: Turn | None = None
-
-    def _load_league(self, env_name: str) -> None:
-        """The league's agents from their files, named by --name (after the players') or file name."""
-        from pathlib import Path
-
-        from gesture_gym.game.opponents import policy_opponent
-
-        names = self.opts.names[self.config.players:]
-        for i, path in enumerate(self.opts.league):
-            driver = league_agent(i + 1)
-            self.league[driver] = policy_opponent(env_name, path)
-            given = names[i] if i < len(names) else ""
-            self.match.names[driver] = clean_name(given, Path(path).stem)
-
-    def _human(self, hid: str, space) -> Human:
-        hand = None
-        if self.has_camera:
-            mapping = self.opts.hand.mapping or self.spec.default_mapping
-            if is_two_axis(mapping) and env_switched(self, space):
-                mapping = self.spec.default_mapping  # Tab from the lander: this env takes one value
-            # the rate limit is the Turn's, one for all
-            config = config_for(mapping, self.opts.hand.mapper, self.aspect)
-            one = mappings.MAPPINGS.get(mapping)
-            if self.config.players == 2 and one is not None and one.halves:
-                centre = 0.25 if hid == "p1" else 0.75  # each player's own half of the picture
-                config = replace(config, calibration=Calibration(centre, 0.125))
-            hand = HandController(self.spec, space, mapping, config, aspect=self.aspect)
-        return Human(hid, hand, KeyController(self.spec, space), "HAND" if hand else "KEYS")
 
     def note(self, now: float, what: str) -> None:
         self.log.append((round(now, 6), what))

@@ -282,10 +282,10 @@ def test_bad_play_arguments_give_one_line(capsys, tmp_path):
 def test_gauges_show_human_and_agent_on_one_scale(tmp_path, roll):
     game = make_game(tmp_path, mode="disturb", rounds=1, round_seconds=3.0)
     drive(game, roll[:40])
-    labels = [g.label for g in game.presenter.gauges()]
+    labels = [g.label for g in game.presenter.gauges.views()]
     assert labels[0].startswith("PLAYER 1") and labels[1] == "AGENT" and labels[2].startswith("APPLIED")
     lane = game.session.turn.lanes[0]
-    values = [g.value for g in game.presenter.gauges()]
+    values = [g.value for g in game.presenter.gauges.views()]
     assert values[1] == pytest.approx(lane.limits.value(lane.last[AGENT]))
     assert values[2] == pytest.approx(lane.limits.value(lane.applied))
     assert lane.limits.value(lane.applied) == pytest.approx(
