@@ -135,7 +135,8 @@ class ClassServer:
         self.sockets[student.token] = ws
         await ws.send_text(json.dumps({"type": "joined", "token": student.token, "lane": student.lane,
                                        "name": student.name, "env": self.room.spec.name,
-                                       "family": self.room.family.name, "goal": self.room.family.goal}))
+                                       "family": self.room.family.name, "drawer": self.room.family.drawer,
+                                       "goal": self.room.family.goal}))
         limit = RateLimit(self.rate, BURST)
         try:
             while True:

@@ -232,7 +232,8 @@ class Room:
         """A lane as the pages draw it: the env's state, the round's time left and the score so far."""
         turn = student.turn
         view: dict[str, Any] = {"name": student.name, "lane": student.lane, "online": student.online,
-                                "env": self.spec.name, "family": self.family.name, "goal": self.family.goal,
+                                "env": self.spec.name, "family": self.family.name, "drawer": self.family.drawer,
+                                "goal": self.family.goal,
                                 "frames": student.frames, "hand_frames": student.hand_frames,
                                 "round": self.round, "playing": turn is not None, "paused": self.paused}
         if turn is not None:
@@ -261,7 +262,8 @@ class Room:
     def snapshot(self) -> dict[str, Any]:
         """The teacher's view: every lane, the leaderboard, the round."""
         return {"type": "class", "code": self.code, "env": self.spec.name, "family": self.family.name,
-                "round": self.round, "playing": self.playing, "paused": self.paused,
+                "drawer": self.family.drawer, "round": self.round, "playing": self.playing,
+                "paused": self.paused,
                 "agent": self.opponent.name, "level": self.level_number, "choices": choices(),
                 "lanes": [self.lane_view(s) for s in self.students.values()],
                 "leaderboard": self.leaderboard()}

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import ast
 import itertools
+import re
 from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parents[2] / "gesture_gym"
@@ -60,6 +61,36 @@ def test_no_family_kind_or_mode_switch_outside_the_registries():
     found = [line for rel, tree in _modules() if not rel.startswith(REGISTRIES)
              for line in switches(rel, tree)]
     assert found == [], "a rule outside its registry:\n" + "\n".join(found)
+
+
+STATIC = PACKAGE / "classroom" / "static"
+_RULE = r"\w*(?:family|kind|mode)\b"
+JS_SWITCH = re.compile(rf"{_RULE}\s*[!=]==?\s*[\"'`]|[\"'`]\s*[!=]==?\s*[\w.]*?{_RULE}", re.IGNORECASE)
+
+
+def js_switches(source: str) -> list[str]:
+    """`family === "pendulum"`-like tests in a script: the lines."""
+    return [line.strip() for line in source.splitlines() if JS_SWITCH.search(line)]
+
+
+def test_the_script_check_finds_a_switch():
+    assert js_switches('if (family === "pendulum") {\n  x = 1;\n} else if ("cartpole" == c.family) {}') == [
+        'if (family === "pendulum") {', '} else if ("cartpole" == c.family) {}']
+    assert js_switches('const draw = DRAWERS[drawer] || DRAWERS.numbers;') == []
+
+
+def test_the_class_pages_draw_by_a_registry_of_drawers_the_families_name():
+    """No family switch in the class pages' scripts; each family's `drawer` is an entry of draw.js."""
+    from gesture_gym.game import families
+
+    scripts = sorted(STATIC.glob("*.js"))  # our own (vendor/ holds MediaPipe's)
+    found = [f"{p.name}: {line}" for p in scripts for line in js_switches(p.read_text(encoding="utf-8"))]
+    assert found == [], "a family switch in a class page's script:\n" + "\n".join(found)
+    draw = (STATIC / "draw.js").read_text(encoding="utf-8")
+    table = draw[draw.index("export const DRAWERS = {"):draw.index("\n};")]
+    drawers = set(re.findall(r"^  (\w+)\(g, obs, w, h\)", table, re.M))
+    named = {rules.drawer for rules in [families.DEFAULT, *families.FAMILIES.values()]}
+    assert named <= drawers and "numbers" in drawers, named - drawers
 
 
 def _unit(module: str) -> str | None:

@@ -4,7 +4,7 @@ import { drawLane } from "/static/draw.js";
 
 const $ = id => document.getElementById(id);
 const params = new URLSearchParams(location.search);
-let ws = null, family = "pendulum", inFlight = false, landmarker = null, sent = 0;
+let ws = null, drawer = "numbers", inFlight = false, landmarker = null, sent = 0;
 window.gestureGym = { sent: () => sent, last: null, joined: false };  // what a test may read
 
 function say(text) { $("status").textContent = text; }
@@ -42,13 +42,13 @@ function connect(code, name) {
     const msg = JSON.parse(ev.data);
     if (msg.type === "joined") {
       localStorage.setItem(`gesture-gym:${code}:${name}`, msg.token);
-      family = msg.family; window.gestureGym.joined = true;
+      drawer = msg.drawer; window.gestureGym.joined = true;
       $("goal").textContent = msg.goal; say(`Lane ${msg.lane}: wait for the teacher to start a round.`);
       if (!landmarker) startTracking().catch(err => say(`camera or tracking failed: ${err}`));
     } else if (msg.type === "lane") {
       inFlight = false; window.gestureGym.last = msg;
-      if (msg.family) { family = msg.family; $("goal").textContent = msg.goal; }  // the teacher may change the env
-      drawLane($("lane"), family, msg.obs, msg.agent_obs);
+      if (msg.drawer) { drawer = msg.drawer; $("goal").textContent = msg.goal; }  // the teacher may change the env
+      drawLane($("lane"), drawer, msg.obs, msg.agent_obs);
       $("score").textContent = msg.headline || "";
       $("rating").textContent = msg.rating == null ? "" : `your rating ${msg.rating.toFixed(1)}`;
       if (msg.playing) say(`Lane ${msg.lane}, round ${msg.round}: push with your hand, keep it upright.`);

@@ -44,7 +44,7 @@ ws.onmessage = ev => {
     }
     const box = canvases.get(lane.lane);
     box.classList.toggle("off", !lane.online);
-    drawLane(box.children[0], c.family, lane.obs, lane.agent_obs);
+    drawLane(box.children[0], c.drawer, lane.obs, lane.agent_obs);
     box.children[1].textContent = `${lane.lane}. ${lane.name}`;
     box.children[2].textContent = lane.headline || "";
   }

@@ -83,6 +83,7 @@ class Family:
     disturb_tip = "Push the agent's pole over!"
     lead_unit = ""  # the unit of the running lead ('points' for a 0-100 score, 's' for a balance)
     value_map = False  # V draws the agent's critic over the state space (Pendulum's two dimensions)
+    drawer = "numbers"  # the class page's drawer of a lane (a key of classroom/static/draw.js' DRAWERS)
     figures = RETURN_FIGURES
 
     def __init__(self, name: str | None = None, **settings: Any) -> None:

@@ -23,6 +23,7 @@ class CartPole(Family):
     """Scored by the longest balance; under disturbance the agent holds if it never falls."""
 
     name = "cartpole"
+    drawer = "cartpole"  # the class page draws the cartpole itself
     goal = "Keep the pole from falling"
     round_seconds = 15.0
     return_range = (0.0, 500.0)

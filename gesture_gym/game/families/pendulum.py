@@ -45,6 +45,7 @@ class Pendulum(Family):
     """Scored 0-100 against doing nothing and near the best; upright within 20 degrees of the top."""
 
     name = "pendulum"
+    drawer = "pendulum"  # the class page draws the pendulum itself
     goal = "Swing it up, keep it upright"
     round_seconds = 10.0
     return_range = (-1600.0, 0.0)
