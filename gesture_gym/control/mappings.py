@@ -1,5 +1,5 @@
 """The gesture mappings, by name: the feature a hand gives, its default calibration and span floor,
-its filter, the on-screen tip and the feature's unit. A two-axis mapping names two of them.
+its filter, the on-screen tip (an angle is shown in degrees). A two-axis mapping names two of them.
 
 A new mapping is one `Mapping(...)` (its feature a function of the landmarks) and one
 `register(...)` of it, here or in a module of its own.
@@ -28,7 +28,6 @@ class Mapping:
     min_cutoff: float  # One Euro, Hz
     beta: float  # One Euro
     tip: str  # how a hand drives, on screen
-    unit: str = ""  # the raw feature's unit ("rad"; "" for a share of the picture or of a range)
     angle: bool = False  # an angle: followed continuously past +/-pi, given in degrees on the CLI
     neutral_name: str = "centre"  # what the neutral is called when a calibration is reported
     how: str = "move your hand fully left and right"  # the calibration prompt
@@ -96,7 +95,7 @@ def tip(name: str) -> str:
 # beta 3 -> jitter 0.0088, lag 20 ms on one_hand_sweep.mp4.
 for _m in (
     Mapping("roll", geometry.roll, 0.0, math.radians(45.0), math.radians(20.0), 1.0, 2.0,
-            "Turn your hand like a knob", unit="rad", angle=True, how="roll your hand fully left and right",
+            "Turn your hand like a knob", angle=True, how="roll your hand fully left and right",
             steer_sign=-1.0),  # roll is counter-clockwise positive on its own
     # palm centre x (mirrored image: right is +)
     Mapping("position", lambda lm, aspect: float(geometry.palm_centre(lm)[0]), 0.5, 0.25, 0.08, 1.0, 3.0,

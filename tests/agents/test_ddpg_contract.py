@@ -1,4 +1,4 @@
-"""DDPG's contract beyond the update: the README's defaults, which settings are refused, the config
+"""DDPG's contract beyond the update: the documented defaults, which settings are refused, the config
 round trip a checkpoint relies on, acting in an asymmetric action space, exploration noise, and the
 state a checkpoint and a policy file carry."""
 
@@ -18,9 +18,9 @@ def agent(seed: int = 0, **cfg) -> DDPG:
     return DDPG(3, LOW, HIGH, DDPGConfig(hidden=(16, 8), **cfg), np.random.default_rng(seed))
 
 
-def test_the_defaults_are_the_readmes():
-    # README: 2x128, buffer 100000, Adam 1e-3 both, batch 64, gamma 0.99, tau 0.005, noise 0.1,
-    # 200 episodes, warm-up 0, the bootstrap Gymnasium's
+def test_the_defaults_are_the_documented_ones():
+    # docs/reference/commands.md (train): 2x128, buffer 100000, Adam 1e-3 both, batch 64, gamma 0.99,
+    # tau 0.005, noise 0.1, 200 episodes, warm-up 0, the bootstrap Gymnasium's
     c = DDPGConfig()
     assert c.to_dict() == {
         "hidden": [128, 128], "buffer_size": 100_000, "actor_lr": 1e-3, "critic_lr": 1e-3,

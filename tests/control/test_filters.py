@@ -173,8 +173,8 @@ def test_a_still_filter_step_rises_as_its_cutoff_says() -> None:
 
 
 @pytest.mark.parametrize("mapping", ["roll", "position"])
-def test_the_mappers_default_filter_is_the_readmes(mapping: str) -> None:
-    # README: One Euro --min-cutoff 1.0, --beta 2.0 for roll, 3.0 for position.
+def test_the_mappers_default_filter_is_the_documented_one(mapping: str) -> None:
+    # docs/reference/commands.md: One Euro --min-cutoff 1.0, --beta 2.0 for roll, 3.0 for position.
     from gesture_gym.control.mapper import GestureMapper, MapperConfig
 
     beta = {"roll": 2.0, "position": 3.0}[mapping]

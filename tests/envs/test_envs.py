@@ -93,7 +93,8 @@ def test_continuous_force_is_the_action_times_10_newtons(seed):
 
 
 # Mutants: Tests written to kill the survivors of the mutation bench
-# (bench/mutation.py; the README lists the ones left, with why each is equivalent): settings' edges, defaults
+# (bench/mutation.py; docs/experiments/mutation.md lists the ones left, with why each is equivalent):
+# settings' edges, defaults
 # a user relies on, shapes and clamps of the mapper, the choosers' lines, the continuous CartPole's spaces,
 # DDPG's refusals.
 
@@ -111,7 +112,7 @@ class _Still(gym.Env):
 
 
 @pytest.mark.mutant
-def test_the_continuous_cartpole_spaces_are_the_readmes():
+def test_the_continuous_cartpole_spaces_are_the_documented_ones():
     env = envs.make("cartpole", render_mode="rgb_array")
     assert env.action_space == gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
     high = np.array([4.8, np.inf, math.radians(12) * 2, np.inf], np.float32)
@@ -245,14 +246,14 @@ def test_a_share_of_a_positive_shipped_score_by_hand() -> None:
 @pytest.mark.mutant
 def test_a_share_of_a_cost_divides_it() -> None:
     # Acrobot's -87.8 (steps to swing up): 80% as good is -87.8 / 0.8, -109.74999999999999 in floating
-    # point, -109.7 to one place (as the README's table of targets says)
+    # point, -109.7 to one place (as docs/train.md's table of targets says)
     c = Competence.of_shipped(0.8, -87.8, episodes=10)
     assert (c.target, c.episodes, c.basis) == (-109.7, 10, "80% of the shipped policy's -87.8")
     assert Competence.of_shipped(0.8, -87.8, basis="the README's figure").basis == "the README's figure"
 
 
 @pytest.mark.mutant
-def test_the_registry_targets_are_the_readmes() -> None:
+def test_the_registry_targets_are_the_documented_ones() -> None:
     targets = {n: ENVS[n].competence.target for n in ("cstr", "mountaincar", "acrobot", "hvac", "pendulum")}
     assert targets == {"cstr": 709.5, "mountaincar": 84.2, "acrobot": -109.7, "hvac": -1.3, "pendulum": -200.0}
 
