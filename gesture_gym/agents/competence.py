@@ -1,7 +1,8 @@
 """Training until competent (#17): validate every few episodes on seeds apart from the evaluation's
 and stop when the env's target (its EnvSpec's `competence`) is met or the time budget runs out.
 
-`class_config(env)` holds the in-class settings: what each env needs to learn within a lesson.
+`class_config(env)` gives the in-class settings, what each env needs to learn within a lesson: they
+live in the env's registry entry (its EnvSpec's `competence.settings`), beside its target.
 """
 
 from __future__ import annotations
@@ -21,22 +22,10 @@ from gesture_gym.errors import UserError
 
 MAX_EPISODES = 100_000  # an in-class run ends on its target or its budget, not on a count
 
-# In-class settings by env family (measured with bench/competence.py; README "Train until
-# competent"): the rest are DDPGConfig's defaults, the source page's.
-CLASS_SETTINGS: dict[str, dict[str, Any]] = {
-    "pendulum": {"warmup_steps": 2000},
-    # bench/competence.py: 5 of 5 seeds competent, median 22 s, worst 30 s of CPU
-    "cartpole": {"warmup_steps": 1000, "hidden": (64, 64), "noise": 0.3, "updates_per_step": 2},
-    "cstr": {},
-    "acrobot": {},
-    "mountaincar": {"noise": 3.0},
-}
-
-
 def class_settings(env_name: str) -> dict[str, Any]:
-    """The in-class DDPG settings of an env (its family's: cartpole-gentle uses cartpole's)."""
-    name = get_spec(env_name).name
-    return dict(CLASS_SETTINGS.get(name, CLASS_SETTINGS.get(name.split("-")[0], {})))
+    """The in-class DDPG settings of an env: its competence target's (presets share their family's)."""
+    target = get_spec(env_name).competence
+    return dict(target.settings) if target is not None else {}
 
 
 def class_config(env_name: str, **overrides: Any) -> DDPGConfig:

@@ -56,6 +56,9 @@ class Competence:
     seed: int = 100_000
     check_every: int = 5  # training episodes between validations
     basis: str = ""  # where the target comes from, for the README and the screen
+    # the in-class DDPG settings that reach the target within a lesson (bench/competence.py); the
+    # rest are DDPGConfig's defaults
+    settings: dict[str, Any] = field(default_factory=dict, hash=False)
 
     @classmethod
     def of_shipped(cls, fraction: float, shipped: float, **kw: Any) -> Competence:
@@ -128,8 +131,12 @@ class EnvSpec:
 
 # Competence targets (#17): Pendulum's -200 is near the page's agents (-150 is about the best);
 # CartPole must balance the whole 500 steps; the others a stated share of their shipped policy.
-PENDULUM_TARGET = Competence(-200.0, basis="about 50 worse than the best possible -150")
-CARTPOLE_TARGET = Competence(500.0, rule="share", share=0.8, episodes=10, basis="balances the whole episode")
+PENDULUM_TARGET = Competence(-200.0, basis="about 50 worse than the best possible -150",
+                             settings={"warmup_steps": 2000})
+# bench/competence.py: 5 of 5 seeds competent, median 22 s, worst 30 s of CPU
+CARTPOLE_TARGET = Competence(500.0, rule="share", share=0.8, episodes=10, basis="balances the whole episode",
+                             settings={"warmup_steps": 1000, "hidden": (64, 64), "noise": 0.3,
+                                       "updates_per_step": 2})
 
 ENVS: dict[str, EnvSpec] = {
     "pendulum": EnvSpec("pendulum", "Pendulum-v1", {"g": 9.81}, "roll", unit="N·m",
@@ -160,7 +167,7 @@ ENVS: dict[str, EnvSpec] = {
     "hvac": EnvSpec("hvac", HVAC_ID, {}, "roll", unit="kW", unit_scale=1.5, competence=Competence(
         -1.3, episodes=10, basis="better than the on/off thermostat's -1.32 a day (bench/hvac.py)")),
     "mountaincar": EnvSpec("mountaincar", "MountainCarContinuous-v0", {}, "position",
-                           competence=Competence.of_shipped(0.9, 93.5, episodes=10)),
+                           competence=Competence.of_shipped(0.9, 93.5, episodes=10, settings={"noise": 3.0})),
     # Acrobot-v1 through a three-way chooser with hysteresis: hand and agent share one Box action
     "acrobot": EnvSpec("acrobot", ACROBOT_CONTINUOUS_ID, {}, "roll",
                        competence=Competence.of_shipped(0.8, -87.8, episodes=10)),

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+from dataclasses import replace
 
 import pytest
 
@@ -56,6 +57,21 @@ def test_class_settings_apply_to_presets_and_leave_plain_train_alone():
     assert class_config("cartpole").hidden != DDPGConfig().hidden
     assert class_config("cartpole", noise=0.05).noise == 0.05
     assert DDPGConfig() == DDPGConfig(hidden=(128, 128), noise=0.1, warmup_steps=0)
+
+
+def test_an_envs_class_settings_are_read_from_its_registry_entry_alone(monkeypatch) -> None:
+    """A toy env's settings and a changed entry's reach class_config: no table elsewhere keyed by name."""
+    from gesture_gym import envs
+
+    toy = Competence(-300.0, settings={"noise": 0.7, "hidden": (8, 8)})
+    monkeypatch.setitem(envs.ENVS, "toy-swing", envs.EnvSpec("toy-swing", "Pendulum-v1", competence=toy))
+    assert (class_config("toy-swing").noise, class_config("toy-swing").hidden) == (0.7, (8, 8))
+    pendulum = envs.ENVS["pendulum"]
+    changed = replace(pendulum.competence, settings={"warmup_steps": 7})
+    monkeypatch.setitem(envs.ENVS, "pendulum", replace(pendulum, competence=changed))
+    assert class_settings("pendulum") == {"warmup_steps": 7}
+    assert class_settings("pendulum-gentle") == {"warmup_steps": 2000}  # its own entry, unchanged
+    assert class_settings("lunarlander") == {}  # no target, no in-class settings
 
 
 def _trainer(env="pendulum"):
