@@ -93,6 +93,41 @@ def test_the_class_pages_draw_by_a_registry_of_drawers_the_families_name():
     assert named <= drawers and "numbers" in drawers, named - drawers
 
 
+TESTS = PACKAGE.parent / "tests"
+
+
+def misplaced_tests(tests: Path = TESTS, package: Path = PACKAGE) -> list[str]:
+    """Test files not at tests/<package>/test_<module>[_<aspect>].py for a module of that package
+    (tests/project/ holds what pins the project as a whole)."""
+    out = []
+    for path in sorted(tests.rglob("test_*.py")):
+        rel = path.relative_to(tests)
+        if rel.parts[0] == "project":
+            continue
+        folder = package.joinpath(*rel.parts[:-1])
+        names = {p.stem for p in folder.glob("*.py")} | {p.parent.name for p in folder.glob("*/__init__.py")}
+        if folder != package:
+            names.add(folder.name)  # the package's own __init__
+        name = path.stem.removeprefix("test_")
+        if not any(name == n or name.startswith(n + "_") for n in names):
+            out.append(rel.as_posix())
+    return out
+
+
+def test_the_layout_check_finds_a_misplaced_test(tmp_path: Path):
+    (tmp_path / "pkg" / "game").mkdir(parents=True)
+    (tmp_path / "pkg" / "game" / "match.py").write_text("")
+    for rel in ("game/test_match.py", "game/test_match_edges.py", "game/test_game.py", "game/test_rules.py",
+                "test_rules.py", "project/test_docs.py"):
+        (tmp_path / "tests" / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / "tests" / rel).write_text("")
+    assert misplaced_tests(tmp_path / "tests", tmp_path / "pkg") == ["game/test_rules.py", "test_rules.py"]
+
+
+def test_each_test_file_sits_beside_the_module_it_pins():
+    assert misplaced_tests() == [], "move to tests/<package>/test_<module>.py (tests/conftest.py says how)"
+
+
 def _unit(module: str) -> str | None:
     """The package (or top-level module) of gesture_gym that `module` is in."""
     parts = module.split(".")
