@@ -114,7 +114,10 @@ class ClassServer:
         return FileResponse(STATIC / "teacher.html")
 
     async def join_qr(self, request) -> Response:
-        """The join address with its code as a QR code, for the projector (a phone's camera reads it)."""
+        """The join address with its code as a QR code, for the projector (a phone's camera reads it);
+        behind the teacher's key, as the code is: only those who see the projector may join."""
+        if request.query_params.get("key") != self.teacher_key:
+            return PlainTextResponse("the QR code needs the teacher's key", status_code=403)
         url = self.join_url or f"{str(request.base_url).rstrip('/')}/?code={self.room.code}"
         return Response(qr_png(url), media_type="image/png", headers={"Cache-Control": "no-store"})
 

@@ -151,14 +151,18 @@ def test_a_browser_joins_tracks_the_clips_hand_and_the_server_pushes_its_way(liv
                         break
                     await asyncio.sleep(0.2)
                 await teacher.eval("document.getElementById('start').click()")
-                for _ in range(120):  # the page's next reply after the start (slow on a busy machine)
+                await student.call("Page.bringToFront")  # a tab behind another draws no frames: no hands
+                for _ in range(120):  # the page's first reply of the round (slow on a busy machine)
                     if await student.eval("!!(window.gestureGym.last && window.gestureGym.last.playing)"):
                         break
                     await asyncio.sleep(0.25)
                 await asyncio.sleep(2.0)
-                await teacher.shot(shots / "class-teacher.png")
                 await student.shot(shots / "class-student.png")
-                return await student.eval("JSON.stringify(window.gestureGym.last)")
+                last = await student.eval("JSON.stringify(window.gestureGym.last)")
+                await teacher.call("Page.bringToFront")
+                await asyncio.sleep(1.0)
+                await teacher.shot(shots / "class-teacher.png")
+                return last
 
     try:
         last = json.loads(asyncio.run(drive()))

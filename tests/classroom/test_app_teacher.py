@@ -38,13 +38,15 @@ def test_the_projectors_qr_code_opens_the_join_address_with_its_code(tmp_path):
     url = "http://192.168.1.20:8765/?code=ACDEF"
     given = ClassServer(Room("pendulum", out=tmp_path, code="ACDEF"), "k3y", join_url=url)
     with TestClient(given.app) as client:
-        qr = client.get("/join-qr.png")
+        assert client.get("/join-qr.png").status_code == 403  # the code is for the room, not the network
+        assert client.get("/join-qr.png?key=wrong").status_code == 403
+        qr = client.get("/join-qr.png?key=k3y")
         assert qr.status_code == 200 and qr.headers["content-type"] == "image/png"
         assert qr_text(qr.content) == url
-        assert 'src="/join-qr.png"' in client.get("/teacher?key=k3y").text
+        assert "/join-qr.png?key=" in client.get("/static/teacher.js").text
     own = ClassServer(Room("pendulum", out=tmp_path, code="MX7KD"), "k3y")  # no address given: its own
     with TestClient(own.app) as client:
-        assert qr_text(client.get("/join-qr.png").content) == "http://testserver/?code=MX7KD"
+        assert qr_text(client.get("/join-qr.png?key=k3y").content) == "http://testserver/?code=MX7KD"
 
 
 def test_the_teacher_picks_the_env_and_the_agent_level_of_the_next_round(tmp_path):

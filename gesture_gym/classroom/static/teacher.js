@@ -7,6 +7,7 @@ const ws = new WebSocket(`${location.protocol === "https:" ? "wss" : "ws"}://${l
 const canvases = new Map();
 window.gestureGym = { last: null };
 $("address").textContent = `${location.host}`;
+$("qr").src = `/join-qr.png?key=${encodeURIComponent(key)}`;
 for (const kind of ["start", "pause", "resume"]) $(kind).onclick = () => ws.send(JSON.stringify({ type: kind }));
 $("setup").onclick = () => ws.send(JSON.stringify({
   type: "setup", env: $("env").value, level: $("level").value === "" ? null : Number($("level").value) }));
