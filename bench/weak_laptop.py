@@ -2,11 +2,15 @@
 
     .venv/bin/python bench/weak_laptop.py [--envs pendulum cartpole] [--busy 2] [--budget 60]
 
-Starts ../shared/tools/busy.sh (N spinning processes: a stand-in for a browser and a video call) and
-../shared/tools/loopback_camera.py (a clip served as a 30 fps MJPEG camera on loopback), then per env:
+Starts ../shared/tools/loopback_camera.py (a clip served as a 30 fps MJPEG camera on loopback) and
+first, without the busy processes, plays a Pendulum round for `--latency-seconds` (capture-to-action
+latency on this machine as it is: the "quiet" figure). Then it starts ../shared/tools/busy.sh (N
+spinning processes: a stand-in for a browser and a video call), plays the same round again (the
+latency under load), then per env:
 - `gesture-gym play --headless --clock wall --camera URL --press t@3 --results R`: T in the game,
   camera and tracking running; prints the machine record: loading screen and first frame (s after
-  launch), T's episodes, wall seconds and competence, the stalls by reason, tracking and drawing fps;
+  launch) with each loading step's seconds, T's episodes, wall seconds and competence, the stalls by
+  reason, tracking and drawing fps, capture-to-action latency (median, p95);
 - `gesture-gym train --until-competent --env ENV` beside the same load: its wall seconds.
 Prints the load average beside each. Everything it starts is stopped at the end.
 """
@@ -14,6 +18,7 @@ Prints the load average beside each. Everything it starts is stopped at the end.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import re
@@ -40,14 +45,31 @@ def _start_camera(clip: Path, seconds: float) -> tuple[subprocess.Popen, str]:
     return proc, url
 
 
-def play(env: str, url: str, budget: float, out: Path) -> dict:
-    results = out / f"play-{env}.json"
+def play(env: str, url: str, out: Path, seconds: float, *extra: str) -> dict:
+    """One headless `play` on the camera stream; its results' machine record."""
+    results = out / f"play-{env}-{len(list(out.glob('play-*')))}.json"
     argv = [PY, "-m", "gesture_gym", "play", "--headless", "--clock", "wall", "--camera", url, "--env", env,
-            "--mode", "versus", "--rounds", "1", "--round-seconds", "30", "--train-budget", str(budget),
-            "--press", "t@3", "--seconds", str(budget + 25), "--results", str(results),
-            "--scoreboard", str(out / "s.sqlite3")]
-    subprocess.run(argv, cwd=REPO, capture_output=True, text=True, timeout=budget + 300)
+            "--mode", "versus", "--rounds", "1", "--round-seconds", "30", *extra, "--seconds", str(seconds),
+            "--results", str(results), "--scoreboard", str(out / "s.sqlite3")]
+    subprocess.run(argv, cwd=REPO, capture_output=True, text=True, timeout=seconds + 300)
     return json.loads(results.read_text())["machine"]
+
+
+def _starting(m: dict) -> str:
+    steps = ", ".join(f"{s['step']} {s['seconds']} s" for s in m["loading_steps"])
+    return f"loading screen {m['loading_screen_s']} s, first frame {m['first_frame_s']} s ({steps})"
+
+
+def _latency(m: dict) -> str:
+    lat = m["latency_ms"] or {}
+    return (f"capture->action median {lat.get('median')} ms, p95 {lat.get('p95')} ms over "
+            f"{lat.get('frames')} frames")
+
+
+def _round(label: str, url: str, out: Path, seconds: float) -> None:
+    """A Pendulum round on the stream, no T: the latency and the start-up, with the load beside."""
+    m = play("pendulum", url, out, seconds, "--countdown", "0")
+    print(f"{label}: play pendulum {seconds:.0f} s (load {_load()}): {_latency(m)}; {_starting(m)}")
 
 
 def train(env: str, budget: float, out: Path) -> tuple[float, str]:
@@ -61,28 +83,35 @@ def train(env: str, budget: float, out: Path) -> tuple[float, str]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--envs", nargs="+", default=["pendulum", "cartpole"])
+    ap.add_argument("--envs", nargs="*", default=["pendulum", "cartpole"])
     ap.add_argument("--busy", type=int, default=2)
     ap.add_argument("--budget", type=float, default=60.0)
     ap.add_argument("--clip", default=str(SHARED / "media" / "one_hand_roll.mp4"))
+    ap.add_argument("--latency-seconds", type=float, default=20.0)
     args = ap.parse_args()
     out = Path(tempfile.mkdtemp(prefix="weak-laptop-"))
     os.environ["GESTURE_GYM_DATA"] = str(out / "data")  # kept agents and sessions stay out of the user's
-    seconds = 600.0 * len(args.envs)
-    busy = subprocess.Popen(["bash", str(SHARED / "tools" / "busy.sh"), str(args.busy), str(int(seconds))],
-                            stdout=subprocess.DEVNULL, start_new_session=True)
+    seconds = 600.0 * len(args.envs) + 4 * args.latency_seconds
     camera, url = _start_camera(Path(args.clip), seconds)
+    busy, spinning = None, []
     try:
-        print(f"busy: {args.busy} spinning processes; camera: {url} at 30 fps; load now {_load()}")
+        print(f"camera: {url} at 30 fps; no busy processes yet; load now {_load()}")
+        _round("quiet", url, out, args.latency_seconds)
+        busy = subprocess.Popen(["bash", str(SHARED / "tools" / "busy.sh"), str(args.busy), str(int(seconds))],
+                                stdout=subprocess.PIPE, text=True, start_new_session=True)
+        spinning = [int(busy.stdout.readline()) for _ in range(args.busy)]  # busy.sh prints their ids
+        time.sleep(2.0)
+        print(f"busy: {args.busy} spinning processes; load now {_load()}")
+        _round("busy", url, out, args.latency_seconds)
         for env in args.envs:
-            m = play(env, url, args.budget, out)
+            m = play(env, url, out, args.budget + 25, "--train-budget", str(args.budget), "--press", "t@3")
             t = m["training"][0] if m["training"] else {}
             reasons = [s["reason"] for s in m["stalls"]]
-            print(f"{env}: play (load {_load()}): loading screen {m['loading_screen_s']} s, first frame "
-                  f"{m['first_frame_s']} s; T: {t.get('episodes')} episodes in {t.get('wall_s')} s of "
+            print(f"{env}: play (load {_load()}): {_starting(m)}; T: {t.get('episodes')} episodes in "
+                  f"{t.get('wall_s')} s of "
                   f"{t.get('budget_s')}, competent {t.get('competent')}; stalls: "
                   f"{reasons.count('no frames')} no frames, {reasons.count('tracking slow')} tracking slow; "
-                  f"tracking fps {m['tracking_fps']}; draw fps {m['draw_fps']}")
+                  f"tracking fps {m['tracking_fps']}; draw fps {m['draw_fps']}; {_latency(m)}")
             wall, line = train(env, args.budget, out)
             took = re.search(r"in (\d+) s", line)
             ratio = t.get("wall_s", float("nan")) / float(took.group(1)) if took else float("nan")
@@ -90,7 +119,11 @@ def main() -> None:
                   f"T / train: {ratio:.2f}")
     finally:
         camera.terminate()
-        os.killpg(busy.pid, signal.SIGTERM)
+        for pid in spinning:  # each runs under `timeout`, in a process group of its own
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGTERM)
+        if busy is not None:
+            os.killpg(busy.pid, signal.SIGTERM)
         camera.wait(timeout=10)
 
 

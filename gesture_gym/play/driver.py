@@ -226,7 +226,9 @@ def _play(app: GameApp, scoreboard: Scoreboard, opts: LiveOptions, clock: str, s
     if clock == "wall":  # a clip's clock is the clip's: these are the machine's, so live only
         shown = None if loading.shown_at is None else loading.shown_at - launched
         report["machine"] = machine.report(ticking.t0 - launched, shown,
-                                           [run.record() for run in app.trainings])
+                                           [run.record() for run in app.trainings],
+                                           list(zip(loading.labels, loading.took, strict=True)),
+                                           app.session.metrics.all_latency_ms)
     if opts.results:
         atomic.write_json(opts.results, report)
     report["lesson"] = app.lesson_context()  # for the day's report, not the results file

@@ -25,6 +25,19 @@ class Spell:
     seconds: float | None = None
 
 
+WARM_UP_FRAMES = 10  # the tracker's first frames are slower (caches, the model's first runs): not counted
+
+
+def _latency(ms: list[float]) -> dict | None:
+    """Capture-to-action latency over the run's tracked frames after the warm-up: median and p95."""
+    kept = ms[WARM_UP_FRAMES:]
+    if not kept:
+        return None
+    ordered = sorted(kept)
+    p95 = ordered[min(len(ordered) - 1, round(0.95 * (len(ordered) - 1)))]
+    return {"median": round(statistics.median(kept), 1), "p95": round(p95, 1), "frames": len(kept)}
+
+
 def _spread(values: list[float]) -> dict | None:
     if not values:
         return None
@@ -72,12 +85,17 @@ class MachineLog:
         if draw_fps is not None:
             self.draw_fps.append(draw_fps)
 
-    def report(self, launched: float, loading_s: float | None, trainings: list[dict]) -> dict:
+    def report(self, launched: float, loading_s: float | None, trainings: list[dict],
+               loading_steps: list[tuple[str, float | None]] | None = None,
+               latency_ms: list[float] | None = None) -> dict:
         """`launched`: seconds from the launch to loop time 0; `loading_s`: to the loading screen;
-        `trainings`: each T's record."""
+        `trainings`: each T's record; `loading_steps`: each loading step's seconds, in order; `latency_ms`: each
+        tracked frame's capture-to-action latency."""
         first = None if self.first_frame is None else round(launched + self.first_frame, 3)
+        steps = [{"step": k, "seconds": None if v is None else round(v, 3)} for k, v in loading_steps or ()]
         return {"loading_screen_s": None if loading_s is None else round(loading_s, 3),
-                "first_frame_s": first, "loop_started_s": round(launched, 3),
+                "first_frame_s": first, "loop_started_s": round(launched, 3), "loading_steps": steps,
+                "latency_ms": _latency(latency_ms or []),
                 "stalls": [{"start": s.start, "seconds": s.seconds, "reason": s.reason} for s in self.spells],
                 "tracking_fps": _spread(self.tracking_fps), "draw_fps": _spread(self.draw_fps),
                 "training": trainings}

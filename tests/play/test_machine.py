@@ -51,3 +51,14 @@ def test_the_record_keeps_spells_rates_and_the_first_frame_shown():
                              {"start": 2.3, "seconds": 0.7, "reason": "no frames"}]
     assert out["tracking_fps"] == {"median": 12.0, "min": 12.0, "samples": 1}  # sampled once a second
     assert out["draw_fps"]["median"] == 2.0 and out["training"] == [{"episodes": 3}]
+
+
+def test_the_record_keeps_latency_after_the_warm_up_and_each_loading_step():
+    log = MachineLog()
+    ms = [900.0] * 10 + [40.0] * 90 + [200.0] * 10  # the warm-up's 10 slow frames are not counted
+    out = log.report(1.0, 0.2, [], [("the camera", 0.4), ("the hand model", 2.5), ("the envs", None)], ms)
+    assert out["latency_ms"] == {"median": 40.0, "p95": 200.0, "frames": 100}
+    assert out["loading_steps"] == [{"step": "the camera", "seconds": 0.4},  # in the order they ran
+                                    {"step": "the hand model", "seconds": 2.5},
+                                    {"step": "the envs", "seconds": None}]
+    assert log.report(1.0, 0.2, [], [], ms[:10])["latency_ms"] is None  # nothing after the warm-up
