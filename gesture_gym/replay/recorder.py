@@ -86,10 +86,13 @@ class VideoRecorder:
                 raise self._error
 
 
-def solo_frame(spec, rgb, hf, decision: Decision, arena: Arena, env_rgb):
+def solo_frame(spec, rgb, hf, decision: Decision, arena: Arena, env_rgb, ghost=None):
+    """The frame's picture; with a takeover's `ghost` past S, the agent's env beside the hand's."""
     from gesture_gym.ui.solo_view import SoloFrame
 
     ep = arena.episode
+    second = ghost.picture() if ghost is not None else None
+    extra = [] if second is None else [(ghost.agent, f"{ghost.ret:.1f} since {ghost.at:g} s")]
     return SoloFrame(
         title=f"{spec.name}  ·  hand replay",
         camera=rgb,
@@ -101,7 +104,9 @@ def solo_frame(spec, rgb, hf, decision: Decision, arena: Arena, env_rgb):
         values=tuple(float(a) for a in np.ravel(decision.action)) if spec.axis_labels else (),
         labels=spec.axis_labels,
         score=[("Return", f"{ep.ret:.1f}"), ("Time", f"{hf.t:.1f} s"),
-               ("Episode", str(len(arena.episodes)))],
+               ("Episode", str(len(arena.episodes))), *extra],
+        second_rgb=second,
+        second_label=f"{ghost.agent} from {ghost.at:g} s" if second is not None else "",
     )
 
 

@@ -76,7 +76,8 @@ def run_replay(opts: ReplayOptions) -> dict[str, Any]:
     kept = LandmarksLog(clip.fps, clip.width, clip.height, opts.mirror, Path(opts.video).name,
                         clip.frame_count) if opts.keep_landmarks else None
     recorder = VideoRecorder(out / "replay.mp4", clip.fps) if opts.write_video else None
-    frames, frames_with_hand = _replay_frames(opts, spec, clip, turn, controller, kept, recorder)
+    ghost = _ghost(opts, spec, agent) if recorder is not None else None
+    frames, frames_with_hand = _replay_frames(opts, spec, clip, turn, controller, kept, recorder, ghost)
     results = _results(opts, spec, clip.fps, turn, controller, frames, frames_with_hand)
     if clip.partial:
         results["partial"] = {"frames_read": clip.frames_read, "frame_count": clip.frame_count}
@@ -129,8 +130,17 @@ def _open_clip(opts: ReplayOptions):
     return clip
 
 
+def _ghost(opts: ReplayOptions, spec: envs.EnvSpec, agent):
+    """replay.mp4's picture of the takeover agent's future (None without --takeover)."""
+    if agent is None:
+        return None
+    from gesture_gym.replay.takeover import Ghost
+
+    return Ghost(spec.name, opts.seed, float(opts.takeover), agent.act, agent.name)
+
+
 def _replay_frames(opts: ReplayOptions, spec: envs.EnvSpec, clip, turn: Turn, controller: HandController,
-                   kept: LandmarksLog | None, recorder: VideoRecorder | None) -> tuple[int, int]:
+                   kept: LandmarksLog | None, recorder: VideoRecorder | None, ghost=None) -> tuple[int, int]:
     """Drive the turn with the clip's hand, frame by frame; return (frames, frames with a hand)."""
     arena = turn.lanes[0].arena
     frames = frames_with_hand = 0
@@ -152,7 +162,9 @@ def _replay_frames(opts: ReplayOptions, spec: envs.EnvSpec, clip, turn: Turn, co
                 if recorder is not None:
                     if arena.version != env_version:
                         env_rgb, env_version = arena.render(), arena.version
-                    recorder.write(solo_frame(spec, rgb, hf, decision, arena, env_rgb))
+                    if ghost is not None:
+                        ghost.follow(turn.lanes[0])
+                    recorder.write(solo_frame(spec, rgb, hf, decision, arena, env_rgb, ghost))
                 bar.update(1, ret=arena.episode.ret)
         if frames == 0:
             raise UserError(f"{opts.video} has no frames that decode: check the file, or record a new clip")
@@ -160,6 +172,8 @@ def _replay_frames(opts: ReplayOptions, spec: envs.EnvSpec, clip, turn: Turn, co
     finally:
         bar.close()
         arena.close()
+        if ghost is not None:
+            ghost.close()
         if recorder is not None:
             recorder.finish(ok)
     return frames, frames_with_hand

@@ -29,18 +29,70 @@ def takeover_step(lane: Lane, at: float) -> int:
     return k
 
 
+def _steps(lane: Lane) -> list[tuple[Any, Any, float]]:
+    """The lane's (observation, action, reward) of every step so far, across its episodes."""
+    return [(o, a, r) for ep in lane.transitions.episodes
+            for o, a, r in zip(ep.observations, ep.actions, ep.rewards, strict=True)]
+
+
+def _fork(env_name: str, seed: int, steps, k0: int, render_mode: str | None) -> Arena:
+    """A fresh arena from `seed` stepped with the hand's first `k0` actions: the hand's state at k0."""
+    arena = Arena(env_name, seed=seed, render_mode=render_mode)
+    for _, action, _ in steps[:k0]:
+        arena.step(action)
+    if not np.array_equal(arena.obs, steps[k0][0]):
+        arena.close()
+        raise RuntimeError(f"{env_name} did not come back to the same state from the same actions")
+    return arena
+
+
+class Ghost:
+    """The agent's future as the replay goes: from the takeover step on, a second arena (forked as
+    `takeover` forks it) that the agent steps once for each step of the hand, for replay.mp4 to draw."""
+
+    def __init__(self, env_name: str, seed: int, at: float, act, agent: str) -> None:
+        self.env_name, self.seed, self.at, self.act, self.agent = env_name, seed, at, act, agent
+        self.arena: Arena | None = None
+        self.k0: int | None = None
+        self.ret, self.steps = 0.0, 0
+        self._picture, self._version = None, -1
+
+    def follow(self, lane: Lane) -> None:
+        """Catch up with the hand: fork once the hand reaches S, then one agent step per hand step."""
+        records = lane.records
+        if self.k0 is None:
+            if not records or records[-1].t < self.at - 1e-9:
+                return
+            self.k0 = sum(1 for r in records if r.t < self.at - 1e-9)
+            if self.k0 == 0:
+                return  # S before the first step: `takeover` says so in one line
+            self.arena = _fork(self.env_name, self.seed, _steps(lane), self.k0, "rgb_array")
+            self.limits = Limits(self.arena.env.action_space)
+        while self.arena is not None and self.k0 + self.steps < len(records):
+            reward, _ = self.arena.step(self.limits.clip(self.act(self.arena.obs)))
+            self.ret += reward
+            self.steps += 1
+
+    def picture(self) -> np.ndarray | None:
+        """The agent's env as it is now (None before S)."""
+        if self.arena is None:
+            return None
+        if self.arena.version != self._version:
+            self._picture, self._version = self.arena.render(), self.arena.version
+        return self._picture
+
+    def close(self) -> None:
+        if self.arena is not None:
+            self.arena.close()
+
+
 def takeover(env_name: str, seed: int, lane: Lane, at: float, act, agent: str) -> tuple[dict[str, Any],
                                                                                            list[PlayerTrack]]:
     """Both futures from the takeover step: the results' `takeover` entry and the plot's two tracks."""
     k0 = takeover_step(lane, at)
-    steps = [(o, a, r) for ep in lane.transitions.episodes
-             for o, a, r in zip(ep.observations, ep.actions, ep.rewards, strict=True)]
-    arena = Arena(env_name, seed=seed, render_mode=None)
+    steps = _steps(lane)
+    arena = _fork(env_name, seed, steps, k0, None)
     try:
-        for _, action, _ in steps[:k0]:
-            arena.step(action)
-        if not np.array_equal(arena.obs, steps[k0][0]):
-            raise RuntimeError(f"{env_name} did not come back to the same state from the same actions")
         limits = Limits(arena.env.action_space)
         hand, mine = PlayerTrack("p1"), PlayerTrack("agent")
         rows, ret = [], 0.0

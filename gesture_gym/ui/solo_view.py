@@ -30,6 +30,8 @@ class SoloFrame:
     camera_note: str = "no camera picture"
     values: Sequence[float] = ()  # an action of several values (LunarLander: main, side), a bar each
     labels: Sequence[str] = ()
+    second_rgb: np.ndarray | None = None  # replay --takeover: the agent's env from S on, beside the hand's
+    second_label: str = ""
 
 
 def draw_solo(surf: pygame.Surface, f: SoloFrame) -> None:
@@ -48,7 +50,10 @@ def draw_solo(surf: pygame.Surface, f: SoloFrame) -> None:
     env_rect = pygame.Rect(right.x, right.y + title_px + pad,
                            right.w, right.h - title_px - gauge_h - lines_h - 3 * pad)
     pygame.draw.rect(surf, theme.PANEL, env_rect)
-    panels.draw_image(surf, env_rect, f.env_rgb)
+    if f.second_rgb is None:
+        panels.draw_image(surf, env_rect, f.env_rgb)
+    else:
+        _two_lanes(surf, env_rect, f, max(18, h // 30))
     gauge = pygame.Rect(right.x, env_rect.bottom + pad, right.w, gauge_h)
     if f.values:
         hands_free.draw_gauges(surf, gauge, f.values, f.labels, f.input_label, theme.HUMAN, f.readout)
@@ -56,3 +61,15 @@ def draw_solo(surf: pygame.Surface, f: SoloFrame) -> None:
         panels.draw_gauge(surf, gauge, f.value, f.input_label, theme.HUMAN, f.readout)
     lines = pygame.Rect(right.x, gauge.bottom + pad, right.w, lines_h)
     panels.draw_lines(surf, lines, f.score, size=max(22, h // 22))
+
+
+def _two_lanes(surf: pygame.Surface, rect: pygame.Rect, f: SoloFrame, size: int) -> None:
+    """The hand's env and the agent's (from the takeover on) side by side, each under its caption."""
+    half = rect.w // 2
+    for i, (image, label, colour) in enumerate(((f.env_rgb, "the hand", theme.HUMAN),
+                                                (f.second_rgb, f.second_label, theme.AGENT))):
+        lane = pygame.Rect(rect.x + i * half, rect.y, half - (4 if i == 0 else 0), rect.h)
+        cap = panels.text(surf, label, size, colour, (lane.centerx, lane.y + 2), anchor="midtop",
+                          bold=True, max_w=lane.w - 8)
+        below = pygame.Rect(lane.x, cap.bottom + 2, lane.w, lane.bottom - cap.bottom - 2)
+        panels.draw_image(surf, below, image)

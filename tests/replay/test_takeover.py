@@ -68,3 +68,42 @@ def test_a_takeover_outside_the_clip_or_an_agent_without_one_is_one_line(marks, 
     one_line(["replay", str(marks), "--out", str(out), "--agent", "x.pt"], "--agent", "--takeover")
     one_line(["replay", str(marks), "--out", str(out), "--takeover", "2", "--agent", "nope.pt"], "nope.pt")
     assert not (out / "results.json").exists()
+
+
+def test_replay_mp4_draws_the_agents_future_beside_the_hand_from_s_on(marks, tmp_path, monkeypatch):
+    import cv2
+
+    from gesture_gym.replay import run
+
+    made = []
+    real = run._ghost
+    monkeypatch.setattr(run, "_ghost", lambda *a: made.append(real(*a)) or made[-1])  # the real one, kept
+    plain, took = tmp_path / "plain", tmp_path / "took"
+    assert main(["replay", str(marks), "--out", str(plain), "--seed", "3"]) == 0
+    assert made == [None]  # no takeover: nothing more is drawn
+    assert main(["replay", str(marks), "--out", str(took), "--seed", "3", "--takeover", "4"]) == 0
+    ghost, entry = made[1], json.loads((took / "results.json").read_text())["takeover"]
+    # the agent drawn is the agent of results.json: the same steps and return from the same state
+    assert (ghost.k0, ghost.steps) == (entry["step"], len(entry["agent_future"]["steps"]))
+    assert ghost.ret == pytest.approx(entry["agent_future"]["return"], abs=1e-4)
+
+    def frame(folder: Path, i: int) -> np.ndarray:
+        cap = cv2.VideoCapture(str(folder / "replay.mp4"))
+        cap.set(cv2.CAP_PROP_POS_FRAMES, i)
+        ok, bgr = cap.read()
+        cap.release()
+        assert ok
+        return bgr[:, :, ::-1].astype(int)
+
+    from gesture_gym.ui import theme
+
+    def agent_pixels(rgb: np.ndarray) -> int:  # the agent's caption, in the env panel's right half
+        panel = rgb[30:80, 700:960].reshape(-1, 3)
+        return int((np.abs(panel - np.array(theme.AGENT)).sum(axis=1) < 60).sum())
+
+    fps = 443 / 15.0
+    before, after = int(3.0 * fps), int(8.0 * fps)
+    assert np.abs(frame(plain, before) - frame(took, before)).mean() < 1.0  # before S: the hand alone
+    assert agent_pixels(frame(plain, after)) == 0 and agent_pixels(frame(took, after)) > 30
+    env_half = (slice(60, 300), slice(720, 950))  # where the agent's pendulum is drawn from S on
+    assert np.abs(frame(plain, after)[env_half] - frame(took, after)[env_half]).mean() > 5
