@@ -1,4 +1,4 @@
-"""The CSTR picture: render time at 960x540 and a frame saved (docs/cstr.png).
+"""The CSTR picture: render time (640x640) and a frame saved (docs/cstr.png).
 
     .venv/bin/python bench/cstr_render.py [out.png]
 

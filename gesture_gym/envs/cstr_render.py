@@ -10,7 +10,7 @@ import pygame
 
 from gesture_gym.envs.panel_render import PanelRenderer
 
-WIDTH, HEIGHT = 960, 540
+WIDTH, HEIGHT = 640, 640
 GRID = (58, 66, 84)
 TEXT = (236, 240, 246)
 DIM = (150, 160, 178)
@@ -29,7 +29,7 @@ _COLOURS = np.array(
 )
 
 T_AXIS = (250.0, 400.0)  # K, the temperature trend's range
-TANK = pygame.Rect(70, 120, 220, 330)  # the jacket's outer edge
+TANK = pygame.Rect(92, 96, 170, 200)  # the jacket's outer edge
 JACKET = 18  # px
 
 
@@ -53,7 +53,7 @@ def temperature_colour(t: float) -> tuple[int, int, int]:
 
 
 class CSTRRenderer(PanelRenderer):
-    """Draws a CSTR snapshot into a 960x540 surface; shows it (human) or returns its pixels (rgb_array)."""
+    """Draws a CSTR snapshot into a 640x640 surface; shows it (human) or returns its pixels (rgb_array)."""
 
     def __init__(self, render_mode: str, fps: int) -> None:
         super().__init__(render_mode, fps, "CSTR", (WIDTH, HEIGHT))
@@ -66,30 +66,31 @@ class CSTRRenderer(PanelRenderer):
         for k in (250, 300, 350):
             y = self._y(k, T_AXIS, plot_t)
             pygame.draw.line(s, GRID, (plot_t.left, y), (plot_t.right, y), 1)
-            s.blit(self.small.render(f"{k}", True, DIM), (plot_t.left - 44, y - 9))
+            self._tick(s, f"{k}", DIM, plot_t.left, y)
         y400 = self._y(400.0, T_AXIS, plot_t)
         pygame.draw.line(s, DANGER, (plot_t.left, y400), (plot_t.right, y400), 2)
-        s.blit(self.small.render("400", True, DANGER), (plot_t.left - 44, y400 - 9))
+        self._tick(s, "400", DANGER, plot_t.left, y400 + 8)
         label = self.small.render("runaway", True, DANGER)
-        s.blit(label, (plot_t.left + 6, y400 + 5))
-        s.blit(self.small.render("K", True, DIM), (plot_t.left - 44, plot_t.top - 28))
-        for v in (0.0, 0.5, 1.0):
+        s.blit(label, (plot_t.right - label.get_width() - 6, y400 + 4))
+        for v in (0.0, 1.0):
             y = self._y(v, (0.0, 1.0), plot_ca)
             pygame.draw.line(s, GRID, (plot_ca.left, y), (plot_ca.right, y), 1)
-            s.blit(self.small.render(f"{v:.1f}", True, DIM), (plot_ca.left - 44, y - 9))
-        s.blit(self.small.render("Ca  mol/m\u00b3", True, CA_LINE), (plot_ca.left + 8, plot_ca.bottom - 22))
-        s.blit(self.small.render("-3 min", True, DIM), (plot_ca.left, plot_ca.bottom + 6))
+        s.blit(self.small.render("Ca", True, CA_LINE), (24, plot_ca.centery - 15))
+        s.blit(self.small.render("-3 min", True, DIM), (plot_ca.left, plot_ca.bottom + 4))
         # Feed in at the top left, product out at the bottom right, coolant through the jacket.
         jx, jy = TANK.left, TANK.top
         pygame.draw.rect(s, (110, 118, 134), (jx - 50, jy + 40, 60, 14))
-        s.blit(self.small.render("feed", True, DIM), (jx - 52, jy + 14))
-        pygame.draw.rect(s, (110, 118, 134), (TANK.right - 10, TANK.bottom - 64, 54, 14))
-        s.blit(self.small.render("out", True, DIM), (TANK.right + 6, TANK.bottom - 92))
+        s.blit(self.small.render("feed", True, DIM), (16, jy + 2))
+        pygame.draw.rect(s, (110, 118, 134), (TANK.right - 10, TANK.bottom - 44, 44, 14))
         return s
+
+    def _tick(self, s: pygame.Surface, label: str, colour, left: int, y: float) -> None:
+        img = self.small.render(label, True, colour)
+        s.blit(img, (left - img.get_width() - 8, y - img.get_height() // 2))
 
     @staticmethod
     def plot_rects() -> tuple[pygame.Rect, pygame.Rect]:
-        return pygame.Rect(420, 118, 516, 250), pygame.Rect(420, 408, 516, 92)
+        return pygame.Rect(110, 346, 502, 164), pygame.Rect(110, 522, 502, 64)
 
     @staticmethod
     def _y(v: float, span: tuple[float, float], rect: pygame.Rect) -> int:
@@ -107,49 +108,45 @@ class CSTRRenderer(PanelRenderer):
 
     def _tank(self, env: Snapshot) -> None:
         s = self.surf
-        pygame.draw.rect(s, temperature_colour(env.tc), TANK, border_radius=26)
+        pygame.draw.rect(s, temperature_colour(env.tc), TANK, border_radius=24)
         vessel = TANK.inflate(-2 * JACKET, -2 * JACKET)
-        pygame.draw.rect(s, (40, 44, 56), vessel, border_radius=18)
-        liquid = pygame.Rect(vessel.left, vessel.top + 34, vessel.width, vessel.height - 34)
-        pygame.draw.rect(s, temperature_colour(env.t), liquid, border_radius=18)
-        pygame.draw.rect(s, (210, 214, 222), TANK, 3, border_radius=26)
+        pygame.draw.rect(s, (40, 44, 56), vessel, border_radius=16)
+        liquid = pygame.Rect(vessel.left, vessel.top + 24, vessel.width, vessel.height - 24)
+        pygame.draw.rect(s, temperature_colour(env.t), liquid, border_radius=16)
+        pygame.draw.rect(s, (210, 214, 222), TANK, 3, border_radius=24)
         # Stirrer: a motor, a shaft, and two blades whose width turns with the step count.
         cx = TANK.centerx
-        pygame.draw.rect(s, (150, 156, 170), (cx - 22, TANK.top - 34, 44, 28), border_radius=6)
-        pygame.draw.line(s, (225, 228, 234), (cx, TANK.top - 6), (cx, TANK.bottom - 70), 5)
+        pygame.draw.rect(s, (150, 156, 170), (cx - 20, TANK.top - 26, 40, 22), border_radius=6)
+        pygame.draw.line(s, (225, 228, 234), (cx, TANK.top - 4), (cx, TANK.bottom - 44), 5)
         phase = env.steps * 0.35
         for k in range(2):
-            half = int(62 * math.cos(phase + k * math.pi / 2))
-            y = TANK.bottom - 70 + (k * 2 - 1) * 5
+            half = int(50 * math.cos(phase + k * math.pi / 2))
+            y = TANK.bottom - 44 + (k * 2 - 1) * 5
             pygame.draw.line(s, (225, 228, 234), (cx, y), (cx + half, y), 9)
             pygame.draw.line(s, (225, 228, 234), (cx, y), (cx - half, y), 9)
-        # Readouts on the tank: T on the liquid, Tc on the jacket's label below.
-        self._pill(self.big.render(f"{env.t:5.1f} K", True, TEXT), cx, vessel.top + 112)
-        self._pill(self.mid.render(f"Ca {env.ca:.2f}", True, TEXT), cx, vessel.top + 168)
-        tc_label = self.mid.render(f"coolant {env.tc:5.1f} K", True, COOLANT)
-        s.blit(tc_label, (cx - tc_label.get_width() // 2, TANK.bottom + 14))
+        self._pill(self.mid.render(f"{env.t:5.1f} K", True, TEXT), cx, vessel.top + 70)
 
     def _pill(self, img: pygame.Surface, cx: int, cy: int) -> None:
         """Blit img centred at (cx, cy) on a dark rounded plate, readable on any liquid colour."""
-        plate = img.get_rect(center=(cx, cy)).inflate(20, 8)
+        plate = img.get_rect(center=(cx, cy)).inflate(16, 6)
         pygame.draw.rect(self.surf, (24, 28, 36), plate, border_radius=10)
         self.surf.blit(img, img.get_rect(center=(cx, cy)))
 
     def _header(self, env: Snapshot) -> None:
-        s, x = self.surf, 380
+        """The right of the state panel: T, its setpoint, the coolant and Ca, each in its trend's colour."""
+        s, x, y = self.surf, 300, 64
         for text, colour in (
-            (f"T {env.t:5.1f}", T_LINE),
-            (f"set {env.setpoint:5.1f}", SETPOINT_BAND),
-            (f"Tc {env.tc:5.1f}", COOLANT),
+            (f"T {env.t:5.1f} K", T_LINE),
+            (f"set {env.setpoint:5.1f} K", SETPOINT_BAND),
+            (f"Tc {env.tc:5.1f} K", COOLANT),
+            (f"Ca {env.ca:.2f} mol/m\u00b3", CA_LINE),
         ):
-            img = self.big.render(text, True, colour)
-            s.blit(img, (x, 30))
-            unit = self.small.render("K", True, colour)
-            s.blit(unit, (x + img.get_width() + 4, 30 + self.big.get_ascent() - self.small.get_ascent()))
-            x += img.get_width() + unit.get_width() + 30
+            img = self.mid.render(text, True, colour)
+            s.blit(img, (x, y))
+            y += img.get_height() + 12
         _, plot_ca = self.plot_rects()
-        clock = self.small.render(f"now  {env.steps * env.step_minutes:.1f} min", True, DIM)
-        s.blit(clock, (plot_ca.right - clock.get_width(), plot_ca.bottom + 6))
+        clock = self.small.render(f"now {env.steps * env.step_minutes:.1f} min", True, DIM)
+        s.blit(clock, (plot_ca.right - clock.get_width(), plot_ca.bottom + 4))
         if env.t > 385.0:
             word = "RUNAWAY" if env.t >= 400.0 else "DANGER"
             img = self.big.render(word, True, (255, 255, 255))

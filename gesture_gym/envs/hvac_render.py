@@ -11,9 +11,9 @@ from typing import Any
 import numpy as np
 import pygame
 
-from gesture_gym.envs.panel_render import PanelRenderer
+from gesture_gym.envs.panel_render import STATE, PanelRenderer
 
-WIDTH, HEIGHT = 960, 540
+WIDTH, HEIGHT = 640, 640
 GRID = (58, 66, 84)
 TEXT, DIM = (236, 240, 246), (150, 160, 178)
 BAND = (60, 120, 80)
@@ -22,7 +22,7 @@ HEAT, COOL = (255, 110, 70), (90, 190, 255)
 SUN = (255, 214, 90)
 T_AXIS = (-5.0, 35.0)  # degC on the temperature trend
 P_AXIS = (-1.5, 1.5)  # kW electric on the power trend
-ROOM = pygame.Rect(60, 170, 240, 200)
+ROOM = pygame.Rect(40, 124, 220, 172)
 
 _STOPS = np.array([12.0, 16.0, 20.0, 22.0, 24.0, 28.0, 32.0])
 _COLOURS = np.array([(40, 80, 200), (70, 150, 235), (110, 200, 170), (120, 210, 120), (230, 200, 80),
@@ -41,16 +41,16 @@ def clock_text(hour: float) -> str:
 
 
 class HVACRenderer(PanelRenderer):
-    """Draws an HVAC snapshot into a 960x540 surface; shows it (human) or returns its pixels."""
+    """Draws an HVAC snapshot into a 640x640 surface; shows it (human) or returns its pixels."""
 
     def __init__(self, render_mode: str, fps: int) -> None:
-        super().__init__(render_mode, fps, "HVAC", (WIDTH, HEIGHT))
+        super().__init__(render_mode, fps, "Classroom HVAC", (WIDTH, HEIGHT))
         self.static = self._static_layer()
 
     @staticmethod
     def plot_rects() -> tuple[pygame.Rect, pygame.Rect, pygame.Rect]:
         """Temperature, price and power trend areas."""
-        return pygame.Rect(420, 96, 516, 250), pygame.Rect(420, 372, 516, 48), pygame.Rect(420, 446, 516, 64)
+        return pygame.Rect(110, 346, 502, 146), pygame.Rect(110, 500, 502, 30), pygame.Rect(110, 538, 502, 42)
 
     def _static_layer(self) -> pygame.Surface:
         s = self.backdrop("Classroom HVAC")
@@ -58,10 +58,10 @@ class HVACRenderer(PanelRenderer):
         for v in (0, 10, 20, 30):
             y = _y(v, T_AXIS, temps)
             pygame.draw.line(s, GRID, (temps.left, y), (temps.right, y), 1)
-            s.blit(self.small.render(f"{v}", True, DIM), (temps.left - 36, y - 9))
-        s.blit(self.small.render("\u00b0C", True, DIM), (temps.left - 36, temps.top - 24))
-        s.blit(self.small.render("price", True, PRICE), (prices.left - 56, prices.centery - 9))
-        s.blit(self.small.render("kW", True, DIM), (power.left - 36, power.centery - 9))
+            img = self.small.render(f"{v}\u00b0", True, DIM)
+            s.blit(img, (temps.left - img.get_width() - 8, y - img.get_height() // 2))
+        s.blit(self.small.render("price", True, PRICE), (22, prices.centery - 15))
+        s.blit(self.small.render("kW", True, DIM), (22, power.centery - 15))
         pygame.draw.line(s, GRID, (power.left, power.centery), (power.right, power.centery), 1)
         for rect in (temps, prices, power):
             pygame.draw.rect(s, GRID, rect, 1)
@@ -73,7 +73,8 @@ class HVACRenderer(PanelRenderer):
         for h in np.arange(0.0, hours + 0.1, 6.0):
             x = self._x(float(h), temps, hours)
             img = self.small.render(f"{int(h):02d}", True, DIM)
-            self.surf.blit(img, (x - img.get_width() / 2, power.bottom + 4))
+            left = min(max(x - img.get_width() / 2, temps.left - 10), temps.right - img.get_width() + 10)
+            self.surf.blit(img, (left, power.bottom + 4))
 
     def _x(self, hour: float, rect: pygame.Rect, hours: float) -> float:
         return rect.left + min(max(hour / hours, 0.0), 1.0) * rect.width
@@ -100,53 +101,53 @@ class HVACRenderer(PanelRenderer):
 
     def _room(self, snap: dict[str, Any]) -> None:
         s, t_in = self.surf, snap["T_in"]
-        roof = [(ROOM.left - 16, ROOM.top), (ROOM.centerx, ROOM.top - 70), (ROOM.right + 16, ROOM.top)]
+        roof = [(ROOM.left - 14, ROOM.top), (ROOM.centerx, ROOM.top - 52), (ROOM.right + 14, ROOM.top)]
         pygame.draw.polygon(s, (120, 126, 140), roof)
         pygame.draw.rect(s, air_colour(t_in), ROOM)
         pygame.draw.rect(s, (210, 214, 222), ROOM, 4)
-        window = pygame.Rect(ROOM.right - 80, ROOM.top + 14, 56, 48)
+        window = pygame.Rect(ROOM.right - 70, ROOM.top + 12, 52, 40)
         pygame.draw.rect(s, (170, 210, 240), window)
         pygame.draw.rect(s, (210, 214, 222), window, 3)
         if snap["occupied"]:  # three pupils' heads and shoulders
             for k in range(3):
                 cx = ROOM.left + 40 + 46 * k
-                pygame.draw.circle(s, (40, 44, 56), (cx, ROOM.bottom - 62), 12)
-                pygame.draw.rect(s, (40, 44, 56), (cx - 16, ROOM.bottom - 48, 32, 30), border_radius=8)
+                pygame.draw.circle(s, (40, 44, 56), (cx, ROOM.bottom - 50), 12)
+                pygame.draw.rect(s, (40, 44, 56), (cx - 16, ROOM.bottom - 36, 32, 28), border_radius=8)
         plate = self.big.render(f"{t_in:4.1f}\u00b0C", True, TEXT)
-        box = plate.get_rect(center=(ROOM.centerx, ROOM.top + 96)).inflate(18, 6)
+        box = plate.get_rect(center=(ROOM.centerx, ROOM.top + 78)).inflate(16, 4)
         pygame.draw.rect(s, (24, 28, 36), box, border_radius=10)
         s.blit(plate, plate.get_rect(center=box.center))
         sun = snap["solar_w"]
         if sun > 0:
-            r = 14 + int(10 * sun / 2400.0)
-            pygame.draw.circle(s, SUN, (300, 88), r)
+            r = 12 + int(8 * sun / 2400.0)
+            cx, cy = ROOM.right + 4, ROOM.top - 46
+            pygame.draw.circle(s, SUN, (cx, cy), r)
             for k in range(8):
                 a = k * math.pi / 4
-                pygame.draw.line(s, SUN, (300 + (r + 5) * math.cos(a), 88 + (r + 5) * math.sin(a)),
-                                 (300 + (r + 13) * math.cos(a), 88 + (r + 13) * math.sin(a)), 3)
-        s.blit(self.mid.render(f"outside {snap['T_out']:4.1f}\u00b0C", True, OUTDOOR), (30, 64))
+                pygame.draw.line(s, SUN, (cx + (r + 4) * math.cos(a), cy + (r + 4) * math.sin(a)),
+                                 (cx + (r + 11) * math.cos(a), cy + (r + 11) * math.sin(a)), 3)
+
+    def _readouts(self, snap: dict[str, Any]) -> None:
+        """The right of the state panel: the clock, outside, the heat pump with its bar, the band."""
+        s, x = self.surf, 300
+        clock = self.mid.render(clock_text(snap["hour"]), True, TEXT)
+        s.blit(clock, (STATE.right - clock.get_width() - 16, STATE.y + 10))
+        s.blit(self.small.render(f"outside {snap['T_out']:4.1f}\u00b0C", True, OUTDOOR), (x, 76))
         kw = snap["power_kw"]
         colour = HEAT if kw > 0 else COOL if kw < 0 else DIM
-        word = "heating" if kw > 0 else "cooling" if kw < 0 else "heat pump off"
-        bar = pygame.Rect(ROOM.left, ROOM.bottom + 34, ROOM.width, 22)
+        word = "heating" if kw > 0 else "cooling" if kw < 0 else "pump off"
+        s.blit(self.small.render(f"{word} {abs(kw):.2f} kW", True, colour), (x, 120))
+        bar = pygame.Rect(x, 160, STATE.right - 16 - x, 20)
         pygame.draw.rect(s, (40, 44, 56), bar, border_radius=8)
         fill = int(bar.width / 2 * min(abs(kw) / 1.5, 1.0))
         part = pygame.Rect(bar.centerx, bar.top, fill, bar.height) if kw > 0 else \
             pygame.Rect(bar.centerx - fill, bar.top, fill, bar.height)
         pygame.draw.rect(s, colour, part, border_radius=8)
         pygame.draw.line(s, TEXT, (bar.centerx, bar.top - 4), (bar.centerx, bar.bottom + 4), 2)
-        s.blit(self.mid.render(f"{word}  {abs(kw):.2f} kW", True, colour), (ROOM.left, bar.bottom + 10))
         band = f"comfort {snap['comfort_low']:.0f}-{snap['comfort_high']:.0f}\u00b0C"
-        s.blit(self.small.render(band + ("  class in" if snap["occupied"] else "  empty"), True, DIM),
-               (ROOM.left, bar.bottom + 44))
-
-    def _header(self, snap: dict[str, Any]) -> None:
-        s, x = self.surf, 380
-        for text, colour in ((clock_text(snap["hour"]), TEXT), (f"in {snap['T_in']:4.1f}", INDOOR),
-                             (f"out {snap['T_out']:4.1f}", OUTDOOR), (f"{snap['price']:.2f}/kWh", PRICE)):
-            img = self.mid.render(text, True, colour)
-            s.blit(img, (x, 40))
-            x += img.get_width() + 26
+        s.blit(self.small.render(band, True, DIM), (x, 196))
+        s.blit(self.small.render("class in" if snap["occupied"] else "room empty", True, DIM), (x, 232))
+        s.blit(self.small.render(f"{snap['price']:.2f}/kWh", True, PRICE), (x, 268))
 
     def draw(self, snap: dict[str, Any]) -> np.ndarray | None:
         """Draw the snapshot; the pixels as (H, W, 3) uint8 for rgb_array, else None."""
@@ -154,7 +155,7 @@ class HVACRenderer(PanelRenderer):
         self._trends(snap)
         self._hour_ticks(snap["hours"])
         self._room(snap)
-        self._header(snap)
+        self._readouts(snap)
         return self.present()
 
 

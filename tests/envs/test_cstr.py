@@ -196,13 +196,13 @@ def test_render_draws_the_reactor():
     env = CSTREnv(render_mode="rgb_array")
     env.reset(seed=2)
     cold = env.render()
-    assert cold.shape == (540, 960, 3) and cold.dtype == np.uint8
+    assert cold.shape == (640, 640, 3) and cold.dtype == np.uint8
     assert len(np.unique(cold.reshape(-1, 3), axis=0)) > 50  # not blank
     held(env, 1.0, 20)  # heat towards runaway
     hot = env.render()
-    liquid = (410, 120)  # (row, col) in the liquid, clear of stirrer and readouts
+    liquid = (225, 125)  # (row, col) in the liquid, clear of stirrer and readouts
     assert int(hot[liquid][0]) - int(hot[liquid][2]) > int(cold[liquid][0]) - int(cold[liquid][2])
-    assert not np.array_equal(cold[:, 380:], hot[:, 380:])  # the trends moved
+    assert not np.array_equal(cold[330:], hot[330:])  # the trends moved
     env.close()
 
 
@@ -351,7 +351,7 @@ def test_a_runaway_step_stops_at_the_first_substep_past_400_k():
 
 @pytest.mark.mutant
 def test_human_mode_draws_on_reset_and_on_every_step():
-    _draws_in_human_mode(CSTREnv(render_mode="human"), (960, 540))
+    _draws_in_human_mode(CSTREnv(render_mode="human"), (640, 640))
 
 
 @pytest.mark.mutant
