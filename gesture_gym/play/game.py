@@ -294,6 +294,7 @@ class GameApp:
         m.draws.append(now)
         m.draws_total += 1
         lay = draw_game(surf, self.presenter.frame())
+        self.presenter.drawn_at(lay)
         for scene in self.stack.layers():
             scene.draw(self, surf, lay, now)
         camera = self.session.camera

@@ -41,22 +41,35 @@ def save_kept_round(s: Session, r: int) -> None:
 
 
 class RoundPictures:
-    """The pictures of the last finished round, drawn once and kept (the results screen's)."""
+    """The pictures of the last finished round (the results screen's), each drawn at the size it is
+    shown, its labels at the size asked for, and kept; `page` is the one P shows full size."""
 
     def __init__(self) -> None:
         self._key: tuple | None = None
-        self.surfaces: list[pygame.Surface] = []
+        self._drawn: dict[tuple, pygame.Surface] = {}
+        self.page = 0
+
+    def count(self, s: Session) -> int:
+        """How many pictures the last round has (0: none)."""
+        return (1 + (s.value_map() is not None)) if s.rounds.plots else 0
 
     def of(self, s: Session) -> list[pygame.Surface]:
-        if not s.rounds.plots:
-            return []
+        """Each picture at its saved size (1200x800, 1200x640)."""
+        return [self.drawn(s, k) for k in range(self.count(s))]
+
+    def drawn(self, s: Session, k: int, size: tuple[int, int] | None = None,
+              text_size: int | None = None) -> pygame.Surface:
+        """Picture `k` (0: the trajectories, 1: the phase portrait) at `size`, labels at `text_size`."""
         r = max(s.rounds.plots)
-        key = (id(s.match), r, tuple(sorted(s.match.names.items())))
-        if key != self._key:
+        match = (id(s.match), r, tuple(sorted(s.match.names.items())))  # typed names redraw them
+        if match != self._key:
+            self._key, self._drawn, self.page = match, {}, 0
+        size = size or ((1200, 800) if k == 0 else (1200, 640))
+        key = (k, tuple(size), text_size)
+        if key not in self._drawn:
             data = named(s, s.rounds.plots[r])
-            model = s.value_map()
-            self.surfaces = [trajectory_surface(data)]
-            if model is not None:
-                self.surfaces.append(phase_surface(model[2], data))
-            self._key = key
-        return self.surfaces
+            if k == 0:
+                self._drawn[key] = trajectory_surface(data, size, text_size)
+            else:
+                self._drawn[key] = phase_surface(s.value_map()[2], data, size, text_size=text_size)
+        return self._drawn[key]

@@ -19,6 +19,7 @@ from gesture_gym.play.present_results import COLOURS, ResultsPresenter
 from gesture_gym.play.session import Session
 from gesture_gym.ui import text, theme
 from gesture_gym.ui.game_view import GameFrame, LaneView
+from gesture_gym.ui.panels import px
 from gesture_gym.ui.plots import learning_curve
 
 DONE, READY = (90, 95, 110), (90, 95, 110)
@@ -36,6 +37,7 @@ class Presenter:
         self.pictures = RoundPictures()  # the last round's plots, drawn once
         self.results = ResultsPresenter(session)
         self.gauges = Gauges(session)  # the players' and the agent's action gauges
+        self.lane_size, self.unit = (640, 480), 1.0  # a lane's picture area as last drawn (drawn_at)
         self.snapshots: dict[str, LaneView] = {}  # how each lane played this round looked at its end
 
     @property
@@ -157,6 +159,10 @@ class Presenter:
             tips=self.tips(), standings=self.standings(),
         )
 
+    def drawn_at(self, lay) -> None:
+        """The layout the screen was last drawn with: pictures made here are made at their lane's size."""
+        self.lane_size, self.unit = tuple(lay.lanes[-1][1].size), lay.unit
+
     def _training_lanes(self, t) -> list[LaneView]:
         rets = t.returns
         best = f"{max(rets):.0f}" if rets else "-"
@@ -171,8 +177,12 @@ class Presenter:
                                          ("Validation", val)],
                             status, colour, note=t.line() if t.out_of_budget else "starting...")
         low, high = families.of_env(self.s.spec.name).return_range
-        curve = learning_curve(rets, (640, 480), t.episodes, low, high, target=t.target_line)
-        return [learning, LaneView("LEARNING CURVE", theme.WARN, curve, avg, "last 10 episodes", [])]
+        curve = learning_curve(rets, self.lane_size, t.episodes, low, high, target=t.target_line,
+                               label_size=px(self.unit, 30))
+        # the big number is the training returns' average; the target is the validation's
+        return [learning, LaneView("LEARNING CURVE", theme.WARN, curve, avg,
+                                   f"average of the last {min(10, len(rets)) or 10} episodes",
+                                   list(t.target.short()))]
 
     def tips(self) -> list[str]:
         """How to play, in a line or three, for this env, mode and input."""

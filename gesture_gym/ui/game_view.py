@@ -62,8 +62,7 @@ class GameFrame:
     split: bool  # two players: the picture's left half is P1's, the right half P2's
     gauges: list[GaugeView]
     lanes: list[LaneView]
-    hint: str = ("H help   Space pause   R restart   C calibrate   Tab env   S slow motion   "
-                 "T train an agent   L level   V value   M sound   Esc quit")
+    hint: str = "H all keys   Space pause   R restart   Tab env   T train   Esc quit"
     tips: list[str] = field(default_factory=list)  # how to play, a line each
     standings: list[tuple[str, str, tuple[int, int, int], str]] = field(default_factory=list)  # league
     league: bool = False  # agents from files race side by side: the league's layout
@@ -81,15 +80,15 @@ def draw_game(surf: pygame.Surface, f: GameFrame) -> Layout:
     u = lay.unit
     surf.fill(theme.BG)
     top_bar(surf, lay, f)
-    text(surf, f.info, px(u, 24), theme.MUTED, lay.info.midleft, "midleft", max_w=lay.info.w)
+    text(surf, f.info, px(u, 24), theme.MUTED, lay.info.midleft, "midleft", max_w=lay.info.w, role="info")
     colours = list(f.hand_colours) or [theme.SKELETON]
     panels.draw_camera(surf, lay.camera, f.camera, f.hands, f.hand_state, colours=colours,
                        note=f.camera_note)
     if f.split and f.camera is not None:
         where = panels.fit((f.camera.shape[1], f.camera.shape[0]), lay.camera)
         pygame.draw.line(surf, theme.TEXT, where.midtop, where.midbottom, 2)
-        chip(surf, "P1", theme.HUMAN, (where.x + 8, where.bottom - 8), px(u, 24), "bottomleft")
-        chip(surf, "P2", PLAYER2, (where.right - 8, where.bottom - 8), px(u, 24), "bottomright")
+        chip(surf, "P1", theme.HUMAN, (where.x + 8, where.bottom - 8), px(u, 28), "bottomleft")
+        chip(surf, "P2", PLAYER2, (where.right - 8, where.bottom - 8), px(u, 28), "bottomright")
     for rect, g in zip(lay.gauges, f.gauges, strict=False):
         if g.values:
             hands_free.draw_gauges(surf, rect, g.values, g.labels, g.label, g.colour, g.readout, u)
@@ -100,7 +99,7 @@ def draw_game(surf: pygame.Surface, f: GameFrame) -> Layout:
     if lay.tips is not None and f.tips:
         _tips(surf, lay.tips, f.tips, u)
     pygame.draw.rect(surf, theme.PANEL, lay.hint)
-    text(surf, f.hint, px(u, 22), theme.MUTED, lay.hint.center, "center", max_w=lay.hint.w - 20)
+    text(surf, f.hint, px(u, 28), theme.MUTED, lay.hint.center, "center", max_w=lay.hint.w - 20)
     return lay
 
 
@@ -116,13 +115,13 @@ def top_bar(surf: pygame.Surface, lay: Layout, f: GameFrame) -> None:
     centre = f"{f.round_text}    {f.time_text}"
     text(surf, centre, px(u, 40), theme.TEXT, (top.centerx, top.centery - px(u, 8)), "center",
          bold=True, max_w=centre_w)
-    text(surf, f.turn_text, px(u, 22), theme.WARN, (top.centerx, top.bottom - px(u, 3)), "midbottom",
+    text(surf, f.turn_text, px(u, 28), theme.WARN, (top.centerx, top.bottom + px(u, 2)), "midbottom",
          max_w=centre_w)
     x = top.right - pad
     for player, source, colour in reversed(f.inputs):
         box = chip(surf, source, colour, (x, top.centery), px(u, 30), "midright")
         x = box.left - px(u, 6)
-        label = text(surf, player, px(u, 26), theme.MUTED, (x, top.centery), "midright")
+        label = text(surf, player, px(u, 28), theme.MUTED, (x, top.centery), "midright")
         x = label.left - pad
 
 
@@ -130,12 +129,12 @@ def _tips(surf: pygame.Surface, rect: pygame.Rect, lines: list[str], u: float) -
     pygame.draw.rect(surf, theme.PANEL, rect, border_radius=px(u, 10))
     inner = rect.inflate(-px(u, 24), -px(u, 16))
     y = inner.y
-    if inner.h >= px(u, 30) + len(lines) * (px(u, 26) + px(u, 6)):  # room for a title too
-        text(surf, "HOW TO PLAY", px(u, 22), theme.MUTED, inner.topleft, bold=True)
-        y += px(u, 30)
-    # wrapped at the panel's width, not shrunk onto one line; a size down (to 22 at 1280x720) if it
+    if inner.h >= px(u, 34) + len(lines) * (px(u, 30) + px(u, 6)):  # room for a title too
+        text(surf, "HOW TO PLAY", px(u, 28), theme.MUTED, inner.topleft, bold=True)
+        y += px(u, 32)
+    # wrapped at the panel's width, not shrunk onto one line; a size down (to the type floor) if it
     # would not all fit, so the last instruction is not cut off
-    for size in (px(u, 26), px(u, 24), px(u, 22)):
+    for size in (px(u, 30), px(u, 28)):
         wrapped = [panels.wrap(line, size, inner.w) for line in lines]
         if y + sum(len(w) * (size + px(u, 2)) + px(u, 4) for w in wrapped) <= inner.bottom + px(u, 4):
             break
@@ -155,7 +154,7 @@ def _lane(surf: pygame.Surface, header: pygame.Rect, env: pygame.Rect, score: py
     text(surf, lane.title, px(u, 34), (15, 15, 15), (header.x + px(u, 12), header.centery), "midleft",
          bold=True, max_w=header.w * 3 // 5)
     if lane.badge:
-        chip(surf, lane.badge, lane.badge_colour, (header.right - px(u, 8), header.centery), px(u, 24),
+        chip(surf, lane.badge, lane.badge_colour, (header.right - px(u, 8), header.centery), px(u, 28),
              "midright", dark_text=panels.readable_on(lane.badge_colour) != theme.TEXT)
     pygame.draw.rect(surf, theme.PANEL, env)
     if lane.env_rgb is not None:
@@ -166,11 +165,12 @@ def _lane(surf: pygame.Surface, header: pygame.Rect, env: pygame.Rect, score: py
     pygame.draw.rect(surf, theme.PANEL, score, border_radius=px(u, 10))
     inner = score.inflate(-px(u, 24), -px(u, 14))
     big = text(surf, lane.big, px(u, 64), lane.colour, inner.topleft, bold=True, max_w=inner.w // 2)
-    text(surf, lane.big_label, px(u, 22), theme.MUTED, (inner.x, big.bottom + px(u, 2)),
-         max_w=inner.w // 2)
+    y = big.bottom
+    for part in panels.wrap(lane.big_label, px(u, 28), inner.w // 2)[:2]:  # under the number, two lines
+        y = text(surf, part, px(u, 28), theme.MUTED, (inner.x, y), max_w=inner.w // 2).bottom
     y = inner.y
     row = px(u, 30)
     for label, value in lane.lines:
         text(surf, value, row, theme.TEXT, (inner.right, y), "topright", bold=True)
-        text(surf, label, row - px(u, 4), theme.MUTED, (inner.centerx + px(u, 6), y + px(u, 2)))
+        text(surf, label, row - px(u, 2), theme.MUTED, (inner.centerx + px(u, 6), y + px(u, 1)))
         y += row + px(u, 8)

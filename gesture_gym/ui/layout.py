@@ -6,7 +6,9 @@ from dataclasses import dataclass
 
 import pygame
 
-from gesture_gym.ui.panels import px
+from gesture_gym.ui.panels import px, unit
+
+__all__ = ["Layout", "layout", "unit"]
 
 
 @dataclass(frozen=True)
@@ -21,11 +23,6 @@ class Layout:
     lanes: tuple[tuple[pygame.Rect, pygame.Rect, pygame.Rect], ...]  # (header, env, score) each
     unit: float
     tips: pygame.Rect | None = None  # under the gauges, when there is room
-
-
-def unit(size: tuple[int, int]) -> float:
-    """One layout unit: 1.0 at 1280x720, scaled by the smaller of the two ratios."""
-    return max(0.45, min(size[0] / 1280, size[1] / 720))
 
 
 def layout(size: tuple[int, int], lanes: int, gauges: int, aspect: float = 4 / 3) -> Layout:

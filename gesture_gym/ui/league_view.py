@@ -12,7 +12,7 @@ from gesture_gym.ui.layout import Layout, layout
 from gesture_gym.ui.panels import chip, px, text
 
 LEAGUE_COLOURS = palette.LEAGUE_COLOURS
-HINT = "H help   Space pause   R restart the round   C calibrate   S slow motion   M sound   Esc quit"
+HINT = "H all keys   Space pause   R restart the round   Esc quit"
 
 
 def grid(n: int) -> tuple[int, int]:
@@ -40,7 +40,7 @@ def draw_league(surf: pygame.Surface, f, top_bar) -> Layout:
     pad = px(u, 10)
     surf.fill(theme.BG)
     top_bar(surf, lay, f)
-    text(surf, f.info, px(u, 24), theme.MUTED, lay.info.midleft, "midleft", max_w=lay.info.w)
+    text(surf, f.info, px(u, 24), theme.MUTED, lay.info.midleft, "midleft", max_w=lay.info.w, role="info")
     body = pygame.Rect(pad, lay.info.bottom + pad // 2, w - 2 * pad, lay.hint.top - lay.info.bottom - pad)
     left_w = round(w * 0.22)
     y = body.y
@@ -60,7 +60,7 @@ def draw_league(surf: pygame.Surface, f, top_bar) -> Layout:
     for rect, lane in zip(rects, f.lanes, strict=True):
         _lane(surf, rect, lane, u)
     pygame.draw.rect(surf, theme.PANEL, lay.hint)
-    text(surf, HINT, px(u, 22), theme.MUTED, lay.hint.center, "center", max_w=lay.hint.w - 20)
+    text(surf, HINT, px(u, 28), theme.MUTED, lay.hint.center, "center", max_w=lay.hint.w - 20)
     return replace(lay, camera=cam, lanes=tuple(_parts(r, u) for r in rects))
 
 
@@ -69,14 +69,15 @@ def _standings(surf: pygame.Surface, rect: pygame.Rect, rows, u: float) -> None:
         return
     pygame.draw.rect(surf, theme.PANEL, rect, border_radius=px(u, 10))
     inner = rect.inflate(-px(u, 20), -px(u, 16))
-    text(surf, "STANDINGS NOW", px(u, 22), theme.MUTED, inner.topleft, bold=True)
+    text(surf, "STANDINGS NOW", px(u, 28), theme.MUTED, inner.topleft, bold=True)
     y = inner.y + px(u, 30)
-    size = max(px(u, 16), min(px(u, 28), (inner.bottom - y) // max(1, len(rows)) - px(u, 6)))
+    size = px(u, 28)
     for rank, name, colour, value in rows:
         if y + size > inner.bottom:
             break
         text(surf, f"{rank}.", size, theme.MUTED, (inner.x, y))
-        text(surf, name, size, colour, (inner.x + px(u, 30), y), bold=True, max_w=inner.w - px(u, 100))
+        room = inner.w - px(u, 40) - theme.font(size, True).size(value)[0]
+        text(surf, name, size, colour, (inner.x + px(u, 30), y), bold=True, max_w=room)
         text(surf, value, size, theme.TEXT, (inner.right, y), "topright", bold=True)
         y += size + px(u, 6)
 
@@ -93,7 +94,7 @@ def _lane(surf: pygame.Surface, rect: pygame.Rect, lane, u: float) -> None:
     header, env, footer = _parts(rect, u)
     pygame.draw.rect(surf, lane.colour, header, border_top_left_radius=px(u, 10),
                      border_top_right_radius=px(u, 10))
-    badge = chip(surf, lane.badge, lane.badge_colour, (header.right - px(u, 6), header.centery), px(u, 26),
+    badge = chip(surf, lane.badge, lane.badge_colour, (header.right - px(u, 6), header.centery), px(u, 28),
                  "midright", dark_text=False) if lane.badge else None
     room = (badge.left if badge else header.right) - header.x - px(u, 16)
     text(surf, lane.title, px(u, 30), (15, 15, 15), (header.x + px(u, 10), header.centery), "midleft",
@@ -107,5 +108,5 @@ def _lane(surf: pygame.Surface, rect: pygame.Rect, lane, u: float) -> None:
     inner = footer.inflate(-px(u, 16), -px(u, 8))
     big = text(surf, lane.big, px(u, 44), lane.colour, inner.midleft, "midleft", bold=True,
                max_w=inner.w // 2)
-    text(surf, lane.note or lane.big_label, px(u, 22), theme.MUTED, (big.right + px(u, 10), inner.centery),
+    text(surf, lane.note or lane.big_label, px(u, 28), theme.MUTED, (big.right + px(u, 10), inner.centery),
          "midleft", max_w=inner.right - big.right - px(u, 10))

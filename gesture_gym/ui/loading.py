@@ -45,5 +45,5 @@ def draw_loading(surf: pygame.Surface, view: LoadingView) -> None:
     pygame.draw.rect(surf, theme.AGENT, (bar.x, bar.y, round(bar.w * done), bar.h))
     pygame.draw.rect(surf, theme.MUTED, bar, 2)
     if view.note:
-        text(surf, view.note, px(u, 24), theme.MUTED, (w // 2, bar.bottom + px(u, 30)), "midtop",
+        text(surf, view.note, px(u, 28), theme.MUTED, (w // 2, bar.bottom + px(u, 30)), "midtop",
              max_w=w - 40)

@@ -48,18 +48,35 @@ def px(u: float, n: float) -> int:
     return max(1, round(n * u))
 
 
+def unit(size: tuple[int, int]) -> float:
+    """One layout unit: 1.0 at 1280x720, scaled by the smaller of the two ratios."""
+    return max(0.45, min(size[0] / 1280, size[1] / 720))
+
+
 def text(surf: pygame.Surface, s: str, size: int, colour, pos, anchor: str = "topleft",
-         bold: bool = False, max_w: int | None = None) -> pygame.Rect:
-    """Draw `s` with its `anchor` at `pos`; shrinks the font to fit `max_w`."""
-    f = theme.font(size, bold)
-    if max_w is not None:
-        while size > 12 and f.size(s)[0] > max_w:
-            size = int(size * 0.9)
-            f = theme.font(size, bold)
+         bold: bool = False, max_w: int | None = None, role: str | None = None) -> pygame.Rect:
+    """Draw `s` with its `anchor` at `pos`; shrinks the font to fit `max_w`, but not below the type
+    floor (theme.floor_size at the surface's size): then the end is cut with an ellipsis."""
+    f = theme.font(size, bold, role)
+    if max_w is not None and f.size(s)[0] > max_w:
+        floor = 12 if f.role != "text" else min(size, theme.floor_size(unit(surf.get_size())))
+        while size > floor and f.size(s)[0] > max_w:
+            size = max(floor, int(size * 0.9))
+            f = theme.font(size, bold, role)
+        s = cut(f, s, max_w)
     img = f.render(s, True, colour)
     rect = img.get_rect(**{anchor: pos})
     surf.blit(img, rect)
     return rect
+
+
+def cut(f: pygame.font.Font, s: str, max_w: int) -> str:
+    """`s`, or as much of it as fits `max_w` in font `f` with an ellipsis after it."""
+    if f.size(s)[0] <= max_w:
+        return s
+    while s and f.size(s + "\u2026")[0] > max_w:
+        s = s[:-1]
+    return s.rstrip() + "\u2026"
 
 
 def wrap(s: str, size: int, width: int, bold: bool = False) -> list[str]:
@@ -103,7 +120,7 @@ def draw_camera(surf: pygame.Surface, rect: pygame.Rect, rgb: np.ndarray | None,
     """
     pygame.draw.rect(surf, theme.PANEL, rect)
     if rgb is None:
-        size = max(22, rect.h // 16)
+        size = max(theme.floor_size(unit(surf.get_size())) + 1, rect.h // 14)
         lines = note.split("\n")
         y = rect.centery - len(lines) * (size + 8) // 2
         for i, line in enumerate(lines):
@@ -125,7 +142,8 @@ def draw_camera(surf: pygame.Surface, rect: pygame.Rect, rgb: np.ndarray | None,
     surf.set_clip(clip)
     if state in STATE_BADGE:
         label, colour = STATE_BADGE[state]
-        chip(surf, label, colour, (where.x + 10, where.y + 10), 30)
+        size = max(30, theme.floor_size(unit(surf.get_size())) + 3)
+        chip(surf, label, colour, (where.x + 10, where.y + 10), size)
 
 
 def draw_gauge(surf: pygame.Surface, rect: pygame.Rect, value: float, label: str,

@@ -93,7 +93,7 @@ def draw_curve(
 
 def learning_curve(returns: Sequence[float], size: tuple[int, int], episodes: int,
                    low: float | None = None, high: float | None = None,
-                   target: float | None = None) -> pygame.Surface:
+                   target: float | None = None, label_size: int | None = None) -> pygame.Surface:
     """The learning curve as a picture of `size`: returns, their 10-episode average, `episodes` wide,
     and the competence target as a line if given.
 
@@ -101,6 +101,6 @@ def learning_curve(returns: Sequence[float], size: tuple[int, int], episodes: in
     surf = pygame.Surface(size)
     surf.fill(theme.BG)
     vals = [float(r) for r in returns]
-    draw_curve(surf, surf.get_rect(), vals, moving_average(vals), episodes, label_size=max(20, size[1] // 14),
-               target=target, bounds=(low, high))
+    draw_curve(surf, surf.get_rect(), vals, moving_average(vals), episodes,
+               label_size=label_size or max(20, size[1] // 14), target=target, bounds=(low, high))
     return surf

@@ -57,6 +57,6 @@ def draw_reaction(surf: pygame.Surface, v: ReactionView) -> pygame.Rect:
         text(surf, line, px(u, 30), theme.TEXT, (box.centerx, y), "midtop", max_w=box.w - 40)
         y += px(u, 40)
     if v.footer:
-        text(surf, v.footer, px(u, 24), theme.MUTED, (box.centerx, box.bottom - px(u, 20)), "midbottom",
+        text(surf, v.footer, px(u, 28), theme.MUTED, (box.centerx, box.bottom - px(u, 20)), "midbottom",
              max_w=box.w - 30)
     return box

@@ -16,6 +16,7 @@ import pygame
 
 from gesture_gym.atomic import atomic_path, check_image
 from gesture_gym.ui import theme
+from gesture_gym.ui.panels import px, unit
 from gesture_gym.ui.plots import nice_step as _nice_step
 
 GRID = (58, 66, 80)
@@ -139,13 +140,22 @@ def draw_trajectories(surf: pygame.Surface, rect: pygame.Rect, data: dict[str, A
                            _segments(xs, ys, p["episode"], jump), width)
 
 
-def trajectory_surface(data: dict[str, Any], size: tuple[int, int] = (1200, 800)) -> pygame.Surface:
-    """The trajectory plot as a picture with its title."""
+def text_size_for(size: tuple[int, int]) -> int:
+    """A picture's label size when it is seen at its own size (a saved PNG): over the type floor."""
+    return px(unit(size), 30)
+
+
+def trajectory_surface(data: dict[str, Any], size: tuple[int, int] = (1200, 800),
+                       text_size: int | None = None) -> pygame.Surface:
+    """The trajectory plot as a picture with its title; labels at `text_size` (default: its size's)."""
+    ts = text_size or text_size_for(size)
     surf = pygame.Surface(size)
     surf.fill(theme.BG)
     title = data.get("title") or f"what each player did: {data['env']}"
-    surf.blit(theme.font(40, True).render(title, True, theme.TEXT), (20, 14))
-    draw_trajectories(surf, pygame.Rect(16, 64, size[0] - 32, size[1] - 80), data)
+    head = theme.font(round(ts * 1.35), True)
+    surf.blit(head.render(title, True, theme.TEXT), (20, 12))
+    top = 12 + head.get_height() + 8
+    draw_trajectories(surf, pygame.Rect(16, top, size[0] - 32, size[1] - top - 12), data, ts)
     return surf
 
 
@@ -172,8 +182,8 @@ def _phase_panel(surf: pygame.Surface, rect: pygame.Rect, grid: np.ndarray, stop
     surf.blit(_label(title, size, theme.TEXT), (rect.x + 12, rect.y + 6))
     f = theme.font(size)
     plot = pygame.Rect(rect.x + f.size("-8")[0] + 20, rect.y + f.get_height() + 14, 0, 0)
-    plot.w = rect.right - plot.x - 14
-    plot.h = rect.bottom - plot.y - 2 * f.get_height() - 30
+    plot.w = max(4, rect.right - plot.x - 14)
+    plot.h = max(4, rect.bottom - plot.y - 2 * f.get_height() - 30)
     lo, hi = float(np.min(grid)), float(np.max(grid))
     heat(surf, plot, ramp((grid - lo) / max(hi - lo, 1e-9), stops))
     bar = pygame.Rect(plot.x + plot.w // 4, rect.bottom - f.get_height() // 2 - 14, plot.w // 2, 12)
@@ -190,12 +200,12 @@ def _phase_panel(surf: pygame.Surface, rect: pygame.Rect, grid: np.ndarray, stop
     for deg, name in ((-180, "-180"), (-90, "-90"), (0, "0 up"), (90, "90"), (180, "180")):
         x, _ = to_px(np.radians(deg), 0.0)
         pygame.draw.line(surf, GRID, (x, plot.y), (x, plot.bottom), 1)
-        lab = _label(name, size - 4)
+        lab = _label(name, size)
         surf.blit(lab, (min(max(x - lab.get_width() / 2, plot.x), plot.right - lab.get_width()),
                         plot.bottom + 2))
     for w in (-8, -4, 0, 4, 8):
         _, y = to_px(0.0, w)
-        lab = _label(f"{w}", size - 4)
+        lab = _label(f"{w}", size)
         surf.blit(lab, (plot.x - lab.get_width() - 6, y - lab.get_height() / 2))
     for tr in tracks:
         ang = np.arctan2([o[1] for o in tr["obs"]], [o[0] for o in tr["obs"]])
@@ -212,16 +222,19 @@ def _phase_panel(surf: pygame.Surface, rect: pygame.Rect, grid: np.ndarray, stop
 
 def phase_surface(vmap, data: dict[str, Any] | None = None, size: tuple[int, int] = (1200, 640),
                   title: str = "Pendulum phase portrait: angle (deg) vs speed (rad/s)",
-                  text_size: int = 26) -> pygame.Surface:
+                  text_size: int | None = None) -> pygame.Surface:
     """Both trajectories over the critic's value map (left) and the policy's torque map (right)."""
+    text_size = text_size or text_size_for(size)
     surf = pygame.Surface(size)
     surf.fill(theme.BG)
-    surf.blit(theme.font(38, True).render(title, True, theme.TEXT), (20, 12))
+    head = theme.font(round(text_size * 1.35), True)
+    surf.blit(head.render(title, True, theme.TEXT), (20, 12))
+    top = 12 + head.get_height() + 8
     tracks = [p for p in (data or {}).get("players", []) if p.get("obs")]
     if tracks:
-        _legend(surf, tracks, (size[0] - 20, 20), text_size, right=True)
+        _legend(surf, tracks, (16, top), text_size)
+        top += text_size + 8
     w = (size[0] - 48) // 2
-    top = 60
     for k, (grid, stops, name, lo, hi) in enumerate((
             (vmap.value, VALUE_STOPS, "value the critic expects V(s)",
              f"{float(np.min(vmap.value)):.0f}", f"{float(np.max(vmap.value)):.0f}"),
@@ -266,5 +279,5 @@ def draw_pictures(surf: pygame.Surface, rect: pygame.Rect, pictures: Sequence[py
         surf.blit(pygame.transform.smoothscale(pic, size), (x, rect.y + (h - size[1]) // 2))
         x += size[0] + gap
     if caption:
-        t = theme.font(26).render(caption, True, theme.MUTED)
+        t = theme.font(px(unit(surf.get_size()), 28)).render(caption, True, theme.MUTED)
         surf.blit(t, (rect.centerx - t.get_width() / 2, rect.bottom - t.get_height()))

@@ -157,7 +157,8 @@ def _table(surf: pygame.Surface, box: pygame.Rect, y: int, u: float, columns: Se
     rest = (x1 - x0 - first_w) / max(1, len(columns) - 1)
     xs = [x0] + [x0 + first_w + rest * (i + 1) for i in range(len(columns) - 1)]
     for i, c in enumerate(columns):
-        text(surf, c, px(u, 24), theme.MUTED, (xs[i], y), "topleft" if i == 0 else "topright")
+        text(surf, c, px(u, 28), theme.MUTED, (xs[i], y), "topleft" if i == 0 else "topright",
+             max_w=int(first_w if i == 0 else rest) - 8)
     y += px(u, 34)
     for colour, cells, strong in rows:
         line_h = size + px(u, 12)
@@ -186,7 +187,7 @@ def results(surf: pygame.Surface, v: ResultsView) -> pygame.Rect:
                                               for row in v.rows], px(u, 40 if len(v.rows) <= 4 else 30))
     y += px(u, 8)
     for line in v.lines:
-        text(surf, line, px(u, 26), theme.MUTED, (box.centerx, y), "midtop", max_w=box.w - px(u, 40))
+        text(surf, line, px(u, 28), theme.MUTED, (box.centerx, y), "midtop", max_w=box.w - px(u, 40))
         y += px(u, 32)
     if v.prompt:
         y += px(u, 10)
@@ -198,7 +199,7 @@ def results(surf: pygame.Surface, v: ResultsView) -> pygame.Rect:
         text(surf, v.typed + "_", px(u, 40), theme.WARN, (field_rect.x + 16, field_rect.centery),
              "midleft", bold=True, max_w=field_rect.w - 30)
         y = field_rect.bottom
-    foot = text(surf, v.footer, px(u, 24), theme.MUTED, (box.centerx, box.bottom - px(u, 20)), "midbottom",
+    foot = text(surf, v.footer, px(u, 28), theme.MUTED, (box.centerx, box.bottom - px(u, 20)), "midbottom",
                 max_w=box.w - 30)
     top = y + px(u, 8)
     return pygame.Rect(box.x + px(u, 20), top, box.w - px(u, 40), max(0, foot.top - px(u, 6) - top))
@@ -216,15 +217,15 @@ def scoreboard(surf: pygame.Surface, v: BoardView) -> pygame.Rect:
              "midtop")
     rows = [(theme.HUMAN if i in v.highlight else theme.TEXT, cells, i in v.highlight)
             for i, cells in enumerate(v.rows)]
-    size = px(u, 24 if v.ratings and len(rows) > 7 else 32)  # room for the ratings under ten rows
+    size = px(u, 28 if v.ratings and len(rows) > 7 else 32)  # room for the ratings under ten rows
     y = _table(surf, box, y, u, v.columns, rows, size)
     for i, line in enumerate(reversed(v.ratings)):
-        text(surf, line, px(u, 26), theme.TEXT if i else theme.HUMAN,
+        text(surf, line, px(u, 28), theme.TEXT if i else theme.HUMAN,
              (box.centerx, box.bottom - px(u, 92 + 32 * i)), "midbottom", max_w=box.w - 30)
     if v.note:
-        text(surf, v.note, px(u, 24), theme.MUTED, (box.centerx, box.bottom - px(u, 56)), "midbottom",
+        text(surf, v.note, px(u, 28), theme.MUTED, (box.centerx, box.bottom - px(u, 56)), "midbottom",
              max_w=box.w - 30)
-    text(surf, v.footer, px(u, 24), theme.MUTED, (box.centerx, box.bottom - px(u, 20)), "midbottom",
+    text(surf, v.footer, px(u, 28), theme.MUTED, (box.centerx, box.bottom - px(u, 20)), "midbottom",
          max_w=box.w - 30)
     return box
 
@@ -241,14 +242,14 @@ def help_screen(surf: pygame.Surface, lines: str = "") -> pygame.Rect:
         text(surf, what, size, theme.MUTED, (box.x + px(u, 330), y), max_w=box.right - box.x - px(u, 350))
         y += size + px(u, 4)
     if lines:
-        text(surf, lines, px(u, 24), theme.MUTED, (box.centerx, box.bottom - px(u, 20)), "midbottom",
+        text(surf, lines, px(u, 28), theme.MUTED, (box.centerx, box.bottom - px(u, 20)), "midbottom",
              max_w=box.w - 30)
     return box
 
 
 def debug(surf: pygame.Surface, lines: Sequence[str]) -> pygame.Rect:
     u = unit(surf.get_size())
-    size = px(u, 24)
+    size = px(u, 28)
     w = max(theme.font(size).size(s)[0] for s in lines) + px(u, 24)
     box = pygame.Rect(0, 0, w, len(lines) * (size + 4) + px(u, 16))
     box.topright = (surf.get_width() - px(u, 14), px(u, 160))

@@ -37,8 +37,8 @@ def draw_value_overlay(surf: pygame.Surface, rect: pygame.Rect, view: ValueOverl
                        size: int = 24) -> None:
     """The value map in `rect` with each lane's dot and a line of what the agent would do."""
     pygame.draw.rect(surf, theme.PANEL, rect, border_radius=10)
-    text(surf, "V: what the agent thinks (value map, angle x speed)", size, theme.TEXT,
-         (rect.x + 12, rect.y + 8), bold=True, max_w=rect.w - 24)
+    text(surf, "V: the agent's value map", size, theme.TEXT, (rect.x + 12, rect.y + 8), bold=True,
+         max_w=rect.w - 24)  # angle across, speed up: the dots say where each lane is
     rows = len(view.dots)
     line_h = size + 6
     plot = pygame.Rect(rect.x + 12, rect.y + size + 18, rect.w - 24,
@@ -54,6 +54,6 @@ def draw_value_overlay(surf: pygame.Surface, rect: pygame.Rect, view: ValueOverl
         py = plot.bottom - (np.clip(dot.speed, sp[0], sp[-1]) - sp[0]) / (sp[-1] - sp[0]) * plot.h
         pygame.draw.circle(surf, (10, 10, 10), (px, py), 11)
         pygame.draw.circle(surf, colour_of(dot.player), (px, py), 8)
-        text(surf, f"{dot.label}: agent would push {dot.torque:+.1f} N·m, value {dot.value:.0f}",
+        text(surf, f"{dot.label}: push {dot.torque:+.1f} N·m, value {dot.value:.0f}",
              size, colour_of(dot.player), (rect.x + 12, y), max_w=rect.w - 24)
         y += line_h

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import ClassVar
 
+import pygame
+
 from gesture_gym.control import mappings
 from gesture_gym.play.options import CALIBRATE_SECONDS
 from gesture_gym.play.scenes.base import Host, Overlay, Pop, Transition, register
@@ -63,7 +65,7 @@ class TrackingSlow(Overlay):
         fps = app.source.tracking_fps
         said = "tracking slow" if fps is None else f"tracking slow: {fps:.{0 if fps >= 3 else 1}f} fps"
         chip(surf, said, theme.WARN, (lay.camera.centerx, lay.camera.y + px(lay.unit, 10)),
-             px(lay.unit, 26), "midtop")
+             px(lay.unit, 28), "midtop")
 
 
 @register
@@ -152,7 +154,14 @@ class Value(Overlay):
     def draw(self, app: Host, surf, lay, now: float) -> None:
         view = app.presenter.value_view()
         if view is not None:
-            draw_value_overlay(surf, lay.camera, view, max(14, round(24 * lay.unit)))
+            draw_value_overlay(surf, value_rect(lay), view, max(14, round(28 * lay.unit)))
+
+
+def value_rect(lay) -> pygame.Rect:
+    """Where V's map goes: under the camera, over the gauges and tips, so the hand stays in sight."""
+    pad = px(lay.unit, 10)
+    top = lay.camera.bottom + pad
+    return pygame.Rect(lay.camera.x, top, lay.camera.w, max(px(lay.unit, 120), lay.hint.top - pad - top))
 
 
 @register
@@ -163,6 +172,15 @@ class Pictures(Overlay):
     layer = 4
 
     def draw(self, app: Host, surf, lay, now: float) -> None:
-        pics = app.presenter.pictures.of(app.session)
+        pics = app.presenter.pictures
+        count = pics.count(app.session)
         surf.fill(theme.BG)
-        draw_pictures(surf, surf.get_rect().inflate(-40, -40), pics, "P: back")
+        if not count:
+            return
+        u = lay.unit
+        area = surf.get_rect().inflate(-px(u, 40), -px(u, 40))
+        area.h -= px(u, 36)
+        page = min(pics.page, count - 1)
+        shown = pics.drawn(app.session, page, area.size, px(u, 30))
+        draw_pictures(surf, area.inflate(0, px(u, 36)).move(0, px(u, 18)), [shown],
+                      f"picture {page + 1} of {count}   P: " + ("next" if page + 1 < count else "back"))

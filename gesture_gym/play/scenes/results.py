@@ -6,15 +6,30 @@ from gesture_gym.game.scoreboard import clean_name
 from gesture_gym.play.inputs import Command, Text
 from gesture_gym.play.report import save_results
 from gesture_gym.play.scenes.base import USED, Go, Host, Scene, Toggle, Transition, register
-from gesture_gym.ui import screens
+from gesture_gym.ui import screens, theme
 from gesture_gym.ui.round_plots import draw_pictures
 
 
 def _pictures(app: Host, cmd) -> Transition | bool:
-    """P (or Enter over them): the round's pictures full size, if there are any; False: not P."""
+    """P (or Enter over them): the round's pictures full size, one at a time, if there are any (the
+    last one's P goes back); False: not P."""
     if cmd is Command.PICTURES or (cmd is Command.CONFIRM and app.has("pictures")):
-        return Toggle("pictures") if app.presenter.pictures.of(app.session) else USED
+        pics = app.presenter.pictures
+        count = pics.count(app.session)
+        if not count:
+            return USED
+        if app.has("pictures") and pics.page + 1 < count:
+            pics.page += 1
+            return USED
+        pics.page = 0
+        return Toggle("pictures")
     return False
+
+
+def _shape(k: int, w: int, h: int) -> tuple[int, int]:
+    """The largest size of picture k's shape (3:2, the phase portrait 15:8) within w x h."""
+    aspect = 1.5 if k == 0 else 1.875
+    return (max(1, min(w, round(h * aspect))), max(1, min(h, round(w / aspect))))
 
 
 @register
@@ -65,9 +80,13 @@ class Results(Scene):
 
     def draw(self, app: Host, surf, lay, now: float) -> None:
         area = screens.results(surf, app.presenter.results.results_view(self.naming, self.typed))
-        pics = app.presenter.pictures.of(app.session)
-        if pics and area.h >= 40:  # the last round's pictures in the room left (P: full size)
-            draw_pictures(surf, area, pics, "")
+        pics = app.presenter.pictures
+        count = pics.count(app.session)
+        if count and area.h >= 40:  # the last round's pictures in miniature in the room left (P: full size)
+            w = (area.w - 12 * (count - 1)) // count
+            with theme.as_role("preview"):
+                drawn = [pics.drawn(app.session, k, _shape(k, w, area.h)) for k in range(count)]
+            draw_pictures(surf, area, drawn, "")
 
 
 @register
