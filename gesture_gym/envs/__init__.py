@@ -83,12 +83,12 @@ class Competence:
         return float(np.mean(returns))
 
     def short(self) -> tuple[tuple[str, str], tuple[str, str]]:
-        """The target and what it is checked on as two score-panel rows: ('Target mean', '>= -200'),
+        """The target and what it is checked on as two score-panel rows: ('Target', '>= -200'),
         ('Over', '20 starts'); ('Target', 'return 500'), ('Over', '8 of 10 starts')."""
         if self.rule == "share":
             need = int(np.ceil(self.share * self.episodes - 1e-9))
             return ("Target", f"return {self.target:g}"), ("Over", f"{need} of {self.episodes} starts")
-        return ("Target mean", f">= {self.target:g}"), ("Over", f"{self.episodes} starts")
+        return ("Target", f">= {self.target:g}"), ("Over", f"{self.episodes} starts")
 
     def describe(self) -> str:
         """The target as a person reads it: 'validation mean >= -200 on 20 starts'."""

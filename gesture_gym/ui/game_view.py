@@ -171,6 +171,7 @@ def _lane(surf: pygame.Surface, header: pygame.Rect, env: pygame.Rect, score: py
     y = inner.y
     row = px(u, 30)
     for label, value in lane.lines:
-        text(surf, value, row, theme.TEXT, (inner.right, y), "topright", bold=True)
-        text(surf, label, row - px(u, 2), theme.MUTED, (inner.centerx + px(u, 6), y + px(u, 1)))
+        said = text(surf, label, row - px(u, 2), theme.MUTED, (inner.centerx + px(u, 6), y + px(u, 1)))
+        text(surf, value, row, theme.TEXT, (inner.right, y), "topright", bold=True,
+             max_w=inner.right - said.right - px(u, 10))  # never over its label
         y += row + px(u, 8)

@@ -98,7 +98,7 @@ def choices(surf: pygame.Surface, lay: Layout, title: str, why: Sequence[str],
 
     area = lanes_area(lay)
     u = lay.unit
-    size, small, gap = px(u, 28), px(u, 24), px(u, 6)
+    size, small, gap = px(u, 30), px(u, 28), px(u, 6)
     line = theme.font(size).get_linesize()
     inner_w = area.w - px(u, 40) - px(u, 48)
     key_w = max(theme.font(size, bold=True).size(k)[0] for k, _ in keys) + px(u, 28)
@@ -236,7 +236,8 @@ def help_screen(surf: pygame.Surface, lines: str = "") -> pygame.Rect:
     y = box.y + px(u, 24)
     text(surf, "KEYS", px(u, 48), theme.WARN, (box.centerx, y), "midtop", bold=True)
     y += px(u, 64)
-    size = px(u, 30)
+    room = (box.bottom - px(u, 56) - y) // len(HELP_KEYS)  # every key over the footer line
+    size = max(px(u, 28), min(px(u, 30), room - px(u, 4)))
     for key, what in HELP_KEYS:
         text(surf, key, size, theme.TEXT, (box.x + px(u, 300), y), "topright", bold=True)
         text(surf, what, size, theme.MUTED, (box.x + px(u, 330), y), max_w=box.right - box.x - px(u, 350))

@@ -6,10 +6,10 @@ from __future__ import annotations
 import dataclasses
 
 import pygame
-from test_game_support import key, make_game, screen
 
 from gesture_gym import envs
 from gesture_gym.envs import Competence
+from tests.game_kit import key, make_game, screen
 
 
 def test_the_curve_caption_is_the_number_it_is_under(tmp_path, monkeypatch) -> None:
@@ -25,7 +25,7 @@ def test_the_curve_caption_is_the_number_it_is_under(tmp_path, monkeypatch) -> N
         curve = game.presenter.frame().lanes[1]
         assert curve.title == "LEARNING CURVE"
         assert "target" not in curve.big_label and curve.big_label.startswith("average of the last")
-        assert curve.lines == [("Target mean", ">= -150"), ("Over", "20 starts")]
+        assert curve.lines == [("Target", ">= -150"), ("Over", "20 starts")]
         drawn = game.presenter.lane_size  # the curve is made at its lane's size: no shrinking
         assert curve.env_rgb.get_size() == drawn and drawn[0] < 640
     finally:

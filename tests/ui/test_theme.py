@@ -8,7 +8,6 @@ import dataclasses
 
 import pygame
 import pytest
-from test_game_support import ScriptedClock, key, make_game, screen
 
 from gesture_gym import envs
 from gesture_gym.envs import Competence
@@ -19,6 +18,7 @@ from gesture_gym.ui import loading as loading_view
 from gesture_gym.ui import theme
 from gesture_gym.ui.layout import unit
 from gesture_gym.vision.tracker import HandFrame
+from tests.game_kit import ScriptedClock, key, make_game, screen
 
 FAMILIES = ("pendulum", "cartpole", "mountaincar", "acrobot", "hvac", "cstr", "lunarlander", "bipedalwalker")
 # scenes a scripted keyboard cannot reach (a camera that stops, a tracker that falls behind) are

@@ -26,12 +26,6 @@ def _pictures(app: Host, cmd) -> Transition | bool:
     return False
 
 
-def _shape(k: int, w: int, h: int) -> tuple[int, int]:
-    """The largest size of picture k's shape (3:2, the phase portrait 15:8) within w x h."""
-    aspect = 1.5 if k == 0 else 1.875
-    return (max(1, min(w, round(h * aspect))), max(1, min(h, round(w / aspect))))
-
-
 @register
 class Results(Scene):
     """Who won; each human who played types a name (Enter), then the scores are saved."""
@@ -83,9 +77,8 @@ class Results(Scene):
         pics = app.presenter.pictures
         count = pics.count(app.session)
         if count and area.h >= 40:  # the last round's pictures in miniature in the room left (P: full size)
-            w = (area.w - 12 * (count - 1)) // count
-            with theme.as_role("preview"):
-                drawn = [pics.drawn(app.session, k, _shape(k, w, area.h)) for k in range(count)]
+            with theme.as_role("preview"):  # the saved pictures, scaled down: P shows each readable
+                drawn = pics.of(app.session)
             draw_pictures(surf, area, drawn, "")
 
 

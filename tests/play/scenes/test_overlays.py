@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pygame
-from test_game_support import ScriptedClock, key, make_game, screen
 
 from gesture_gym.play.driver import LiveOptions, run
 from gesture_gym.play.scenes.overlays import value_rect
 from gesture_gym.vision.frames import Frame, VideoSource
 from gesture_gym.vision.tracker import HandFrame
+from tests.game_kit import ScriptedClock, key, make_game, screen
 
 
 class Clip(ScriptedClock):
