@@ -52,7 +52,7 @@ def _column(surf: pygame.Surface, rect: pygame.Rect, col: DayColumn, mark: str, 
     y = rect.y + px(u, 10)
     y = text(surf, col.env, px(u, 30), theme.WARN, (rect.centerx, y), "midtop", bold=True,
              max_w=rect.w - px(u, 20)).bottom + px(u, 2)
-    y = text(surf, col.figure, px(u, 24), theme.MUTED, (x1, y), "topright").bottom + px(u, 6)
+    y = text(surf, col.figure, px(u, 28), theme.MUTED, (x1, y), "topright").bottom + px(u, 6)
     size = px(u, 28)
     for i, (name, figure) in enumerate(col.rows):
         colour = theme.HUMAN if name == mark else theme.TEXT
@@ -75,7 +75,7 @@ def draw_next_student(surf: pygame.Surface, v: NextStudentView) -> pygame.Rect:
     pygame.draw.rect(surf, theme.PANEL, box, 3, border_radius=px(u, 16))
     y = box.y + px(u, 18)
     y = text(surf, "NEXT STUDENT", px(u, 48), theme.WARN, (box.centerx, y), "midtop", bold=True).bottom
-    y = text(surf, v.settings, px(u, 26), theme.MUTED, (box.centerx, y + px(u, 6)), "midtop",
+    y = text(surf, v.settings, px(u, 28), theme.MUTED, (box.centerx, y + px(u, 6)), "midtop",
              max_w=box.w - px(u, 40)).bottom + px(u, 14)
     y = text(surf, v.prompt, px(u, 32), theme.TEXT, (box.centerx, y), "midtop", bold=True,
              max_w=box.w - px(u, 40)).bottom + px(u, 8)
@@ -85,9 +85,9 @@ def draw_next_student(surf: pygame.Surface, v: NextStudentView) -> pygame.Rect:
     pygame.draw.rect(surf, theme.WARN, field_rect, 3, border_radius=8)
     text(surf, v.typed + "_", px(u, 40), theme.WARN, (field_rect.x + px(u, 16), field_rect.centery),
          "midleft", bold=True, max_w=field_rect.w - px(u, 30))
-    y = text(surf, v.keeps, px(u, 26), theme.MUTED, (box.centerx, field_rect.bottom + px(u, 8)), "midtop",
+    y = text(surf, v.keeps, px(u, 28), theme.MUTED, (box.centerx, field_rect.bottom + px(u, 8)), "midtop",
              max_w=box.w - px(u, 40)).bottom + px(u, 16)
-    foot = text(surf, v.footer, px(u, 24), theme.MUTED, (box.centerx, box.bottom - px(u, 14)), "midbottom",
+    foot = text(surf, v.footer, px(u, 28), theme.MUTED, (box.centerx, box.bottom - px(u, 14)), "midbottom",
                 max_w=box.w - px(u, 30))
     _boards(surf, pygame.Rect(box.x + px(u, 24), y, box.w - px(u, 48), foot.top - px(u, 10) - y), v, u)
     return field_rect
@@ -111,4 +111,4 @@ def _boards(surf: pygame.Surface, area: pygame.Rect, v: NextStudentView, u: floa
         _column(surf, pygame.Rect(x + i * (col_w + gap), y, col_w, bottom - y), col, v.mark, u)
     if more:
         text(surf, f"and {more} more env{'s' if more != 1 else ''} today (the report has them all)",
-             px(u, 24), theme.MUTED, (area.centerx, area.bottom), "midbottom")
+             px(u, 28), theme.MUTED, (area.centerx, area.bottom), "midbottom")

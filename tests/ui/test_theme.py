@@ -184,10 +184,17 @@ def test_the_loading_screen_keeps_the_floor() -> None:
     assert drawn and under_floor({"loading": drawn}) == []
 
 
+def test_the_next_student_screen_keeps_the_floor(tmp_path) -> None:
+    game = make_game(tmp_path, camera=False, mode="versus", rounds=1, round_seconds=3.0)
+    seen = walk(game, 2.0, {0.3: press(pygame.K_n), 0.6: typed("Bo"), 1.0: press(pygame.K_RETURN)})
+    assert {"next_student", "playing"} <= set(seen), sorted(seen)
+    assert under_floor(seen) == []
+
+
 def test_every_scene_is_walked() -> None:
     """A new scene must join a walk above (or FAULTS): the floor holds on what exists."""
     walked = {"countdown", "playing", "turn_over", "help", "paused", "debug", "toast", "results", "pictures",
-              "scoreboard", "reaction", "value", "training", "calibrating"}
+              "scoreboard", "reaction", "value", "training", "calibrating", "next_student"}
     assert set(SCENES) <= walked | FAULTS, set(SCENES) - walked - FAULTS
 
 
