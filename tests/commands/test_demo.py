@@ -11,6 +11,7 @@ import pytest
 
 from gesture_gym.cli import main
 from gesture_gym.vision import model as m
+from tests.commands.kit import _play
 
 
 def test_demo_writes_results_video_and_summary_offline(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
@@ -58,16 +59,6 @@ def test_demo_refuses_an_unwritable_out_in_one_line(tmp_path: Path, capsys: pyte
 # Hardening: #30 class 2: a match the clip cuts short is said before
 # it starts, marked partial in the results JSON and the lesson report, and exits 2 unless --allow-partial;
 # with no --rounds a clip plays the rounds it fills. Real MediaPipe on the shipped demo clip (cut short here).
-
-
-def _play(clip: Path, tmp_path: Path, *argv: str) -> int:
-    return main(["play", "--headless", "--video", str(clip), "--results", str(tmp_path / "r.json"),
-                 "--scoreboard", str(tmp_path / "s.sqlite3"), *argv])
-
-
-@pytest.fixture
-def _model(model_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setenv("GESTURE_GYM_MODEL", str(model_path))
 
 
 @pytest.mark.hardening

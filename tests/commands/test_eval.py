@@ -16,6 +16,7 @@ from gesture_gym.agents.evaluate import EvalResult, evaluate
 from gesture_gym.agents.policy import load_policy, save_policy
 from gesture_gym.agents.train import Trainer
 from gesture_gym.cli import main
+from tests.commands.kit import REPO, Cap, _scaled_state
 
 
 @pytest.fixture(scope="module")
@@ -81,10 +82,6 @@ def test_eval_result_summary() -> None:
 # agent; every read is bounded.
 
 
-def _scaled_state(state: dict, factor: float) -> dict:
-    return {k: v * factor if k.endswith("weight") else v for k, v in state.items()}
-
-
 @pytest.mark.hardening
 def test_eval_of_non_finite_agent_is_one_line_not_mean_nan(cleanrl: Path, tmp_path: Path,
                                                           capsys: pytest.CaptureFixture[str]) -> None:
@@ -140,18 +137,6 @@ def test_an_env_id_naming_a_module_is_refused_and_never_imported(policy_file: Pa
 # (gesture_gym/schema.py): a --results file the user names is refused in one line (exit 2); a damaged session
 # record or manifest is left out with one line; hostile names are escaped in the page; long series are
 # thinned.
-
-
-REPO = Path(__file__).resolve().parents[2]
-
-
-Cap = pytest.CaptureFixture[str]
-
-
-@pytest.fixture
-def _data(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    monkeypatch.setenv("GESTURE_GYM_DATA", str(tmp_path / "data"))
-    return tmp_path / "data"
 
 
 def _kept(data: Path, name: str, manifest: dict | bytes) -> None:

@@ -11,6 +11,7 @@ import torch
 from gesture_gym.agents.policy import policies_dir
 from gesture_gym.cli import main
 from gesture_gym.game.ladder import load_ladder
+from tests.commands.kit import Cap, _one_line
 
 QUICK = ["--env", "pendulum", "--hidden", "16", "16", "--eval-episodes", "2", "--with-critic"]
 
@@ -74,15 +75,6 @@ def test_a_bad_top_is_refused_in_one_line_and_the_ladder_kept(
 # work: --press at nan, inf or 1e999 seconds, a held key let go before it is pressed, ladder --pick levels
 # that do not rise, a --budget too short to train anything (and no 'best validation nan' when nothing was
 # validated).
-
-
-Cap = pytest.CaptureFixture[str]
-
-
-def _one_line(err: str) -> str:
-    lines = [ln for ln in err.strip().splitlines() if ln.strip()]
-    assert len(lines) == 1 and "Traceback" not in err, err
-    return lines[0]
 
 
 @pytest.mark.hardening

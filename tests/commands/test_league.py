@@ -12,15 +12,12 @@ import torch
 
 from gesture_gym.cli import main
 from gesture_gym.game import journal
+from tests.commands.kit import REPO, Cap, _one_line, _report, _results, _scaled_state
 
 # Hardening: #30 classes 3-5: hostile agent files (a real SB3 TD3 zip,
 # a real CleanRL save, our shipped .pt + .json, each altered as an attacker or a broken disk would): one-line
 # refusals, never a traceback; actions that are not finite are refused, and a league goes on without the
 # agent; every read is bounded.
-
-
-def _scaled_state(state: dict, factor: float) -> dict:
-    return {k: v * factor if k.endswith("weight") else v for k, v in state.items()}
 
 
 @pytest.mark.hardening
@@ -42,9 +39,6 @@ def test_the_league_command_skips_a_bad_file_and_ranks_the_rest(cleanrl: Path, t
 # escaped.
 
 
-Cap = pytest.CaptureFixture[str]
-
-
 @pytest.mark.hardening
 def test_a_league_escapes_names_and_lists_entries_that_are_not_plain_files(cleanrl: Path, tmp_path: Path,
                                                                           capsys: Cap) -> None:
@@ -64,15 +58,6 @@ def test_a_league_escapes_names_and_lists_entries_that_are_not_plain_files(clean
 # Hardening: #30 class 1: one output rule for every command. An
 # output that is one of the command's inputs, or a target that exists and is not a regular file (a FIFO, a
 # symlink, a device), is refused before any work, and the file there is left as it was.
-
-
-REPO = Path(__file__).resolve().parents[2]
-
-
-def _one_line(err: str) -> str:
-    lines = [ln for ln in err.strip().splitlines() if ln.strip()]
-    assert len(lines) == 1 and "Traceback" not in err, err
-    return lines[0]
 
 
 @pytest.mark.hardening
@@ -103,18 +88,6 @@ def test_league_refuses_to_write_over_a_policy_manifest(tmp_path: Path,
 # thinned.
 
 
-def _results(turns=None, **extra) -> dict:
-    lane = {"owner": "p1", "score": {"return": -10.0, "score": 50.0, "upright_s": 1.0},
-            "steps": [{"t": 0.0, "reward": -1.0}, {"t": 0.05, "reward": -2.0}]}
-    return {"env": "pendulum", "mode": "solo", "turns": [{"round": 1, "finished": True, "lanes": [lane]}]
-            if turns is None else turns, **extra}
-
-
-def _report(tmp_path: Path, *argv: str) -> int:
-    return main(["report", "--out", str(tmp_path / "r.html"), "--scoreboard", str(tmp_path / "s.sqlite3"),
-                 *argv])
-
-
 def _standing(**change) -> dict:
     return {"rank": 1, "name": "ada", "label": "DDPG", "points": 1.0, "wins": 1, "mean": -150.0, "std": 5.0,
             "min": -160.0, "max": -140.0, **change}
@@ -137,12 +110,6 @@ def test_a_damaged_session_record_is_left_out_with_one_line(league: dict, tmp_pa
     left = [ln for ln in err.splitlines() if "left out" in ln]
     assert len(left) == 1 and path.name in left[0] and "Traceback" not in err
     assert "res.json" in (tmp_path / "r.html").read_text()
-
-
-@pytest.fixture
-def _data(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    monkeypatch.setenv("GESTURE_GYM_DATA", str(tmp_path / "data"))
-    return tmp_path / "data"
 
 
 @pytest.mark.hardening

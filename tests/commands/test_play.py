@@ -3,22 +3,18 @@
 from __future__ import annotations
 
 import json
-import shutil
 import time
 from pathlib import Path
 
-import cv2
 import pytest
 
 from gesture_gym.cli import main
+from tests.commands.kit import Cap, _one_line, _play
 
 # Hardening: #30 class 11: what reaches the terminal. OpenCV's
 # warnings (a stream's "Stream timeout triggered") stay off it, a 100 kB URL is not echoed whole, folder
 # entries that are not plain files are listed as skipped, and names with terminal escape codes are printed
 # escaped.
-
-
-Cap = pytest.CaptureFixture[str]
 
 
 @pytest.mark.hardening
@@ -33,12 +29,6 @@ def test_an_error_naming_a_file_with_escape_codes_is_escaped(tmp_path: Path, cap
 # work: --press at nan, inf or 1e999 seconds, a held key let go before it is pressed, ladder --pick levels
 # that do not rise, a --budget too short to train anything (and no 'best validation nan' when nothing was
 # validated).
-
-
-def _one_line(err: str) -> str:
-    lines = [ln for ln in err.strip().splitlines() if ln.strip()]
-    assert len(lines) == 1 and "Traceback" not in err, err
-    return lines[0]
 
 
 @pytest.mark.hardening
@@ -66,13 +56,6 @@ def test_a_window_size_past_8k_is_refused_before_the_window(size: str, tmp_path:
 # symlink, a device), is refused before any work, and the file there is left as it was.
 
 
-@pytest.fixture()
-def clip(demo_clip: Path, tmp_path: Path) -> Path:
-    path = tmp_path / "clip.mp4"
-    shutil.copy(demo_clip, path)
-    return path
-
-
 @pytest.mark.hardening
 @pytest.mark.parametrize("flag", ["--results", "--screenshot"])
 def test_play_refuses_to_write_over_its_clip(flag: str, clip: Path, capsys: Cap) -> None:
@@ -93,35 +76,6 @@ def test_play_refuses_a_screenshot_that_is_its_results(tmp_path: Path, capsys: C
 # Hardening: #30 class 2: a match the clip cuts short is said before
 # it starts, marked partial in the results JSON and the lesson report, and exits 2 unless --allow-partial;
 # with no --rounds a clip plays the rounds it fills. Real MediaPipe on the shipped demo clip (cut short here).
-
-
-@pytest.fixture(scope="module")
-def short_clip(demo_clip: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The first 48 frames (1.6 s) of the demo clip as an MJPG AVI (its header counts the frames)."""
-    path = tmp_path_factory.mktemp("clip") / "short.avi"
-    cap = cv2.VideoCapture(str(demo_clip))
-    fps = cap.get(cv2.CAP_PROP_FPS)
-    writer = None
-    for _ in range(48):
-        ok, bgr = cap.read()
-        assert ok
-        if writer is None:
-            h, w = bgr.shape[:2]
-            writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), fps, (w, h))
-        writer.write(bgr)
-    writer.release()
-    cap.release()
-    return path
-
-
-def _play(clip: Path, tmp_path: Path, *argv: str) -> int:
-    return main(["play", "--headless", "--video", str(clip), "--results", str(tmp_path / "r.json"),
-                 "--scoreboard", str(tmp_path / "s.sqlite3"), *argv])
-
-
-@pytest.fixture
-def _model(model_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setenv("GESTURE_GYM_MODEL", str(model_path))
 
 
 @pytest.mark.hardening

@@ -12,6 +12,7 @@ from gesture_gym.cli import main
 from gesture_gym.commands.record import check_out, write_clip
 from gesture_gym.errors import UserError
 from gesture_gym.vision.frames import VideoSource
+from tests.commands.kit import Cap, _one_line
 from tests.tracks import clip_path
 
 
@@ -68,9 +69,6 @@ def test_ctrl_c_keeps_the_clip_and_an_error_leaves_nothing(tmp_path, media):
 # escaped.
 
 
-Cap = pytest.CaptureFixture[str]
-
-
 @pytest.mark.hardening
 def test_a_100_kb_url_is_not_echoed_whole(capsys: Cap, tmp_path: Path) -> None:
     url = "http://127.0.0.1:9/" + "a" * 100_000  # port 9: refused at once
@@ -83,12 +81,6 @@ def test_a_100_kb_url_is_not_echoed_whole(capsys: Cap, tmp_path: Path) -> None:
 # Hardening: #30 class 1: one output rule for every command. An
 # output that is one of the command's inputs, or a target that exists and is not a regular file (a FIFO, a
 # symlink, a device), is refused before any work, and the file there is left as it was.
-
-
-def _one_line(err: str) -> str:
-    lines = [ln for ln in err.strip().splitlines() if ln.strip()]
-    assert len(lines) == 1 and "Traceback" not in err, err
-    return lines[0]
 
 
 @pytest.mark.hardening

@@ -11,31 +11,15 @@ import sys
 import time
 from pathlib import Path
 
-import cv2
 import pytest
 
 from gesture_gym.cli import main
 from gesture_gym.outputs import special_kind
+from tests.commands.kit import Cap, _one_line
 
 # Hardening: #30 class 1: one output rule for every command. An
 # output that is one of the command's inputs, or a target that exists and is not a regular file (a FIFO, a
 # symlink, a device), is refused before any work, and the file there is left as it was.
-
-
-Cap = pytest.CaptureFixture[str]
-
-
-def _one_line(err: str) -> str:
-    lines = [ln for ln in err.strip().splitlines() if ln.strip()]
-    assert len(lines) == 1 and "Traceback" not in err, err
-    return lines[0]
-
-
-@pytest.fixture()
-def clip(demo_clip: Path, tmp_path: Path) -> Path:
-    path = tmp_path / "clip.mp4"
-    shutil.copy(demo_clip, path)
-    return path
 
 
 @pytest.mark.hardening
@@ -48,33 +32,9 @@ def test_replay_refuses_a_fifo_as_its_results(clip: Path, tmp_path: Path, capsys
     assert special_kind(out / "results.json") == "a FIFO (named pipe)"
 
 
-# Hardening (from tests/commands/test_replay.py): #10's faults in `replay`: a full disk, a damaged clip, an
+# Hardening: #10's faults in `replay`: a full disk, a damaged clip, an
 # output that is the input, a stale video, `replay 5`, SIGTERM. Real MediaPipe on the shipped demo clip (cut
 # to a short clip here).
-
-
-@pytest.fixture(scope="module")
-def short_clip(demo_clip: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The first 48 frames of the demo clip as an MJPG AVI (its header counts the frames)."""
-    path = tmp_path_factory.mktemp("clip") / "short.avi"
-    cap = cv2.VideoCapture(str(demo_clip))
-    fps = cap.get(cv2.CAP_PROP_FPS)
-    writer = None
-    for _ in range(48):
-        ok, bgr = cap.read()
-        assert ok
-        if writer is None:
-            h, w = bgr.shape[:2]
-            writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), fps, (w, h))
-        writer.write(bgr)
-    writer.release()
-    cap.release()
-    return path
-
-
-@pytest.fixture
-def _model(model_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setenv("GESTURE_GYM_MODEL", str(model_path))
 
 
 @pytest.mark.hardening

@@ -6,26 +6,17 @@ import json
 import os
 from pathlib import Path
 
-import cv2
 import pytest
 
 from gesture_gym import schema
 from gesture_gym.cli import main
 from gesture_gym.game import journal
 from gesture_gym.outputs import special_kind
+from tests.commands.kit import Cap, _one_line, _play, _report, _results
 
 # Hardening: #30 class 1: one output rule for every command. An
 # output that is one of the command's inputs, or a target that exists and is not a regular file (a FIFO, a
 # symlink, a device), is refused before any work, and the file there is left as it was.
-
-
-Cap = pytest.CaptureFixture[str]
-
-
-def _one_line(err: str) -> str:
-    lines = [ln for ln in err.strip().splitlines() if ln.strip()]
-    assert len(lines) == 1 and "Traceback" not in err, err
-    return lines[0]
 
 
 @pytest.mark.hardening
@@ -62,35 +53,6 @@ def test_report_refuses_a_symlink_and_leaves_its_target(tmp_path: Path, capsys: 
 # with no --rounds a clip plays the rounds it fills. Real MediaPipe on the shipped demo clip (cut short here).
 
 
-@pytest.fixture(scope="module")
-def short_clip(demo_clip: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The first 48 frames (1.6 s) of the demo clip as an MJPG AVI (its header counts the frames)."""
-    path = tmp_path_factory.mktemp("clip") / "short.avi"
-    cap = cv2.VideoCapture(str(demo_clip))
-    fps = cap.get(cv2.CAP_PROP_FPS)
-    writer = None
-    for _ in range(48):
-        ok, bgr = cap.read()
-        assert ok
-        if writer is None:
-            h, w = bgr.shape[:2]
-            writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), fps, (w, h))
-        writer.write(bgr)
-    writer.release()
-    cap.release()
-    return path
-
-
-def _play(clip: Path, tmp_path: Path, *argv: str) -> int:
-    return main(["play", "--headless", "--video", str(clip), "--results", str(tmp_path / "r.json"),
-                 "--scoreboard", str(tmp_path / "s.sqlite3"), *argv])
-
-
-@pytest.fixture
-def _model(model_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setenv("GESTURE_GYM_MODEL", str(model_path))
-
-
 @pytest.mark.hardening
 @pytest.mark.usefixtures("_model")
 def test_a_clip_shorter_than_one_round_is_not_a_finished_match(short_clip: Path, tmp_path: Path,
@@ -112,18 +74,6 @@ def test_a_clip_shorter_than_one_round_is_not_a_finished_match(short_clip: Path,
 # thinned.
 
 
-def _results(turns=None, **extra) -> dict:
-    lane = {"owner": "p1", "score": {"return": -10.0, "score": 50.0, "upright_s": 1.0},
-            "steps": [{"t": 0.0, "reward": -1.0}, {"t": 0.05, "reward": -2.0}]}
-    return {"env": "pendulum", "mode": "solo", "turns": [{"round": 1, "finished": True, "lanes": [lane]}]
-            if turns is None else turns, **extra}
-
-
-def _report(tmp_path: Path, *argv: str) -> int:
-    return main(["report", "--out", str(tmp_path / "r.html"), "--scoreboard", str(tmp_path / "s.sqlite3"),
-                 *argv])
-
-
 def _reward(value):
     r = _results()
     r["turns"][0]["lanes"][0]["steps"][0]["reward"] = value
@@ -142,12 +92,6 @@ DAMAGED = {
     "lanes of strings": json.dumps(_results(turns=[{"lanes": ["x"]}])).encode(),
     "nested deep": b'{"turns": [], "x": ' + b"[" * 100_000 + b"]" * 100_000 + b"}",
 }
-
-
-@pytest.fixture
-def _data(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    monkeypatch.setenv("GESTURE_GYM_DATA", str(tmp_path / "data"))
-    return tmp_path / "data"
 
 
 @pytest.mark.hardening

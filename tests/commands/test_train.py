@@ -8,20 +8,12 @@ from pathlib import Path
 import pytest
 
 from gesture_gym.cli import main
+from tests.commands.kit import REPO, Cap, _one_line
 
 # Hardening: #30 class 9: numbers refused in one line before any
 # work: --press at nan, inf or 1e999 seconds, a held key let go before it is pressed, ladder --pick levels
 # that do not rise, a --budget too short to train anything (and no 'best validation nan' when nothing was
 # validated).
-
-
-Cap = pytest.CaptureFixture[str]
-
-
-def _one_line(err: str) -> str:
-    lines = [ln for ln in err.strip().splitlines() if ln.strip()]
-    assert len(lines) == 1 and "Traceback" not in err, err
-    return lines[0]
 
 
 @pytest.mark.hardening
@@ -33,9 +25,6 @@ def test_a_budget_too_short_to_train_is_refused(capsys: Cap) -> None:
 # Hardening: #30 class 1: one output rule for every command. An
 # output that is one of the command's inputs, or a target that exists and is not a regular file (a FIFO, a
 # symlink, a device), is refused before any work, and the file there is left as it was.
-
-
-REPO = Path(__file__).resolve().parents[2]
 
 
 @pytest.mark.hardening

@@ -10,7 +10,7 @@ import pytest
 from gesture_gym.control import geometry
 from gesture_gym.control.mapper import GestureMapper, MapperConfig, clip_action
 
-# Hardening (from tests/control/test_mapper_hardening.py): #10 class 6: no rate limit can push an action outside
+# Hardening: #10 class 6: no rate limit can push an action outside
 # the env's space; a negative or NaN rate is refused (the game's Limits and the gesture mapper share
 # `clip_action`).
 

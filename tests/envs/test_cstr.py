@@ -21,6 +21,7 @@ from gesture_gym.envs.cstr import (
     tc_to_action,
     tracking_reward,
 )
+from tests.envs.kit import _draws_in_human_mode
 
 
 def newton(guess: tuple[float, float], tc: float = 300.0) -> np.ndarray:
@@ -236,21 +237,6 @@ def plateaus(sp: np.ndarray, hold: int = 20) -> list[float]:
         if run == hold and (not out or out[-1] != sp[k]):
             out.append(float(sp[k]))
     return out
-
-
-def _draws_in_human_mode(env, size: tuple[int, int] | None = None) -> None:
-    """`env` in human mode opens a window on reset, redraws it on every step, closes it on close."""
-    import pygame
-
-    env.reset(seed=2)
-    screen = pygame.display.get_surface()
-    assert screen is not None and (size is None or screen.get_size() == size)
-    before = pygame.surfarray.array3d(screen).copy()
-    for _ in range(3):  # each one shown at the env's own fps
-        env.step(np.array([1.0], np.float32))
-    assert not np.array_equal(pygame.surfarray.array3d(pygame.display.get_surface()), before)
-    env.close()
-    assert not pygame.display.get_init()
 
 
 @pytest.mark.mutant

@@ -15,6 +15,7 @@ from gesture_gym import envs
 from gesture_gym.agents.baselines.hvac import PIThermostat, Thermostat, _state, run_day, set_points
 from gesture_gym.envs import hvac_model as m
 from gesture_gym.envs.hvac import W_COMFORT, HVACEnv
+from tests.envs.kit import _draws_in_human_mode
 
 
 def flat_day(t_out: float, clearness: float = 0.0) -> m.Day:
@@ -246,21 +247,6 @@ def test_a_recorded_hand_replays_on_hvac(tmp_path, demo_clip, model_path) -> Non
 # Mutants: Tests written for the mutation bench's survivors in
 # gesture_gym/envs (the CSTR and the HVAC building model): a seed's round is the same round in every version,
 # the coolant's action scale, the steady state with every gain, the renderer's life cycle.
-
-
-def _draws_in_human_mode(env, size: tuple[int, int] | None = None) -> None:
-    """`env` in human mode opens a window on reset, redraws it on every step, closes it on close."""
-    import pygame
-
-    env.reset(seed=2)
-    screen = pygame.display.get_surface()
-    assert screen is not None and (size is None or screen.get_size() == size)
-    before = pygame.surfarray.array3d(screen).copy()
-    for _ in range(3):  # each one shown at the env's own fps
-        env.step(np.array([1.0], np.float32))
-    assert not np.array_equal(pygame.surfarray.array3d(pygame.display.get_surface()), before)
-    env.close()
-    assert not pygame.display.get_init()
 
 
 @pytest.mark.mutant

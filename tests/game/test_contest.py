@@ -21,6 +21,7 @@ from gesture_gym.game.contest import (
 )
 from gesture_gym.game.fair import FAIR_MS, agent_delay_ms, fair_steps
 from gesture_gym.game.opponents import Opponent
+from tests.game.opponents_kit import OBS, message, probe
 
 
 @pytest.fixture(scope="module")
@@ -112,22 +113,8 @@ def test_a_delay_picks_the_agent_trained_nearest_it(delay_trained_folder: Path, 
 # the shipped files' own JSON.
 
 
-OBS = np.array([0.3, 0.95, 0.1], np.float32)
-
-
 def ladder_json(env: str) -> dict:
     return json.loads((ladder.ladder_dir() / f"{env}.json").read_text())
-
-
-def message(call, *args, **kwargs) -> str:
-    with pytest.raises(UserError) as info:
-        call(*args, **kwargs)
-    return str(info.value)
-
-
-def probe() -> tuple[Opponent, list[np.ndarray]]:
-    seen: list[np.ndarray] = []
-    return Opponent("probe", lambda o: seen.append(np.array(o)) or np.zeros(1, np.float32), "a note"), seen
 
 
 @pytest.mark.mutant

@@ -7,35 +7,12 @@ import pytest
 
 from gesture_gym.errors import UserError
 from gesture_gym.game.match import Match, MatchConfig, TurnResult
-from gesture_gym.game.plans import AGENT, LanePlan, TurnPlan
-from gesture_gym.game.scoring import Score
+from gesture_gym.game.plans import AGENT
+from tests.game.rounds import result, scored
 
 # Mutants: Tests written for the mutation bench's survivors in
 # gesture_gym/game (match, scoring, outcome, plans): what results.json and the lesson report read from a
 # score, the totals over rounds, who won and how.
-
-
-UP, DOWN = np.array([1.0, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0])
-
-
-def pendulum(obs_seq, reward: float = -2.0, dt: float = 0.05, env: str = "pendulum") -> Score:
-    s = Score.for_env(env, dt)
-    for obs in obs_seq:
-        s.add(obs, reward, False)
-    return s
-
-
-def scored(points: dict[str, float]) -> dict[str, Score]:
-    out = {}
-    for who, ret in points.items():
-        s = Score.for_env("pendulum", 0.05)
-        s.add(DOWN, ret, False)
-        out[who] = s
-    return out
-
-
-def result(r: int, points: dict[str, float]) -> TurnResult:
-    return TurnResult(TurnPlan(r, 1, 100 * (r - 1), tuple(LanePlan((p,)) for p in points)), scored(points))
 
 
 @pytest.mark.mutant

@@ -13,27 +13,16 @@ import torch
 from gesture_gym import envs
 from gesture_gym.agents.networks import Actor
 from gesture_gym.agents.policy import load_policy, save_policy, shipped_policy
-from gesture_gym.errors import UserError
 from gesture_gym.game.contest import (
     delayed,
 )
 from gesture_gym.game.opponents import Opponent, _policy_env, classic_opponent, load_opponent, policy_opponent
+from tests.game.opponents_kit import OBS, message, probe
 
 # Mutants: Tests written for the mutation bench's survivors in
 # gesture_gym/game/contest.py: the shipped ladder's levels as the screen names them, a delay in ms and the
 # fair policies trained under one, and the policy whose critic draws Pendulum's value map. The reference is
 # the shipped files' own JSON.
-
-
-def message(call, *args, **kwargs) -> str:
-    with pytest.raises(UserError) as info:
-        call(*args, **kwargs)
-    return str(info.value)
-
-
-def probe() -> tuple[Opponent, list[np.ndarray]]:
-    seen: list[np.ndarray] = []
-    return Opponent("probe", lambda o: seen.append(np.array(o)) or np.zeros(1, np.float32), "a note"), seen
 
 
 @pytest.mark.mutant
@@ -75,9 +64,6 @@ def policy_file(folder: Path, name: str, env: dict, obs_dim: int, low: list[floa
     manifest = {"algorithm": "DDPG", "env": env, "action_low": low, "action_high": high,
                 "observation_dim": obs_dim, "network": {"hidden": [8]}}
     return save_policy(folder / f"{name}.pt", actor.state_dict(), manifest)
-
-
-OBS = np.array([0.3, 0.95, 0.1], np.float32)
 
 
 @pytest.mark.mutant

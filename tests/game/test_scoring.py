@@ -20,26 +20,17 @@ from gesture_gym.game.match import Match, MatchConfig, TurnResult
 from gesture_gym.game.outcome import DECIDED, race
 from gesture_gym.game.plans import AGENT
 from gesture_gym.game.scoring import Score, is_upright, kind_of
+from tests.game.rounds import DOWN, UP, pendulum
 
 # Mutants: Tests written for the mutation bench's survivors in
 # gesture_gym/game (match, scoring, outcome, plans): what results.json and the lesson report read from a
 # score, the totals over rounds, who won and how.
 
 
-UP, DOWN = np.array([1.0, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0])
-
-
 HVAC_INFO = {"discomfort_kh": 0.25, "energy_kwh": 0.5, "cost": 0.125}
 
 
 FINE_INFO = {"discomfort_kh": 0.123456789, "energy_kwh": 0.987654321, "cost": 0.0123456789}
-
-
-def pendulum(obs_seq, reward: float = -2.0, dt: float = 0.05, env: str = "pendulum") -> Score:
-    s = Score.for_env(env, dt)
-    for obs in obs_seq:
-        s.add(obs, reward, False)
-    return s
 
 
 @pytest.mark.mutant

@@ -21,7 +21,7 @@ from gesture_gym.game.trajectory import (
     write_plot_data,
 )
 
-# Mutants (from tests/game/test_trajectory.py): Tests written for the mutation bench's survivors in
+# Mutants: Tests written for the mutation bench's survivors in
 # gesture_gym/game/trajectory.py: a round's plot data, its CSV and a turn's tracks, checked against values
 # computed by hand.
 

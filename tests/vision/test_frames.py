@@ -300,7 +300,7 @@ def test_opencv_warnings_stay_off_the_terminal() -> None:
     assert run.returncode == 0 and "WARN" not in run.stderr, run.stderr
 
 
-# Hardening (from tests/vision/test_frames.py): #10 class 5: a video damaged or cut in the middle is
+# Hardening: #10 class 5: a video damaged or cut in the middle is
 # noticed (frames read against the container's count), in one line, and FFmpeg's complaints stay off the
 # terminal.
 

@@ -2,27 +2,17 @@
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from gesture_gym.game.families.pendulum import (
     pendulum_score,
 )
 from gesture_gym.game.scoring import Score
+from tests.game.rounds import DOWN, UP, pendulum
 
 # Mutants: Tests written for the mutation bench's survivors in
 # gesture_gym/game (match, scoring, outcome, plans): what results.json and the lesson report read from a
 # score, the totals over rounds, who won and how.
-
-
-UP, DOWN = np.array([1.0, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0])
-
-
-def pendulum(obs_seq, reward: float = -2.0, dt: float = 0.05, env: str = "pendulum") -> Score:
-    s = Score.for_env(env, dt)
-    for obs in obs_seq:
-        s.add(obs, reward, False)
-    return s
 
 
 @pytest.mark.mutant
