@@ -14,6 +14,8 @@ from gesture_gym.schema import Bool, Obj, read_json
 SETTINGS = {
     "classroom": "play for a projector: larger type, the developer info line hidden, raw returns "
                  "tucked away (`play --no-classroom` turns it off for one run)",
+    "landmarks-only": "keep no picture of a student: record keeps landmarks (.npz), replay's video and "
+                      "play's screenshot draw no camera picture (--no-landmarks-only: off for one run)",
 }
 SCHEMA = Obj(may={name: Bool() for name in SETTINGS})
 WORDS = {"on": True, "off": False}
@@ -37,6 +39,11 @@ def kept() -> dict[str, bool]:
 def get(name: str) -> bool:
     """One kept setting."""
     return kept()[name]
+
+
+def landmarks_only(given: bool | None) -> bool:
+    """A run's --landmarks-only / --no-landmarks-only, else the kept setting."""
+    return get("landmarks-only") if given is None else given
 
 
 def keep(name: str, word: str) -> dict[str, bool]:

@@ -104,6 +104,17 @@ def _classroom(given: bool | None) -> bool:
     return kept_settings.get("classroom") if given is None else given
 
 
+def _landmarks_only(args: argparse.Namespace) -> bool:
+    """--landmarks-only / --no-landmarks-only, else the kept setting; said in one line for a screenshot."""
+    from gesture_gym import kept_settings
+
+    private = kept_settings.landmarks_only(args.landmarks_only)
+    if private and args.screenshot:
+        sys.stderr.write(f"landmarks-only: {args.screenshot} will show no camera picture, the hand's "
+                         "skeleton on black (--no-landmarks-only: off this run)\n")
+    return private
+
+
 def _add_window_args(p: argparse.ArgumentParser) -> None:
     """The window: fullscreen, classroom, sound, size, countdown, training, headless and its clock."""
     p.add_argument("--fullscreen", action="store_true", help="start in desktop fullscreen (F11)")
@@ -124,6 +135,10 @@ def _add_window_args(p: argparse.ArgumentParser) -> None:
                    help="auto: the video's clock for --headless --video, else the wall clock")
     p.add_argument("--seconds", type=SECONDS, default=None, help="quit after this many seconds")
     p.add_argument("--screenshot", default=None, metavar="PNG", help="save the last frame on quit")
+    p.add_argument("--landmarks-only", action=argparse.BooleanOptionalAction, default=None,
+                   help="the screenshot keeps no camera picture, the hand's skeleton on black (default: the "
+                        "kept setting, `gesture-gym settings landmarks-only on|off`; --no-landmarks-only: "
+                        "off this run)")
 
 
 def _add_output_args(p: argparse.ArgumentParser) -> None:
@@ -250,7 +265,8 @@ def _live_options(args: argparse.Namespace, match, hand, policy: str | None, lea
     opts = LiveOptions(
         game=game, camera=camera, video=_video(args.video), mirror=args.mirror, model=args.model,
         fullscreen=args.fullscreen, size=_size(args.size), headless=args.headless, clock=args.clock,
-        seconds=args.seconds, screenshot=args.screenshot, results=args.results,
+        seconds=args.seconds, screenshot=args.screenshot, landmarks_only=_landmarks_only(args),
+        results=args.results,
         scoreboard=args.scoreboard, press=tuple(args.press), mute=args.mute, launched=LAUNCHED,
     )
     return opts

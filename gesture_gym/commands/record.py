@@ -34,9 +34,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--countdown", type=integer(0, 60), default=3, help="seconds of countdown first (default 3)")
     p.add_argument("--fps", type=number(0, 240, lo_open=True), default=None,
                    help="frame rate to write (default: the camera's)")
-    p.add_argument("--landmarks-only", action="store_true",
+    p.add_argument("--landmarks-only", action=argparse.BooleanOptionalAction, default=None,
                    help="keep the tracked hand landmarks and their times (FILE.npz, kilobytes), never the "
-                        "picture: no face is kept; `replay FILE.npz` replays it with no MediaPipe run")
+                        "picture: no face is kept; `replay FILE.npz` replays it with no MediaPipe run "
+                        "(default: the kept setting, `gesture-gym settings landmarks-only on|off`; "
+                        "--no-landmarks-only: keep the video this once)")
     p.add_argument("--no-mirror", dest="mirror", action="store_false",
                    help="with --landmarks-only: track the picture as the camera gives it (default: mirrored, "
                         "as replay and play see it)")
@@ -60,6 +62,21 @@ def check_out(path: str | Path, landmarks: bool = False) -> Path:
     from gesture_gym.outputs import check_output
 
     return check_output(out, "--out")
+
+
+def landmarks_out(args: argparse.Namespace) -> tuple[bool, Path]:
+    """Whether to keep landmarks only (the flag, else the kept setting) and the checked output: under the
+    setting, a video's name becomes FILE.npz, said in one line."""
+    from gesture_gym import kept_settings
+
+    if args.landmarks_only is not None or not kept_settings.get("landmarks-only"):
+        return bool(args.landmarks_only), check_out(args.out, landmarks=bool(args.landmarks_only))
+    out = Path(args.out).expanduser()
+    if out.suffix.lower() in SUFFIXES:
+        out = out.with_suffix(".npz")
+    sys.stderr.write(f"landmarks-only is on: keeping the hand's landmarks in {out}, no video "
+                     "(--no-landmarks-only for a video this once)\n")
+    return True, check_out(out, landmarks=True)
 
 
 def write_clip(frames: Iterable[np.ndarray], out: Path, fps: float,
@@ -156,7 +173,7 @@ def run(args: argparse.Namespace) -> int:
     from gesture_gym.vision.frames import CameraSource, CameraStalled
     from gesture_gym.vision.stream import camera_spec
 
-    out = check_out(args.out, landmarks=args.landmarks_only)
+    args.landmarks_only, out = landmarks_out(args)
     if args.seconds is not None and not args.seconds > 0:
         raise UserError(f"--seconds {args.seconds}: record for more than 0 seconds")
     if args.landmarks_only:

@@ -45,6 +45,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--agent", default=None, metavar="POLICY",
                    help="with --takeover: the agent (a policy file, a kept agent's name such as a class "
                         "clone; default: the env's shipped agent)")
+    p.add_argument("--landmarks-only", action=argparse.BooleanOptionalAction, default=None,
+                   help="keep no picture of the student: replay.mp4 draws the hand's skeleton on black and "
+                        "a video's landmarks are kept in DIR/landmarks.npz (default: the kept setting, "
+                        "`gesture-gym settings landmarks-only on|off`; --no-landmarks-only: off this run)")
     add_mapper_args(p)
     p.set_defaults(run=run)
 
@@ -54,10 +58,11 @@ def run(args: argparse.Namespace) -> int:
     from gesture_gym.replay.run import ReplayOptions, run_replay
 
     spec = get_spec(args.env)
+    private, keep = _landmarks_only(args)
     opts = ReplayOptions(video=args.video, env=spec.name, hand=hand_options(args, spec.name), seed=args.seed,
                          out=args.out, mirror=args.mirror, model=args.model,
                          write_video=args.write_video, allow_partial=args.allow_partial,
-                         keep_landmarks=args.keep_landmarks and str(check_landmarks_out(args.keep_landmarks)),
+                         keep_landmarks=keep, landmarks_only=private,
                          dataset=args.dataset, player=args.player, takeover=args.takeover,
                          takeover_policy=args.agent)
     if args.agent is not None and args.takeover is None:
@@ -69,6 +74,24 @@ def run(args: argparse.Namespace) -> int:
         f"{r['env']}: episode return {r['episode_return']:.1f}; wrote {opts.out}/results.json{video}\n"
     )
     return 0
+
+
+def _landmarks_only(args: argparse.Namespace) -> tuple[bool, str | None]:
+    """--landmarks-only (else the kept setting) and where the landmarks are kept: --keep-landmarks, or
+    under landmarks-only DIR/landmarks.npz for a video (said in one line)."""
+    from gesture_gym import kept_settings
+    from gesture_gym.vision.landmarks import SUFFIX
+
+    keep = args.keep_landmarks and str(check_landmarks_out(args.keep_landmarks))
+    private = kept_settings.landmarks_only(args.landmarks_only)
+    if private and keep is None and Path(args.video).suffix.lower() != SUFFIX:
+        keep = str(Path(args.out) / "landmarks.npz")
+    if private:
+        said = [*(["replay.mp4 draws the skeleton on black"] if args.write_video else []),
+                *([f"the landmarks kept in {keep}"] if keep else [])]
+        sys.stderr.write(f"landmarks-only: no picture of the student kept{': ' if said else ''}"
+                         f"{'; '.join(said)} (--no-landmarks-only: off this run)\n")
+    return private, keep
 
 
 def check_landmarks_out(path: str) -> Path:

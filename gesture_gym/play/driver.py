@@ -49,6 +49,7 @@ class LiveOptions:
     clock: str = "auto"  # auto: the video's clock for --headless --video, else the wall clock
     seconds: float | None = None  # stop after this long (demos, screenshots, tests)
     screenshot: str | None = None  # save the last frame drawn here
+    landmarks_only: bool = False  # the screenshot keeps no camera picture (the skeleton on black)
     results: str | None = None  # write what happened (settings, per-step records, outcome) as JSON
     scoreboard: str | None = None  # the scoreboard file (default: in the per-user data folder)
     press: tuple[str, ...] = ()  # scripted keys: "h@2", "right@1-3" (held), "type:Ada@9"
@@ -215,6 +216,8 @@ def _play(app: GameApp, scoreboard: Scoreboard, opts: LiveOptions, clock: str, s
         app.finish(app.session.now)
         scoreboard.close()
     if opts.screenshot:
+        if opts.landmarks_only:
+            app.draw(pygame.display.get_surface(), app.session.now, picture=False)
         with atomic.atomic_path(opts.screenshot) as tmp:
             pygame.image.save(pygame.display.get_surface(), str(tmp))
             atomic.check_image(tmp, opts.screenshot)

@@ -288,12 +288,17 @@ class GameApp:
         self._quit = self._fullscreen = False
         return effects
 
-    def draw(self, surf: pygame.Surface, now: float) -> None:
-        """The game screen, then the base scene and the overlays in their layers."""
-        m = self.session.metrics
-        m.draws.append(now)
-        m.draws_total += 1
-        lay = draw_game(surf, self.presenter.frame())
+    def draw(self, surf: pygame.Surface, now: float, picture: bool = True) -> None:
+        """The game screen, then the base scene and the overlays in their layers; `picture=False`: the
+        screen as kept under landmarks-only (no camera picture, the skeleton on black; not counted)."""
+        frame = self.presenter.frame()
+        if picture:
+            m = self.session.metrics
+            m.draws.append(now)
+            m.draws_total += 1
+        else:
+            frame = replace(frame, camera=panels.no_picture(frame.camera))
+        lay = draw_game(surf, frame)
         self.presenter.drawn_at(lay)
         for scene in self.stack.layers():
             scene.draw(self, surf, lay, now)

@@ -23,6 +23,7 @@ from gesture_gym.outputs import check_output
 from gesture_gym.progress import Progress
 from gesture_gym.replay.inputs import open_input
 from gesture_gym.replay.recorder import VideoRecorder, solo_frame
+from gesture_gym.ui.panels import no_picture
 from gesture_gym.vision.landmarks import LandmarksLog
 
 PLAYER = HUMANS[0]
@@ -45,6 +46,7 @@ class ReplayOptions:
     takeover: float | None = None  # seconds: from then on an agent plays too, from the hand's state
     takeover_policy: str | None = None  # that agent (default: the env's shipped one); a clone's name too
     progress: bool | None = None  # None: when stderr is a terminal
+    landmarks_only: bool = False  # replay.mp4 draws no camera picture (the skeleton on black)
 
 
 def check_out_dir(out: Path) -> None:
@@ -102,7 +104,8 @@ def _check_outputs(opts: ReplayOptions, spec: envs.EnvSpec, out: Path) -> None:
     """Refuse, before the replay, an output over an input, an unwritable --out, a wrong dataset."""
     for name in ("results.json", "replay.mp4"):  # the clip, a FIFO or a device under either name
         check_output(out / name, "--out", [opts.video, opts.model], folder_made=True)
-    check_output(opts.keep_landmarks, "--keep-landmarks", [opts.video, opts.model, out / "results.json"])
+    check_output(opts.keep_landmarks, "--keep-landmarks", [opts.video, opts.model, out / "results.json"],
+                 folder_made=opts.keep_landmarks is not None and Path(opts.keep_landmarks).parent == out)
     check_out_dir(out)
     if opts.dataset is not None:
         from gesture_gym.datasets.store import check_dataset
@@ -164,7 +167,8 @@ def _replay_frames(opts: ReplayOptions, spec: envs.EnvSpec, clip, turn: Turn, co
                         env_rgb, env_version = arena.render(), arena.version
                     if ghost is not None:
                         ghost.follow(turn.lanes[0])
-                    recorder.write(solo_frame(spec, rgb, hf, decision, arena, env_rgb, ghost))
+                    picture = no_picture(rgb) if opts.landmarks_only else rgb
+                    recorder.write(solo_frame(spec, picture, hf, decision, arena, env_rgb, ghost))
                 bar.update(1, ret=arena.episode.ret)
         if frames == 0:
             raise UserError(f"{opts.video} has no frames that decode: check the file, or record a new clip")

@@ -110,6 +110,12 @@ def chip(surf: pygame.Surface, label: str, colour, pos, size: int, anchor: str =
     return box
 
 
+def no_picture(rgb: np.ndarray | None) -> np.ndarray | None:
+    """The camera picture's place with nothing of the picture (black, the same size, as a landmarks
+    file's replay draws it), for what is kept under landmarks-only: the hand's skeleton, no face."""
+    return None if rgb is None else np.zeros_like(rgb)
+
+
 def draw_camera(surf: pygame.Surface, rect: pygame.Rect, rgb: np.ndarray | None,
                 hands: Sequence[np.ndarray] = (), state: str = "tracking",
                 colours: Sequence[tuple[int, int, int]] = (theme.SKELETON,),
