@@ -131,3 +131,17 @@ def test_landmarks_only_play_screenshot_shows_no_camera_picture(demo_clip, model
     kept, shown = (cv2.imread(str(tmp_path / n))[110:390, 125:280] for n in ("kept.png", "shown.png"))
     assert _black_with_skeleton(kept)
     assert not _black_with_skeleton(shown)
+
+
+@pytest.mark.parametrize("argv", [
+    ["record", "--camera", "http://127.0.0.1:9/video", "--out", "c.mp4", "--countdown", "0"],
+    ["replay", str(ASSETS / "demo_open_close.mp4"), "--no-video"],
+])
+def test_a_damaged_settings_file_stops_record_and_replay_in_one_line(argv, tmp_path, capsys):
+    kept_settings.path().parent.mkdir(parents=True)
+    kept_settings.path().write_text('{"landmarks-only": "yes"}')
+    argv = [a if a != "c.mp4" else str(tmp_path / "c.mp4") for a in argv]
+    assert main([*argv, *(["--out", str(tmp_path / "r")] if argv[0] == "replay" else [])]) == 2
+    err = capsys.readouterr().err
+    assert "settings.json is not a settings file" in err and len(err.strip().splitlines()) == 1
+    assert [p.name for p in tmp_path.iterdir()] == ["data"]  # nothing written, the camera never opened
