@@ -63,8 +63,9 @@ def draw_gauges(surf: pygame.Surface, rect: pygame.Rect, values: Sequence[float]
         return
     pygame.draw.rect(surf, theme.PANEL, rect, border_radius=panels.px(u, 10))
     inner = rect.inflate(-panels.px(u, 20), -panels.px(u, 12))
-    panels.text(surf, title, panels.px(u, 28), colour, inner.topleft, bold=True, max_w=inner.w // 2)
-    panels.text(surf, readout, panels.px(u, 28), theme.TEXT, inner.topright, "topright", bold=True)
+    said = panels.text(surf, readout, panels.px(u, 28), theme.TEXT, inner.topright, "topright", bold=True)
+    panels.text(surf, title, panels.px(u, 28), colour, inner.topleft, bold=True,
+                max_w=max(panels.px(u, 40), said.left - inner.x - panels.px(u, 10)))  # never under the readout
     for bar, value, label in zip(gauge_rows(rect, len(values), u), values, labels, strict=False):
         panels.text(surf, label, panels.px(u, 28), theme.MUTED, (inner.x, bar.centery), "midleft")
         pygame.draw.rect(surf, (60, 64, 78), bar, border_radius=panels.px(u, 4))
