@@ -36,7 +36,7 @@ SHOTS: dict[str, list[str]] = {
                 "--seconds", "8"],
     "scoreboard": [*CAM, "--mode", "versus", "--rounds", "1", "--round-seconds", "4",
                    "--press", "type:Ada@7.5", "--press", "enter@8", "--seconds", "8.5"],
-    "training": [*CAM, "--mode", "versus", "--press", "t@1", "--seconds", "14"],
+    "training": [*CAM, "--mode", "versus", "--press", "t@1", "--seconds", "8"],  # while it learns
     "two_players": [*CAM, "--mode", "versus", "--players", "2", "--env", "cartpole-gentle", "--slowmo", "0.5",
                     "--seconds", "5"],
     "help": [*CAM, "--press", "h@4", "--seconds", "5"],
@@ -55,6 +55,13 @@ SHOTS: dict[str, list[str]] = {
     "league": [*CAM, "--mode", "league", "--seconds", "5"],
     # the reaction check (#27) at its first cue (its own data folder: nothing kept for the user)
     "reaction": [*CAM, "--reaction", "--name", "Ada", "--seconds", "2.8"],
+    # V: the value map under the camera picture, the hand still in sight
+    "value": [*CAM, "--mode", "versus", "--press", "v@3", "--seconds", "5"],
+    # P on the results: the round's pictures, one at a time at the screen's size
+    "pictures": [*CAM, "--mode", "versus", "--rounds", "1", "--round-seconds", "4", "--press", "p@7.5",
+                 "--seconds", "8"],
+    "hvac_versus": [*CAM, "--env", "hvac", "--mode", "versus", "--seconds", "8"],
+    "lunarlander_hand": [*CAM, "--env", "lunarlander", "--mode", "versus", "--seconds", "6"],
 }
 
 
