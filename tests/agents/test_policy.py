@@ -201,8 +201,11 @@ def test_the_contests_agent_by_policy_and_delay():
     assert level is None and (opp.name, opp.note) == ("DDPG agent", "trained on pendulum")
     np.testing.assert_array_equal(opp.act(OBS), shipped.act(OBS))
     late, _ = contest_opponent("pendulum", Contest(delay_ms=100.0))
-    assert late.note == "trained on pendulum; sees 100 ms late"
-    assert isinstance(late.act, DelayedActor) and late.act.steps == 2 and not late.act.augmented
+    assert late.note == "trained under a delay of 2 env steps; sees 100 ms late"  # the agent trained nearest it
+    assert isinstance(late.act, DelayedActor) and late.act.steps == 2 and late.act.augmented
+    plain, _ = contest_opponent("pendulum", Contest(delay_ms=100.0), str(shipped_policy("pendulum")))
+    assert plain.note == "trained on pendulum; sees 100 ms late"
+    assert isinstance(plain.act, DelayedActor) and plain.act.steps == 2 and not plain.act.augmented
     given, _ = contest_opponent("pendulum-gentle", Contest(), str(shipped_policy("pendulum")))
     assert given.name == "DDPG agent" and given.note.endswith("off its training conditions on pendulum-gentle")
     fair, _ = contest_opponent("pendulum", Contest(delay_ms=50.0), str(FAIR))
