@@ -171,7 +171,8 @@ def _lane(surf: pygame.Surface, header: pygame.Rect, env: pygame.Rect, score: py
     y = inner.y
     row = px(u, 30)
     for label, value in lane.lines:
-        said = text(surf, label, row - px(u, 2), theme.MUTED, (inner.centerx + px(u, 6), y + px(u, 1)))
-        text(surf, value, row, theme.TEXT, (inner.right, y), "topright", bold=True,
-             max_w=inner.right - said.right - px(u, 10))  # never over its label
+        x = inner.centerx + px(u, 6)  # the figure whole; its label cut before it if both do not fit
+        said = text(surf, value, row, theme.TEXT, (inner.right, y), "topright", bold=True, max_w=inner.w // 2)
+        text(surf, label, row - px(u, 2), theme.MUTED, (x, y + px(u, 1)),
+             max_w=max(px(u, 24), said.left - x - px(u, 10)))
         y += row + px(u, 8)
