@@ -21,8 +21,9 @@ from gesture_gym.vision.tracker import HandFrame
 from tests.game_kit import ScriptedClock, key, make_game, screen
 
 FAMILIES = ("pendulum", "cartpole", "mountaincar", "acrobot", "hvac", "cstr", "lunarlander", "bipedalwalker")
-# scenes a scripted keyboard cannot reach (a camera that stops, a tracker that falls behind) are
-# walked in test_stalled_and_slow_banners below
+# scenes a scripted keyboard cannot reach, walked by their own tests below: a camera that stops
+# (test_a_camera_game_calibrates_and_stalls_above_the_floor), a tracker that falls behind
+# (test_the_tracking_slow_chip_keeps_the_floor)
 FAULTS = {"stalled", "tracking_slow"}
 
 
@@ -159,6 +160,33 @@ def test_a_camera_game_calibrates_and_stalls_above_the_floor(tmp_path) -> None:
     seen = walk(game, 4.0, {0.2: press(pygame.K_c)}, clock=CameraStops(4.0, 2.5))
     assert {"calibrating", "stalled"} <= set(seen), sorted(seen)
     assert under_floor(seen) == []
+
+
+def test_the_tracking_slow_chip_keeps_the_floor(media, model_path, tmp_path) -> None:
+    """A real MediaPipe tracker slowed to about 1 fps while a camera's frames keep coming (the kit of
+    tests/play/test_driver_stall.py): the "tracking slow" chip is drawn, at or above the floor."""
+    from gesture_gym.play.driver import run_live
+    from gesture_gym.vision.frames import VideoSource
+    from gesture_gym.vision.model import load_model
+    from gesture_gym.vision.tracker import HandTracker
+    from tests.game_kit import options
+    from tests.play.test_driver_stall import SlowTracker, StallingCamera
+    from tests.tracks import clip_path
+
+    with VideoSource(clip_path("one_hand_roll.mp4")) as clip:
+        frames = [f.rgb for _, f in zip(range(30), clip, strict=False)]
+    slow: list[bool] = []
+    with theme.recording() as drawn:
+        report = run_live(
+            LiveOptions(game=options(mode="versus", rounds=1, round_seconds=30.0, countdown=0.0),
+                        headless=True, seconds=3.5, scoreboard=str(tmp_path / "s.sqlite3")),
+            source=StallingCamera(frames, quiet=(99.0, 99.0)),
+            tracker=SlowTracker(HandTracker(load_model(str(model_path))), delay=0.8),
+            hook=lambda g, now: slow.append(g.has("tracking_slow")))
+    assert "tracking slow" in [e for _, e in report["log"]] and any(slow)
+    chips = [d for d in drawn if d.text.startswith("tracking slow")]
+    assert chips, sorted({d.text for d in drawn})
+    assert under_floor({"tracking_slow": drawn}) == []
 
 
 def test_a_league_of_the_ladder_keeps_the_floor(tmp_path) -> None:
