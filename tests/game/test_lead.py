@@ -57,6 +57,15 @@ def test_the_margin_names_who_is_ahead() -> None:
     assert lead_text(lead({"p1": idle, "agent": idle}, steps), str.upper) == "level pegging"
 
 
+@pytest.mark.parametrize(("env", "said"), [("hvac", "AGENT ahead by 3.7 cost + K·h"),
+                                           ("cstr", "AGENT ahead by 3.7 in return")])
+def test_the_margin_of_a_family_without_a_score_says_its_unit(env, said) -> None:
+    """HVAC's lead is in its bill (the return is minus cost and K·h); the CSTR's in its return."""
+    you, agent = Score.for_env(env, 0.1), Score.for_env(env, 0.1)
+    you.ret, agent.ret = -10.0, -6.3
+    assert lead_text(lead({"p1": you, "agent": agent}, 100), str.upper) == said
+
+
 def test_the_header_shows_the_running_margin_while_a_versus_round_plays(tmp_path) -> None:
     game = make_game(tmp_path, camera=False, mode="versus", rounds=1, round_seconds=5.0)
     ticks(game, 1.5, script={0.1: [key(pygame.K_RIGHT)]})

@@ -42,7 +42,11 @@ def test_the_solo_headline_of_cartpole_gives_the_longest_balance_per_round():
         rounds.append(s)
     out = decide([_Result(i + 1, {"p1": sc}) for i, sc in enumerate(rounds)], lambda r: None,
                  mode_rules("solo"))
-    assert outcome_headline(out, {"p1": "Ada"}) == "Ada: longest balance 4.0 of 15.0 s, 1 falls"
+    assert outcome_headline(out, {"p1": "Ada"}) == "Ada: longest balance 4.0 of 15.0 s, 1 fall"
+    rounds[1].falls = 2  # 1.5 a round
+    out = decide([_Result(i + 1, {"p1": sc}) for i, sc in enumerate(rounds)], lambda r: None,
+                 mode_rules("solo"))
+    assert outcome_headline(out, {"p1": "Ada"}).endswith(", 1.5 falls")
 
 
 def test_the_hvac_margin_has_its_unit():
@@ -54,3 +58,11 @@ def test_the_hvac_margin_has_its_unit():
     said = outcome_headline(out, {"p1": "Ada", "agent": "Agent"})
     assert said.startswith("Ada wins by 3.67 cost + K·h ("), said
     assert np.isclose(float(said.split("by ")[1].split()[0]), 3.67)
+
+
+def test_the_cstr_margin_has_its_unit():
+    a, b = Score.for_env("cstr", 0.05), Score.for_env("cstr", 0.05)
+    a.ret, b.ret = 620.1, 607.8
+    out = decide([_Result(1, {"p1": a, "agent": b})], lambda r: "p1", mode_rules("versus"))
+    said = outcome_headline(out, {"p1": "Ada", "agent": "Agent"})
+    assert said.startswith("Ada wins by 12.3 in return (620.1 vs 607.8)"), said

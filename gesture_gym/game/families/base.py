@@ -81,7 +81,7 @@ class Family:
     shows_fall = False  # a lane reads FELL while its env restarts after a fall (CartPole)
     upright_word = "upright"  # the disturb mode's headline: 'Agent wins: upright 6.1 of 10 s'
     disturb_tip = "Push the agent's pole over!"
-    lead_unit = ""  # the unit of the running lead ('points' for a 0-100 score, 's' for a balance)
+    lead_unit = "in return"  # the unit of the lead and margin ('points' for a 0-100 score, 's' for a balance)
     value_map = False  # V draws the agent's critic over the state space (Pendulum's two dimensions)
     drawer = "numbers"  # the class page's drawer of a lane (a key of classroom/static/draw.js' DRAWERS)
     figures = RETURN_FIGURES
@@ -153,7 +153,7 @@ class Family:
 
     def margin(self, a: Any, b: Any) -> str:
         """How much better `a` did than `b`, in the unit a class reads."""
-        return f"{by(abs(a.ret - b.ret), 1)} ({a.ret:.1f} vs {b.ret:.1f})"
+        return f"{by(abs(a.ret - b.ret), 1, ' ' + self.lead_unit)} ({a.ret:.1f} vs {b.ret:.1f})"
 
     def summary(self, s: Any) -> str:
         """One player's whole match in a line."""

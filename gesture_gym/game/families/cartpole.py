@@ -79,7 +79,8 @@ class CartPole(Family):
         return f"{gap} ({a.upright_s:.1f} vs {b.upright_s:.1f} s)"
 
     def summary(self, s: Any) -> str:
-        return f"longest balance {s.upright_s:.1f} of {s.seconds:.1f} s, {s.falls:g} falls"
+        falls = f"{s.falls:g} fall" + ("" if s.falls == 1 else "s")
+        return f"longest balance {s.upright_s:.1f} of {s.seconds:.1f} s, {falls}"
 
     def series(self, obs: np.ndarray, actions: np.ndarray, discrete: bool) -> dict[str, np.ndarray]:
         """`discrete`: CartPole-v1's push left/right (0/1) rather than a force in [-1, 1]."""

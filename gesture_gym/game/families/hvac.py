@@ -17,6 +17,7 @@ class HVAC(Family):
     goal = "Keep the class comfortable, cheaply"
     round_seconds = 28.8  # a day
     info_sums = SUMS
+    lead_unit = "cost + K·h"  # the return is minus both: the lead and the margin are in them
     figures = Figures(("Discomfort", "Energy", "Cost", "Total"),
                       lambda sc: [f"{mean(sc, lambda s: s.sums['discomfort_kh']):.2f} K·h",
                                   f"{mean(sc, lambda s: s.sums['energy_kwh']):.2f} kWh",
@@ -41,7 +42,7 @@ class HVAC(Family):
         return rows
 
     def margin(self, a: Any, b: Any) -> str:
-        gap = by(abs(a.ret - b.ret), 2, " cost + K·h")
+        gap = by(abs(a.ret - b.ret), 2, " " + self.lead_unit)
         return (f"{gap} ({a.sums['discomfort_kh']:.2f} vs {b.sums['discomfort_kh']:.2f} K·h, "
                 f"{a.sums['energy_kwh']:.1f} vs {b.sums['energy_kwh']:.1f} kWh)")
 
