@@ -8,7 +8,7 @@ docs/screens/WxH/NAME.png (the same scene, the window at that size).
 Each picture is `gesture-gym play` on ../shared/media/one_hand_open_close.mp4 (the one clip whose
 licence lets it ship) on the clip's own clock, with scripted keys, saved with --screenshot when it
 quits. `stalled` runs on the wall clock and holds the clip's frames back for 2.5 s to show the
-camera-stopped banner; `solo_keys` has no camera at all.
+camera-stopped banner; `solo_keys` and `next_student` have no camera at all (the keys play).
 """
 
 from __future__ import annotations
@@ -60,6 +60,14 @@ SHOTS: dict[str, list[str]] = {
     # P on the results: the round's pictures, one at a time at the screen's size
     "pictures": [*CAM, "--mode", "versus", "--rounds", "1", "--round-seconds", "4", "--press", "p@7.5",
                  "--seconds", "8"],
+    # N after each match: three students (Ada and Bo on Pendulum, Cy on CartPole), then the fourth's name
+    "next_student": ["--camera-none", "--mode", "versus", "--rounds", "1", "--round-seconds", "3",
+                     "--countdown", "0", "--press", "right@0.2-1.0", "--press", "type:Ada@7",
+                     "--press", "enter@7.3", "--press", "n@8",
+                     "--press", "type:Bo@8.5", "--press", "enter@8.8", "--press", "right@9-9.6",
+                     "--press", "enter@15.5", "--press", "tab@16", "--press", "right@16.2-16.8",
+                     "--press", "type:Cy@23", "--press", "enter@23.3", "--press", "n@24",
+                     "--press", "type:Dil@24.5", "--seconds", "25"],
     "hvac_versus": [*CAM, "--env", "hvac", "--mode", "versus", "--seconds", "8"],
     "lunarlander_hand": [*CAM, "--env", "lunarlander", "--mode", "versus", "--seconds", "6"],
 }
