@@ -86,3 +86,22 @@ def test_a_picture_cut_short_by_a_full_disk_is_not_kept(tmp_path: Path) -> None:
         pytest.skip(f"cannot mount a tmpfs here: {r.stderr.strip()}")
     assert "could not be written completely" in r.stderr
     assert r.stdout.split("rc=", 1)[1].split()[1:] == []  # no curve.png, no temp file
+
+
+def test_the_watch_window_keeps_the_type_floor(monkeypatch) -> None:
+    """`train --watch` is a view a class watches: every line it draws at 1280x720 is FLOOR_PX or taller."""
+    from gesture_gym.ui import theme
+
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    view = TrainView("pendulum", episodes=3, size=(1280, 720))
+    try:
+        with theme.recording() as drawn:
+            view.step(np.zeros((500, 500, 3), np.uint8), episode=1, step=7)
+            for ep in (1, 2):
+                view.episode_done(ep, -1200.0 + 100 * ep, -1150.0, 2400.0, 200 * ep)
+    finally:
+        view.close()
+    texts = [d.text for d in drawn]
+    assert any("DDPG learning pendulum" in t for t in texts) and any("episode 2/3" in t for t in texts)
+    small = [(d.text, d.px) for d in drawn if d.role == "text" and d.px < theme.FLOOR_PX]
+    assert not small, f"under the {theme.FLOOR_PX} px floor in the --watch window: {small}"
