@@ -21,7 +21,6 @@ import argparse
 import contextlib
 import json
 import os
-import re
 import signal
 import subprocess
 import sys
@@ -81,6 +80,12 @@ def train(env: str, budget: float, out: Path) -> tuple[float, str]:
     return time.monotonic() - start, line
 
 
+def trained_seconds(env: str, out: Path) -> float:
+    """The run's own seconds to competence, from its manifest (the printed line rounds them whole)."""
+    manifest = json.loads((out / f"train-{env}" / f"{env}.json").read_text())
+    return float(manifest["competence"]["seconds"])
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--envs", nargs="*", default=["pendulum", "cartpole"])
@@ -113,10 +118,10 @@ def main() -> None:
                   f"{reasons.count('no frames')} no frames, {reasons.count('tracking slow')} tracking slow; "
                   f"tracking fps {m['tracking_fps']}; draw fps {m['draw_fps']}; {_latency(m)}")
             wall, line = train(env, args.budget, out)
-            took = re.search(r"in (\d+) s", line)
-            ratio = t.get("wall_s", float("nan")) / float(took.group(1)) if took else float("nan")
-            print(f"{env}: train --until-competent (load {_load()}): {line} ({wall:.0f} s with start-up); "
-                  f"T / train: {ratio:.2f}")
+            took = trained_seconds(env, out)
+            ratio = t.get("wall_s", float("nan")) / took
+            print(f"{env}: train --until-competent (load {_load()}): {line} ({took:.2f} s by its manifest, "
+                  f"{wall:.0f} s with start-up); T / train: {ratio:.2f}")
     finally:
         camera.terminate()
         for pid in spinning:  # each runs under `timeout`, in a process group of its own
