@@ -13,7 +13,7 @@ def _score(kind: str, **figures: float) -> Score:
 
 
 def test_a_margin_is_the_gap_in_its_unit():
-    assert margin(_score("cstr", ret=712.26), _score("cstr", ret=700.0)) == "by 12.3 (712.3 vs 700.0)"
+    assert margin(_score("cstr", ret=712.26), _score("cstr", ret=700.0)) == "by 12.3 in return (712.3 vs 700.0)"
     hvac = margin(_score("hvac", ret=-1.0, sums={"discomfort_kh": 0.5, "energy_kwh": 2.0}),
                   _score("hvac", ret=-1.5, sums={"discomfort_kh": 0.9, "energy_kwh": 2.1}))
     assert hvac == "by 0.50 cost + K·h (0.50 vs 0.90 K·h, 2.0 vs 2.1 kWh)"
@@ -22,7 +22,7 @@ def test_a_margin_is_the_gap_in_its_unit():
 @pytest.mark.parametrize(("kind", "a", "b", "said"), [
     ("hvac", {"ret": -0.001}, {"ret": -0.004},
      "by less than 0.01 cost + K·h (0.00 vs 0.00 K·h, 0.0 vs 0.0 kWh)"),
-    ("cstr", {"ret": 5.02}, {"ret": 5.0}, "by less than 0.1 (5.0 vs 5.0)"),
+    ("cstr", {"ret": 5.02}, {"ret": 5.0}, "by less than 0.1 in return (5.0 vs 5.0)"),
     ("cartpole", {"best_streak": 101}, {"best_streak": 100}, "by less than 0.1 s of balance (2.0 vs 2.0 s)"),
 ])
 def test_a_win_too_small_to_show_says_less_than(kind, a, b, said):
