@@ -33,7 +33,7 @@ CODE = "LOAD1"
 
 def tracked() -> list[list | None]:
     """The clip's first hand per frame (mirrored, as the page sends it)."""
-    from gesture_gym.vision.frames import open_source
+    from gesture_gym.vision.camera import open_source
     from gesture_gym.vision.model import load_model
     from gesture_gym.vision.tracker import HandTracker
 

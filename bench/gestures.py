@@ -18,7 +18,7 @@ from pathlib import Path
 
 from gesture_gym.control.geometry import palm_centre
 from gesture_gym.control.gestures import GestureHold, classify, gesture_hand
-from gesture_gym.vision.frames import open_source
+from gesture_gym.vision.camera import open_source
 from gesture_gym.vision.tracker import HandTracker
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"

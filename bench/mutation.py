@@ -97,7 +97,8 @@ GROUPS: dict[str, tuple[list[str], list[str]]] = {
         "tests/agents/test_ddpg_config.py", "tests/agents/test_ddpg_mutants.py",
     ]),
     "files": ([  # what reads and writes a user's files
-        "gesture_gym/vision/frames.py", "gesture_gym/report/html.py", "gesture_gym/report/lesson.py",
+        "gesture_gym/vision/frames.py", "gesture_gym/vision/camera.py",
+        "gesture_gym/report/html.py", "gesture_gym/report/lesson.py",
         "gesture_gym/report/svg.py", "gesture_gym/sweep/grid.py", "gesture_gym/schema.py",
         "gesture_gym/outputs.py", "gesture_gym/kept_settings.py",
     ], [

@@ -21,7 +21,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
 from mjpeg import MjpegServer, read_stamp
 
-from gesture_gym.vision.frames import CameraSource, VideoSource
+from gesture_gym.vision.camera import CameraSource
+from gesture_gym.vision.frames import VideoSource
 
 MEDIA = Path(__file__).resolve().parents[1].parent / "shared" / "media"
 CLIPS = ("one_hand_sweep.mp4", "one_hand_steady.mp4")

@@ -24,7 +24,7 @@ from gesture_gym.control import geometry, mappings
 from gesture_gym.control.calibration import default_calibration
 from gesture_gym.control.mapper import MapperConfig
 from gesture_gym.control.two_axis import TwoAxisConfig, TwoAxisMapper
-from gesture_gym.vision.frames import open_source
+from gesture_gym.vision.camera import open_source
 from gesture_gym.vision.tracker import HandTracker
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"

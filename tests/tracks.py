@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from gesture_gym.vision.frames import open_source
+from gesture_gym.vision.camera import open_source
 from gesture_gym.vision.tracker import HandFrame, HandTracker
 
 REPO = Path(__file__).resolve().parents[1]

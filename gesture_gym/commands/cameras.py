@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from gesture_gym.commands.checks import integer
-from gesture_gym.vision.frames import probe_camera
+from gesture_gym.vision.camera import probe_camera
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

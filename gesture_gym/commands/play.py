@@ -347,7 +347,7 @@ def _no_display(opts, args: argparse.Namespace):
     With no camera either (and no clip asked for), the shipped demo clip plays, on its own clock;
     with a camera, one round on the wall clock.
     """
-    from gesture_gym.vision.frames import probe_camera
+    from gesture_gym.vision.camera import probe_camera
 
     out = Path("out/play")
     out.mkdir(parents=True, exist_ok=True)

@@ -170,7 +170,8 @@ def paced(camera, fps: float, seconds: float | None, stall_after: float = 2.0) -
 
 
 def run(args: argparse.Namespace) -> int:
-    from gesture_gym.vision.frames import CameraSource, CameraStalled
+    from gesture_gym.vision.camera import CameraSource
+    from gesture_gym.vision.frames import CameraStalled
     from gesture_gym.vision.stream import camera_spec
 
     args.landmarks_only, out = landmarks_out(args)

@@ -80,7 +80,8 @@ class TrainingFigures:
 def camera_probe(spec: str | int, seconds: float, mirror: bool = True) -> tuple[CameraFigures, list]:
     """Read `spec` (a camera index, a stream URL or a file) for `seconds`; its figures and up to 90
     of its pictures (every third), for the tracking probe."""
-    from gesture_gym.vision.frames import CameraStalled, VideoSource, open_source
+    from gesture_gym.vision.camera import open_source
+    from gesture_gym.vision.frames import CameraStalled, VideoSource
 
     source = open_source(spec, mirror=mirror)
     pictures, frames = [], 0

@@ -63,7 +63,7 @@ def _open_source(opts: LiveOptions) -> tuple[FrameSource | None, str]:
 
     A camera asked for by number (--camera N) that does not open is an error, not a fallback.
     """
-    from gesture_gym.vision.frames import open_source
+    from gesture_gym.vision.camera import open_source
 
     if opts.video is not None:
         return open_source(opts.video, mirror=opts.mirror), ""

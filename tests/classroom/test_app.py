@@ -23,7 +23,7 @@ from gesture_gym.classroom.room import Room
 from gesture_gym.envs import get_spec, spaces
 from gesture_gym.game.controllers import HandController
 from gesture_gym.replay.run import ReplayOptions, run_replay
-from gesture_gym.vision.frames import open_source
+from gesture_gym.vision.camera import open_source
 from tests.tracks import track_clip
 
 CLIP = "one_hand_open_close.mp4"  # the same bytes as the shipped assets/demo_open_close.mp4

@@ -13,7 +13,7 @@ import pytest
 
 from gesture_gym.control.geometry import mirror, palm_centre, synthetic_hand
 from gesture_gym.control.gestures import COMMANDS, GestureHold, HoldState, classify, gesture_hand
-from gesture_gym.vision.frames import open_source
+from gesture_gym.vision.camera import open_source
 from tests.tracks import clip_path, track_clip
 
 FPS = 30.0

@@ -13,7 +13,7 @@ from gesture_gym.control.geometry import mirror, palm_centre, synthetic_hand
 from gesture_gym.control.mapper import MapperConfig
 from gesture_gym.control.two_axis import TwoAxisConfig, TwoAxisMapper
 from gesture_gym.errors import UserError
-from gesture_gym.vision.frames import open_source
+from gesture_gym.vision.camera import open_source
 from tests.tracks import clip_path, trace, track_clip
 
 FPS = 30.0

@@ -17,17 +17,9 @@ import pytest
 
 from gesture_gym.cli import main
 from gesture_gym.errors import UserError
-from gesture_gym.vision import frames
-from gesture_gym.vision.frames import (
-    CameraSource,
-    CameraStalled,
-    Frame,
-    FrameSource,
-    ImageSource,
-    VideoSource,
-    list_cameras,
-    open_source,
-)
+from gesture_gym.vision import camera, frames
+from gesture_gym.vision.camera import CameraSource, list_cameras, open_source
+from gesture_gym.vision.frames import CameraStalled, Frame, FrameSource, ImageSource, VideoSource
 
 VIDEOS = ["one_hand_sweep.mp4", "one_hand_roll.mp4", "one_hand_appear_disappear.mp4",
           "two_hands.mp4", "one_hand_open_close.mp4", "one_hand_steady.mp4", "no_hand_qrcode.mp4"]
@@ -210,7 +202,7 @@ class ClipCamera:
 
 
 def use_camera(monkeypatch: pytest.MonkeyPatch, cams: dict[int, ClipCamera]) -> None:
-    monkeypatch.setattr(frames, "_open_camera", lambda index, w, h: cams.get(index))
+    monkeypatch.setattr(camera, "_open_camera", lambda index, w, h: cams.get(index))
 
 
 def test_camera_yields_each_new_frame_once_then_reports_a_stall(

@@ -11,7 +11,9 @@ from pathlib import Path
 import pytest
 
 from gesture_gym.errors import UserError
-from gesture_gym.vision.frames import CameraSource, CameraStalled, is_stream_url, open_source, redact
+from gesture_gym.vision.camera import CameraSource, open_source
+from gesture_gym.vision.frames import CameraStalled
+from gesture_gym.vision.stream import is_stream_url, redact
 from tests.mjpeg import MjpegServer, read_stamp
 
 
@@ -87,7 +89,7 @@ def test_record_takes_a_stream_url(server: MjpegServer, tmp_path: Path, capsys) 
 def test_an_idle_stream_is_drained_but_hands_on_one_frame_in_ten(server: MjpegServer) -> None:
     """While T trains nobody tracks: the camera still takes every frame off the stream (it stays
     fresh) but converts and hands on only one in IDLE_EVERY, so the training gets the CPU."""
-    from gesture_gym.vision.frames import IDLE_EVERY
+    from gesture_gym.vision.camera import IDLE_EVERY
 
     def handed_on(src: CameraSource, seconds: float) -> list[int]:
         seen, end = [], time.monotonic() + seconds
