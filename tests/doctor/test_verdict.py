@@ -71,18 +71,19 @@ def test_doctor_refuses_bad_input_before_measuring(tmp_path, capsys):
     assert main(["doctor", "--video", str(tmp_path / "missing.mp4")]) == 2
 
 
-def test_the_steps_table_holds_for_a_real_run_of_t_on_pendulum():
+@pytest.mark.parametrize("env", sorted(verdict.NEEDS))
+def test_the_steps_table_holds_for_a_real_run_of_t(env):
     """The doctor's estimate rests on NEEDS: T's run (seed 0, the in-class settings) trained here
-    for real must become competent within a quarter of the table's steps (CartPole's run takes
-    minutes: its row is checked by the same command, `gesture-gym train --until-competent`)."""
+    for real must become competent within a quarter of the table's steps, on every env the table
+    names (CartPole's row: 160 episodes, about 15 s on a quiet 2-core machine)."""
     import time
 
     from gesture_gym.agents.class_run import ClassTraining
     from gesture_gym.agents.competence import class_config
 
-    need = verdict.NEEDS["pendulum"]
-    assert class_config("pendulum").warmup_steps == need["warmup"]
-    run = ClassTraining("pendulum", 600.0, seed=0)
+    need = verdict.NEEDS[env]
+    assert class_config(env).warmup_steps == need["warmup"]
+    run = ClassTraining(env, 1800.0, seed=0)
     try:
         while not run.ended:
             time.sleep(0.5)
