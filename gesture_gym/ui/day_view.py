@@ -11,7 +11,7 @@ import pygame
 from gesture_gym.ui import theme
 from gesture_gym.ui.layout import unit
 from gesture_gym.ui.panels import px, text
-from gesture_gym.ui.screens import dim
+from gesture_gym.ui.screens import overlay_box
 
 MOST_BOARDS = 4  # envs side by side; more are counted under them
 
@@ -67,12 +67,7 @@ def _column(surf: pygame.Surface, rect: pygame.Rect, col: DayColumn, mark: str, 
 def draw_next_student(surf: pygame.Surface, v: NextStudentView) -> pygame.Rect:
     """The whole screen over the game; returns the name field."""
     u = unit(surf.get_size())
-    dim(surf, alpha=215)
-    w, h = surf.get_size()
-    box = pygame.Rect(0, 0, min(w - px(u, 40), px(u, 1200)), h - px(u, 40))
-    box.center = (w // 2, h // 2)
-    pygame.draw.rect(surf, theme.BG, box, border_radius=px(u, 16))
-    pygame.draw.rect(surf, theme.PANEL, box, 3, border_radius=px(u, 16))
+    box = overlay_box(surf, u, 1200, 40, theme.PANEL, 3, alpha=215)
     y = box.y + px(u, 18)
     y = text(surf, "NEXT STUDENT", px(u, 48), theme.WARN, (box.centerx, y), "midtop", bold=True).bottom
     y = text(surf, v.settings, px(u, 28), theme.MUTED, (box.centerx, y + px(u, 6)), "midtop",

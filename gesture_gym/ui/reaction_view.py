@@ -9,7 +9,7 @@ import pygame
 from gesture_gym.ui import theme
 from gesture_gym.ui.layout import unit
 from gesture_gym.ui.panels import px, text
-from gesture_gym.ui.screens import dim
+from gesture_gym.ui.screens import overlay_box
 
 
 @dataclass
@@ -30,12 +30,7 @@ class ReactionView:
 def draw_reaction(surf: pygame.Surface, v: ReactionView) -> pygame.Rect:
     """The whole window: a dimmed game, the cue panel, the gauge, the times so far."""
     u = unit(surf.get_size())
-    dim(surf, alpha=210)
-    w, h = surf.get_size()
-    box = pygame.Rect(0, 0, min(w - px(u, 40), px(u, 1100)), h - px(u, 70))
-    box.center = (w // 2, h // 2)
-    pygame.draw.rect(surf, theme.BG, box, border_radius=px(u, 16))
-    pygame.draw.rect(surf, v.colour, box, 4, border_radius=px(u, 16))
+    box = overlay_box(surf, u, 1100, 70, v.colour, 4, alpha=210)
     text(surf, "REACTION CHECK", px(u, 32), theme.MUTED, (box.centerx, box.y + px(u, 24)), "midtop", bold=True)
     text(surf, v.title, px(u, 120), v.colour, (box.centerx, box.y + px(u, 80)), "midtop", bold=True,
          max_w=box.w - 40)

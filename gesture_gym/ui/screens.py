@@ -52,6 +52,19 @@ def dim(surf: pygame.Surface, rect: pygame.Rect | None = None, alpha: int = 170)
     surf.blit(shade, rect)
 
 
+def overlay_box(surf: pygame.Surface, u: float, max_w: int, margin: int, border: tuple[int, int, int],
+                width: int, alpha: int) -> pygame.Rect:
+    """The whole window dimmed and a centred, bordered box on it (`max_w` and the height's `margin` in
+    layout units); returns the box."""
+    dim(surf, alpha=alpha)
+    w, h = surf.get_size()
+    box = pygame.Rect(0, 0, min(w - px(u, 40), px(u, max_w)), h - px(u, margin))
+    box.center = (w // 2, h // 2)
+    pygame.draw.rect(surf, theme.BG, box, border_radius=px(u, 16))
+    pygame.draw.rect(surf, border, box, width, border_radius=px(u, 16))
+    return box
+
+
 def lanes_area(lay: Layout) -> pygame.Rect:
     """The rectangle covering every lane."""
     rects = [r for lane in lay.lanes for r in lane]
