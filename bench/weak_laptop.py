@@ -11,8 +11,10 @@ latency under load), then per env:
   camera and tracking running; prints the machine record: loading screen and first frame (s after
   launch) with each loading step's seconds, T's episodes, wall seconds and competence, the stalls by
   reason, tracking and drawing fps, capture-to-action latency (median, p95);
-- `gesture-gym train --until-competent --env ENV` beside the same load: its wall seconds.
-Prints the load average beside each. Everything it starts is stopped at the end.
+- `gesture-gym train --until-competent --env ENV` beside the same load: its seconds to competence.
+The two alternate `--repeats` times per env (T, train, T, train, ...), so a change in the load falls
+on both; it prints each pair and the ratio of the medians. Prints the load average beside each.
+Everything it starts is stopped at the end.
 """
 
 from __future__ import annotations
@@ -21,7 +23,9 @@ import argparse
 import contextlib
 import json
 import os
+import shutil
 import signal
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -71,19 +75,44 @@ def _round(label: str, url: str, out: Path, seconds: float) -> None:
     print(f"{label}: play pendulum {seconds:.0f} s (load {_load()}): {_latency(m)}; {_starting(m)}")
 
 
-def train(env: str, budget: float, out: Path) -> tuple[float, str]:
+def train(env: str, budget: float, out: Path, k: int = 0) -> tuple[float, str]:
     start = time.monotonic()
     p = subprocess.run([PY, "-m", "gesture_gym", "train", "--until-competent", "--env", env, "--budget",
-                        str(budget * 3), "--out", str(out / f"train-{env}")],
+                        str(budget * 3), "--out", str(out / f"train-{env}-{k}")],
                        cwd=REPO, capture_output=True, text=True, timeout=budget * 3 + 300)
     line = next((x for x in p.stdout.splitlines() if "competent" in x), p.stdout.strip()[-200:])
     return time.monotonic() - start, line
 
 
-def trained_seconds(env: str, out: Path) -> float:
+def trained_seconds(env: str, out: Path, k: int = 0) -> float:
     """The run's own seconds to competence, from its manifest (the printed line rounds them whole)."""
-    manifest = json.loads((out / f"train-{env}" / f"{env}.json").read_text())
+    manifest = json.loads((out / f"train-{env}-{k}" / f"{env}.json").read_text())
     return float(manifest["competence"]["seconds"])
+
+
+def _seconds(xs: list[float]) -> str:
+    return ", ".join(f"{x:.2f}" for x in xs)
+
+
+def _t_in_game(env: str, url: str, out: Path, budget: float) -> float:
+    """One T in the game on the stream: prints the machine record; T's wall seconds."""
+    m = play(env, url, out, budget + 25, "--train-budget", str(budget), "--press", "t@3")
+    t = m["training"][0] if m["training"] else {}
+    reasons = [s["reason"] for s in m["stalls"]]
+    print(f"{env}: play (load {_load()}): {_starting(m)}; T: {t.get('episodes')} episodes in "
+          f"{t.get('wall_s')} s of {t.get('budget_s')}, competent {t.get('competent')}; stalls: "
+          f"{reasons.count('no frames')} no frames, {reasons.count('tracking slow')} tracking slow; "
+          f"tracking fps {m['tracking_fps']}; draw fps {m['draw_fps']}; {_latency(m)}")
+    return float(t.get("wall_s", float("nan")))
+
+
+def _train_beside(env: str, budget: float, out: Path, k: int) -> float:
+    """One `train --until-competent` beside the same load: its seconds to competence (manifest)."""
+    wall, line = train(env, budget, out, k)
+    took = trained_seconds(env, out, k)
+    print(f"{env}: train --until-competent (load {_load()}): {line} ({took:.2f} s by its manifest, "
+          f"{wall:.0f} s with start-up)")
+    return took
 
 
 def main() -> None:
@@ -93,10 +122,13 @@ def main() -> None:
     ap.add_argument("--budget", type=float, default=60.0)
     ap.add_argument("--clip", default=str(SHARED / "media" / "one_hand_roll.mp4"))
     ap.add_argument("--latency-seconds", type=float, default=20.0)
+    ap.add_argument("--repeats", type=int, default=3, help="T and train runs per env, alternating")
     args = ap.parse_args()
     out = Path(tempfile.mkdtemp(prefix="weak-laptop-"))
     os.environ["GESTURE_GYM_DATA"] = str(out / "data")  # kept agents and sessions stay out of the user's
-    seconds = 600.0 * len(args.envs) + 4 * args.latency_seconds
+    if args.repeats < 1:
+        ap.error("--repeats must be 1 or more")
+    seconds = 600.0 * len(args.envs) * args.repeats + 4 * args.latency_seconds
     camera, url = _start_camera(Path(args.clip), seconds)
     busy, spinning = None, []
     try:
@@ -109,19 +141,13 @@ def main() -> None:
         print(f"busy: {args.busy} spinning processes; load now {_load()}")
         _round("busy", url, out, args.latency_seconds)
         for env in args.envs:
-            m = play(env, url, out, args.budget + 25, "--train-budget", str(args.budget), "--press", "t@3")
-            t = m["training"][0] if m["training"] else {}
-            reasons = [s["reason"] for s in m["stalls"]]
-            print(f"{env}: play (load {_load()}): {_starting(m)}; T: {t.get('episodes')} episodes in "
-                  f"{t.get('wall_s')} s of "
-                  f"{t.get('budget_s')}, competent {t.get('competent')}; stalls: "
-                  f"{reasons.count('no frames')} no frames, {reasons.count('tracking slow')} tracking slow; "
-                  f"tracking fps {m['tracking_fps']}; draw fps {m['draw_fps']}; {_latency(m)}")
-            wall, line = train(env, args.budget, out)
-            took = trained_seconds(env, out)
-            ratio = t.get("wall_s", float("nan")) / took
-            print(f"{env}: train --until-competent (load {_load()}): {line} ({took:.2f} s by its manifest, "
-                  f"{wall:.0f} s with start-up); T / train: {ratio:.2f}")
+            ts, trains = [], []
+            for k in range(args.repeats):
+                ts.append(_t_in_game(env, url, out, args.budget))
+                trains.append(_train_beside(env, args.budget, out, k))
+            tm, cm = statistics.median(ts), statistics.median(trains)
+            print(f"{env}: T {_seconds(ts)} s; train {_seconds(trains)} s; "
+                  f"medians {tm:.2f} / {cm:.2f} s: T / train {tm / cm:.2f}")
     finally:
         camera.terminate()
         for pid in spinning:  # each runs under `timeout`, in a process group of its own
@@ -130,6 +156,7 @@ def main() -> None:
         if busy is not None:
             os.killpg(busy.pid, signal.SIGTERM)
         camera.wait(timeout=10)
+        shutil.rmtree(out, ignore_errors=True)
 
 
 if __name__ == "__main__":
