@@ -1,64 +1,23 @@
 """A camera that stops mid-round: the round pauses and says so, and goes on when frames return; a
 tracker that cannot keep up while the frames keep coming: the round goes on and says tracking is slow.
 
-The fakes in these tests: a camera-like source replaying real frames of a shared clip at 30 fps on
-the wall clock, that goes quiet for a while (raising CameraStalled as CameraSource does); and a real
-MediaPipe tracker made slow by a sleep before each frame (a slow machine on demand).
+The fakes in these tests (tests/faults.py): a camera-like source replaying real frames of a shared
+clip at 30 fps on the wall clock, that goes quiet for a while; and a real MediaPipe tracker made slow
+by a sleep before each frame (a slow machine on demand).
 """
 
 from __future__ import annotations
-
-import time
 
 import pygame
 import pytest
 
 from gesture_gym.play.driver import LiveOptions, run_live
-from gesture_gym.vision.frames import CameraStalled, Frame, VideoSource
+from gesture_gym.vision.frames import VideoSource
 from gesture_gym.vision.model import load_model
 from gesture_gym.vision.tracker import HandTracker
+from tests.faults import SlowTracker, StallingCamera
 from tests.game_kit import options
 from tests.tracks import clip_path
-
-
-class StallingCamera:
-    """Real frames at `fps` on the wall clock; silent from `quiet[0]` to `quiet[1]` seconds."""
-
-    def __init__(self, frames: list, fps: float = 30.0, quiet: tuple[float, float] = (1.0, 2.5),
-                 timeout: float = 0.4) -> None:
-        self.frames, self.fps, self.quiet, self.timeout = frames, fps, quiet, timeout
-        self.height, self.width = frames[0].shape[:2]
-        self.mirror, self.name, self.frame_count = True, "stalling camera", None
-        self.t0 = time.monotonic()  # frame times are on this clock, as CameraSource's are
-        self.index = 0
-        self.closed = False
-        self.started: float | None = None  # the quiet spell is timed from the first frame
-
-    def since_start(self) -> float:
-        if self.started is None:
-            self.started = time.monotonic()
-        return time.monotonic() - self.started
-
-    def __iter__(self):
-        while not self.closed:
-            if self.quiet[0] <= self.since_start() < self.quiet[1]:
-                time.sleep(self.timeout)
-                if self.quiet[0] <= self.since_start() < self.quiet[1]:
-                    raise CameraStalled("no frame")
-                continue
-            time.sleep(1.0 / self.fps)
-            rgb = self.frames[self.index % len(self.frames)]
-            self.index += 1
-            yield Frame(rgb, time.monotonic() - self.t0, self.index)
-
-    def close(self) -> None:
-        self.closed = True
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
 
 
 def test_a_stalled_camera_pauses_the_round_and_it_resumes(media, model_path, tmp_path):
@@ -88,20 +47,6 @@ def test_a_stalled_camera_pauses_the_round_and_it_resumes(media, model_path, tmp
     stalls = [s for s in report["machine"]["stalls"] if s["reason"] == "no frames"]
     assert len(stalls) == 1  # (a busy machine may also have tracked slowly: that is said apart)
     assert 0.8 <= stalls[0]["seconds"] <= 2.0  # the quiet spell was 1.5 s, seen after 0.4-0.6 s
-
-
-class SlowTracker:
-    """A real tracker that takes `delay` s more for every frame, as on a starved machine."""
-
-    def __init__(self, tracker: HandTracker, delay: float) -> None:
-        self.tracker, self.delay = tracker, delay
-
-    def track(self, frame):
-        time.sleep(self.delay)
-        return self.tracker.track(frame)
-
-    def close(self) -> None:
-        self.tracker.close()
 
 
 def test_slow_tracking_while_frames_come_says_so_and_the_round_goes_on(media, model_path, tmp_path):

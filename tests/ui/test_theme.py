@@ -169,8 +169,8 @@ def test_the_tracking_slow_chip_keeps_the_floor(media, model_path, tmp_path) -> 
     from gesture_gym.vision.frames import VideoSource
     from gesture_gym.vision.model import load_model
     from gesture_gym.vision.tracker import HandTracker
+    from tests.faults import SlowTracker, StallingCamera
     from tests.game_kit import options
-    from tests.play.test_driver_stall import SlowTracker, StallingCamera
     from tests.tracks import clip_path
 
     with VideoSource(clip_path("one_hand_roll.mp4")) as clip:
