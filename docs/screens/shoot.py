@@ -53,7 +53,7 @@ SHOTS: dict[str, list[str]] = {
     "round_over": [*CAM, "--mode", "versus", "--rounds", "2", "--round-seconds", "3", "--seconds", "4.5"],
     # --mode league with no --policy: the env's ladder, levels 1-5, and the hand
     "league": [*CAM, "--mode", "league", "--seconds", "5"],
-    # the reaction check (#27) at its first cue (its own data folder: nothing kept for the user)
+    # the reaction check (#27) at its first cue
     "reaction": [*CAM, "--reaction", "--name", "Ada", "--seconds", "2.8"],
     # V: the value map under the camera picture, the hand still in sight
     "value": [*CAM, "--mode", "versus", "--press", "v@3", "--seconds", "5"],
@@ -85,12 +85,11 @@ def shoot(name: str, board: Path, size: str = "1280x720") -> None:
     base = ["play", *args, "--screenshot", str(out), "--scoreboard", str(board / f"{name}.sqlite3")]
     if name == "scoreboard":
         _earlier_players(board / f"{name}.sqlite3")
+    env = {**os.environ, "GESTURE_GYM_DATA": str(board / "data")}  # nothing kept in the user's folder
     if no_camera or name == "stalled":
-        code = _in_process(name, base, no_camera)
+        code = _in_process(name, base, no_camera, env)
     else:
-        data = {"GESTURE_GYM_DATA": str(board / "data")} if name.startswith("reaction") else {}
-        code = subprocess.call([sys.executable, "-m", "gesture_gym", *base], cwd=REPO,
-                               env={**os.environ, **data})
+        code = subprocess.call([sys.executable, "-m", "gesture_gym", *base], cwd=REPO, env=env)
     print(f"{name}: {'ok' if code == 0 else f'exit {code}'} -> {out.relative_to(REPO)}")
 
 
@@ -105,7 +104,7 @@ def _earlier_players(path: Path) -> None:
     board.close()
 
 
-def _in_process(name: str, argv: list[str], no_camera: bool) -> int:
+def _in_process(name: str, argv: list[str], no_camera: bool, env: dict[str, str]) -> int:
     """The two shots a plain command line cannot give: no camera at all, and a camera that stops."""
     code = f"""
 import sys, time
@@ -127,7 +126,7 @@ else:
 from gesture_gym.cli import main
 sys.exit(main({argv!r}))
 """
-    return subprocess.call([sys.executable, "-c", code], cwd=REPO)
+    return subprocess.call([sys.executable, "-c", code], cwd=REPO, env=env)
 
 
 def main() -> int:
