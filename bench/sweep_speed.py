@@ -11,6 +11,7 @@ start and the end, since the machine may be shared.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 import tempfile
@@ -23,6 +24,41 @@ from gesture_gym.cli import main as cli
 from gesture_gym.sweep.grid import expand, parse_axes
 from gesture_gym.sweep.runner import Cluster, job_of
 from gesture_gym.sweep.trial import train_run
+
+MARKS: dict[str, float] = {}  # the sweep's own moments (time.time()), noted by the wrappers below
+
+
+def _noting(name: str, method):  # type: ignore[no-untyped-def]
+    def noted(*a, **k):  # type: ignore[no-untyped-def]
+        MARKS.setdefault(f"{name} begin", time.time())
+        try:
+            return method(*a, **k)
+        finally:
+            MARKS.setdefault(f"{name} end", time.time())
+    return noted
+
+
+def _breakdown(out: Path, runs: list, serial: dict[str, float], t0: float, t1: float) -> None:
+    """Where the sweep's seconds went, from the marks and each run's done.json times."""
+    times = [(r.folder, json.loads((out / r.folder / "done.json").read_text())["times"]) for r in runs]
+    workers: dict[float, list] = {}
+    for folder, t in times:
+        workers.setdefault(t["worker_born"], []).append((t["start"], t["end"], folder, t))
+    up0, up1 = MARKS["__enter__ begin"], MARKS["__enter__ end"]
+    print(f"  before Ray (checks, plan): {up0 - t0:.2f} s; Ray start (ray.init): {up1 - up0:.2f} s")
+    for i, (born, rs) in enumerate(sorted(workers.items())):
+        rs.sort()
+        t = rs[0][3]
+        print(f"  worker {i}: process up {born - up1:+.2f} s after Ray's start, imports "
+              f"{t['worker_ready'] - born:.2f} s, first run at {rs[0][0] - t0:.2f} s")
+        prev = None
+        for start, end, folder, _ in rs:
+            gap = "" if prev is None else f", {start - prev:.2f} s after the last"
+            print(f"    {folder}: {end - start:.2f} s (alone {serial[folder]:.2f} s){gap}")
+            prev = end
+    last = max(t["end"] for _, t in times)
+    print(f"  end: last run's end -> stop begun {MARKS['stop_soon begin'] - last:.2f} s, "
+          f"-> Ray stopped and summary written {t1 - MARKS['stop_soon begin']:.2f} s")
 
 
 def _load() -> str:
@@ -41,21 +77,28 @@ def main() -> None:
     print(f"{len(runs)} runs of {args.episodes} pendulum episodes; {_load()}", flush=True)
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
+        serial = {}
         for r in runs:
             job = job_of(r, Path(tmp), "pendulum", args.episodes, 20, True)
+            t = time.perf_counter()
             assert train_run(job, Path(tmp) / "serial" / r.folder)["rc"] == 0
+            serial[r.folder] = time.perf_counter() - t
         seq = time.perf_counter() - t0
         print(f"one after another: {seq:.1f} s", flush=True)
         t0 = time.perf_counter()
         with Cluster(None, args.cpus):  # Ray started and stopped as the sweep does it
             up_s = time.perf_counter() - t0
         ray_s = time.perf_counter() - t0
-        t0 = time.perf_counter()
+        for name in ("__enter__", "stop_soon"):
+            setattr(Cluster, name, _noting(name, getattr(Cluster, name)))
+        t0, e0 = time.perf_counter(), time.time()
         argv = ["sweep", "--env", "pendulum", "--grid", args.grid, "--seeds", str(args.seeds),
                 "--episodes", str(args.episodes), "--eval-episodes", "20", "--cpus", str(args.cpus),
                 "--out", str(Path(tmp) / "sweep")]
         assert cli(argv) == 0
         par = time.perf_counter() - t0
+        print("where the sweep's seconds went:")
+        _breakdown(Path(tmp) / "sweep", runs, serial, e0, time.time())
     per_trial = (par - ray_s) * args.cpus / len(runs) - seq / len(runs)
     print(f"sweep on Ray, {args.cpus} CPUs: {par:.1f} s (Ray start + stop alone: {ray_s:.1f} s, "
           f"of which the start {up_s:.1f} s)")

@@ -4,24 +4,30 @@ the moment its result arrives, so Ctrl-C and --resume keep every finished run.""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import socket
 import subprocess
 import sys
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
 from gesture_gym.errors import UserError, install_hint
 from gesture_gym.sweep.grid import Run
 from gesture_gym.sweep.results import write_run
-from gesture_gym.sweep.trial import NAME
+from gesture_gym.sweep.trial import NAME, PRELOAD
 
 CONNECT_WAIT = 3.0  # seconds an --address has to answer as a gRPC server before we give up
 REACH_WAIT = 15.0  # seconds Ray itself has to connect to an --address that speaks gRPC (4.6 s at load 27)
 _REACH = ("import sys, ray; ray.init(address=sys.argv[1], log_to_driver=False, "
           "include_dashboard=False, logging_level='ERROR'); ray.shutdown()")
+# a local Ray's head processes a sweep has no use for: the dashboard's head (with
+# include_dashboard=False it serves only usage statistics, and Ray waits for it before it starts the
+# raylet), the autoscaler monitor (a fixed-size Ray scales nothing) and the log monitor
+# (log_to_driver=False: nothing reads it)
+UNUSED = ("start_api_server", "start_monitor", "start_log_monitor")
 GCS_WAIT, GCS_RETRIES = "RAY_gcs_server_port_wait_time_s", 4  # Ray's tries (~1 s each) at a head
 _H2_PREFACE = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + b"\x00\x00\x00\x04\x00\x00\x00\x00\x00"
 
@@ -77,6 +83,28 @@ def reach(address: str, wait: float = REACH_WAIT) -> None:
                         "(ray status on the head shows it)")
 
 
+@contextlib.contextmanager
+def lean_start(ray: Any) -> Iterator[bool]:
+    """While a local Ray starts here, its Node starts none of UNUSED (True); where Ray's layout
+    differs, Ray starts as it would (False)."""
+    node = getattr(getattr(getattr(ray, "_private", None), "node", None), "Node", None)
+    saved = {name: vars(node)[name] for name in UNUSED if name in vars(node or object)}
+    if len(saved) != len(UNUSED):
+        yield False
+        return
+    for name in UNUSED:
+        setattr(node, name, _not_started)
+    try:
+        yield True
+    finally:
+        for name, method in saved.items():
+            setattr(node, name, method)
+
+
+def _not_started(*_: object, **__: object) -> None:
+    return None
+
+
 class Cluster:
     """`with Cluster(address, cpus):` Ray started here (or reached at `address`), shut down after;
     `stop_soon()` starts the shutdown in the background (it is mostly waiting on processes)."""
@@ -94,11 +122,14 @@ class Cluster:
         wait = os.environ.get(GCS_WAIT)
         if self.address:
             os.environ[GCS_WAIT] = str(int(GCS_RETRIES))
+        local = {} if self.address else {"num_cpus": self.cpus, "_system_config": {
+            "preload_python_modules": list(PRELOAD)}}
         try:
             # "local": a fresh Ray here, never a cluster some `ray start` left behind on this machine
-            self.ray.init(address=self.address or "local",
-                          num_cpus=None if self.address else self.cpus, log_to_driver=False,
-                          include_dashboard=False, configure_logging=True, logging_level="ERROR")
+            with lean_start(self.ray) if not self.address else contextlib.nullcontext():
+                self.ray.init(address=self.address or "local", log_to_driver=False,
+                              include_dashboard=False, configure_logging=True,
+                              logging_level="ERROR", **local)
         except (ConnectionError, RuntimeError, ValueError) as exc:
             where = f"the Ray cluster at {self.address}" if self.address else "a local Ray"
             raise UserError(f"cannot start or reach {where} ({str(exc).splitlines()[0]}): check "
@@ -196,7 +227,8 @@ def _deliver(ray: Any, ref: Any, run: Run, out: Path,
         return False
     folder = out / run.folder
     meta = {"setting": run.setting, "seed": run.seed, "name": NAME,
-            "command": run.command(folder.as_posix()), "node": result.get("node")}
+            "command": run.command(folder.as_posix()), "node": result.get("node"),
+            "times": result.get("times")}
     write_run(folder, result["files"], meta)
     on_done(run, meta)
     return True

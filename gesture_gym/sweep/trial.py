@@ -5,14 +5,21 @@ files go back to the driver in the result (so a worker on another machine needs 
 from __future__ import annotations
 
 import contextlib
+import importlib
 import io
 import tempfile
+import time
 import traceback
 from pathlib import Path
 from typing import Any
 
 KEEP = (".pt", ".json", "-log.csv", "-curve.png")  # the checkpoint (.ckpt) stays behind
 NAME = "run"  # file stem in each run's folder
+# what a run imports (torch, Gymnasium, pygame for the curve, the app): a local Ray's workers import
+# it as they start, while Ray is still starting; a cluster's worker as its actor starts
+PRELOAD = ("gesture_gym.agents.threads", "gesture_gym.agents.training.run",
+           "gesture_gym.agents.training.callbacks", "gesture_gym.agents.training.command",
+           "gesture_gym.ui.train_view")
 
 
 def _train(job: dict[str, Any], scratch: Path) -> None:
@@ -69,15 +76,20 @@ class Worker:
     """A long-lived Ray actor: one compute thread, the app imported once, one run at a time."""
 
     def __init__(self) -> None:
+        born = time.time()
+        for name in PRELOAD:
+            importlib.import_module(name)
         from gesture_gym.agents.threads import single_thread
-        from gesture_gym.agents.training import run  # noqa: F401 (torch, Gymnasium, the app)
 
         single_thread()
+        self.up = {"worker_born": born, "worker_ready": time.time()}
 
     def run(self, job: dict[str, Any]) -> dict[str, Any]:
         import ray
 
+        start = time.time()
         with tempfile.TemporaryDirectory(prefix="gesture-gym-sweep-") as tmp:
             result = train_run(job, Path(tmp) / "out")
         result["node"] = ray.get_runtime_context().get_node_id()
+        result["times"] = {**self.up, "start": start, "end": time.time()}
         return result
