@@ -49,8 +49,9 @@ def _breakdown(out: Path, runs: list, serial: dict[str, float], t0: float, t1: f
     for i, (born, rs) in enumerate(sorted(workers.items())):
         rs.sort()
         t = rs[0][3]
-        print(f"  worker {i}: process up {born - up1:+.2f} s after Ray's start, imports "
-              f"{t['worker_ready'] - born:.2f} s, first run at {rs[0][0] - t0:.2f} s")
+        print(f"  worker {i}: began importing the app {t['worker_loading'] - up1:+.2f} s after "
+              f"Ray's start returned, its actor started {born - up1:+.2f} s after it, ready "
+              f"{t['worker_ready'] - up1:+.2f} s; first run at {rs[0][0] - t0:.2f} s")
         prev = None
         for start, end, folder, _ in rs:
             gap = "" if prev is None else f", {start - prev:.2f} s after the last"

@@ -7,6 +7,7 @@ import argparse
 import json
 import shutil
 import sys
+import threading
 import time
 from pathlib import Path
 from typing import Any
@@ -151,8 +152,13 @@ def _run(cluster: Any, todo: list, jobs: list, out: Path, kept: int, total: int)
         if not bar.enabled:
             sys.stderr.write(f"run {bar.n}/{total} done: {r.setting or 'default'} seed {r.seed}\n")
 
+    def warm() -> None:  # the summary's matplotlib, imported on the core a finished worker left
+        from gesture_gym.sweep.plot import warm
+
+        threading.Thread(target=warm, name="warm-matplotlib", daemon=True).start()
+
     try:
-        complete = run_all(cluster, todo, jobs, out, on_done)
+        complete = run_all(cluster, todo, jobs, out, on_done, warm)
     finally:
         bar.close()
     for f in failures:

@@ -19,11 +19,18 @@ def curves_by_setting(results: list[RunResult]) -> dict[str, np.ndarray]:
     return {s: np.array([c[: min(map(len, cs))] for c in cs]) for s, cs in by.items()}
 
 
-def save_plot(path: Path, results: list[RunResult], title: str, target: float | None = None) -> None:
-    """Mean curve and +/- one std band per setting; a dashed line at the competence target."""
+def warm() -> None:
+    """Import matplotlib for the figure ahead of the summary (its import is most of the summary's
+    seconds): called on a spare core once the sweep's last runs are under way."""
     import matplotlib
 
     matplotlib.use("Agg")
+    import matplotlib.pyplot
+
+
+def save_plot(path: Path, results: list[RunResult], title: str, target: float | None = None) -> None:
+    """Mean curve and +/- one std band per setting; a dashed line at the competence target."""
+    warm()
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(9, 5.2), dpi=110)

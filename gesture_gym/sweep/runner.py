@@ -182,9 +182,11 @@ def job_of(run: Run, out: Path, env: str, episodes: int | None, eval_episodes: i
 
 
 def run_all(cluster: Cluster, runs: list[Run], jobs: list[dict[str, Any]], out: Path,
-            on_done: Callable[[Run, dict[str, Any]], None]) -> bool:
+            on_done: Callable[[Run, dict[str, Any]], None],
+            on_idle: Callable[[], None] = lambda: None) -> bool:
     """Run `jobs` (one per run) on `cluster`'s workers; write each run's folder under `out` as it
-    finishes and call `on_done(run, info)`. False if interrupted (Ctrl-C) or a run failed."""
+    finishes and call `on_done(run, info)`, and `on_idle()` once, when a worker is first left with
+    nothing to run (a core is free). False if interrupted (Ctrl-C) or a run failed."""
     ray = cluster.ray
     from gesture_gym.sweep.trial import Worker
 
@@ -193,10 +195,15 @@ def run_all(cluster: Cluster, runs: list[Run], jobs: list[dict[str, Any]], out: 
     queue = list(zip(runs, jobs, strict=True))
     pending: dict[Any, tuple[Any, Run]] = {}
 
+    idle: list[Any] = []
+
     def submit(worker: Any) -> None:
         if queue:
             run, job = queue.pop(0)
             pending[worker.run.remote(job)] = (worker, run)
+        elif not idle:
+            idle.append(worker)
+            on_idle()
 
     for w in workers:
         submit(w)

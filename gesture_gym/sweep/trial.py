@@ -17,9 +17,10 @@ KEEP = (".pt", ".json", "-log.csv", "-curve.png")  # the checkpoint (.ckpt) stay
 NAME = "run"  # file stem in each run's folder
 # what a run imports (torch, Gymnasium, pygame for the curve, the app): a local Ray's workers import
 # it as they start, while Ray is still starting; a cluster's worker as its actor starts
-PRELOAD = ("gesture_gym.agents.threads", "gesture_gym.agents.training.run",
+PRELOAD = ("gesture_gym.sweep.trial", "gesture_gym.agents.threads", "gesture_gym.agents.training.run",
            "gesture_gym.agents.training.callbacks", "gesture_gym.agents.training.command",
            "gesture_gym.ui.train_view")
+LOADED = time.time()  # when this process began importing the app (this module comes first)
 
 
 def _train(job: dict[str, Any], scratch: Path) -> None:
@@ -82,7 +83,7 @@ class Worker:
         from gesture_gym.agents.threads import single_thread
 
         single_thread()
-        self.up = {"worker_born": born, "worker_ready": time.time()}
+        self.up = {"worker_loading": LOADED, "worker_born": born, "worker_ready": time.time()}
 
     def run(self, job: dict[str, Any]) -> dict[str, Any]:
         import ray

@@ -81,3 +81,19 @@ def test_a_local_ray_runs_lean_its_workers_import_the_app_first_and_all_of_it_st
     while any(_alive(p) for p in ours) and time.monotonic() < deadline:
         time.sleep(0.1)
     assert not [p for p in ours if _alive(p)], "Ray processes left running after the sweep"
+
+
+def test_on_idle_is_called_once_when_a_worker_is_first_left_without_a_run(tmp_path):
+    pytest.importorskip("ray", reason="the sweep extra is not installed")
+    from gesture_gym.sweep.grid import expand, parse_axes
+    from gesture_gym.sweep.runner import job_of, run_all
+
+    runs = expand("pendulum", parse_axes(["noise=0.1,0.2,0.3"]), [0], 1)
+    jobs = [job_of(r, tmp_path, "pendulum", 1, 1, False) for r in runs]
+    events: list[str] = []
+    with Cluster(None, 2) as cluster:
+        ok = run_all(cluster, runs, jobs, tmp_path, lambda r, info: events.append("done"),
+                     lambda: events.append("idle"))
+    # 3 runs on 2 workers: the first to finish takes the third; the second finds nothing left
+    assert ok and events == ["done", "idle", "done", "done"]
+    assert all((tmp_path / r.folder / "done.json").is_file() for r in runs)
