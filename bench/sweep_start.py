@@ -1,11 +1,12 @@
 """A local sweep's start and stop (#24), before and after, alternated in one run: Ray started here
 until both workers have the app imported (what a sweep waits for before its first run), then Ray's
 stop. "before": Ray's full set of head processes, and each worker importing the app as its actor
-starts; "now": no dashboard head, autoscaler monitor or log monitor, and the workers importing the
-app as their processes start (runner.lean_start, trial.PRELOAD). Nothing is trained. Prints each
-round's seconds and the load average beside them.
+starts; "lean": no dashboard head, autoscaler monitor or log monitor, and the workers importing the
+app as their processes start (runner.lean_start, trial.PRELOAD); "now": lean, and the workers
+started with the raylet, not once the driver has connected (runner.local_config). Nothing is
+trained. Prints each round's seconds and the load average beside them.
 
-    .venv/bin/python bench/sweep_start.py --rounds 3
+    .venv/bin/python bench/sweep_start.py --rounds 4
 """
 
 from __future__ import annotations
@@ -20,9 +21,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from gesture_gym.sweep import runner
 from gesture_gym.sweep.runner import Cluster
-from gesture_gym.sweep.trial import PRELOAD, Worker
+from gesture_gym.sweep.trial import Worker
 
-UNUSED = runner.UNUSED
+UNUSED, CONFIG = runner.UNUSED, runner.local_config
 
 
 def _round(cpus: int) -> tuple[float, float, float]:
@@ -45,9 +46,10 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--cpus", type=int, default=2)
     args = ap.parse_args()
-    for mode in ("before", "now") * args.rounds:
+    for mode in ("before", "lean", "now") * args.rounds:
         runner.UNUSED = () if mode == "before" else UNUSED
-        runner.PRELOAD = () if mode == "before" else PRELOAD
+        config = {"before": CONFIG((), False), "lean": CONFIG(prestart=False), "now": CONFIG()}[mode]
+        runner.local_config = lambda c=config: c  # type: ignore[assignment]
         up, ready, stop = _round(args.cpus)
         print(f"{mode}: Ray up {up:.2f} s, {args.cpus} workers ready to train {ready:.2f} s, "
               f"stop {stop:.2f} s; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores",

@@ -83,6 +83,12 @@ def reach(address: str, wait: float = REACH_WAIT) -> None:
                         "(ray status on the head shows it)")
 
 
+def local_config(preload: tuple[str, ...] = PRELOAD, prestart: bool = True) -> dict[str, Any]:
+    """A local Ray's system config: its workers start with the raylet (not once the driver has
+    connected) and import `preload` as they start, so both overlap the rest of Ray's start."""
+    return {"preload_python_modules": list(preload), "enable_worker_prestart": prestart}
+
+
 @contextlib.contextmanager
 def lean_start(ray: Any) -> Iterator[bool]:
     """While a local Ray starts here, its Node starts none of UNUSED (True); where Ray's layout
@@ -122,8 +128,7 @@ class Cluster:
         wait = os.environ.get(GCS_WAIT)
         if self.address:
             os.environ[GCS_WAIT] = str(int(GCS_RETRIES))
-        local = {} if self.address else {"num_cpus": self.cpus, "_system_config": {
-            "preload_python_modules": list(PRELOAD)}}
+        local = {} if self.address else {"num_cpus": self.cpus, "_system_config": local_config()}
         try:
             # "local": a fresh Ray here, never a cluster some `ray start` left behind on this machine
             with lean_start(self.ray) if not self.address else contextlib.nullcontext():
