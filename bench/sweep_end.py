@@ -1,5 +1,6 @@
 """The end of a sweep (#24), before and after: Ray's stop then the summary (as before), against the
-summary written while Ray stops with the autoscaler and log monitors dropped at the start (now).
+summary written while Ray stops, its autoscaler and log monitors never started (now: the lean
+start, runner.lean_start, which since the third pass also leaves out the dashboard's head).
 Nothing is trained: Ray is started locally, then each way of ending is timed, alternated; the
 summary is of a finished sweep's --out (matplotlib imported beforehand in both, so the figure is the
 smaller of the two savings). Prints each end's seconds and the load average beside it.
@@ -22,6 +23,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from gesture_gym.commands.sweep import _summarise
+from gesture_gym.sweep import runner
 from gesture_gym.sweep.grid import expand, parse_axes
 from gesture_gym.sweep.runner import Cluster
 
@@ -39,7 +41,9 @@ def main() -> None:
             _summarise(args.sweep, runs, spec["env"], spec["episodes"])
 
     summary()
+    unused = runner.UNUSED
     for mode in ("before", "now") * args.rounds:
+        runner.UNUSED = () if mode == "before" else unused  # before: Ray's monitors were started
         cluster = Cluster(None, 2)
         if mode == "before":
             cluster._drop_autoscaler = lambda: None  # type: ignore[method-assign]
