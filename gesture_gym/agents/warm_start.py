@@ -36,6 +36,9 @@ def check_init(path: Path, env_name: str, config: DDPGConfig) -> dict[str, Any]:
     if trained_on != env_name:
         raise UserError(f"--init {path} was trained on {trained_on}, not {env_name}: "
                         f"give a {env_name} policy or --env {trained_on}")
+    if not _hidden(manifest):  # a class clone may be a linear map (or the constant)
+        raise UserError(f"--init {path} is a linear policy (no hidden layers): DDPG cannot start from it; "
+                        "train without --init")
     if _hidden(manifest) != config.hidden:
         sizes = " ".join(str(h) for h in _hidden(manifest))
         raise UserError(f"--init {path} has hidden layers {sizes}: add --hidden {sizes}")

@@ -70,6 +70,7 @@ def test_init_without_a_critic_warms_the_actor_only(tmp_path: Path, capsys) -> N
     (["--init", "SOURCE", "--resume"], "drop --init"),
     (["--init", "SOURCE.json"], "give a policy .pt"),
     (["--init", "NOCRITIC"], "critic file"),
+    (["--init", "LINEAR"], "is a linear policy"),  # a class clone may be one
 ])
 def test_a_bad_init_is_refused_in_one_line_before_anything_moves(
         source: Path, tmp_path: Path, capsys, extra: list[str], says: str) -> None:
@@ -81,6 +82,14 @@ def test_a_bad_init_is_refused_in_one_line_before_anything_moves(
         for suffix in (".pt", ".json"):
             (tmp_path / f"lone{suffix}").write_bytes(source.with_suffix(suffix).read_bytes())
         extra = ["--init", str(tmp_path / "lone.pt")]
+    if "LINEAR" in extra:  # the source's manifest over a linear actor's weights
+        from gesture_gym.agents.networks import Actor
+        from gesture_gym.agents.policy import save_policy
+
+        m = json.loads(source.with_suffix(".json").read_text())
+        m["network"]["hidden"] = []
+        linear = Actor(3, 1, (), [-2.0], [2.0]).state_dict()
+        extra = ["--init", str(save_policy(tmp_path / "linear.pt", linear, m))]
     extra = [str(source.with_suffix(e[6:] or ".pt")) if e.startswith("SOURCE") else
              str(fair) if e == "FAIR" else e for e in extra]
     argv = ["train", *QUICK, "--episodes", "1", "--force", "--out", str(out), *extra]
