@@ -120,8 +120,7 @@ class UntilCompetent(Callback):
         return c
 
     def on_training_start(self, run: Any) -> None:
-        run.trainer.clear_stop()
-        self._t0 = self.clock()
+        self._t0 = self.clock()  # (a stop asked before the thread got here still stops it)
         self._reason = "running"
 
     def on_episode_start(self, run: Any) -> None:
@@ -173,7 +172,9 @@ class CompetenceRun:
     time_left = property(lambda self: self.competence.time_left)
 
     def extend(self, seconds: float) -> None:
+        """Train on: `seconds` more, and the stop the spent budget asked for is lifted."""
         self.competence.extend(seconds)
+        self.trainer.clear_stop()
 
     def check(self) -> Check:
         return self.competence.check(self.trainer)

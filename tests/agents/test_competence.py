@@ -211,3 +211,21 @@ def test_class_training_on_a_thread_trains_on_after_the_budget_and_keeps_the_age
     (kept,) = list_agents()
     assert kept.path == path and kept.competence == "budget"
     assert load_policy(path).env_name == "pendulum"
+
+
+def test_a_class_training_stopped_before_its_thread_starts_stops(data_dir):
+    """R right after T: the stop is asked before the training thread has begun; it must still stop
+    (it used to be lifted as the thread began, and the agent trained on to the end)."""
+    import time as _time
+
+    from gesture_gym.agents.class_run import ClassTraining
+
+    never = Competence(1.0, episodes=1, check_every=1)
+    for _ in range(5):  # the thread may or may not have begun when stop() comes: both must stop
+        ct = ClassTraining("pendulum", budget=600.0, render=False, target=never, hidden=(16, 16),
+                           warmup_steps=0)
+        ct.stop()
+        deadline = _time.monotonic() + 10.0
+        while ct.running and _time.monotonic() < deadline:
+            _time.sleep(0.01)
+        assert not ct.running and ct.outcome.reason == "stopped" and ct.episodes <= 1
