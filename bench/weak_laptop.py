@@ -100,7 +100,8 @@ def _t_in_game(env: str, url: str, out: Path, budget: float) -> float:
     t = m["training"][0] if m["training"] else {}
     reasons = [s["reason"] for s in m["stalls"]]
     print(f"{env}: play (load {_load()}): {_starting(m)}; T: {t.get('episodes')} episodes in "
-          f"{t.get('wall_s')} s of {t.get('budget_s')}, competent {t.get('competent')}; stalls: "
+          f"{t.get('wall_s')} s of {t.get('budget_s')} (its CPU {t.get('cpu_s')} s, the window's other "
+          f"threads {t.get('window_cpu_s')} s), competent {t.get('competent')}; stalls: "
           f"{reasons.count('no frames')} no frames, {reasons.count('tracking slow')} tracking slow; "
           f"tracking fps {m['tracking_fps']}; draw fps {m['draw_fps']}; {_latency(m)}")
     return float(t.get("wall_s", float("nan")))

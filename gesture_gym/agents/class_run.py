@@ -37,6 +37,8 @@ class ClassTraining:
         self.returns: list[float] = []
         self.error: BaseException | None = None
         self.kept: Path | None = None
+        self.cpu_s = 0.0  # the training thread's CPU seconds, all sessions
+        self.process_cpu_s = 0.0  # the whole process's meanwhile (the window's threads besides)
         self._render = render
         self._picture_period = picture_period  # the window's redraw period (it shows no more of them)
         self._picture: np.ndarray | None = None
@@ -49,11 +51,15 @@ class ClassTraining:
         self._thread.start()
 
     def _work(self) -> None:
+        thread, process = time.thread_time(), time.process_time()
         try:
             for stats in self.run.run(on_step=self._on_step if self._render else None):
                 self.returns.append(float(stats.ret))
         except BaseException as exc:  # shown by the window
             self.error = exc
+        finally:
+            self.cpu_s += time.thread_time() - thread
+            self.process_cpu_s += time.process_time() - process
 
     def _on_step(self, trainer: Trainer) -> None:
         now = time.monotonic()

@@ -79,6 +79,8 @@ class WallClock:
         w = self.worker
         if w is None:
             return SourceState(arrivals=self.source is None)
+        if w.paused.is_set():  # a camera reads nothing then: nothing to judge until tracking resumes
+            return SourceState(arrivals=True)
         now = time.monotonic()
         stalled = w.stalled or (w.arrived_at is not None and now - w.arrived_at > STALL_AFTER)
         fps = w.tracking_fps(now)
@@ -125,7 +127,7 @@ class WallClock:
             time.sleep(wait)
 
     def track(self, on: bool) -> None:
-        """Tracking on, or paused (the frames still arrive): the game gives way to training."""
+        """Tracking on, or paused (a camera reads nothing meanwhile): the game gives way to training."""
         w = self.worker
         if w is None or on != w.paused.is_set():
             return

@@ -120,10 +120,11 @@ class TrainingRun:
 
     def record(self) -> dict:
         """This T as the results JSON's machine record keeps it: episodes, wall seconds, budget,
-        whether it became competent."""
+        whether it became competent, the training's CPU seconds and the window's other threads'."""
         ct = self.run
         return {"env": self.env_name, "episodes": ct.episodes, "wall_s": round(ct.run.elapsed, 2),
-                "budget_s": round(ct.run.budget, 2), "competent": ct.competent}
+                "budget_s": round(ct.run.budget, 2), "competent": ct.competent,
+                "cpu_s": round(ct.cpu_s, 2), "window_cpu_s": round(max(0.0, ct.process_cpu_s - ct.cpu_s), 2)}
 
     def stop(self) -> None:
         self.run.stop()  # closes the env without quitting pygame under the window

@@ -39,7 +39,38 @@ def _open_camera(index: int | str, width: int, height: int,
     return cap
 
 
-IDLE_EVERY = 10  # while nobody tracks, a camera hands on one frame in this many (3 a second at 30 fps)
+CATCH_UP = 0.5  # s: after an idle spell, the most a webcam spends taking its queued frames off
+
+
+class Idle:
+    """Set while nobody tracks (T trains): the camera's thread reads nothing until it is cleared."""
+
+    def __init__(self) -> None:
+        self._cond = threading.Condition()
+        self._on = False
+        self.cleared_at = -math.inf  # time.monotonic() when last cleared
+
+    def is_set(self) -> bool:
+        return self._on
+
+    def within(self, seconds: float) -> bool:
+        """Idle now or in the last `seconds` s."""
+        return self._on or time.monotonic() - self.cleared_at < seconds
+
+    def set(self) -> None:
+        with self._cond:
+            self._on = True
+
+    def clear(self) -> None:
+        with self._cond:
+            self._on = False
+            self.cleared_at = time.monotonic()
+            self._cond.notify_all()
+
+    def wait_clear(self, timeout: float) -> bool:
+        """Wait until cleared (or `timeout` s); True if no longer idle."""
+        with self._cond:
+            return self._cond.wait_for(lambda: not self._on, timeout)
 
 
 class CameraSource(_Source):
@@ -80,7 +111,7 @@ class CameraSource(_Source):
         self._latest: Frame | None = None
         self._yielded = -1  # index of the last frame iteration handed out
         self._stop = threading.Event()
-        self.idle = threading.Event()  # set: nobody tracks (T trains): 1 frame in IDLE_EVERY is decoded
+        self.idle = Idle()  # set: nobody tracks (T trains): nothing is read, the CPU goes to the training
         self.t0 = time.monotonic()  # frame times are seconds since this time.monotonic()
         self._thread = threading.Thread(target=self._capture, name=self.name, daemon=True)
         self._thread.start()
@@ -97,9 +128,9 @@ class CameraSource(_Source):
         index = 0
         failed_since: float | None = None
         while not self._stop.is_set():
-            if self.idle.is_set() and index % IDLE_EVERY and self._cap.grab():
-                index += 1  # taken off the stream, not converted nor handed on: the CPU (and the
-                continue  # GIL) go to the training
+            if self.idle.is_set():
+                self._idle()
+                continue
             ok, bgr = self._cap.read()
             t = time.monotonic() - self.t0
             if not ok or bgr is None:
@@ -117,6 +148,31 @@ class CameraSource(_Source):
             with self._cond:
                 self._latest = frame
                 self._cond.notify_all()
+
+    def _idle(self) -> None:
+        """Nobody tracks: read nothing until wanted again. A stream is closed meanwhile and opened
+        afresh after (no backlog of frames sent in between); a webcam's queued frames are dropped."""
+        if self.url:
+            with contextlib.suppress(Exception):
+                self._cap.release()
+            self._cap = _ClosedCapture()
+        while not self._stop.is_set() and not self.idle.wait_clear(0.5):
+            pass
+        if self._stop.is_set():
+            return
+        if self.url:
+            self._cap = _open_camera(self.index, 0, 0, self.timeout) or _ClosedCapture()
+        else:
+            self._catch_up()
+
+    def _catch_up(self) -> None:
+        """Take the frames a webcam queued while idle off it, until one has to be waited for, so the
+        next frame read is a live one."""
+        deadline = time.monotonic() + CATCH_UP
+        while not self._stop.is_set() and time.monotonic() < deadline:
+            start = time.monotonic()
+            if not self._cap.grab() or time.monotonic() - start >= 0.5 / self.fps:
+                return
 
     def _reopen(self) -> None:
         """Reopen an ended network stream (on the capture thread; tried again `reconnect` s later
@@ -148,6 +204,8 @@ class CameraSource(_Source):
             if frame is None:
                 if self._stop.is_set():
                     return
+                if self.idle.within(self.timeout):
+                    continue  # nothing was read while idle: no frame then is not a stall
                 raise CameraStalled(f"{self.name} sent no frame for {self.timeout:g} s")
             self._yielded = frame.index
             yield frame

@@ -5,7 +5,7 @@ the video clock: `for frame, hand_frame in worker`), or only the newest (the wal
 with `fresh` set when one is ready). Newest-only, a reader thread takes the source's frames as they
 come and the worker tracks the newest of them when it is free: a slow tracker tracks fewer frames,
 while the frames still arrive (`arrived_at`), so a late tracker is not taken for a dead camera.
-`paused` stops tracking (the frames still arrive). MediaPipe and OpenCV release the GIL, so
+`paused` stops tracking, and a camera stops reading (its `idle`). MediaPipe and OpenCV release the GIL, so
 tracking overlaps the main thread's stepping and drawing.
 """
 
@@ -48,7 +48,7 @@ class TrackingWorker(threading.Thread):
         self.dropped = 0  # clip frames that came late to the reader (decoding behind the clip's pace)
         self.stop = threading.Event()
         self.fresh = threading.Event()  # set when a new result is ready (wakes the main loop)
-        self.paused = threading.Event()  # newest-only: set, nothing is tracked (frames still arrive)
+        self.paused = threading.Event()  # newest-only: set, nothing is tracked (nor read, from a camera)
         self.results: queue.Queue = queue.Queue(maxsize=ahead)
         self.arrived: Frame | None = None  # newest-only: the newest frame from the source
         self.arrived_at: float | None = None  # its time.monotonic() on arriving
@@ -114,12 +114,18 @@ class TrackingWorker(threading.Thread):
             self._arrival.set()
 
     def pause(self, on: bool) -> None:
-        """Tracking paused (T trains) or resumed; a camera hands on few frames while paused."""
+        """Tracking paused (T trains) or resumed; a camera reads nothing while paused, so on resuming
+        the frame from before is dropped and the stall clock starts afresh."""
         idle = getattr(self.source, "idle", None)
         if on:
             self.paused.set()
         else:
-            self.resumed_at = time.monotonic()  # the tracking rate counts afresh from here
+            now = time.monotonic()
+            self.resumed_at = now  # the tracking rate counts afresh from here
+            if idle is not None:
+                with self.lock:
+                    self.arrived = None  # taken before the pause: never tracked now
+                    self.arrived_at = now if self.arrived_at is not None else None
             self.paused.clear()
         if idle is not None:
             (idle.set if on else idle.clear)()

@@ -17,6 +17,7 @@ from gesture_gym.vision.model import load_model
 from gesture_gym.vision.tracker import HandTracker
 from tests.faults import SlowTracker, StallingCamera
 from tests.game_kit import options
+from tests.mjpeg import MjpegServer
 from tests.tracks import clip_path
 
 
@@ -81,3 +82,43 @@ def test_slow_tracking_while_frames_come_says_so_and_the_round_goes_on(media, mo
 def _quit():
     yield
     pygame.quit()
+
+
+def test_while_t_trains_a_phone_stream_is_not_read_and_the_round_after_is_live(
+        media, model_path, tmp_path) -> None:
+    """T on a phone's stream: once the agent learns the camera reads nothing (the server writes no
+    frames to it), nothing is taken for a stalled camera, and after T the frames flow again."""
+    server = MjpegServer(clip_path("one_hand_roll.mp4")).start()
+    marks: dict[str, float] = {}
+    served: dict[str, int] = {}
+
+    def hook(app, now: float) -> None:
+        runs = app.trainings
+        if runs and "t" not in marks and now > 1.5:
+            marks["t"] = now
+        if "t" in marks and "during" not in served and now >= marks["t"] + 1.0 and not runs[0].run.ended:
+            served["during"], marks["during"] = server.served, now
+        if runs and runs[0].run.ended and "ended" not in marks:
+            marks["ended"] = now
+            served["ended"] = server.served
+        if "ended" in marks and now >= marks["ended"] + 3.0 and "quit" not in marks:
+            marks["quit"] = now
+            served["after"] = server.served
+            pygame.event.post(pygame.event.Event(pygame.QUIT))
+
+    try:
+        report = run_live(LiveOptions(
+            game=options(env="pendulum", mode="versus", rounds=1, round_seconds=30.0, countdown=0.0),
+            camera=server.url, headless=True, seconds=240.0, model=str(model_path), press=("t@1",),
+            scoreboard=str(tmp_path / "s.sqlite3")), hook=hook)
+    finally:
+        server.stop()
+    assert "quit" in marks, marks  # T ended and the game went on for 3 s
+    (t,) = report["machine"]["training"]
+    assert t["competent"], t
+    assert 0 < t["cpu_s"] <= t["wall_s"] * 1.05 and t["window_cpu_s"] >= 0  # one thread, a CPU at most
+    if "during" in served:  # T took over a second: the stream was closed meanwhile
+        assert served["ended"] - served["during"] <= 3  # a frame or two in flight, then none
+    assert served["after"] - served["ended"] >= 20  # the stream opened afresh: 30 a second again
+    assert not [s for s in report["machine"]["stalls"] if s["reason"] == "no frames"]
+    assert "stalled" not in [e for _, e in report["log"]]

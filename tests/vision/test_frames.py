@@ -353,3 +353,53 @@ def test_a_pass_stopped_early_by_the_reader_is_not_partial(tmp_path: Path) -> No
             break
     source.close()
     assert source.frames_read is None and not source.partial
+
+
+class BufferingCamera(ClipCamera):
+    """A webcam's driver: while nobody reads, up to `buffers` frames wait in its queue; a grab
+    takes a queued frame at once, else waits for the next one."""
+
+    def __init__(self, clip: Path, buffers: int = 4) -> None:
+        super().__init__(clip, fps=30.0)
+        self.buffers, self.last = buffers, time.monotonic()
+        self.grabs: list[float] = []  # how long each grab waited
+
+    def _queued(self) -> int:
+        return min(self.buffers, int((time.monotonic() - self.last) / self.period))
+
+    def grab(self) -> bool:
+        start, queued = time.monotonic(), self._queued()
+        if queued:  # one taken; the driver dropped what did not fit its buffers
+            self.last = start - (queued - 1) * self.period
+        else:
+            time.sleep(self.period)
+            self.last = time.monotonic()
+        self.grabs.append(time.monotonic() - start)
+        return True
+
+    def read(self) -> tuple[bool, np.ndarray | None]:
+        ok, bgr = super().read()
+        self.last = time.monotonic()
+        return ok, bgr
+
+
+def test_an_idle_webcam_reads_nothing_then_drops_what_it_queued(
+        media: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """While T trains a webcam is not read; wanted again, the frames its driver queued meanwhile
+    are taken off (not handed on) until one has to be waited for: the next frame is live."""
+    cam = BufferingCamera(media / "one_hand_sweep.mp4")
+    use_camera(monkeypatch, {0: cam})
+    with CameraSource(0, timeout=0.5) as src:
+        time.sleep(0.3)
+        src.idle.set()
+        time.sleep(0.2)
+        before, reads = src.latest().index, cam.left
+        time.sleep(0.8)
+        assert src.latest().index == before and cam.left == reads  # nothing read while idle
+        src.idle.clear()
+        time.sleep(0.3)
+        fresh = src.latest().index
+    waits = cam.grabs
+    assert len(waits) == cam.buffers + 1  # the four queued, then one that had to be waited for
+    assert all(w < 0.01 for w in waits[:-1]) and waits[-1] >= 0.5 * cam.period
+    assert fresh >= before + 3  # reading goes on at the camera's pace

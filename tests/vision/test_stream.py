@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import itertools
 import socket
+import threading
 import time
 from pathlib import Path
 
@@ -86,32 +87,59 @@ def test_record_takes_a_stream_url(server: MjpegServer, tmp_path: Path, capsys) 
     assert main(["record", "--camera", "phone", "--out", str(tmp_path / "x.mp4")]) == 2
 
 
-def test_an_idle_stream_is_drained_but_hands_on_one_frame_in_ten(server: MjpegServer) -> None:
-    """While T trains nobody tracks: the camera still takes every frame off the stream (it stays
-    fresh) but converts and hands on only one in IDLE_EVERY, so the training gets the CPU."""
-    from gesture_gym.vision.camera import IDLE_EVERY
+def _handed_on(src: CameraSource, seconds: float) -> list[int]:
+    seen, end = [], time.monotonic() + seconds
+    while time.monotonic() < end:
+        frame = src.latest()
+        if frame is not None and (not seen or frame.index != seen[-1]):
+            seen.append(frame.index)
+        time.sleep(0.005)
+    return seen
 
-    def handed_on(src: CameraSource, seconds: float) -> list[int]:
-        seen, end = [], time.monotonic() + seconds
-        while time.monotonic() < end:
-            frame = src.latest()
-            if frame is not None and (not seen or frame.index != seen[-1]):
-                seen.append(frame.index)
-            time.sleep(0.005)
-        return seen
 
+def test_an_idle_stream_is_closed_and_opened_afresh_after(server: MjpegServer) -> None:
+    """While T trains nobody tracks: the camera reads nothing (the stream is closed, so nothing
+    is decoded and no backlog builds up) and, wanted again, opens the stream afresh."""
     with CameraSource(server.url) as src:
-        busy = handed_on(src, 1.0)
+        busy = _handed_on(src, 1.0)
         src.idle.set()
-        time.sleep(0.3)
-        idle = handed_on(src, 2.0)
+        time.sleep(0.6)
+        served = server.served
+        idle = _handed_on(src, 1.5)
+        assert server.served - served <= 2  # the server writes into a closed connection no more
         src.idle.clear()
-        back = handed_on(src, 1.0)
+        back = _handed_on(src, 1.0)
     assert len(busy) >= 10 and len(back) >= 10  # the clip's 30 fps (a loaded machine: 10 or more)
-    assert 1 <= len(idle) <= len(busy) * 2 / IDLE_EVERY + 2  # about 3 a second of 30
-    assert all(i % IDLE_EVERY == 0 for i in idle[1:])
-    assert idle[-1] - idle[0] >= 20  # drained while idle: the stream's 30 a second taken off it
-    assert back[-1] - idle[-1] < 60  # and fresh after: no backlog of old frames to read through
+    assert len(idle) <= 1  # nothing read: at most the frame in hand when it went idle
+    assert len(set(back) - set(idle)) >= 10  # fresh frames again
+
+
+@pytest.mark.parametrize("idle_for", [1.2, 1.0])  # 1.2 s: a wait for a frame ends as it is cleared
+def test_an_idle_camera_is_not_a_stalled_one(server: MjpegServer, idle_for: float) -> None:
+    """Iterating an idle camera waits (no CameraStalled for the frames it does not read), also
+    in the moment it is wanted again."""
+    errors: list[BaseException] = []
+    got: list[int] = []
+
+    with CameraSource(server.url, timeout=0.4) as src:
+        def consume() -> None:
+            try:
+                for frame in src:
+                    got.append(frame.index)
+            except CameraStalled as exc:
+                errors.append(exc)
+
+        src.idle.set()
+        time.sleep(0.2)
+        reader = threading.Thread(target=consume, daemon=True)
+        reader.start()
+        time.sleep(idle_for)  # its timeouts, three of them with 1.2 s
+        before = len(got)
+        src.idle.clear()
+        time.sleep(1.0)
+        after = len(got)
+    reader.join(timeout=2.0)
+    assert not errors and before <= 1 and after >= before + 10
 
 
 def test_pausing_the_tracking_makes_the_camera_idle(server: MjpegServer) -> None:
@@ -121,5 +149,8 @@ def test_pausing_the_tracking_makes_the_camera_idle(server: MjpegServer) -> None
         worker = TrackingWorker(src, tracker=None)  # not started: pausing is the worker's bookkeeping
         worker.pause(True)
         assert worker.paused.is_set() and src.idle.is_set()
+        worker.arrived, worker.arrived_at = "a frame from before", time.monotonic() - 30.0
         worker.pause(False)
         assert not worker.paused.is_set() and not src.idle.is_set() and worker.resumed_at is not None
+        assert worker.arrived is None  # taken before the pause: never tracked after it
+        assert time.monotonic() - worker.arrived_at < 1.0  # the stall clock starts afresh
