@@ -19,7 +19,8 @@ from gesture_gym.errors import UserError
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("clone", help="train 'the class': an agent that plays as the class's hands did",
                        description="Behaviour cloning: a network learns the humans' observation -> action "
-                       "pairs of a dataset (from `play/replay --dataset NAME`), checked on held-out "
+                       "pairs of a dataset (from `play/replay --dataset NAME`), the network and its "
+                       "epochs chosen by cross-validation over players, checked on held-out players' "
                        "episodes, and is kept as an agent (`eval --list`, `play --policy NAME`).")
     p.add_argument("--dataset", required=True, metavar="NAME", help="the dataset of the class's play")
     p.add_argument("--env", required=True, help=f"the dataset's env: one of {', '.join(ENVS)}")
@@ -29,7 +30,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--best", type=number(0, 1, lo_open=True), default=1.0, metavar="SHARE",
                    help="learn only from this share of the training episodes, best returns first "
                         "(default 1: all)")
-    p.add_argument("--max-epochs", type=integer(1, 100000), default=400, help="at most (default 400)")
+    p.add_argument("--max-epochs", type=integer(1, 100000), default=400,
+                   help="epochs at most; cross-validation picks how many (default 400)")
     p.add_argument("--episodes", type=integer(1, 10000), default=100,
                    help="evaluation episodes, seeds 1000.. as for every agent (default 100)")
     p.set_defaults(run=run)
@@ -74,10 +76,11 @@ def run(args: argparse.Namespace) -> int:
     obs = [np.asarray(e.observations[:-1], np.float32) for e, _ in eps]
     actions = [np.asarray(e.actions, np.float32).reshape(len(e.actions), -1) for e, _ in eps]
     returns = [float(np.sum(e.rewards)) for e, _ in eps]
+    players = [str(meta.get("player", "")) for _, meta in eps]
     space = ds.action_space
     config = CloneConfig(seed=args.seed, best_share=args.best, max_epochs=args.max_epochs)
     t0 = time.monotonic()
-    result = fit(obs, actions, returns, space.low, space.high, config)
+    result = fit(obs, actions, returns, space.low, space.high, config, players)
     wall = time.monotonic() - t0
     manifest = _manifest(spec, space, config, result, obs, wall)
     policy = Policy(result.actor, manifest)
@@ -89,6 +92,8 @@ def run(args: argparse.Namespace) -> int:
                   "trained_on": result.used_episodes, "held_out_mse": round(result.held_out_mse, 6),
                   "constant_action_mse": round(result.baseline_mse, 6),
                   "validation_mse": round(result.validation_mse, 6),
+                  "constant_validation_mse": round(result.constant_validation_mse, 6),
+                  "held_out_players": sorted({players[i] for i in result.split.held_out}),
                   "error_units": "mean squared error of the action in units of half its range",
                   "on_the_humans_starts": beside},
         "command": "gesture-gym " + shlex.join(sys.argv[1:]) if sys.argv[1:] else "gesture-gym clone",
@@ -108,21 +113,36 @@ def _manifest(spec, space, config, result, obs, wall: float) -> dict:
         "env": {"name": spec.name, "id": spec.env_id, "kwargs": dict(spec.kwargs)},
         "observation_dim": int(obs[0].shape[1]), "action_low": space.low.tolist(),
         "action_high": space.high.tolist(),
-        "network": {"hidden": list(config.hidden), "activation": "relu",
+        "network": {"hidden": list(result.hidden), "activation": "relu",
                     "output": "tanh * action_scale + action_offset"},
-        "hyperparameters": {k: getattr(config, k) for k in config.__dataclass_fields__},
+        "hyperparameters": {k: _plain(getattr(config, k)) for k in config.__dataclass_fields__},
         "training": {"seed": config.seed, "episodes": len(result.used_episodes),
                      "steps": int(sum(len(obs[i]) for i in result.used_episodes)), "epochs": result.epochs,
-                     "best_epoch": result.best_epoch, "wall_seconds": round(wall, 3)},
+                     "model": _model_name(result.hidden), "folds": result.folds,
+                     "cross_validation": {k: [round(v, 6) for v in vs]
+                                          for k, vs in result.cross_validation.items()},
+                     "wall_seconds": round(wall, 3)},
         "versions": versions(),
     }
+
+
+def _plain(value):
+    """A config value as JSON keeps it: tuples (of tuples) as lists."""
+    return [_plain(v) for v in value] if isinstance(value, tuple) else value
+
+
+def _model_name(hidden: tuple[int, ...]) -> str:
+    return f"MLP {'-'.join(map(str, hidden))}" if hidden else "linear"
 
 
 def _say(args, result, beside: dict, evaluation, space, path: Path) -> None:
     say = sys.stdout.write
     half = float(np.mean((space.high - space.low) / 2))
+    chosen = (f"{_model_name(result.hidden)}, {result.epochs} epochs" if result.epochs else
+              "the constant (no network beat it)")
     say(f"clone of {args.dataset!r}: {len(result.used_episodes)} episodes learnt, "
-        f"{len(result.split.held_out)} held out; best of {result.epochs} epochs: {result.best_epoch}\n")
+        f"{len(result.split.held_out)} held out (whole players); chosen by {result.folds}-fold grouped "
+        f"cross-validation: {chosen}\n")
     say(f"held-out action error: RMSE {np.sqrt(result.held_out_mse) * half:.3f} (a constant action: "
         f"{np.sqrt(result.baseline_mse) * half:.3f}); MSE in half-ranges {result.held_out_mse:.4f} "
         f"(constant: {result.baseline_mse:.4f})\n")

@@ -13,7 +13,7 @@ import pytest
 
 pytest.importorskip("minari", reason="datasets need Minari: pip install -e '.[dev]'")
 
-from gesture_gym.agents.clone import CloneConfig, best_episodes, fit, split_episodes
+from gesture_gym.agents.clone import CloneConfig, best_episodes, fit, fold_rows, split_episodes
 from gesture_gym.cli import main
 
 ASSETS = Path(__file__).resolve().parents[2] / "assets"
@@ -30,6 +30,30 @@ def test_a_split_holds_whole_episodes_out_and_keeps_some_to_learn_from():
         split_episodes(1, 0.25, 0)
 
 
+def test_a_split_holds_whole_players_out_each_once_before_any_twice():
+    players = ["ann"] * 6 + ["bob"] * 3 + ["cy"] * 3  # the shipped clips: one clip replayed from 3 seeds each
+    held = []
+    for seed in range(3):
+        s = split_episodes(len(players), 0.25, seed, players)
+        names = {players[i] for i in s.held_out}
+        assert len(names) == 1 and not names & {players[i] for i in s.train}
+        held.append(names.pop())
+    assert sorted(held) == ["ann", "bob", "cy"]
+    # one player only: single episodes are held out, as without players
+    assert len(split_episodes(4, 0.25, 0, ["ann"] * 4).held_out) == 1
+
+
+def test_validation_folds_keep_a_players_episodes_together():
+    players = ["a", "a", "b", "b", "c", "c", "d"]
+    folds = fold_rows(list(range(7)), [10] * 7, players, 5, np.random.default_rng(0))
+    assert len(folds) == 4 and sorted(np.concatenate(folds).tolist()) == list(range(70))
+    for rows in folds:
+        assert {players[r // 10] for r in rows}.isdisjoint({players[r // 10] for f in folds if f is not rows
+                                                            for r in f})
+    one = fold_rows([3], [10] * 4, None, 5, np.random.default_rng(0))  # one episode: consecutive blocks
+    assert [f.tolist() for f in one] == [[0, 1], [2, 3], [4, 5], [6, 7], [8, 9]]
+
+
 def test_the_best_share_keeps_the_best_returns():
     assert best_episodes([-5.0, -1.0, -9.0, -2.0], [0, 1, 2, 3], 0.5) == [1, 3]
     assert best_episodes([-5.0, -1.0, -9.0, -2.0], [0, 2], 0.1) == [0]
@@ -42,33 +66,73 @@ def _episodes(rule, n=8, steps=120, seed=0):
     return obs, [rule(o, rng).astype(np.float32) for o in obs]
 
 
+def _fit(obs, acts, groups=None, **kw):
+    return fit(obs, acts, [0.0] * len(obs), np.array([-2.0]), np.array([2.0]), CloneConfig(**kw), groups)
+
+
 def test_a_rule_of_the_observation_is_learnt_far_better_than_a_constant():
     obs, acts = _episodes(lambda o, _: np.clip(1.5 * o[:, :1] - o[:, 2:3], -2, 2))
-    r = fit(obs, acts, [0.0] * len(obs), np.array([-2.0]), np.array([2.0]), CloneConfig(max_epochs=150))
+    r = _fit(obs, acts, max_epochs=150)
     assert r.held_out_mse < 0.1 * r.baseline_mse
-    assert 1 <= r.best_epoch <= r.epochs <= 150 and sorted(r.used_episodes) == r.split.train
+    assert 1 <= r.epochs <= 150 and sorted(r.used_episodes) == r.split.train
+    assert r.validation_mse < 0.1 * r.constant_validation_mse and set(r.cross_validation) == {
+        "linear", "16", "64-64", "epochs"}
+
+
+def test_a_curved_rule_takes_a_hidden_layer():
+    r = _fit(*_episodes(lambda o, _: np.clip(3 * o[:, :1] ** 2 - 1, -2, 2)))
+    assert r.hidden != () and r.held_out_mse < 0.2 * r.baseline_mse
+    linear = r.cross_validation["linear"]
+    assert min(linear) > 0.9 * linear[0]  # a straight line cannot follow it: the linear map gains nothing
 
 
 def test_actions_the_observation_does_not_tell_are_not_learnt():
     obs, acts = _episodes(lambda o, rng: rng.uniform(-2, 2, (len(o), 1)))
-    r = fit(obs, acts, [0.0] * len(obs), np.array([-2.0]), np.array([2.0]), CloneConfig(max_epochs=150))
-    assert r.held_out_mse > 0.9 * r.baseline_mse  # early stopping keeps it near the constant, no better
-    assert r.best_epoch < r.epochs  # it stopped early
+    r = _fit(obs, acts, max_epochs=150)
+    assert r.epochs == 0  # no network beat the constant in cross-validation: it is the constant
+    assert r.held_out_mse == pytest.approx(r.baseline_mse, rel=1e-3)
 
 
 def test_where_the_observation_tells_nothing_the_clone_is_no_worse_than_the_constant():
     # hands that did not watch the env: actions around a mean of their own, whatever the state
     for seed in range(3):
         obs, acts = _episodes(lambda o, rng: 0.8 + 0.4 * rng.standard_normal((len(o), 1)), seed=seed)
-        r = fit(obs, acts, [0.0] * len(obs), np.array([-2.0]), np.array([2.0]),
-                CloneConfig(max_epochs=60, seed=seed))
+        r = _fit(obs, acts, max_epochs=60, seed=seed)
         assert r.held_out_mse <= 1.02 * r.baseline_mse, (seed, r.held_out_mse, r.baseline_mse)
+
+
+def _twins(seed: int):
+    """Six players whose actions the state does not tell, each replayed three times over nearly the same
+    states (as the shipped clips are from env seeds 0 and 200): a player's episodes are near copies."""
+    rng = np.random.default_rng(seed)
+    obs, acts, players = [], [], []
+    for p in range(6):
+        o = rng.uniform(-1, 1, (40, 3)).astype(np.float32)
+        a = np.clip(rng.normal(0, 0.5) + 0.5 * rng.standard_normal((40, 1)), -2, 2).astype(np.float32)
+        for _ in range(3):
+            obs.append(o + rng.normal(0, 0.01, o.shape).astype(np.float32))
+            acts.append(a)
+            players.append(f"p{p}")
+    return obs, acts, players
+
+
+def test_copies_of_a_players_episodes_do_not_fool_the_choice_when_players_are_grouped():
+    for seed in range(2):
+        obs, acts, players = _twins(seed)
+        alone = _fit(obs, acts, None, seed=seed)  # episodes as if each were another player's
+        # the copies on both sides of every fold: the big net memorises them, and looks better than the
+        # constant on held-out episodes whose copies it learnt from
+        assert alone.hidden == (64, 64) and alone.validation_mse < 0.75 * alone.constant_validation_mse
+        assert alone.held_out_mse < 0.75 * alone.baseline_mse
+        r = _fit(obs, acts, players, seed=seed)
+        assert {players[i] for i in r.split.held_out}.isdisjoint({players[i] for i in r.split.train})
+        assert r.epochs == 0 and r.held_out_mse == pytest.approx(r.baseline_mse, rel=1e-4)
 
 
 def test_a_rule_of_an_observation_on_a_large_scale_is_learnt_and_the_kept_net_takes_raw_observations():
     obs, acts = _episodes(lambda o, _: np.clip(1.5 * o[:, :1] - o[:, 2:3], -2, 2))
     big = [o * np.array([1.0, 1.0, 50.0], np.float32) for o in obs]  # a velocity in tens, beside cos/sin
-    r = fit(big, acts, [0.0] * len(obs), np.array([-2.0]), np.array([2.0]), CloneConfig(max_epochs=150))
+    r = _fit(big, acts, max_epochs=150)
     assert r.held_out_mse < 0.1 * r.baseline_mse
     import torch
 
