@@ -1,22 +1,26 @@
 """Calibration and fairness of the ratings (#27): simulated students against the ladder and the
 delay-trained agents on Pendulum, each match a real versus round of the game (Match, Turn, limits).
 
-    .venv/bin/python bench/ratings.py [--matches 1200] [--warmup 300] [--fair-rounds 40] [--seed 1]
-                                      [--log MATCHES.json] [--prior policies/ladder/pendulum-ratings.json]
+    .venv/bin/python bench/ratings.py [--matches 3000] [--warmup 600] [--matched 0.5] [--nearest 1]
+                                      [--fair-rounds 200] [--seed 1] [--log MATCHES.json]
+                                      [--prior policies/ladder/pendulum-ratings.json]
     .venv/bin/python bench/ratings.py --replay MATCHES.json [--model pl|bt|tm] [--beta B] [--warmup 300]
 
 Students: gesture_gym.agents.simulated at reaction delays 0-300 ms (every 50 ms), each with a steady
 and a shaky hand (motor noise 0.15 and 0.3 of the full torque). Agents: ladder levels 1-5, each
 also handicapped to see 100, 200 and 300 ms late, and every shipped policy trained under a delay
 (policies/pendulum-fair at 50 ms, pendulum-delayMS, and their runs' snapshots: graded strengths),
-each at its own delay. Each match
-pairs a random student with a random agent; the model's predicted chance that the student wins is
-written down before the round, then both are rated on its outcome (openskill, as the game rates).
+each at its own delay. Each match is a random student against a random agent or, after the
+warm-up, in a --matched share of the matches the agent predicted nearest an even match for that
+student (as a class's L plays them: the ratings measured where the rule picks, not only on foregone
+matches; --nearest K picks one of the K nearest instead); the model's predicted chance that the
+student wins is written down before the round, then both are rated on its outcome (openskill, as
+the game rates).
 
 Calibration: the predicted chance against the observed win fraction, in bins of 10 points, over all
 matches and over those after the first --warmup (the ratings settled). Fairness: for the steady
 student at 100, 200 and 300 ms, the agent matched by the game's rule (predicted nearest 50 %) and
-the master (level 5) each play --fair-rounds new rounds against it.
+the master (level 5) each play --fair-rounds new rounds against it, with 95 % Wilson intervals.
 """
 
 from __future__ import annotations
@@ -95,20 +99,84 @@ def student_id(ms: float, noise: float) -> Competitor:
     return Competitor(f"player:{name}", name, "player")
 
 
+def rate(ratings: dict[str, Rating], me: Competitor, them: Competitor, seen: float) -> float:
+    """Rate one match of `me` (the student) and `them` in `ratings`, in place; the chance that `me`
+    wins as predicted before it."""
+    mine = ratings.get(me.id) or Rating(ENV, me.id, me.label, me.kind)
+    theirs = ratings.get(them.id) or Rating(ENV, them.id, them.label, them.kind)
+    chance = win_chance(mine, theirs)
+    rank = (0, 0) if seen == 0.5 else (0, 1) if seen else (1, 0)
+    match = RatedMatch(ENV, "versus", ((me,), (them,)), rank)
+    for r in updated(match, {mine.id: mine, theirs.id: theirs}, 0.0):
+        ratings[r.id] = r
+    return chance
+
+
 def predicted(log: list[tuple[Competitor, Competitor, float]]
               ) -> tuple[list[tuple[float, float]], dict[str, Rating]]:
     """Each match's predicted chance that the student wins (written before it is rated) beside the
     outcome, rating the matches in order from nothing; and the ratings at the end."""
     ratings: dict[str, Rating] = {}
-    rows = []
-    for me, them, seen in log:
-        mine = ratings.get(me.id) or Rating(ENV, me.id, me.label, me.kind)
-        theirs = ratings.get(them.id) or Rating(ENV, them.id, them.label, them.kind)
-        rows.append((win_chance(mine, theirs), seen))
-        rank = (0, 0) if seen == 0.5 else (0, 1) if seen else (1, 0)
-        for r in updated(RatedMatch(ENV, "versus", ((me,), (them,)), rank), ratings, 0.0):
-            ratings[r.id] = r
-    return rows, ratings
+    return [(rate(ratings, me, them, seen), seen) for me, them, seen in log], ratings
+
+
+def season(students: dict, pool: dict, args: argparse.Namespace
+           ) -> tuple[list[tuple[Competitor, Competitor, float]], list[tuple[float, float]], dict[str, Rating]]:
+    """--matches matches, rated as they are played: a random student each, against a random agent or,
+    after the warm-up, in a --matched share of them the agent predicted nearest an even match for it
+    (the game's L), or one of the --nearest K nearest. The log, the (prediction, outcome) rows, the
+    ratings."""
+    rng = np.random.default_rng(args.seed)
+    keys, names = list(students), list(pool)
+    by_id = {c.id: name for name, (c, _) in pool.items()}
+    ratings: dict[str, Rating] = {}
+    log, rows = [], []
+    for n in range(args.matches):
+        ms, nz = keys[rng.integers(len(keys))]
+        name = names[rng.integers(len(names))]
+        me = student_id(ms, nz)
+        if n >= args.warmup and args.matched and rng.random() < args.matched and me.id in ratings:
+            near = sorted((abs(win_chance(ratings[i], ratings[me.id]) - 0.5), i) for i in by_id if i in ratings)
+            near = near[:args.nearest]  # one: the game's own pick (no draw, so --nearest 1 replays it)
+            name = by_id[near[rng.integers(len(near)) if len(near) > 1 else 0][1]] if near else name
+        seen = play(students[(ms, nz)], pool[name][1], 10_000 + n)
+        log.append((me, pool[name][0], seen))
+        rows.append((rate(ratings, me, pool[name][0], seen), seen))
+    return log, rows, ratings
+
+
+def wilson(wins: float, n: int, z: float = 1.96) -> tuple[float, float]:
+    """The 95 % Wilson score interval of a win fraction over `n` rounds (draws count a half)."""
+    p = wins / n
+    mid, half = (p + z * z / (2 * n)), z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    return (mid - half) / (1 + z * z / n), (mid + half) / (1 + z * z / n)
+
+
+def fairness(students: dict, pool: dict, ratings: dict[str, Rating], rounds: int) -> None:
+    """For the steady student at FAIR_DELAYS, the agent the game's rule matches (among the levels,
+    their handicaps and the delay-trained agents) and the master each play `rounds` new rounds."""
+    print(f"\nfairness: {rounds} new rounds each (seeds from 50000); 95 % Wilson intervals")
+    print("| student | matched agent | predicted it wins | it won (95 % interval) | the master won "
+          "(95 % interval) | 35-65 % / > 90 % |\n|---|---|---|---|---|---|")
+    agent_ratings = {c.id: key for key, (c, _) in pool.items() if c.id in ratings}
+    master_act = pool["level 5"][1]  # the master as the ladder ships it, seeing at once
+    for ms in FAIR_DELAYS:
+        me = student_id(ms, NOISES[0])
+        found = nearest_even(ratings[me.id], [ratings[i] for i in agent_ratings]) if me.id in ratings else None
+        if found is None:
+            print(f"| {me.label} | not rated: play more --matches | | | | |")
+            continue
+        chosen, chance = found
+        name = agent_ratings[chosen.id]
+        student = students[(ms, NOISES[0])]
+        won = sum(1 - play(student, pool[name][1], 50_000 + k) for k in range(rounds))
+        master = sum(1 - play(student, master_act, 50_000 + k) for k in range(rounds))
+        (lo, hi), (mlo, mhi) = wilson(won, rounds), wilson(master, rounds)
+        sure = "met" if lo >= 0.35 and hi <= 0.65 else "in range, interval not inside" \
+            if 0.35 <= won / rounds <= 0.65 else "NOT met"
+        print(f"| {me.label} | {name} | {100 * chance:.0f} % | {100 * won / rounds:.1f} % ({100 * lo:.0f}-"
+              f"{100 * hi:.0f} %) | {100 * master / rounds:.1f} % ({100 * mlo:.0f}-{100 * mhi:.0f} %) | "
+              f"{sure} / {'met' if mlo > 0.9 else 'NOT met'} |")
 
 
 def calibration(rows: list[tuple[float, float]], title: str) -> bool:
@@ -148,11 +216,23 @@ def replay(args: argparse.Namespace) -> None:
     calibration(rated[args.warmup:], f"calibration, after the first {args.warmup} matches")
 
 
+def settings(args: argparse.Namespace) -> str:
+    """The command line this run's figures come from."""
+    return (f"bench/ratings.py --matches {args.matches} --warmup {args.warmup} --matched {args.matched:g} "
+            f"--nearest {args.nearest} --fair-rounds {args.fair_rounds} --seed {args.seed}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--matches", type=int, default=1200)
-    ap.add_argument("--warmup", type=int, default=300, help="matches before the settled calibration")
-    ap.add_argument("--fair-rounds", type=int, default=40)
+    ap.add_argument("--matches", type=int, default=3000)
+    ap.add_argument("--warmup", type=int, default=600, help="matches before the settled calibration")
+    ap.add_argument("--matched", type=float, default=0.5, metavar="SHARE",
+                    help="after the warm-up, this share of the matches against the agent the game's rule "
+                         "matches to the student (0: every opponent at random)")
+    ap.add_argument("--nearest", type=int, default=1, metavar="K",
+                    help="a matched match's agent: one of the K predicted nearest an even match "
+                         "(1: the nearest)")
+    ap.add_argument("--fair-rounds", type=int, default=200)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--log", type=Path, default=None, metavar="JSON", help="write the matches played here")
     ap.add_argument("--replay", type=Path, default=None, metavar="JSON",
@@ -166,28 +246,21 @@ def main() -> None:
                     help="write the agents' ratings here (policies/ladder/pendulum-ratings.json: the game's "
                          "starting ratings for them)")
     args = ap.parse_args()
-    if args.matches < 1 or not 0 <= args.warmup < args.matches or args.fair_rounds < 1:
-        sys.exit("bench/ratings.py: --matches >= 1, 0 <= --warmup < --matches, --fair-rounds >= 1")
+    if args.matches < 1 or not 0 <= args.warmup < args.matches or args.fair_rounds < 1 \
+            or not 0 <= args.matched <= 1 or args.nearest < 1:
+        sys.exit("bench/ratings.py: --matches >= 1, 0 <= --warmup < --matches, 0 <= --matched <= 1, "
+                 "--nearest >= 1, --fair-rounds >= 1")
     if args.replay is not None:
         replay(args)
         return
     t0 = time.perf_counter()
-    rng = np.random.default_rng(args.seed)
     pool = agents()
     students = {(ms, nz): SimulatedPlayer(ms, seed=args.seed * 1000 + i, style=Style(noise=nz))
                 for i, (ms, nz) in enumerate((ms, nz) for ms in DELAYS for nz in NOISES)}
-    log: list[tuple[Competitor, Competitor, float]] = []  # (student, agent, 1 if the student won)
-    keys, names = list(students), list(pool)
-    for n in range(args.matches):
-        ms, nz = keys[rng.integers(len(keys))]
-        name = names[rng.integers(len(names))]
-        seen = play(students[(ms, nz)], pool[name][1], 10_000 + n)
-        log.append((student_id(ms, nz), pool[name][0], seen))
+    log, rows, ratings = season(students, pool, args)
     if args.log is not None:
         args.log.write_text(json.dumps([[a.id, a.label, b.id, b.label, x] for a, b, x in log]))
-    rows, ratings = predicted(log)
-    print(f"bench/ratings.py --matches {args.matches} --warmup {args.warmup} --fair-rounds "
-          f"{args.fair_rounds} --seed {args.seed}: {len(students)} students, {len(pool)} agents")
+    print(f"{settings(args)}: {len(students)} students, {len(pool)} agents")
     print("\n| competitor | rating (mu - 3 sigma) | mu | sigma | matches |\n|---|---|---|---|---|")
     for r in sorted(ratings.values(), key=lambda r: -r.ordinal):
         print(f"| {r.label} | {r.ordinal:.1f} | {r.mu:.1f} | {r.sigma:.2f} | {r.matches} |")
@@ -196,8 +269,7 @@ def main() -> None:
 
         where = args.prior.resolve()
         shown = where.relative_to(REPO) if where.is_relative_to(REPO) else where.name
-        command = (f"bench/ratings.py --matches {args.matches} --warmup {args.warmup} --fair-rounds "
-                   f"{args.fair_rounds} --seed {args.seed} --prior {shown}")
+        command = f"{settings(args)} --prior {shown}"
         mine = {c.id for c, _ in pool.values()}
         write_json(args.prior, {"env": ENV, "made_by": command, "model": "openskill PlackettLuce (defaults)",
                                 "ratings": [{"id": r.id, "label": r.label, "mu": round(r.mu, 4),
@@ -207,24 +279,7 @@ def main() -> None:
     calibration(rows, "calibration, every match (ratings from nothing)")
     calibration(rows[args.warmup:], f"calibration, after the first {args.warmup} matches")
 
-    print(f"\nfairness: {args.fair_rounds} new rounds each (seeds from 50000)")
-    print("| student | matched agent | predicted it wins | it won | the master won |\n|---|---|---|---|---|")
-    # the game's rule: the ladder's levels (at once or handicapped) and the delay-trained agents,
-    # nearest an even match
-    agent_ratings = {c.id: key for key, (c, _) in pool.items() if c.id in ratings}
-    master_act = pool["level 5"][1]  # the master as the ladder ships it, seeing at once
-    for ms in FAIR_DELAYS:
-        me = student_id(ms, NOISES[0])
-        found = nearest_even(ratings[me.id], [ratings[i] for i in agent_ratings])
-        if found is None:
-            continue
-        chosen, chance = found
-        name = agent_ratings[chosen.id]
-        student = students[(ms, NOISES[0])]
-        won = [1 - play(student, pool[name][1], 50_000 + k) for k in range(args.fair_rounds)]
-        master = [1 - play(student, master_act, 50_000 + k) for k in range(args.fair_rounds)]
-        print(f"| {me.label} | {name} | {100 * chance:.0f} % | {100 * np.mean(won):.0f} % | "
-              f"{100 * np.mean(master):.0f} % |")
+    fairness(students, pool, ratings, args.fair_rounds)
     print(f"\n{time.perf_counter() - t0:.0f} s")
 
 

@@ -107,6 +107,20 @@ def test_a_delay_picks_the_agent_trained_nearest_it(delay_trained_folder: Path, 
         contest_opponent("pendulum", Contest(None, 200.0), str(slow))
 
 
+def test_the_shipped_agents_reach_350_ms() -> None:
+    """The people's range is about 100-350 ms: `--agent-delay 350` plays the shipped agent trained
+    under 350 ms at its own delay (before it shipped, the 300 ms one, saying it was the nearest)."""
+    from gesture_gym.agents.policy import policies_dir
+    from gesture_gym.game.contest import trained_nearest
+    from gesture_gym.game.ratings import file_hash
+
+    shipped = policies_dir() / "pendulum-delay350.pt"
+    assert trained_nearest("pendulum", 350.0) == shipped and policy_delay(str(shipped)) == 7
+    opp, level = contest_opponent("pendulum", Contest(None, 350.0))
+    assert level is None and opp.who.id == f"agent:{file_hash(shipped)}@350ms"
+    assert "sees 350 ms late" in opp.note and "nearest to" not in opp.note
+
+
 # Mutants: Tests written for the mutation bench's survivors in
 # gesture_gym/game/contest.py: the shipped ladder's levels as the screen names them, a delay in ms and the
 # fair policies trained under one, and the policy whose critic draws Pendulum's value map. The reference is
