@@ -11,7 +11,7 @@ the angular velocity, and how far apart its episodes from env seeds 0 and 200 ar
 then runs `gesture-gym clone` on it for `--splits` split seeds and prints each run's held-out clips
 (whole players are held out), the network and epoch count its grouped cross-validation chose, its
 held-out RMSE (N m) and the constant action's on the same episodes, the returns of the clone and of the
-humans from the humans' own starts and lengths, and the mean over the splits.
+humans from the humans' own starts and lengths, the fit's seconds, and the mean over the splits.
 """
 
 from __future__ import annotations
@@ -62,7 +62,7 @@ def _bench(args: argparse.Namespace, tmp: str) -> int:
           f"{args.seeds} seeds)")
     _describe(store.episodes("shipped"))
     print(f"{'split':>5} {'held-out clips':<52} {'chosen':>16} {'clone RMSE':>10} {'const RMSE':>10} "
-          f"{'clone ret':>9} {'human ret':>9} {'eval (100)':>10}")
+          f"{'clone ret':>9} {'human ret':>9} {'eval (100)':>10} {'fit s':>6}")
     rows = []
     for split in range(args.splits):
         out = Path(tmp) / f"clone{split}.pt"
@@ -80,7 +80,7 @@ def _bench(args: argparse.Namespace, tmp: str) -> int:
         held = f"{', '.join(c['held_out_players'])} ({len(c['held_out_episodes'])} ep)"
         print(f"{split:5d} {held:<52} {chosen:>16} {c['held_out_mse'] ** 0.5 * half:10.3f} "
               f"{c['constant_action_mse'] ** 0.5 * half:10.3f} {beside['clone_mean']:9.1f} "
-              f"{beside['humans_mean']:9.1f} {m['evaluation']['mean']:10.1f}")
+              f"{beside['humans_mean']:9.1f} {m['evaluation']['mean']:10.1f} {t['wall_seconds']:6.1f}")
     if not rows:
         return 0
     clone, const, ret, humans, ev = (sum(r[i] for r in rows) / len(rows) for i in range(5))

@@ -79,6 +79,9 @@ def run(args: argparse.Namespace) -> int:
     players = [str(meta.get("player", "")) for _, meta in eps]
     space = ds.action_space
     config = CloneConfig(seed=args.seed, best_share=args.best, max_epochs=args.max_epochs)
+    from gesture_gym.agents.threads import single_thread
+
+    single_thread()  # small matrices: a second thread gains nothing, and on a busy machine it is far slower
     t0 = time.monotonic()
     result = fit(obs, actions, returns, space.low, space.high, config, players)
     wall = time.monotonic() - t0
