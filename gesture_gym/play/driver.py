@@ -302,6 +302,8 @@ def run(app: GameApp, clock: VideoClock | WallClock, script: Script, opts: LiveO
         if effects.fullscreen:
             _toggle_fullscreen(pygame, windowed)
         clock.track(effects.track)
+        if app.sounds is not None:
+            app.sounds.rest(not effects.track)  # nobody steers (T trains): nothing sounds either
         fps = effects.draw_fps or app.session.render_fps
         drew = clock.draw_due(now, fps) and opts.draw
         if drew:

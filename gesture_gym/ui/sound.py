@@ -35,9 +35,13 @@ class Sounds:
         self.played: list[str] = []  # names actually sent to the mixer, in order
         self._sounds: dict[str, pygame.mixer.Sound] = {}
         self.reason = ""  # why there is no sound, when there is none
-        if not self._start_mixer():
-            return
-        folder = folder or sounds_dir()
+        self.resting = False  # the mixer closed while nothing can sound (T trains): see rest()
+        self._folder = folder or sounds_dir()
+        if self._start_mixer():
+            self._load()
+
+    def _load(self) -> None:
+        folder = self._folder
         for name in NAMES:
             try:
                 self._sounds[name] = pygame.mixer.Sound(str(folder / f"{name}.wav"))
@@ -58,6 +62,22 @@ class Sounds:
             return False
         return True
 
+    def rest(self, on: bool) -> None:
+        """Close the mixer while the game needs no sound (T trains): its audio thread wakes every
+        23 ms, and on a busy machine each wake costs the training its CPU. Opened again when off,
+        or by the next sound."""
+        if on == self.resting or not self._sounds:
+            return
+        if on:
+            with contextlib.suppress(pygame.error):
+                pygame.mixer.quit()
+            self.resting = True
+            return
+        self.resting = False
+        self._sounds = {}
+        if self._start_mixer():
+            self._load()
+
     @property
     def available(self) -> bool:
         """A mixer is running and at least one sound loaded."""
@@ -73,6 +93,8 @@ class Sounds:
 
     def play(self, name: str) -> bool:
         """Start sound `name`; True when it was sent to the mixer."""
+        if self.resting:
+            self.rest(False)
         if self.muted or name not in self._sounds:
             return False
         try:

@@ -73,3 +73,41 @@ def test_missing_files_are_silent(tmp_path: Path) -> None:
     sounds = Sounds(folder=tmp_path)
     assert not sounds.available and "no sound files" in sounds.reason
     assert not sounds.play("go")
+
+
+def test_resting_closes_the_mixer_and_the_next_sound_opens_it() -> None:
+    """While T trains the mixer is closed (its audio thread would wake every 23 ms); rest(False), or
+    the next sound, opens it again with every sound loaded."""
+    import pygame
+
+    sounds = Sounds()
+    assert sounds.available and pygame.mixer.get_init()
+    sounds.rest(True)
+    assert sounds.resting and not pygame.mixer.get_init()
+    sounds.rest(False)
+    assert not sounds.resting and pygame.mixer.get_init() and sounds.play("go")
+    sounds.rest(True)
+    assert sounds.play("win")  # a sound while resting wakes the mixer first
+    assert not sounds.resting and pygame.mixer.get_init()
+    assert sounds.played == ["go", "win"]
+
+
+def test_a_game_gives_the_sound_a_rest_while_t_trains(tmp_path) -> None:
+    """The driver rests the sounds whenever nobody is tracked (the training scene), and not
+    otherwise."""
+    import pygame
+
+    from gesture_gym.play.driver import LiveOptions, run_live
+    from tests.game_kit import options
+
+    seen: list[tuple[str, bool]] = []
+    run_live(LiveOptions(game=options(env="pendulum", mode="versus", rounds=1, round_seconds=30.0,
+                                      countdown=0.0),
+                         camera=None, video=str(REPO / "assets" / "demo_open_close.mp4"), headless=True,
+                         clock="wall", seconds=4.0, press=("t@1", "r@2.5"),
+                         scoreboard=str(tmp_path / "s.sqlite3")),
+             hook=lambda app, now: seen.append((app.phase, pygame.mixer.get_init() is not None)))
+    training = [mixer for phase, mixer in seen if phase == "training"]
+    playing = [mixer for phase, mixer in seen if phase == "playing"]
+    assert training and not any(training[1:])  # closed from the first tick after T began
+    assert playing and playing[-1]  # open again once the round goes on
