@@ -153,15 +153,13 @@ class CameraSource(_Source):
         """Nobody tracks: read nothing until wanted again. A stream is closed meanwhile and opened
         afresh after (no backlog of frames sent in between); a webcam's queued frames are dropped."""
         if self.url:
-            with contextlib.suppress(Exception):
-                self._cap.release()
-            self._cap = _ClosedCapture()
+            self._release()
         while not self._stop.is_set() and not self.idle.wait_clear(0.5):
             pass
         if self._stop.is_set():
             return
         if self.url:
-            self._cap = _open_camera(self.index, 0, 0, self.timeout) or _ClosedCapture()
+            self._reopen(ended=False)
         else:
             self._catch_up()
 
@@ -174,13 +172,17 @@ class CameraSource(_Source):
             if not self._cap.grab() or time.monotonic() - start >= 0.5 / self.fps:
                 return
 
-    def _reopen(self) -> None:
-        """Reopen an ended network stream (on the capture thread; tried again `reconnect` s later
-        while it fails)."""
+    def _release(self) -> None:
         with contextlib.suppress(Exception):
             self._cap.release()
+        self._cap = _ClosedCapture()
+
+    def _reopen(self, ended: bool = True) -> None:
+        """Reopen a network stream that ended (counted in `reconnects`) or was closed while idle (on
+        the capture thread; one that does not open is tried again `reconnect` s later)."""
+        self._release()
         cap = _open_camera(self.index, 0, 0, self.timeout)
-        if cap is not None:
+        if cap is not None and ended:
             self.reconnects += 1
         self._cap = cap or _ClosedCapture()
 
