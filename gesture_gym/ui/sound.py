@@ -63,13 +63,15 @@ class Sounds:
         return True
 
     def rest(self, on: bool) -> None:
-        """Close the mixer while the game needs no sound (T trains): its audio thread wakes every
-        23 ms, and on a busy machine each wake costs the training its CPU. Opened again when off,
-        or by the next sound."""
+        """Close the mixer while the game needs no sound (T trains), once nothing is playing: its audio
+        thread wakes every 23 ms, and on a busy machine each wake costs the training its CPU. Opened
+        again when off, or by the next sound."""
         if on == self.resting or not self._sounds:
             return
         if on:
             with contextlib.suppress(pygame.error):
+                if pygame.mixer.get_busy():
+                    return  # a sound is still playing (a round's end): closed once it has finished
                 pygame.mixer.quit()
             self.resting = True
             return

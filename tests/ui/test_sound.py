@@ -5,6 +5,7 @@ from __future__ import annotations
 import importlib.util
 import subprocess
 import sys
+import time
 import wave
 from pathlib import Path
 
@@ -85,11 +86,17 @@ def test_resting_closes_the_mixer_and_the_next_sound_opens_it() -> None:
     sounds.rest(True)
     assert sounds.resting and not pygame.mixer.get_init()
     sounds.rest(False)
-    assert not sounds.resting and pygame.mixer.get_init() and sounds.play("go")
+    assert not sounds.resting and pygame.mixer.get_init() and sounds.play("lose")
     sounds.rest(True)
+    assert not sounds.resting and pygame.mixer.get_busy()  # not while a sound plays: it would be cut
+    deadline = time.monotonic() + 5.0
+    while pygame.mixer.get_busy() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    sounds.rest(True)
+    assert sounds.resting and not pygame.mixer.get_init()  # once it has finished
     assert sounds.play("win")  # a sound while resting wakes the mixer first
     assert not sounds.resting and pygame.mixer.get_init()
-    assert sounds.played == ["go", "win"]
+    assert sounds.played == ["lose", "win"]
 
 
 def test_a_game_gives_the_sound_a_rest_while_t_trains(tmp_path) -> None:
