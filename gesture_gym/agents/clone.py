@@ -192,13 +192,14 @@ def cross_validate(x: np.ndarray, y: np.ndarray, folds: list[np.ndarray], low, h
     runs = {}
     for hidden in config.models:
         runs[hidden] = run = _side_by_side(x, y, masks, hidden, low, high, config, looks)
-        table[_name(hidden)] = [float(((((a[:-1] - yt) / scale) ** 2).mean(-1) * vm).sum() / vm.sum())
+        table[model_name(hidden)] = [float(((((a[:-1] - yt) / scale) ** 2).mean(-1) * vm).sum() / vm.sum())
                                 for a in run.answers]
     return table, runs
 
 
-def _name(hidden: tuple[int, ...]) -> str:
-    return "-".join(map(str, hidden)) if hidden else "linear"
+def model_name(hidden: tuple[int, ...], mlp: str = "") -> str:
+    """A candidate network's name: 'linear', or its hidden sizes ('64-64'), after `mlp` ('MLP ')."""
+    return mlp + "-".join(map(str, hidden)) if hidden else "linear"
 
 
 def choose(table: dict[str, list[float]], models: Sequence[tuple[int, ...]],
@@ -206,10 +207,10 @@ def choose(table: dict[str, list[float]], models: Sequence[tuple[int, ...]],
     """The (network, epochs) of least cross-validated error if that is under the constant's (epochs 0) by
     `min_gain` of it, else the constant; with the chosen error and the constant's."""
     looks = [int(e) for e in table["epochs"]]
-    constant = table[_name(models[0])][0]
+    constant = table[model_name(models[0])][0]
     best = (models[0], 0, constant)
     for hidden in models:
-        for epoch, err in zip(looks[1:], table[_name(hidden)][1:], strict=True):
+        for epoch, err in zip(looks[1:], table[model_name(hidden)][1:], strict=True):
             if err < best[2] and err < constant * (1 - min_gain):
                 best = (hidden, epoch, err)
     return best[0], best[1], best[2], constant

@@ -109,6 +109,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _manifest(spec, space, config, result, obs, wall: float) -> dict:
     """The clone's manifest before its evaluation: what the policy loader checks, and how it was fitted."""
+    from gesture_gym.agents.clone import model_name
     from gesture_gym.agents.training.manifest import versions
 
     return {
@@ -121,7 +122,7 @@ def _manifest(spec, space, config, result, obs, wall: float) -> dict:
         "hyperparameters": {k: _plain(getattr(config, k)) for k in config.__dataclass_fields__},
         "training": {"seed": config.seed, "episodes": len(result.used_episodes),
                      "steps": int(sum(len(obs[i]) for i in result.used_episodes)), "epochs": result.epochs,
-                     "model": _model_name(result.hidden), "folds": result.folds,
+                     "model": model_name(result.hidden, "MLP "), "folds": result.folds,
                      "cross_validation": {k: [round(v, 6) for v in vs]
                                           for k, vs in result.cross_validation.items()},
                      "wall_seconds": round(wall, 3)},
@@ -134,14 +135,12 @@ def _plain(value):
     return [_plain(v) for v in value] if isinstance(value, tuple) else value
 
 
-def _model_name(hidden: tuple[int, ...]) -> str:
-    return f"MLP {'-'.join(map(str, hidden))}" if hidden else "linear"
-
-
 def _say(args, result, beside: dict, evaluation, space, path: Path) -> None:
+    from gesture_gym.agents.clone import model_name
+
     say = sys.stdout.write
     half = float(np.mean((space.high - space.low) / 2))
-    chosen = (f"{_model_name(result.hidden)}, {result.epochs} epochs" if result.epochs else
+    chosen = (f"{model_name(result.hidden, 'MLP ')}, {result.epochs} epochs" if result.epochs else
               "the constant (no network beat it)")
     say(f"clone of {args.dataset!r}: {len(result.used_episodes)} episodes learnt, "
         f"{len(result.split.held_out)} held out (whole players); chosen by {result.folds}-fold grouped "
